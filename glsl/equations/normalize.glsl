@@ -1,0 +1,2 @@
+// Eq. 2: N' = N / sqrt(N.N). The square root the paper sets out to avoid.
+vec3 eq02_normalize(vec3 N) { return N * safe_rsqrt(dot(N, N)); }

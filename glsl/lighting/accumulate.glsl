@@ -1,0 +1,32 @@
+// SPEC 3: sum over lights of radiance * (kd C diff + ks C_s spec), where
+// diff = max(N'.L, 0) and spec = (R.V or N'.H_b)^n only where N'.L > 0.
+// STAGE_NEEDS_* say which terms this stage computes (hybrid splits them).
+vec3 light_term(Surface s, LightSample ls, vec3 V) {
+    float NL = surface_diffuse(s, ls.L);
+    vec3 c = vec3(0.0);
+#if STAGE_NEEDS_DIFFUSE
+    c += u_kd * u_color * max(NL, 0.0);
+#endif
+#if USE_SPECULAR && STAGE_NEEDS_SPECULAR
+    if (SPECULAR_ON) {
+        float gate = float(NL > 0.0);
+        c += gate * u_ks * u_specular_color
+             * pow01(surface_highlight(s, ls.L, V, NL), u_shininess * HIGHLIGHT_EXPONENT_SCALE);
+    }
+#endif
+    return ls.radiance * c;
+}
+
+vec3 accumulate_lights(Surface s, vec3 V) {
+    vec3 sum = vec3(0.0);
+#if NUM_DIR_LIGHTS > 0
+    for (int i = 0; i < DIR_COUNT; ++i) sum += light_term(s, directional_sample(i), V);
+#endif
+#if NUM_POINT_LIGHTS > 0
+    for (int i = 0; i < POINT_COUNT; ++i) sum += light_term(s, point_sample(i), V);
+#endif
+#if NUM_SPOT_LIGHTS > 0
+    for (int i = 0; i < SPOT_COUNT; ++i) sum += light_term(s, spot_sample(i), V);
+#endif
+    return sum;
+}

@@ -1,0 +1,45 @@
+// Fragment stage of every shading method: the method's Surface (methods/)
+// lit by each light with exact or wrapped vectors (lighting/).
+#define VARYING in
+#define STAGE_LIGHTS FRAGMENT_LIGHTING
+#define STAGE_POSITIONAL_VARYINGS 0
+#define STAGE_NEEDS_DIFFUSE FRAGMENT_DIFFUSE
+#define STAGE_NEEDS_SPECULAR FRAGMENT_SPECULAR
+#define STAGE_NEEDS_VIEW FRAGMENT_SPECULAR
+#include "common/defines.glsl"
+#include "common/guards.glsl"
+#include "common/uniforms.glsl"
+#include "common/varyings.glsl"
+
+#if FRAGMENT_LIGHTING
+#if METHOD_PHONG
+#include "methods/phong.glsl"
+#elif METHOD_DUFF
+#include "methods/duff.glsl"
+#elif METHOD_HYBRID
+#include "methods/hybrid.glsl"
+#elif METHOD_REFLECTION
+#include "methods/reflection.glsl"
+#elif METHOD_NEWTON
+#include "methods/newton.glsl"
+#elif METHOD_UNNORMALIZED
+#include "methods/unnormalized.glsl"
+#endif
+#include "lighting/light_sample.glsl"
+#include "lighting/fragment_lights.glsl"
+#include "lighting/accumulate.glsl"
+#endif
+
+layout(location = 0) out vec4 f_color;   // linear RGB before clamping; alpha = coverage
+
+void main() {
+#if VERTEX_LIGHTING
+    vec3 color = v_color;                 // ambient (+ diffuse, + highlight for Gouraud)
+#else
+    vec3 color = u_ka * u_color;
+#endif
+#if FRAGMENT_LIGHTING
+    color += accumulate_lights(surface_at_fragment(), view_vector());
+#endif
+    f_color = vec4(color, 1.0);
+}

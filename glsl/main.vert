@@ -1,0 +1,86 @@
+// Vertex stage of every shading method. Gouraud and hybrid light here
+// (exact vectors, unit N_i); the others only pass varyings on, unnormalized.
+#define VARYING out
+#define STAGE_LIGHTS VERTEX_LIGHTING
+#define STAGE_POSITIONAL_VARYINGS FRAGMENT_LIGHTING
+#define STAGE_NEEDS_DIFFUSE VERTEX_DIFFUSE
+#define STAGE_NEEDS_SPECULAR VERTEX_SPECULAR
+#define STAGE_NEEDS_VIEW VERTEX_SPECULAR
+#include "common/defines.glsl"
+#include "common/guards.glsl"
+#include "common/uniforms.glsl"
+#include "common/varyings.glsl"
+#include "common/transform.glsl"
+
+#if NEEDS_N || VERTEX_LIGHTING || METHOD_REFLECTION
+in vec3 a_normal;            // N_i, unit length (SPEC 2)
+#endif
+#if METHOD_REFLECTION && FRAGMENT_LIGHTING
+in vec3 a_face_normal;       // n of the corner's triangle (meshes are de-indexed)
+#include "equations/reflection_shading.glsl"
+#endif
+#if PER_TRIANGLE_SCALE
+in vec3 a_centroid;          // c of the corner's triangle, camera-relative
+// k = 1/|X - c|: one scale per triangle, so k(X - P) still interpolates
+// linearly and its length stays near 1 over the triangle.
+float triangle_scale(vec3 X) {
+#if VECTORS_LITERAL
+    return 1.0;              // the paper's literal L = F - P, V = E - P
+#else
+    vec3 d = X - a_centroid;
+    return inversesqrt(max(dot(d, d), TINY_DIST2));
+#endif
+}
+#endif
+
+#if VERTEX_LIGHTING
+#include "methods/unit_normal.glsl"
+#include "lighting/light_sample.glsl"
+#include "lighting/vertex_lights.glsl"
+#include "lighting/accumulate.glsl"
+#endif
+
+void main() {
+    gl_Position = clip_position(a_position);
+#if NEEDS_N
+    v_N = a_normal;                       // interpolated, never normalized here
+#endif
+#if METHOD_REFLECTION && FRAGMENT_LIGHTING
+    v_H = eq28_halfway(a_face_normal, a_normal);
+    v_n = a_face_normal;
+#endif
+#if FRAGMENT_LOCAL_VIEWER
+#if VECTORS_REFLECT
+    v_EP = -a_position * triangle_scale(vec3(0.0));
+#else
+    v_EP = -a_position;                   // E - P with E = 0
+#endif
+#endif
+#if NUM_POINT_LIGHTS > 0 && FRAGMENT_LIGHTING
+    for (int i = 0; i < POINT_COUNT; ++i) {
+#if VECTORS_REFLECT
+        float k = triangle_scale(u_point_pos[i]);
+        vec3 Fc = u_point_pos[i] - a_centroid;
+        v_point_FP[i] = k * (u_point_pos[i] - a_position);
+        v_point_frame[i] = vec4(Fc * inversesqrt(max(dot(Fc, Fc), TINY_DIST2)), k);
+#else
+        v_point_FP[i] = u_point_pos[i] - a_position;
+#endif
+    }
+#endif
+#if NUM_SPOT_LIGHTS > 0 && FRAGMENT_LIGHTING
+    for (int i = 0; i < SPOT_COUNT; ++i) {
+#if VECTORS_REFLECT
+        float k = triangle_scale(u_spot_pos[i]);
+        v_spot_FP[i] = k * (u_spot_pos[i] - a_position);
+        v_spot_k[i] = k;
+#else
+        v_spot_FP[i] = u_spot_pos[i] - a_position;
+#endif
+    }
+#endif
+#if VERTEX_LIGHTING
+    g_position = a_position;
+    v_color = u_ka * u_color + accumulate_lights(Surface(a_normal), view_vector());
+#endif
+}

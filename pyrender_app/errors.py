@@ -1,0 +1,21 @@
+"""The two ways the program refuses to go on, each with its exit status (SPEC 5)."""
+
+
+class InputError(Exception):
+    """Bad scene, mesh, option or path: exit status 2 and one line on stderr.
+
+    The message names the file, the key or value, and what is wrong.
+    """
+
+    exit_status = 2
+
+    def __init__(self, where: str, what: str):
+        self.where = where
+        self.what = what
+        super().__init__(f"{where}: {what}")
+
+
+class NoOpenGLError(Exception):
+    """No usable OpenGL on this machine: exit status 3 and what to install."""
+
+    exit_status = 3

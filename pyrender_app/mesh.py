@@ -1,0 +1,229 @@
+"""Meshes: loaded with trimesh or built as primitives; unit vertex normals (SPEC 2).
+
+A Mesh keeps float64 data. The renderer de-indexes it (three corners per
+triangle) so every corner can carry its triangle's face normal n and centroid,
+which reflection shading (Eq. 27) and the per-triangle vector scaling use.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+
+# parameters each primitive takes: "int", "float", "count" (int or [int, int]), "vec2", "vec3"
+PRIMITIVE_KEYS = {
+    "icosphere": {"subdivisions": "int", "radius": "float"},
+    "uv_sphere": {"radius": "float", "count": "count"},
+    "torus": {"major_radius": "float", "minor_radius": "float",
+              "major_sections": "int", "minor_sections": "int"},
+    "cylinder": {"radius": "float", "height": "float", "sections": "int"},
+    "box": {"extents": "vec3"},
+    "plane": {"size": "vec2", "count": "count"},
+}
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    positions: np.ndarray  # (V, 3) float64, world units
+    normals: np.ndarray    # (V, 3) float64, unit length
+    faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
+    source: str = ""
+
+    @property
+    def triangles(self) -> np.ndarray:
+        return self.positions[self.faces]
+
+    def face_normals(self) -> np.ndarray:
+        """Unit geometric normal n of each triangle, turned to the side of N0+N1+N2 (SPEC 2).
+
+        A zero-area triangle has no geometric normal: it takes normalize(N0+N1+N2)
+        (it covers no pixel, but its corners still go through the vertex shader).
+        """
+        tri = self.triangles
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        s = self.normals[self.faces].sum(axis=1)
+        n_len = np.linalg.norm(n, axis=1)
+        s_len = np.linalg.norm(s, axis=1)
+        fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
+        flip = np.einsum("ij,ij->i", unit, s) < 0
+        unit[flip] *= -1.0
+        return unit
+
+    def centroids(self) -> np.ndarray:
+        return self.triangles.mean(axis=1)
+
+
+def _unit_rows(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def _plane(size=(2.0, 2.0), count=(1, 1)):
+    """A grid in the XY plane facing +Z (towards the default camera)."""
+    nx, ny = count
+    xs = np.linspace(-size[0] / 2, size[0] / 2, nx + 1)
+    ys = np.linspace(-size[1] / 2, size[1] / 2, ny + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    v = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
+    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    f = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))
+
+
+def _primitive(name: str, p: dict):
+    """(vertices, faces, analytic normals or None)."""
+    import trimesh
+
+    if name == "plane":
+        return _plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
+    if name == "icosphere":
+        m = trimesh.creation.icosphere(subdivisions=p.get("subdivisions", 3), radius=p.get("radius", 1.0))
+        return m.vertices, m.faces, _unit_rows(m.vertices)
+    if name == "uv_sphere":
+        m = trimesh.creation.uv_sphere(radius=p.get("radius", 1.0), count=list(p.get("count", (32, 32))))
+        return m.vertices, m.faces, _unit_rows(m.vertices)
+    if name == "torus":
+        R, r = p.get("major_radius", 1.0), p.get("minor_radius", 0.25)
+        m = trimesh.creation.torus(major_radius=R, minor_radius=r,
+                                   major_sections=p.get("major_sections", 32),
+                                   minor_sections=p.get("minor_sections", 32))
+        v = m.vertices
+        ring = np.column_stack([v[:, 0], v[:, 1], np.zeros(len(v))])
+        ring = R * ring / np.linalg.norm(ring, axis=1, keepdims=True)
+        return v, m.faces, _unit_rows(v - ring)
+    if name == "cylinder":
+        m = trimesh.creation.cylinder(radius=p.get("radius", 0.5), height=p.get("height", 1.0),
+                                      sections=p.get("sections", 32))
+        return m.vertices, m.faces, None
+    if name == "box":
+        m = trimesh.creation.box(extents=list(p.get("extents", (1.0, 1.0, 1.0))))
+        return m.vertices, m.faces, None
+    raise AssertionError(name)
+
+
+def _raw_file_arrays(path: Path):
+    """vertices, faces and the file's own vertex normals (or None), read with trimesh.
+
+    trimesh.Trimesh silently drops or re-derives file normals, so the normals
+    are taken from trimesh's format loader output before a Trimesh is built.
+    """
+    import trimesh
+    from trimesh.exchange.load import mesh_loaders
+
+    ext = path.suffix.lower().lstrip(".")
+    normals = None
+    if ext in mesh_loaders:
+        with open(path, "rb") as f:
+            kw = mesh_loaders[ext](f, file_type=ext)
+        geoms = [g for g in (kw.get("geometry") or {}).values() if isinstance(g, dict)] \
+            if isinstance(kw, dict) and "geometry" in kw else [kw]
+        if len(geoms) == 1 and isinstance(geoms[0], dict) and "vertices" in geoms[0] \
+                and "faces" in geoms[0] and not kw.get("graph", [None])[1:]:
+            g = geoms[0]
+            v = np.asarray(g["vertices"], dtype=np.float64)
+            f = np.asarray(g["faces"], dtype=np.int64)
+            vn = g.get("vertex_normals")
+            if vn is not None:
+                vn = np.asarray(vn, dtype=np.float64)
+                if vn.shape != v.shape:
+                    vn = None
+            return v, f, vn
+    loaded = trimesh.load(str(path), force="mesh", process=False)
+    return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None
+
+
+def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str) -> np.ndarray:
+    """Area-weighted average of the face normals around each vertex."""
+    tri = v[f]
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # length = 2 * area
+    acc = np.zeros_like(v)
+    for k in range(3):
+        np.add.at(acc, f[:, k], fn)
+    length = np.linalg.norm(acc, axis=1)
+    if np.any(length == 0):
+        used = np.zeros(len(v), bool)
+        used[f.ravel()] = True
+        bad = np.flatnonzero((length == 0) & used)
+        if len(bad):
+            raise InputError(where, f"vertex {bad[0]} has no smooth normal (its faces cancel or have "
+                                    f"zero area); use normals = \"flat\" or fix the mesh")
+        acc[length == 0] = [0.0, 0.0, 1.0]
+        length[length == 0] = 1.0
+    return acc / length[:, None]
+
+
+def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
+              normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
+              scene_file: str = "<scene>") -> Mesh:
+    where = f"{scene_file}: [mesh]"
+    if path is not None:
+        where = str(path)
+        if not path.is_file():
+            raise InputError(scene_file, f"[mesh].path: mesh file {path} not found")
+        try:
+            v, f, file_n = _raw_file_arrays(path)
+        except InputError:
+            raise
+        except Exception as e:  # trimesh raises many kinds on corrupt files
+            msg = str(e).splitlines()[0] if str(e) else type(e).__name__
+            raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
+    else:
+        v, f, file_n = _primitive(primitive, params or {})
+        v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
+        where = f"{scene_file}: [mesh].primitive"
+
+    if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0 or f.ndim != 2 or f.shape[1] != 3 or len(f) == 0:
+        raise InputError(where, "mesh has no triangles")
+    if not np.all(np.isfinite(v)):
+        bad = int(np.flatnonzero(~np.isfinite(v).all(axis=1))[0])
+        raise InputError(where, f"vertex {bad} has a NaN or infinite coordinate")
+    if f.min() < 0 or f.max() >= len(v):
+        raise InputError(where, "a face refers to a vertex that does not exist")
+
+    mode = normals or ("file" if file_n is not None else "smooth")
+    if mode == "file":
+        if file_n is None:
+            raise InputError(scene_file, f"[mesh].normals: \"file\" but {Path(where).name} has no vertex normals")
+        if not np.all(np.isfinite(file_n)):
+            bad = int(np.flatnonzero(~np.isfinite(file_n).all(axis=1))[0])
+            raise InputError(where, f"vertex normal {bad} is NaN or infinite")
+        length = np.linalg.norm(file_n, axis=1)
+        used = np.zeros(len(v), bool)
+        used[f.ravel()] = True
+        zero = (length == 0) & used
+        if np.any(zero):
+            raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
+        n = file_n / np.where(length > 0, length, 1.0)[:, None]  # SPEC 2: normalized on load
+    elif mode == "smooth":
+        n = _smooth_normals(v, f, where)
+    else:  # flat: one corner per face, each with the face's normal
+        tri = v[f]
+        fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        length = np.linalg.norm(fn, axis=1)
+        fn = np.where(length[:, None] > 0, fn / np.maximum(length, 1e-300)[:, None], [0.0, 0.0, 1.0])
+        v = tri.reshape(-1, 3)
+        n = np.repeat(fn, 3, axis=0)
+        f = np.arange(len(v)).reshape(-1, 3)
+
+    # a uniform scale keeps normals; translate after scale
+    v = v * float(scale) + np.asarray(translate, np.float64)
+    if not np.all(np.isfinite(v)):
+        raise InputError(where, "vertices overflow after scale/translate")
+    return Mesh(positions=v, normals=np.ascontiguousarray(n), faces=f, source=str(path or primitive))
+
+
+def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:
+    """Build a Mesh from arrays (used by the hard-case catalogue and tests)."""
+    v = np.asarray(vertices, np.float64)
+    f = np.asarray(faces, np.int64)
+    n = _smooth_normals(v, f, "<arrays>") if normals is None else np.asarray(normals, np.float64)
+    n = n / np.linalg.norm(n, axis=1, keepdims=True)
+    return Mesh(positions=v, normals=n, faces=f, source="<arrays>")

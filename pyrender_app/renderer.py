@@ -1,0 +1,179 @@
+"""Scene + options -> program -> GL draw -> float32 readback (SPEC 5 raw layout).
+
+Meshes are de-indexed: three corners per triangle, each carrying its
+triangle's face normal n and centroid c, and a barycentric corner id for the
+G-buffer. Positions are camera-relative (P - E, in float64 then float32).
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from . import camera as cam_math
+from .errors import InputError
+from .features import UBER_LIGHTS, Options, features
+from .shaders import ProgramCache
+
+ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid", "a_bary")
+
+
+def corner_arrays(scene) -> dict:
+    """Per-corner float32 attributes of the de-indexed mesh, camera-relative."""
+    mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
+    f = mesh.faces
+    corners = f.ravel()
+    return {
+        "a_position": (mesh.positions[corners] - eye).astype("f4"),
+        "a_normal": mesh.normals[corners].astype("f4"),
+        "a_face_normal": np.repeat(mesh.face_normals(), 3, axis=0).astype("f4"),
+        "a_centroid": np.repeat(mesh.centroids() - eye, 3, axis=0).astype("f4"),
+        "a_bary": np.tile(np.eye(3), (len(f), 1)).astype("f4"),
+    }
+
+
+def light_uniforms(scene, uber: bool = False) -> dict:
+    """Uniform name -> float32 array, padded to the compiled array length."""
+    eye = np.asarray(scene.camera.position, np.float64)
+    by_type = {t: [l for l in scene.lights if l.type == t] for t in ("directional", "point", "spot")}
+    u = {}
+
+    def put(name, rows, n, width):
+        a = np.zeros((n, width), np.float64)
+        if rows:
+            a[: len(rows)] = np.asarray(rows, np.float64).reshape(len(rows), width)
+        u[name] = a.astype("f4")
+
+    for t, prefix in (("directional", "u_dir"), ("point", "u_point"), ("spot", "u_spot")):
+        lights = by_type[t]
+        n = UBER_LIGHTS[t] if uber else len(lights)
+        if n == 0:
+            continue
+        put(f"{prefix}_radiance", [l.radiance for l in lights], n, 3)
+        if t == "directional":
+            put("u_dir_L", [l.toward_light for l in lights], n, 3)
+        else:
+            put(f"{prefix}_pos", [np.subtract(l.position, eye) for l in lights], n, 3)
+            put(f"{prefix}_atten", [l.attenuation or (1.0, 0.0, 0.0) for l in lights], n, 3)
+        if t == "spot":
+            put("u_spot_S", [l.toward_light for l in lights], n, 3)
+            put("u_spot_exponent", [[l.exponent] for l in lights], n, 1)
+    if uber:
+        u["u_dir_count"] = len(by_type["directional"])
+        u["u_point_count"] = len(by_type["point"])
+        u["u_spot_count"] = len(by_type["spot"])
+        u["u_specular_on"] = scene.material.ks > 0
+        u["u_atten_on"] = any(l.attenuation is not None for l in scene.lights)
+        u["u_local_viewer_on"] = scene.camera.viewer == "local"
+    return u
+
+
+def scene_uniforms(scene, uber: bool = False) -> dict:
+    m, c = scene.material, scene.camera
+    u = {
+        "u_view_proj": cam_math.view_projection(c).T.astype("f4"),  # column-major
+        "u_view_dir": cam_math.view_direction(c).astype("f4"),
+        "u_color": np.asarray(m.color, "f4"),
+        "u_specular_color": np.asarray(m.specular_color, "f4"),
+        "u_ka": m.ka, "u_kd": m.kd, "u_ks": m.ks, "u_shininess": m.shininess,
+    }
+    u.update(light_uniforms(scene, uber))
+    return u
+
+
+def set_uniforms(prog, values: dict) -> None:
+    """Set the uniforms the program has; inactive ones were compiled out."""
+    for name, v in values.items():
+        if name not in prog:
+            continue
+        member = prog[name]
+        if not isinstance(member, moderngl.Uniform):
+            continue
+        if isinstance(v, np.ndarray):
+            member.write(np.ascontiguousarray(v, "f4").tobytes())
+        else:
+            member.value = v
+
+
+class Renderer:
+    """Draws one scene at its camera size; programs cached per feature set."""
+
+    def __init__(self, ctx, scene, programs: ProgramCache | None = None):
+        self.ctx = ctx
+        self.scene = scene
+        self.programs = programs or ProgramCache(ctx)
+        w, h = scene.camera.width, scene.camera.height
+        limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384), ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384))
+        if w > limit or h > limit:
+            raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
+        self.size = (w, h)
+        self.buffers = {k: ctx.buffer(v.tobytes()) for k, v in corner_arrays(scene).items()}
+        self.vertex_count = len(scene.mesh.faces) * 3
+        self.color = ctx.renderbuffer((w, h), components=4, dtype="f4")
+        self.depth = ctx.depth_renderbuffer((w, h))
+        self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        self._vaos = {}
+        self._uniforms = {}
+
+    def release(self):
+        for v in self._vaos.values():
+            v.release()
+        for b in self.buffers.values():
+            b.release()
+        self.fbo.release()
+        self.color.release()
+        self.depth.release()
+
+    # -- programs ---------------------------------------------------------
+    def program(self, options: Options, uber: bool = False):
+        prog = self.programs.get(features(self.scene, options, uber))
+        return prog
+
+    def _vao(self, prog):
+        vao = self._vaos.get(prog.glo)
+        if vao is None:
+            content = [(self.buffers[a], "3f", a) for a in ATTRIBUTES if a in prog]
+            vao = self.ctx.vertex_array(prog, content)
+            self._vaos[prog.glo] = vao
+        return vao
+
+    def prepare(self, options: Options, uber: bool = False):
+        """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
+        prog = self.program(options, uber)
+        set_uniforms(prog, scene_uniforms(self.scene, uber))
+        return prog, self._vao(prog)
+
+    # -- drawing ----------------------------------------------------------
+    def _begin(self, fbo):
+        ctx = self.ctx
+        fbo.use()
+        ctx.viewport = (0, 0, *self.size)
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.front_face = "ccw"
+        ctx.cull_face = "back"
+        ctx.depth_func = "<"
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+
+    def draw(self, vao):
+        self._begin(self.fbo)
+        vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
+
+    def read(self) -> np.ndarray:
+        w, h = self.size
+        data = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype="f4").reshape(h, w, 4)
+        return np.ascontiguousarray(data[::-1])  # row 0 = top (SPEC 5)
+
+    def render(self, options: Options = Options(), uber: bool = False) -> np.ndarray:
+        """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""
+        _, vao = self.prepare(options, uber)
+        self.draw(vao)
+        return self.read()
+
+    def gbuffer(self):
+        """(triangle id (H, W) int64, -1 where uncovered; barycentrics (H, W, 3) float64)."""
+        prog = self.programs.get({}, "gbuffer.vert", "gbuffer.frag")
+        set_uniforms(prog, {"u_view_proj": scene_uniforms(self.scene)["u_view_proj"]})
+        self.draw(self._vao(prog))
+        g = self.read().astype(np.float64)
+        tri = np.rint(g[..., 3]).astype(np.int64) - 1
+        return tri, g[..., :3]

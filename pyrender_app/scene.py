@@ -1,0 +1,362 @@
+"""Scene file (TOML, SPEC 1) -> validated, immutable Scene.
+
+Every error names the file and the key: `scene.toml: [lights][0].direction: ...`.
+Keys shown in SPEC 1 are optional with the defaults shown there, except the
+mesh source, the lights, each light's type, and its direction or position.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+import numpy as np
+
+from .errors import InputError
+from .mesh import PRIMITIVE_KEYS, Mesh, load_mesh
+
+MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
+MAX_LIGHTS = 8
+MAX_POSITIONAL_LIGHTS = 4  # point + spot: each takes interpolated F - P varyings
+LIGHT_TYPES = ("directional", "point", "spot")
+NORMAL_MODES = ("file", "smooth", "flat")
+VIEWERS = ("infinite", "local")
+
+
+@dataclass(frozen=True)
+class Material:
+    color: tuple = (1.0, 1.0, 1.0)
+    specular_color: tuple = (1.0, 1.0, 1.0)
+    ka: float = 0.05
+    kd: float = 0.7
+    ks: float = 0.5
+    shininess: float = 40.0
+
+
+@dataclass(frozen=True)
+class Light:
+    type: str
+    direction: tuple | None = None   # the way the light travels (directional, spot)
+    position: tuple | None = None    # F (point, spot)
+    exponent: float = 20.0           # spot: Warn's n
+    attenuation: tuple | None = None  # (c0, c1, c2) or None: not computed
+    color: tuple = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+
+    @property
+    def radiance(self) -> np.ndarray:
+        return self.intensity * np.asarray(self.color, dtype=np.float64)
+
+    @property
+    def toward_light(self) -> np.ndarray:
+        """-normalize(direction): L of a directional light, S of a spot light."""
+        d = np.asarray(self.direction, dtype=np.float64)
+        return -d / np.linalg.norm(d)
+
+
+@dataclass(frozen=True)
+class Camera:
+    position: tuple = (0.0, 0.0, 3.0)
+    target: tuple = (0.0, 0.0, 0.0)
+    up: tuple = (0.0, 1.0, 0.0)
+    fov_y: float = 45.0
+    width: int = 800
+    height: int = 600
+    near: float = 0.01
+    far: float = 100.0
+    viewer: str = "infinite"
+
+
+@dataclass(frozen=True)
+class Scene:
+    path: str
+    mesh: Mesh
+    material: Material = field(default_factory=Material)
+    lights: tuple = ()
+    camera: Camera = field(default_factory=Camera)
+
+    def with_size(self, width: int | None, height: int | None) -> "Scene":
+        cam = self.camera
+        return replace(self, camera=replace(cam, width=width or cam.width,
+                                            height=height or cam.height))
+
+    def with_lights(self, lights) -> "Scene":
+        return replace(self, lights=tuple(lights))
+
+    def with_camera(self, **changes) -> "Scene":
+        return replace(self, camera=replace(self.camera, **changes))
+
+
+# --- typed readers: each names the key on failure --------------------------
+
+class _Reader:
+    def __init__(self, file: str, table: dict, where: str):
+        self.file, self.table, self.where = file, table, where
+        self.used: set[str] = set()
+
+    def fail(self, key: str, what: str):
+        raise InputError(self.file, f"{self.where}.{key}: {what}" if key else f"{self.where}: {what}")
+
+    def has(self, key: str) -> bool:
+        return key in self.table
+
+    def raw(self, key, default=None):
+        self.used.add(key)
+        return self.table.get(key, default)
+
+    def number(self, key, default, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
+        v = self.raw(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            self.fail(key, f"expected a number, got {_show(v)}")
+        v = float(v)
+        if not math.isfinite(v):
+            self.fail(key, f"must be finite, got {v}")
+        if v < lo or v > hi or (lo_open and v == lo) or (hi_open and v == hi):
+            self.fail(key, f"{v:g} is out of range {_range(lo, hi, lo_open, hi_open)}")
+        return v
+
+    def integer(self, key, default, lo, hi):
+        v = self.raw(key, default)
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.fail(key, f"expected an integer, got {_show(v)}")
+        if v < lo or v > hi:
+            self.fail(key, f"{v} is out of range [{lo}, {hi}]")
+        return v
+
+    def vector(self, key, default, n=3, lo=-math.inf, nonzero=False):
+        v = self.raw(key, default)
+        if (not isinstance(v, list) or len(v) != n
+                or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in v)):
+            self.fail(key, f"expected {n} numbers, got {_show(v)}")
+        v = tuple(float(x) for x in v)
+        if not all(math.isfinite(x) for x in v):
+            self.fail(key, f"must be finite, got {list(v)}")
+        if any(x < lo for x in v):
+            self.fail(key, f"every component must be >= {lo:g}, got {list(v)}")
+        if nonzero and not any(v):
+            self.fail(key, "must not be the zero vector")
+        return v
+
+    def choice(self, key, default, options):
+        v = self.raw(key, default)
+        if v not in options:
+            self.fail(key, f"expected one of {', '.join(options)}, got {_show(v)}")
+        return v
+
+    def string(self, key):
+        v = self.raw(key)
+        if not isinstance(v, str) or not v:
+            self.fail(key, f"expected a non-empty string, got {_show(v)}")
+        return v
+
+    def finish(self, allowed):
+        for key in self.table:
+            if key not in allowed:
+                self.fail(key, "unknown key")
+
+
+def _show(v) -> str:
+    if v is None:
+        return "nothing (the key is missing)"
+    s = repr(v)
+    return s if len(s) < 40 else s[:37] + "..."
+
+
+def _range(lo, hi, lo_open, hi_open) -> str:
+    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
+def _table(file, doc, key, required=False) -> dict:
+    v = doc.get(key)
+    if v is None:
+        if required:
+            raise InputError(file, f"[{key}]: missing table")
+        return {}
+    if not isinstance(v, dict):
+        raise InputError(file, f"{key}: expected a table, got {_show(v)}")
+    return v
+
+
+# --- sections -------------------------------------------------------------
+
+def _read_material(file, doc) -> Material:
+    r = _Reader(file, _table(file, doc, "material"), "[material]")
+    d = Material()
+    m = Material(
+        color=r.vector("color", list(d.color), lo=0.0),
+        specular_color=r.vector("specular_color", list(d.specular_color), lo=0.0),
+        ka=r.number("ka", d.ka, lo=0.0),
+        kd=r.number("kd", d.kd, lo=0.0),
+        ks=r.number("ks", d.ks, lo=0.0),
+        shininess=r.number("shininess", d.shininess, lo=0.0, hi=1e6, lo_open=True),
+    )
+    r.finish(r.used)
+    return m
+
+
+_LIGHT_KEYS = {"type", "direction", "position", "exponent", "attenuation", "color", "intensity"}
+
+
+def _read_light(file, table, i) -> Light:
+    where = f"[lights][{i}]"
+    if not isinstance(table, dict):
+        raise InputError(file, f"{where}: expected a table, got {_show(table)}")
+    r = _Reader(file, table, where)
+    r.finish(_LIGHT_KEYS)
+    kind = r.choice("type", None, LIGHT_TYPES)
+    d = Light(type=kind)
+    # Keys that do not apply to this type (the SPEC example lists all of them
+    # under one directional light) are read for type checking and then ignored.
+    direction = r.vector("direction", None, nonzero=True) if kind != "point" or r.has("direction") else None
+    position = r.vector("position", None) if kind != "directional" or r.has("position") else None
+    exponent = r.number("exponent", d.exponent, lo=0.0, hi=1e6)
+    attenuation = None
+    if r.has("attenuation"):
+        attenuation = r.vector("attenuation", None, lo=0.0)
+        if sum(attenuation) <= 0.0:
+            r.fail("attenuation", "c0 + c1 + c2 must be positive")
+        if attenuation[0] <= 0.0:
+            r.fail("attenuation", "c0 must be positive (1/(c0 + c1 d + c2 d^2) at d = 0)")
+    light = Light(
+        type=kind,
+        direction=direction if kind != "point" else None,
+        position=position if kind != "directional" else None,
+        exponent=exponent,
+        attenuation=attenuation if kind != "directional" else None,
+        color=r.vector("color", list(d.color), lo=0.0),
+        intensity=r.number("intensity", d.intensity, lo=0.0, hi=1e6),
+    )
+    return light
+
+
+def _read_lights(file, doc) -> tuple:
+    lights = doc.get("lights")
+    if lights is None:
+        raise InputError(file, "[[lights]]: at least one light is required")
+    if not isinstance(lights, list) or not lights:
+        raise InputError(file, f"lights: expected an array of tables [[lights]], got {_show(lights)}")
+    if len(lights) > MAX_LIGHTS:
+        raise InputError(file, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
+    out = tuple(_read_light(file, t, i) for i, t in enumerate(lights))
+    positional = sum(1 for l in out if l.type != "directional")
+    if positional > MAX_POSITIONAL_LIGHTS:
+        raise InputError(file, f"[[lights]]: {positional} point/spot lights, at most "
+                               f"{MAX_POSITIONAL_LIGHTS} are supported (each needs interpolated varyings)")
+    return out
+
+
+_CAMERA_KEYS = {"position", "target", "up", "fov_y", "width", "height", "near", "far", "viewer"}
+
+
+def _read_camera(file, doc) -> Camera:
+    r = _Reader(file, _table(file, doc, "camera"), "[camera]")
+    r.finish(_CAMERA_KEYS)
+    d = Camera()
+    cam = Camera(
+        position=r.vector("position", list(d.position)),
+        target=r.vector("target", list(d.target)),
+        up=r.vector("up", list(d.up), nonzero=True),
+        fov_y=r.number("fov_y", d.fov_y, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
+        width=r.integer("width", d.width, 1, MAX_SIZE),
+        height=r.integer("height", d.height, 1, MAX_SIZE),
+        near=r.number("near", d.near, lo=0.0, lo_open=True),
+        far=r.number("far", d.far, lo=0.0, lo_open=True),
+        viewer=r.choice("viewer", d.viewer, VIEWERS),
+    )
+    if cam.far <= cam.near:
+        r.fail("far", f"must be greater than near ({cam.near:g}), got {cam.far:g}")
+    fwd = np.subtract(cam.target, cam.position)
+    if not np.linalg.norm(fwd) > 0:
+        r.fail("target", "must differ from position")
+    if np.linalg.norm(np.cross(fwd / np.linalg.norm(fwd), cam.up)) < 1e-6 * np.linalg.norm(cam.up):
+        r.fail("up", "must not be parallel to target - position")
+    return cam
+
+
+def _read_mesh(file, doc, base: Path) -> Mesh:
+    table = _table(file, doc, "mesh", required=True)
+    r = _Reader(file, table, "[mesh]")
+    has_path, has_prim = r.has("path"), r.has("primitive")
+    if has_path == has_prim:
+        r.fail("", "give exactly one of path or primitive")
+    normals = r.choice("normals", "file", NORMAL_MODES) if r.has("normals") else None
+    translate = r.vector("translate", [0.0, 0.0, 0.0])
+    scale = r.number("scale", 1.0, lo=0.0, lo_open=True)
+    if has_path:
+        path = base / r.string("path")
+        r.finish({"path", "normals", "translate", "scale"})
+        return load_mesh(path=path, normals=normals, translate=translate, scale=scale,
+                         scene_file=file)
+    prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
+    allowed = PRIMITIVE_KEYS[prim]
+    r.finish({"primitive", "normals", "translate", "scale"} | set(allowed))
+    params = {}
+    for key, kind in allowed.items():
+        if not r.has(key):
+            continue
+        if kind == "int":
+            params[key] = r.integer(key, None, 0 if key == "subdivisions" else 3,
+                                    7 if key == "subdivisions" else 4096)
+        elif kind == "count":
+            v = r.raw(key)
+            if isinstance(v, int) and not isinstance(v, bool):
+                v = [v, v]
+            if (not isinstance(v, list) or len(v) != 2
+                    or any(isinstance(x, bool) or not isinstance(x, int) or not 1 <= x <= 4096 for x in v)):
+                r.fail(key, f"expected an integer or 2 integers in [1, 4096], got {_show(v)}")
+            params[key] = tuple(v)
+        elif kind == "vec2":
+            params[key] = r.vector(key, None, n=2, lo=0.0)
+            if min(params[key]) <= 0:
+                r.fail(key, "every component must be positive")
+        elif kind == "vec3":
+            params[key] = r.vector(key, None, n=3, lo=0.0)
+            if min(params[key]) <= 0:
+                r.fail(key, "every component must be positive")
+        else:
+            params[key] = r.number(key, None, lo=0.0, lo_open=True)
+    if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
+        r.fail("minor_radius", "must be smaller than major_radius")
+    return load_mesh(primitive=prim, params=params, normals=normals, translate=translate,
+                     scale=scale, scene_file=file)
+
+
+def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(file, f"malformed TOML: {e}") from None
+    for key in doc:
+        if key not in ("mesh", "material", "lights", "camera"):
+            raise InputError(file, f"{key}: unknown key (expected mesh, material, lights, camera)")
+    base = Path(file).parent if base is None else base
+    return Scene(
+        path=file,
+        material=_read_material(file, doc),
+        lights=_read_lights(file, doc),
+        camera=_read_camera(file, doc),
+        mesh=_read_mesh(file, doc, base),
+    )
+
+
+def load_scene(path) -> Scene:
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(str(path), "scene file not found") from None
+    except IsADirectoryError:
+        raise InputError(str(path), "is a folder, not a scene file") from None
+    except OSError as e:
+        raise InputError(str(path), f"cannot read scene file ({e.strerror})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(str(path), "scene file is not UTF-8 text") from None
+    return parse_scene(text, str(path), path.parent)
