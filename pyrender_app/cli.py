@@ -1,0 +1,184 @@
+"""`pyrender-app` (and `python -m pyrender_app`): the command line of SPEC 5.
+
+Exit status: 0 ok, 1 a check failed (stress found NaN/Inf), 2 bad input,
+3 no usable OpenGL. Bad input is one line on stderr, never a traceback, and
+no output file is created or truncated.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import methods as M
+from .errors import InputError, NoOpenGLError
+from .scene import MAX_SIZE
+
+PROG = "pyrender-app"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2 (argparse prints usage otherwise)
+        raise InputError(self.prog, message)
+
+
+def _size(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 1 <= v <= MAX_SIZE:
+        raise argparse.ArgumentTypeError(f"{v} is out of range [1, {MAX_SIZE}]")
+    return v
+
+
+def _positive(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
+def _shading_options(p, method_default="phong"):
+    p.add_argument("--method", default=method_default, choices=M.NAMES, metavar="M",
+                   help=f"one of {', '.join(M.NAMES)} (default {method_default})")
+    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
+                   help="light/view vectors: exact (default; reflection: reflect), reflect "
+                        "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong",
+                   help="phong: (R.V)^n (default); blinn: (N'.H_b)^n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Shading without normalization (Hast, Barrera, Bengtsson 2001), "
+                                       "rendered headless and measured against float64.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("render", help="render one method to PNG and/or raw float32")
+    r.add_argument("scene")
+    _shading_options(r)
+    r.add_argument("--width", type=_size)
+    r.add_argument("--height", type=_size)
+    r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
+    r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
+
+    c = sub.add_parser("compare", help="every method against float64 phong: report.json, pictures, index.html")
+    c.add_argument("scene")
+    c.add_argument("--methods", help="comma-separated (default: all)")
+    c.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
+    c.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
+    c.add_argument("--width", type=_size)
+    c.add_argument("--height", type=_size)
+    c.add_argument("--out", required=True)
+
+    b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
+    b.add_argument("scene")
+    b.add_argument("--methods", help="comma-separated (default: all)")
+    b.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
+    b.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
+    b.add_argument("--width", type=_size)
+    b.add_argument("--height", type=_size)
+    b.add_argument("--repeats", type=_positive, default=15, help="timed rounds (default 15)")
+    b.add_argument("--frames", type=_positive, default=None,
+                   help="draws per timed sample (default: enough for ~20 ms)")
+    b.add_argument("--no-specialization", action="store_true",
+                   help="skip the specialized-vs-uber program measurement")
+    b.add_argument("--out", required=True)
+
+    s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
+    s.add_argument("--out", required=True)
+    s.add_argument("--methods", help="comma-separated (default: all)")
+
+    v = sub.add_parser("view", help="interactive window (keys: h)")
+    v.add_argument("scene")
+    _shading_options(v)
+    v.add_argument("--width", type=_size)
+    v.add_argument("--height", type=_size)
+    v.add_argument("--frames", type=_positive, help="draw N frames, then exit")
+    v.add_argument("--screenshot", help="with --frames: save what the window shows (PNG)")
+
+    sub.add_parser("methods", help="list the methods with their equations and operation counts")
+    return p
+
+
+def _render(args) -> int:
+    from pathlib import Path
+
+    from .atomic import check_writable
+    from .features import Options
+    from .images import save_png, save_raw
+    from .scene import load_scene
+
+    options = Options(args.method, args.vectors, args.highlight).validate()
+    output = args.output
+    if output is None and args.raw is None:
+        output = f"{Path(args.scene).stem}-{args.method}.png"
+    if output is not None:
+        if not str(output).lower().endswith(".png"):
+            raise InputError(output, "--output must name a .png file")
+        check_writable(output, "--output")
+    if args.raw is not None:
+        if not str(args.raw).lower().endswith(".npy"):
+            raise InputError(args.raw, "--raw must name a .npy file")
+        check_writable(args.raw, "--raw")
+    scene = load_scene(args.scene).with_size(args.width, args.height)
+
+    from .platforms import create_context
+    from .renderer import Renderer
+
+    img = Renderer(create_context(), scene).render(options)
+    if args.raw is not None:
+        save_raw(args.raw, img)
+    if output is not None:
+        save_png(output, img)
+    return 0
+
+
+def _compare(args) -> int:
+    from .compare import run_compare
+    return run_compare(args)
+
+
+def _bench(args) -> int:
+    from .bench import run_bench
+    return run_bench(args)
+
+
+def _stress(args) -> int:
+    from .stress import run_stress
+    return run_stress(args)
+
+
+def _view(args) -> int:
+    from .viewer import run_viewer
+    return run_viewer(args)
+
+
+def _methods(args) -> int:
+    print(M.describe())
+    return 0
+
+
+COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _stress,
+            "view": _view, "methods": _methods}
+
+
+def main(argv=None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return COMMANDS[args.command](args)
+    except InputError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return e.exit_status
+    except NoOpenGLError as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+        return e.exit_status
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,39 @@
+"""Readback arrays -> files (SPEC 5): PNG clamped, no gamma; raw float32."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from PIL import Image
+
+from .atomic import atomic_path, write_bytes
+
+
+def to_rgba8(img: np.ndarray) -> np.ndarray:
+    """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, no gamma; alpha = coverage."""
+    rgb = np.nan_to_num(img[..., :3], nan=0.0, posinf=1.0, neginf=0.0)
+    out = np.empty(img.shape[:2] + (4,), np.uint8)
+    out[..., :3] = np.rint(np.clip(rgb, 0.0, 1.0) * 255.0)
+    out[..., 3] = np.where(img[..., 3] > 0.5, 255, 0)
+    return out
+
+
+def png_bytes(rgba8: np.ndarray) -> bytes:
+    buf = io.BytesIO()
+    mode = "RGBA" if rgba8.shape[-1] == 4 else "RGB"
+    Image.fromarray(rgba8, mode).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def save_png(path, img: np.ndarray) -> None:
+    """Float (H, W, 4) readback or uint8 (H, W, 3|4) picture, written atomically."""
+    data = img if img.dtype == np.uint8 else to_rgba8(img)
+    write_bytes(path, png_bytes(data))
+
+
+def save_raw(path, img: np.ndarray) -> None:
+    """float32 (H, W, 4): linear RGB before clamping, coverage; row 0 = top."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.save(f, np.ascontiguousarray(img, dtype=np.float32))
