@@ -125,8 +125,13 @@ def _raw_file_arrays(path: Path):
             kw = mesh_loaders[ext](f, file_type=ext)
         geoms = [g for g in (kw.get("geometry") or {}).values() if isinstance(g, dict)] \
             if isinstance(kw, dict) and "geometry" in kw else [kw]
+        # a scene (GLB) is taken raw only when its one node does not move the mesh;
+        # the graph is a deque for GLB, so it is listed before looking at it
+        graph = list(kw.get("graph") or []) if isinstance(kw, dict) else []
+        placed = len(graph) <= 1 and all(
+            np.allclose(e.get("matrix", np.eye(4)), np.eye(4)) for e in graph if isinstance(e, dict))
         if len(geoms) == 1 and isinstance(geoms[0], dict) and "vertices" in geoms[0] \
-                and "faces" in geoms[0] and not kw.get("graph", [None])[1:]:
+                and "faces" in geoms[0] and placed:
             g = geoms[0]
             v = np.asarray(g["vertices"], dtype=np.float64)
             f = np.asarray(g["faces"], dtype=np.int64)
@@ -140,13 +145,24 @@ def _raw_file_arrays(path: Path):
     return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None
 
 
-def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str) -> np.ndarray:
-    """Area-weighted average of the face normals around each vertex."""
+def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = False) -> np.ndarray:
+    """Area-weighted average of the face normals around each vertex.
+
+    merge: average over every face touching the same position, not just the
+    same vertex index (STL stores each triangle's corners separately, OBJ may
+    split at seams); the vertex arrays themselves are left as they are.
+    """
     tri = v[f]
     fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # length = 2 * area
     acc = np.zeros_like(v)
     for k in range(3):
         np.add.at(acc, f[:, k], fn)
+    if merge:
+        _, group = np.unique(v, axis=0, return_inverse=True)
+        group = group.ravel()
+        summed = np.zeros((group.max() + 1, 3))
+        np.add.at(summed, group, acc)
+        acc = summed[group]
     length = np.linalg.norm(acc, axis=1)
     if np.any(length == 0):
         used = np.zeros(len(v), bool)
@@ -203,7 +219,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
             raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
         n = file_n / np.where(length > 0, length, 1.0)[:, None]  # SPEC 2: normalized on load
     elif mode == "smooth":
-        n = _smooth_normals(v, f, where)
+        n = _smooth_normals(v, f, where, merge=path is not None)
     else:  # flat: one corner per face, each with the face's normal
         tri = v[f]
         fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
