@@ -101,7 +101,8 @@ class Renderer:
     def __init__(self, ctx, scene, programs: ProgramCache | None = None):
         self.ctx = ctx
         self.scene = scene
-        self.programs = programs or ProgramCache(ctx)
+        # `is None`: an empty cache is falsy (len 0) and must still be shared
+        self.programs = programs if programs is not None else ProgramCache(ctx)
         w, h = scene.camera.width, scene.camera.height
         limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384), ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384))
         if w > limit or h > limit:

@@ -1,7 +1,9 @@
 // Light and view vectors per fragment from interpolated F - P and E - P
 // (Section 5: interpolating F - P is exact, Eq. 28's argument). `exact`
 // normalizes them (Eq. 35); `reflect` wraps a unit axis about them (Eq. 36-38).
+#if NUM_POINT_LIGHTS > 0 || NUM_SPOT_LIGHTS > 0
 #include "equations/point_light.glsl"
+#endif
 #if VECTORS_REFLECT
 #include "equations/wraps.glsl"
 #endif

@@ -1,5 +1,7 @@
 // Light and view vectors at a vertex: always exact (nothing is interpolated).
+#if NUM_POINT_LIGHTS > 0 || NUM_SPOT_LIGHTS > 0
 #include "equations/point_light.glsl"
+#endif
 
 vec3 g_position;   // P - E of the vertex being lit
 
