@@ -1,0 +1,100 @@
+"""`bench`: bench.json's schema from real tiny runs, the interleaving harness, bad input.
+
+No timing assertions: speed is measured in benchmarks, not in unit tests.
+"""
+
+import json
+
+import pytest
+from conftest import write_scene
+from PIL import Image
+from test_compare import SCENE
+
+from pyrender_app import bench, cli
+from pyrender_app import methods as M
+
+SPEC_KEYS = {"renderer", "gl_version", "width", "height", "repeats", "methods"}
+METHOD_KEYS = {"median_ms", "min_ms", "max_ms", "relative_to_phong", "max_abs_error", "flip_mean"}
+FAST = ["--repeats", "2", "--frames", "1", "--width", "40", "--height", "30"]
+
+
+@pytest.fixture(scope="module")
+def benched(tmp_path_factory):
+    d = tmp_path_factory.mktemp("bench")
+    scene = write_scene(d, SCENE)
+    out = d / "out"
+    assert cli.main(["bench", str(scene), "--out", str(out)] + FAST) == 0
+    return out, json.loads((out / "bench.json").read_text())
+
+
+def test_bench_schema(ctx, benched):
+    out, b = benched
+    from pyrender_app.platforms import gl_version_string, renderer_string
+
+    assert SPEC_KEYS <= set(b)
+    assert b["renderer"] == renderer_string(ctx) and b["gl_version"] == gl_version_string(ctx)
+    assert (b["width"], b["height"], b["repeats"]) == (40, 30, 2)
+    assert list(b["methods"]) == list(M.NAMES)
+    for name, m in b["methods"].items():
+        assert set(m) == METHOD_KEYS, name
+        assert all(isinstance(v, float) for v in m.values()), name
+        assert 0 < m["min_ms"] <= m["median_ms"] <= m["max_ms"], name
+        assert m["relative_to_phong"] == pytest.approx(m["median_ms"] / b["methods"]["phong"]["median_ms"])
+    assert b["methods"]["phong"]["relative_to_phong"] == 1.0
+    # accuracy columns are compare's: exact phong at rounding, no normalization far off
+    assert b["methods"]["phong"]["max_abs_error"] < 1e-4
+    assert b["methods"]["unnormalized"]["max_abs_error"] > 1e-3
+    assert b["workload"]["covered_pixels"] > 0 and b["frames_per_sample"] == 1
+
+
+def test_specialization_compares_the_same_picture(benched):
+    out, b = benched
+    s = b["specialization"]
+    assert s["specialized_ms"] > 0 and s["uber_ms"] > 0
+    assert s["speedup"] == pytest.approx(s["uber_ms"] / s["specialized_ms"])
+    # the uber program with its features switched off by uniforms must draw what the
+    # specialized program draws, or the timing compares different work (float32 rounding only)
+    assert s["max_abs_image_difference"] < 1e-5
+
+
+def test_plot_is_a_png(benched):
+    out, b = benched
+    im = Image.open(out / "error_vs_time.png")
+    assert im.format == "PNG" and im.width > 300 and im.height > 200
+
+
+def test_phong_is_the_baseline_even_when_not_listed(tmp_path):
+    scene = write_scene(tmp_path, SCENE)
+    out = tmp_path / "out"
+    assert cli.main(["bench", str(scene), "--methods", "duff,gouraud", "--no-specialization",
+                     "--out", str(out)] + FAST) == 0
+    b = json.loads((out / "bench.json").read_text())
+    assert list(b["methods"]) == ["duff", "gouraud"]
+    assert "specialization" not in b
+    for m in b["methods"].values():
+        assert m["relative_to_phong"] == pytest.approx(m["median_ms"] / b["baseline_phong_ms"])
+
+
+def test_rounds_interleave_and_rotate(monkeypatch):
+    order = []
+    monkeypatch.setattr(bench, "_draw_frames", lambda renderer, vao, k: order.append(vao) or 0.001 * k)
+    samples = bench.time_variants({"a": (None, "a"), "b": (None, "b"), "c": (None, "c")}, repeats=3, frames=2)
+    rounds = [order[i:i + 3] for i in range(0, len(order), 3)]
+    assert len(rounds) == bench.WARMUP_ROUNDS + 3
+    for r, got in enumerate(rounds):
+        s = r % 3
+        assert got == (["a", "b", "c"][s:] + ["a", "b", "c"][:s])
+    assert {k: len(v) for k, v in samples.items()} == {"a": 3, "b": 3, "c": 3}   # warm-up not kept
+    assert samples["a"][0] == pytest.approx(1.0)                              # ms per frame
+
+
+def test_bench_bad_input_exits_2(tmp_path, capsys):
+    scene = write_scene(tmp_path, SCENE)
+    out = tmp_path / "out"
+    assert cli.main(["bench", str(scene), "--methods", "phong,fast", "--out", str(out)] + FAST) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--methods" in err and "fast" in err
+    assert not out.exists()
+    assert cli.main(["bench", str(tmp_path / "missing.toml"), "--out", str(out)] + FAST) == 2
+    assert "missing.toml" in capsys.readouterr().err
+    assert not out.exists()
