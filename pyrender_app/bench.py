@@ -10,10 +10,13 @@ come first. A sample is elapsed / K; median, min and max over rounds.
 Phong is always timed, as the baseline of relative_to_phong, even when
 --methods leaves it out (then it is reported only as "baseline_phong_ms").
 
-The workload is made fragment-bound by the scene: at the scene's own size
-(or --width/--height) every pixel a triangle covers runs the fragment program
-once; bench.json's "workload" says how many pixels that is. Use a scene whose
-mesh fills the frame (assets/bench_fullscreen.toml) at 1920x1080.
+The workload is made fragment-bound by the scene and by overdraw: at the
+scene's own size (or --width/--height) every covered pixel runs the fragment
+program once per layer; a frame draws the mesh `layers` times (--layers;
+default 1, or enough for ~1 ms per frame where one layer is faster, as on a
+GPU, where a frame would otherwise measure only Python and the driver).
+bench.json's "workload" says how many fragments a frame shades. Use a scene
+whose mesh fills the frame (assets/bench_fullscreen.toml) at 1920x1080.
 
 Program specialization: the same harness times Phong specialized to a
 diffuse-only scene with one directional light against the uber program
@@ -31,6 +34,7 @@ import time
 from contextlib import nullcontext
 from dataclasses import replace
 
+import moderngl
 import numpy as np
 
 from . import methods as M
@@ -40,27 +44,47 @@ from .features import Options
 WARMUP_ROUNDS = 2
 TARGET_SAMPLE_S = 0.05   # default K: enough frames for ~50 ms per sample
 MAX_FRAMES = 1000
+MIN_FRAME_S = 0.001      # default layers: a frame of at least ~1 ms (fragment-bound on a GPU)
+MAX_LAYERS = 500
 
 
-def _draw_frames(renderer, vao, k: int) -> float:
-    """Seconds for k frames of `vao`, finished."""
+def _draw_frames(renderer, vao, k: int, layers: int = 1) -> float:
+    """Seconds for k frames of `vao`, finished.
+
+    A frame clears and draws the mesh `layers` times; layers after the first
+    pass the depth test with <= (same vertices, same depth), so each is
+    shaded again and the picture stays the same: overdraw makes a frame that
+    a GPU draws in microseconds fragment-bound rather than submission-bound.
+    """
     ctx = renderer.ctx
     ctx.finish()
     t0 = time.perf_counter()
     for _ in range(k):
         renderer.draw(vao)
+        if layers > 1:
+            ctx.depth_func = "<="
+            for _ in range(layers - 1):
+                vao.render(moderngl.TRIANGLES, vertices=renderer.vertex_count)
+            ctx.depth_func = "<"
     ctx.finish()
     return time.perf_counter() - t0
 
 
-def frames_for(renderer, vao) -> int:
+def layers_for(renderer, vao) -> int:
+    """1, or enough layers for a frame of about MIN_FRAME_S where one layer is faster."""
+    _draw_frames(renderer, vao, 2)
+    t = _draw_frames(renderer, vao, 4) / 4
+    return max(1, min(MAX_LAYERS, math.ceil(MIN_FRAME_S / max(t, 1e-7)))) if t < MIN_FRAME_S else 1
+
+
+def frames_for(renderer, vao, layers: int = 1) -> int:
     """K so that one sample lasts about TARGET_SAMPLE_S."""
-    _draw_frames(renderer, vao, 1)
-    t = _draw_frames(renderer, vao, 1)
+    _draw_frames(renderer, vao, 1, layers)
+    t = _draw_frames(renderer, vao, 1, layers)
     return max(1, min(MAX_FRAMES, math.ceil(TARGET_SAMPLE_S / max(t, 1e-6))))
 
 
-def time_variants(variants: dict, repeats: int, frames: int, advance=None) -> dict:
+def time_variants(variants: dict, repeats: int, frames: int, advance=None, layers: int = 1) -> dict:
     """variants: {label: (renderer, vao)} -> {label: [ms per frame, one per round]}.
 
     Interleaved: each round times every variant once, the order rotated by one
@@ -72,7 +96,7 @@ def time_variants(variants: dict, repeats: int, frames: int, advance=None) -> di
         shift = r % len(labels)
         for label in labels[shift:] + labels[:shift]:
             renderer, vao = variants[label]
-            ms = 1000.0 * _draw_frames(renderer, vao, frames) / frames
+            ms = 1000.0 * _draw_frames(renderer, vao, frames, layers) / frames
             if r >= WARMUP_ROUNDS:
                 samples[label].append(ms)
         if advance and r >= WARMUP_ROUNDS:
@@ -114,7 +138,7 @@ def table(result: dict) -> str:
     """The text table bench prints last."""
     lines = [f"{result['renderer']} | {result['gl_version']} | {result['width']}x{result['height']}, "
              f"{result['repeats']} rounds x {result['frames_per_sample']} frames, "
-             f"covered {result['workload']['covered_fraction']:.0%}",
+             f"covered {result['workload']['covered_fraction']:.0%}, {result['workload']['layers']} layer(s)",
              f"{'method':<13}{'median ms':>10}{'min':>9}{'max':>9}{'x phong':>9}{'max_abs':>10}{'flip':>8}"
              f"  ops/fragment/light (ours)"]
     for name, m in result["methods"].items():
@@ -147,14 +171,16 @@ def run_bench(args) -> int:
         spec_variants = {"specialized": (plain, plain.prepare(Options("phong"))[1]),
                          "uber": (plain, plain.prepare(Options("phong"), uber=True)[1])}
 
-    frames = args.frames or frames_for(renderer, variants["phong"][1])
+    layers = getattr(args, "layers", None) or layers_for(renderer, variants["phong"][1])
+    frames = args.frames or frames_for(renderer, variants["phong"][1], layers)
     total = len(s.names) + args.repeats * (2 if spec_variants else 1)
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
         advance = (lambda: bar.advance(task)) if bar else None
         acc, _ = accuracy(renderer, s.names, s.vectors, s.highlight, advance)
-        samples = time_variants(variants, args.repeats, frames, advance)
-        spec_samples = time_variants(spec_variants, args.repeats, frames, advance) if spec_variants else None
+        samples = time_variants(variants, args.repeats, frames, advance, layers)
+        spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
+                        if spec_variants else None)
 
     tri, _ = renderer.gbuffer()
     covered = int((tri >= 0).sum())
@@ -174,7 +200,8 @@ def run_bench(args) -> int:
         "frames_per_sample": frames, "warmup_rounds": WARMUP_ROUNDS,
         "baseline_phong_ms": phong_median,
         "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,
-                     "covered_fraction": covered / (w * h)},
+                     "covered_fraction": covered / (w * h), "layers": layers,
+                     "fragments_per_frame": covered * layers},
         "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
     }
     if spec_samples:

@@ -83,9 +83,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--height", type=_size)
     b.add_argument("--repeats", type=_positive, default=15, help="timed rounds (default 15)")
     b.add_argument("--frames", type=_positive, default=None,
-                   help="draws per timed sample (default: enough for ~20 ms)")
+                   help="draws per timed sample (default: enough for ~50 ms)")
     b.add_argument("--no-specialization", action="store_true",
                    help="skip the specialized-vs-uber program measurement")
+    b.add_argument("--layers", type=_positive, default=None,
+                   help="times the mesh is drawn per frame (depth test <=, so every layer is shaded; "
+                        "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
     b.add_argument("--out", required=True)
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")

@@ -84,17 +84,24 @@ def flip_mean(ref, test, emap: np.ndarray | None = None) -> float:
 
 
 def evaluate(ref: np.ndarray, test: np.ndarray) -> tuple[dict, np.ndarray, np.ndarray]:
-    """(report.json entry, |difference| map, FLIP map) of `test` against `ref`."""
+    """(report.json entry, |difference| map, FLIP map) of `test` against `ref`.
+
+    The same numbers as max_abs_error, rmse and flip_mean, clamping each image once.
+    """
     covered = coverage(ref) | coverage(test)
+    r, t = clamped_rgb(ref), clamped_rgb(test)
+    d = np.abs(r - t)
+    dc = d[covered]
     emap = flip_map(ref, test)
+    n = int(covered.sum())
     entry = {
-        "max_abs_error": max_abs_error(ref, test),
-        "rmse": rmse(ref, test),
-        "flip_mean": flip_mean(ref, test, emap),
+        "max_abs_error": float(dc.max()) if n else 0.0,
+        "rmse": float(np.sqrt(np.mean(dc * dc))) if n else 0.0,
+        "flip_mean": float(np.mean(emap[covered], dtype=np.float64)) if n else 0.0,
         "nan_pixels": nan_pixels(test),
-        "covered_pixels": int(covered.sum()),
+        "covered_pixels": n,
     }
-    return entry, abs_diff(ref, test), emap
+    return entry, np.where(covered, d.max(axis=-1), 0.0), emap
 
 
 # --- heat maps -----------------------------------------------------------

@@ -77,7 +77,7 @@ def test_phong_is_the_baseline_even_when_not_listed(tmp_path):
 
 def test_rounds_interleave_and_rotate(monkeypatch):
     order = []
-    monkeypatch.setattr(bench, "_draw_frames", lambda renderer, vao, k: order.append(vao) or 0.001 * k)
+    monkeypatch.setattr(bench, "_draw_frames", lambda renderer, vao, k, layers=1: order.append(vao) or 0.001 * k)
     samples = bench.time_variants({"a": (None, "a"), "b": (None, "b"), "c": (None, "c")}, repeats=3, frames=2)
     rounds = [order[i:i + 3] for i in range(0, len(order), 3)]
     assert len(rounds) == bench.WARMUP_ROUNDS + 3
@@ -98,3 +98,16 @@ def test_bench_bad_input_exits_2(tmp_path, capsys):
     assert cli.main(["bench", str(tmp_path / "missing.toml"), "--out", str(out)] + FAST) == 2
     assert "missing.toml" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_overdraw_layers_shade_the_same_picture(ctx, tmp_path):
+    """Layers after the first pass the <= depth test: more fragments, the same image."""
+    from pyrender_app.features import Options
+    from pyrender_app.renderer import Renderer
+    from pyrender_app.scene import load_scene
+
+    r = Renderer(ctx, load_scene(write_scene(tmp_path, SCENE)))
+    once = r.render(Options("phong"))
+    _, vao = r.prepare(Options("phong"))
+    bench._draw_frames(r, vao, 1, layers=3)
+    assert (r.read() == once).all()
