@@ -395,6 +395,7 @@ def test_camera_and_size_changes_reach_the_picture(ctx, pipeline):
     from dataclasses import replace
 
     state = logic.ViewerState.from_options(Options("phong"))
+    _shown(ctx, pipeline, state)  # the first view is drawn: its vertex data is on the GPU
     cam = logic.zoom(logic.orbit(pipeline.scene.camera, 40, -25), 1)
     scene = pipeline.scene.with_camera(position=cam.position, target=cam.target, up=cam.up)
     moved = logic.move_lights(scene.lights, cam, 30, 10)
