@@ -1,13 +1,28 @@
 """The shading methods of SPEC 4: names, equations and per-fragment costs.
 
-`ops` counts the arithmetic our GLSL writes per fragment and per light for a
-directional light, an infinite viewer and the Phong highlight, excluding the
-pow, the material multiplies and the sum over lights (the paper excludes the
-same, Section 1). A dot product counts 3 multiplies and 2 adds; inversesqrt
-counts 1 square root and 1 division. `paper_ops` is the paper's count for its
-scan-line recurrence (inner loop per pixel), where it gives one: a GPU's
-rasterizer interpolates varyings in hardware, so the two are not the same
-thing and both are shown.
+`ops`: the arithmetic our fragment shader evaluates per fragment for one
+directional light, an infinite viewer and the phong highlight (R.V), counted
+by this rule:
+
+- from the varyings and uniforms to the two bases N'.L and R.V, as the GLSL
+  in glsl/ is written, after inlining and with no common-subexpression
+  elimination: a value the source computes twice counts twice (phong forms
+  N'.L for the diffuse and again inside Eq. 9; reflection forms H.H and
+  1/(H.H) in Eq. 29 and again in Eq. 27). A driver's compiler may share them.
+- a vec3 dot product is 3 multiplies and 2 adds; vec3 +- vec3 is 3 adds;
+  vec3 * scalar is 3 multiplies; a subtraction counts as an add;
+  inversesqrt is 1 square root and 1 division (the paper's 1/sqrt(q));
+  1.0/x is 1 division; a multiply by the literal 1.0 is folded away.
+- not counted (the paper leaves out the same, Section 1): pow and its
+  exponent, the material multiplies (kd C, ks C_s, the light's radiance), the
+  sum over lights and the ambient term; nor the branch-free guards (max,
+  clamp, the N'.L > 0 gate: selections, not arithmetic).
+
+Gouraud's fragment only passes the interpolated colour on: 0. `paper_ops` is
+the paper's count for its scan-line recurrences (inner loop per pixel, the
+interpolation included and the dot products folded into the recurrences),
+where it gives one: a GPU's rasterizer interpolates varyings in hardware, so
+the two count different things and both are shown.
 """
 
 from __future__ import annotations
@@ -30,32 +45,47 @@ class Method:
 
 METHODS = (
     Method("phong", "N' = N/|N|, exact L and V: the reference",
-           ("Eq. 2 normalize", "Eq. 9 R = 2N'(N'.L) - L"), True,
-           {"adds": 9, "muls": 16, "divs": 1, "sqrts": 1}, None),
+           ("Eq. 2 N' = N/sqrt(N.N)", "Eq. 9 R = 2N'(N'.L) - L"), True,
+           {"adds": 11, "muls": 21, "divs": 1, "sqrts": 1}, None),
     Method("gouraud", "SPEC 3 at each vertex with N_i, L_i, V_i; colours interpolated",
-           ("Eq. 1 at the vertices", "Eq. 9 at the vertices"), False,
+           ("Eq. 1 I = Kd N.L + Ks (R.V)^n at each vertex", "Eq. 9 R at each vertex"), False,
            {"adds": 0, "muls": 0, "divs": 0, "sqrts": 0},
-           "1 add per pixel (interpolated intensity)"),
+           "1 add per pixel (an interpolated intensity, Section 3)"),
     Method("duff", "diff = (N.L)/sqrt(N.N); R.V by Eq. 34, one 1/sqrt shared",
-           ("Eq. 5 diffuse p/sqrt(q)", "Eq. 34 I_s = L_z - r s p s"), True,
-           {"adds": 9, "muls": 16, "divs": 1, "sqrts": 1},
-           "diffuse: 3 adds, 1 div, 1 sqrt (Eq. 5-8); with Eq. 34 highlight: 4 adds, 1 sub, 3 muls, 1 div, 1 sqrt"),
+           ("Eq. 5 diff = p/sqrt(q), p = N.L, q = N.N",
+            "Eq. 34 R.V = (2 N.V s)(p s) - L.V, s = 1/sqrt(q) shared with Eq. 5"), True,
+           {"adds": 11, "muls": 20, "divs": 1, "sqrts": 1},
+           "diffuse (Eq. 5-8): 3 adds, 1 div, 1 sqrt; with the Eq. 34 highlight (Section 4.2): "
+           "4 adds, 1 sub, 3 muls, 1 div, 1 sqrt"),
     Method("hybrid", "Gouraud ambient+diffuse; highlight per fragment from the unnormalized N, no sqrt",
-           ("Prop. 2.1 / Eq. 10 R = 2N(N.L)/(N.N) - L", "Eq. 17 R.V (V = [0,0,-1] case)"), False,
-           {"adds": 9, "muls": 14, "divs": 1, "sqrts": 0},
-           "highlight: 4 adds, 1 div (Eq. 23-26); diffuse: 1 add"),
+           ("Eq. 1 ambient + diffuse at the vertices, interpolated",
+            "Eq. 10 (Prop. 2.1) R.V = 2(N.L)(N.V)/(N.N) - L.V for N of any length; "
+            "Eq. 17 is its V = [0,0,-1] case"), False,
+           {"adds": 9, "muls": 15, "divs": 1, "sqrts": 0},
+           "specular (Eq. 23-26): 4 adds, 1 div; diffuse: 1 add (an interpolated intensity)"),
     Method("reflection", "N' = 2H(H.n)/(H.H) - n, H = n + N interpolated; diff by Eq. 29",
-           ("Eq. 28 H = n + N as a varying", "Eq. 27 N' wrap", "Eq. 29 N'.L", "Eq. 34 highlight with s = 1"),
-           False, {"adds": 17, "muls": 28, "divs": 1, "sqrts": 0},
-           "diffuse: 4 adds, 1 div (Eq. 30-32); with Eq. 34 highlight: 6 adds, 1 sub, 3 muls, 1 div",
+           ("Eq. 28 H = n + N, interpolated as a varying", "Eq. 27 N' = 2H(H.n)/(H.H) - n",
+            "Eq. 29 N'.L = 2(H.L)(H.n)/(H.H) - n.L", "Eq. 34 R.V from N' with s = 1"),
+           False, {"adds": 21, "muls": 36, "divs": 2, "sqrts": 0},
+           "diffuse (Eq. 30-32): 4 adds, 1 div; with the Eq. 34 highlight (Section 4.3): "
+           "6 adds, 1 sub, 3 muls, 1 div",
            default_vectors="reflect"),
     Method("newton", "N' = N(3 - N.N)/2, one Newton step for 1/sqrt from 1",
-           ("anchor: Newton step (not in the paper)", "Eq. 9 R"), False,
-           {"adds": 10, "muls": 17, "divs": 0, "sqrts": 0}, None),
+           ("not in the paper: N' = N(3 - N.N)/2, one Newton step", "Eq. 9 R = 2N'(N'.L) - L"), False,
+           {"adds": 12, "muls": 22, "divs": 0, "sqrts": 0}, None),
     Method("unnormalized", "N used as it is: the error floor of doing nothing",
-           ("anchor: no normalization", "Eq. 9 R"), False,
-           {"adds": 7, "muls": 10, "divs": 0, "sqrts": 0}, None),
+           ("not in the paper: N' = N, no normalization", "Eq. 9 R = 2N'(N'.L) - L"), False,
+           {"adds": 9, "muls": 15, "divs": 0, "sqrts": 0}, None),
 )
+
+# Light and view vectors (--vectors), shared by every method that interpolates them.
+VECTOR_EQUATIONS = (
+    "Eq. 35 L = (F - P)/|F - P| (exact)",
+    "Eq. 36 L' = 2H(H.S)/(H.H) - S, H = S + L (reflect; a point light wraps about normalize(F - c))",
+    "Eq. 37 S.L' = 2(H.S)^2/(H.H) - 1 (reflect: the spot factor's base)",
+    "Eq. 38 V' = 2H(H.v)/(H.H) - v, H = v + V (reflect: local viewer)",
+)
+HIGHLIGHT_EQUATIONS = "--highlight blinn: N'.H_b, H_b = normalize(L + V) (Section 4.2; Eq. 29 for reflection, 4.3)"
 
 BY_NAME = {m.name: m for m in METHODS}
 NAMES = tuple(m.name for m in METHODS)
@@ -82,14 +112,17 @@ def parse_list(text: str | None, where: str = "--methods") -> tuple:
 
 
 def describe() -> str:
-    """What `pyrender-app methods` prints."""
-    lines = []
+    """What `pyrender-app methods` prints: each method in SPEC order, then the vector equations."""
+    lines = ["per-fragment counts: one directional light, infinite viewer, phong highlight, "
+             "as our GLSL is written (rule: pyrender_app/methods.py)"]
     for i, m in enumerate(METHODS, 1):
         o = m.ops
         lines.append(f"{i}. {m.name}{'  (exact)' if m.exact else ''}: {m.summary}")
         lines.append(f"     equations: {'; '.join(m.equations)}")
-        lines.append(f"     per fragment, per light (our GLSL): {o['adds']} adds, {o['muls']} muls, "
+        lines.append(f"     per fragment (our GLSL): {o['adds']} adds, {o['muls']} muls, "
                      f"{o['divs']} divs, {o['sqrts']} sqrts")
         lines.append(f"     paper's count: {m.paper_ops or 'not given'}")
         lines.append(f"     default --vectors: {m.default_vectors}")
+    lines.append("light and view vectors (--vectors exact|reflect|reflect-literal): " + "; ".join(VECTOR_EQUATIONS))
+    lines.append(HIGHLIGHT_EQUATIONS)
     return "\n".join(lines)

@@ -1,7 +1,8 @@
-// SPEC 3: sum over lights of radiance * (kd C diff + ks C_s spec), where
-// diff = max(N'.L, 0) and spec = (R.V or N'.H_b)^n only where N'.L > 0.
+// Eq. 1, I = Kd(N.L) + Ks(R.V)^n, for one light as SPEC 3 writes it:
+// radiance * (kd C diff + ks C_s spec), diff = max(N'.L, 0) and
+// spec = (R.V or N'.H_b)^n only where N'.L > 0; accumulate_lights sums it.
 // STAGE_NEEDS_* say which terms this stage computes (hybrid splits them).
-vec3 light_term(Surface s, LightSample ls, vec3 V) {
+vec3 eq01_light_term(Surface s, LightSample ls, vec3 V) {
     float NL = surface_diffuse(s, ls.L);
     vec3 c = vec3(0.0);
 #if STAGE_NEEDS_DIFFUSE
@@ -20,13 +21,13 @@ vec3 light_term(Surface s, LightSample ls, vec3 V) {
 vec3 accumulate_lights(Surface s, vec3 V) {
     vec3 sum = vec3(0.0);
 #if NUM_DIR_LIGHTS > 0
-    for (int i = 0; i < DIR_COUNT; ++i) sum += light_term(s, directional_sample(i), V);
+    for (int i = 0; i < DIR_COUNT; ++i) sum += eq01_light_term(s, directional_sample(i), V);
 #endif
 #if NUM_POINT_LIGHTS > 0
-    for (int i = 0; i < POINT_COUNT; ++i) sum += light_term(s, point_sample(i), V);
+    for (int i = 0; i < POINT_COUNT; ++i) sum += eq01_light_term(s, point_sample(i), V);
 #endif
 #if NUM_SPOT_LIGHTS > 0
-    for (int i = 0; i < SPOT_COUNT; ++i) sum += light_term(s, spot_sample(i), V);
+    for (int i = 0; i < SPOT_COUNT; ++i) sum += eq01_light_term(s, spot_sample(i), V);
 #endif
     return sum;
 }
