@@ -6,6 +6,9 @@ timer queries report only submission time), timed with time.perf_counter().
 The methods are interleaved within a round and their order rotates from round
 to round, so drift on a busy machine hits all of them alike; warm-up rounds
 come first. A sample is elapsed / K; median, min and max over rounds.
+relative_to_phong is the median over rounds of the method's sample divided
+by phong's sample of the same round (a paired ratio: robust to load that
+drifts during the run, which a ratio of the two medians is not).
 
 Phong is always timed, as the baseline of relative_to_phong, even when
 --methods leaves it out (then it is reported only as "baseline_phong_ms").
@@ -104,6 +107,11 @@ def time_variants(variants: dict, repeats: int, frames: int, advance=None, layer
     return samples
 
 
+def paired_ratio(xs: list, base: list) -> float:
+    """Median over rounds of xs[r] / base[r]."""
+    return statistics.median(x / b for x, b in zip(xs, base))
+
+
 def summary(ms: list) -> dict:
     return {"median_ms": statistics.median(ms), "min_ms": min(ms), "max_ms": max(ms)}
 
@@ -188,7 +196,9 @@ def run_bench(args) -> int:
     methods = {}
     for n in s.names:
         entry = summary(samples[n])
-        entry["relative_to_phong"] = entry["median_ms"] / phong_median
+        # the median of same-round ratios: each pair ran back to back, so load that
+        # drifts over the run (a busy machine) cancels; phong's own ratio is exactly 1
+        entry["relative_to_phong"] = paired_ratio(samples[n], samples["phong"])
         entry["max_abs_error"] = acc[n][1]["max_abs_error"]
         entry["flip_mean"] = acc[n][1]["flip_mean"]
         methods[n] = entry
@@ -212,7 +222,8 @@ def run_bench(args) -> int:
             "scene": "the bench scene's mesh and camera, one directional light, ks = 0, infinite viewer",
             "method": "phong", "specialized_ms": sp["median_ms"], "uber_ms": ub["median_ms"],
             "specialized_min_max_ms": [sp["min_ms"], sp["max_ms"]], "uber_min_max_ms": [ub["min_ms"], ub["max_ms"]],
-            "speedup": ub["median_ms"] / sp["median_ms"], "max_abs_image_difference": same,
+            "speedup": paired_ratio(spec_samples["uber"], spec_samples["specialized"]),
+            "max_abs_image_difference": same,
         }
 
     from .plots import error_vs_time

@@ -39,7 +39,7 @@ def test_bench_schema(ctx, benched):
         assert set(m) == METHOD_KEYS, name
         assert all(isinstance(v, float) for v in m.values()), name
         assert 0 < m["min_ms"] <= m["median_ms"] <= m["max_ms"], name
-        assert m["relative_to_phong"] == pytest.approx(m["median_ms"] / b["methods"]["phong"]["median_ms"])
+        assert m["relative_to_phong"] > 0
     assert b["methods"]["phong"]["relative_to_phong"] == 1.0
     # accuracy columns are compare's: exact phong at rounding, no normalization far off
     assert b["methods"]["phong"]["max_abs_error"] < 1e-4
@@ -51,7 +51,7 @@ def test_specialization_compares_the_same_picture(benched):
     out, b = benched
     s = b["specialization"]
     assert s["specialized_ms"] > 0 and s["uber_ms"] > 0
-    assert s["speedup"] == pytest.approx(s["uber_ms"] / s["specialized_ms"])
+    assert s["speedup"] > 0
     # the uber program with its features switched off by uniforms must draw what the
     # specialized program draws, or the timing compares different work (float32 rounding only)
     assert s["max_abs_image_difference"] < 1e-5
@@ -71,8 +71,7 @@ def test_phong_is_the_baseline_even_when_not_listed(tmp_path):
     b = json.loads((out / "bench.json").read_text())
     assert list(b["methods"]) == ["duff", "gouraud"]
     assert "specialization" not in b
-    for m in b["methods"].values():
-        assert m["relative_to_phong"] == pytest.approx(m["median_ms"] / b["baseline_phong_ms"])
+    assert b["baseline_phong_ms"] > 0 and all(m["relative_to_phong"] > 0 for m in b["methods"].values())
 
 
 def test_rounds_interleave_and_rotate(monkeypatch):
@@ -111,3 +110,9 @@ def test_overdraw_layers_shade_the_same_picture(ctx, tmp_path):
     _, vao = r.prepare(Options("phong"))
     bench._draw_frames(r, vao, 1, layers=3)
     assert (r.read() == once).all()
+
+
+def test_relative_time_pairs_samples_of_the_same_round():
+    # same-round ratios 1, 2, 0.55 -> median 1 (a ratio of the medians would say 10 / 5 = 2)
+    assert bench.paired_ratio([1.0, 10.0, 11.0], [1.0, 5.0, 20.0]) == pytest.approx(1.0)
+    assert bench.paired_ratio([3.0, 3.3], [1.5, 1.65]) == pytest.approx(2.0)
