@@ -28,7 +28,7 @@ float triangle_scale(vec3 X) {
     return 1.0;              // the paper's literal L = F - P, V = E - P
 #else
     vec3 d = X - a_centroid;
-    return inversesqrt(max(dot(d, d), TINY_DIST2));
+    return dist_rsqrt(dot(d, d));
 #endif
 }
 #endif
@@ -62,7 +62,7 @@ void main() {
         float k = triangle_scale(u_point_pos[i]);
         vec3 Fc = u_point_pos[i] - a_centroid;
         v_point_FP[i] = k * (u_point_pos[i] - a_position);
-        v_point_frame[i] = vec4(Fc * inversesqrt(max(dot(Fc, Fc), TINY_DIST2)), k);
+        v_point_frame[i] = vec4(Fc * dist_rsqrt(dot(Fc, Fc)), k);
 #else
         v_point_FP[i] = u_point_pos[i] - a_position;
 #endif

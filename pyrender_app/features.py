@@ -22,6 +22,7 @@ class Options:
     method: str = "phong"
     vectors: str | None = None      # None: the method's default
     highlight: str = "phong"
+    guards: bool = True             # False: UNGUARDED formulas (stress demonstration only)
 
     def resolved_vectors(self) -> str:
         return self.vectors or M.get(self.method).default_vectors
@@ -81,6 +82,8 @@ def features(scene, options: Options, uber: bool = False) -> dict:
         "PER_TRIANGLE_SCALE": int(vectors != "exact"),
         "UBER": int(uber),
     }
+    if not options.guards:
+        d["UNGUARDED"] = 1   # glsl/common/guards.glsl; absent by default, so default keys stay as they are
     return d
 
 

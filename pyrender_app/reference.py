@@ -14,6 +14,8 @@ import numpy as np
 from . import camera as cam_math
 from .features import Options
 
+# The guard constants of glsl/common/guards.glsl (which says which hard case
+# needs each); tests/test_hardcases.py holds the two files equal.
 TINY2 = 1e-30
 TINY_DIST2 = 1e-12
 TINY = 1e-30

@@ -3,9 +3,9 @@
 struct LightSample { vec3 L; vec3 radiance; };
 
 #if USE_ATTENUATION
-// 1/(c0 + c1 d + c2 d^2). The denominator is floored at 1e-6, so a light with
-// c0 = 0 lying on the surface (hard case: F - P = 0) gives 1e6, not inf.
-float attenuation(vec3 c, float d) { return 1.0 / max(c.x + d * (c.y + d * c.z), 1e-6); }
+// 1/(c0 + c1 d + c2 d^2). The denominator is floored at ATTEN_FLOOR (guards.glsl):
+// a reflect-mode d can be negative, so it can reach 0 even with c0 > 0.
+float attenuation(vec3 c, float d) { return atten_inv(c.x + d * (c.y + d * c.z)); }
 #endif
 
 #if NUM_DIR_LIGHTS > 0
