@@ -79,33 +79,28 @@ def _plane(size=(2.0, 2.0), count=(1, 1)):
 
 
 def _primitive(name: str, p: dict):
-    """(vertices, faces, analytic normals or None)."""
-    import trimesh
+    """(vertices, faces, analytic normals or None); numpy only (see primitives.py: no trimesh import)."""
+    from . import primitives as prim
 
     if name == "plane":
         return _plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
     if name == "icosphere":
-        m = trimesh.creation.icosphere(subdivisions=p.get("subdivisions", 3), radius=p.get("radius", 1.0))
-        return m.vertices, m.faces, _unit_rows(m.vertices)
+        v, f = prim.icosphere(subdivisions=p.get("subdivisions", 3), radius=p.get("radius", 1.0))
+        return v, f, _unit_rows(v)
     if name == "uv_sphere":
-        m = trimesh.creation.uv_sphere(radius=p.get("radius", 1.0), count=list(p.get("count", (32, 32))))
-        return m.vertices, m.faces, _unit_rows(m.vertices)
+        v, f = prim.uv_sphere(radius=p.get("radius", 1.0), count=tuple(p.get("count", (32, 32))))
+        return v, f, _unit_rows(v)
     if name == "torus":
-        R, r = p.get("major_radius", 1.0), p.get("minor_radius", 0.25)
-        m = trimesh.creation.torus(major_radius=R, minor_radius=r,
-                                   major_sections=p.get("major_sections", 32),
-                                   minor_sections=p.get("minor_sections", 32))
-        v = m.vertices
-        ring = np.column_stack([v[:, 0], v[:, 1], np.zeros(len(v))])
-        ring = R * ring / np.linalg.norm(ring, axis=1, keepdims=True)
-        return v, m.faces, _unit_rows(v - ring)
+        return prim.torus(major_radius=p.get("major_radius", 1.0), minor_radius=p.get("minor_radius", 0.25),
+                          major_sections=p.get("major_sections", 32),
+                          minor_sections=p.get("minor_sections", 32))
     if name == "cylinder":
-        m = trimesh.creation.cylinder(radius=p.get("radius", 0.5), height=p.get("height", 1.0),
-                                      sections=p.get("sections", 32))
-        return m.vertices, m.faces, None
+        v, f = prim.cylinder(radius=p.get("radius", 0.5), height=p.get("height", 1.0),
+                             sections=p.get("sections", 32))
+        return v, f, None
     if name == "box":
-        m = trimesh.creation.box(extents=list(p.get("extents", (1.0, 1.0, 1.0))))
-        return m.vertices, m.faces, None
+        v, f = prim.box(extents=tuple(p.get("extents", (1.0, 1.0, 1.0))))
+        return v, f, None
     raise AssertionError(name)
 
 

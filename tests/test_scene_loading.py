@@ -393,3 +393,36 @@ def test_missing_mesh_file_names_the_key(tmp_path):
     with pytest.raises(InputError) as e:
         load_toml(tmp_path, path.read_text())
     assert str(path) in str(e.value) and "[mesh].path" in str(e.value) and "nowhere.obj" in str(e.value)
+
+
+# --- primitives are trimesh.creation's triangles, built without importing trimesh ----
+
+@pytest.mark.parametrize("table,make", [
+    ('primitive = "icosphere"\nsubdivisions = 0', lambda: trimesh.creation.icosphere(0)),
+    ('primitive = "icosphere"\nsubdivisions = 3\nradius = 2.0', lambda: trimesh.creation.icosphere(3, 2.0)),
+    ('primitive = "uv_sphere"\nradius = 1.5\ncount = [7, 5]', lambda: trimesh.creation.uv_sphere(1.5, [7, 5])),
+    ('primitive = "uv_sphere"', lambda: trimesh.creation.uv_sphere(1.0, [32, 32])),
+    ('primitive = "torus"\nmajor_radius = 1.0\nminor_radius = 0.45\nmajor_sections = 20\nminor_sections = 10',
+     lambda: trimesh.creation.torus(1.0, 0.45, 20, 10)),
+    ('primitive = "torus"', lambda: trimesh.creation.torus(1.0, 0.25)),
+    ('primitive = "cylinder"\nradius = 0.75\nheight = 3.0\nsections = 10',
+     lambda: trimesh.creation.cylinder(radius=0.75, height=3.0, sections=10)),
+    ('primitive = "cylinder"', lambda: trimesh.creation.cylinder(radius=0.5, height=1.0)),
+    ('primitive = "box"\nextents = [1.0, 2.0, 4.0]', lambda: trimesh.creation.box(extents=[1.0, 2.0, 4.0])),
+])
+def test_primitives_are_trimesh_creation_triangles(scene_from, table, make):
+    m, ref = scene_from(mesh_scene(table)).mesh, make()
+    assert len(m.faces) == len(ref.faces) and len(m.positions) == len(ref.vertices)
+    assert triangle_set(m.positions, m.faces) == triangle_set(ref.vertices, ref.faces)
+
+
+def test_rendering_a_primitive_scene_does_not_import_trimesh_or_scipy(tmp_path):
+    # trimesh imports scipy: ~60 MB and a large share of the cold start (docs/benchmarks.md)
+    import subprocess
+    from conftest import PYTHON, run_env
+    scene = write_scene(tmp_path, mesh_scene('primitive = "torus"') + "[camera]\nwidth = 16\nheight = 12\n")
+    code = ("import sys; from pyrender_app.cli import main; "
+            f"s = main(['render', {str(scene)!r}, '--raw', {str(tmp_path / 'x.npy')!r}]); "
+            "print(s, sorted({m.split('.')[0] for m in sys.modules} & {'trimesh', 'scipy', 'matplotlib'}))")
+    p = subprocess.run([PYTHON, "-c", code], env=run_env(), capture_output=True, text=True, timeout=120)
+    assert p.stdout.strip() == "0 []", p.stdout + p.stderr
