@@ -112,7 +112,7 @@ def _render(args) -> int:
 
     from .atomic import check_writable
     from .features import Options
-    from .images import save_png, save_raw
+    from .images import save_png
     from .scene import load_scene
 
     options = Options(args.method, args.vectors, args.highlight).validate()
@@ -132,11 +132,32 @@ def _render(args) -> int:
     from .platforms import create_context
     from .renderer import Renderer
 
-    img = Renderer(create_context(), scene).render(options)
+    import numpy as np
+
+    from .images import save_raw_strips, to_rgba8
+
+    renderer = Renderer(create_context(), scene)
+    _, vao = renderer.prepare(options)
+    renderer.draw(vao)
+    # Stream the readback: raw strips go straight to the file and PNG strips into
+    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
+    w, h = renderer.size
+    rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
+
+    def strips():
+        for top, strip in renderer.read_strips():
+            if rgba8 is not None:
+                to_rgba8(strip, out=rgba8[top:top + len(strip)])
+            yield top, strip
+
     if args.raw is not None:
-        save_raw(args.raw, img)
+        save_raw_strips(args.raw, (h, w, 4), strips())
+    else:
+        for _ in strips():
+            pass
+    renderer.release()
     if output is not None:
-        save_png(output, img)
+        save_png(output, rgba8)
     return 0
 
 

@@ -10,11 +10,15 @@ from PIL import Image
 from .atomic import atomic_path, write_bytes
 
 
-def to_rgba8(img: np.ndarray) -> np.ndarray:
+def to_rgba8(img: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, no gamma; alpha = coverage."""
-    rgb = np.nan_to_num(img[..., :3], nan=0.0, posinf=1.0, neginf=0.0)
-    out = np.empty(img.shape[:2] + (4,), np.uint8)
-    out[..., :3] = np.rint(np.clip(rgb, 0.0, 1.0) * 255.0)
+    rgb = np.nan_to_num(img[..., :3], nan=0.0, posinf=1.0, neginf=0.0)  # the one temporary
+    np.clip(rgb, 0.0, 1.0, out=rgb)
+    rgb *= 255.0
+    np.rint(rgb, out=rgb)
+    if out is None:
+        out = np.empty(img.shape[:2] + (4,), np.uint8)
+    out[..., :3] = rgb
     out[..., 3] = np.where(img[..., 3] > 0.5, 255, 0)
     return out
 
@@ -37,3 +41,19 @@ def save_raw(path, img: np.ndarray) -> None:
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
             np.save(f, np.ascontiguousarray(img, dtype=np.float32))
+
+
+def save_raw_strips(path, shape, strips) -> None:
+    """Write (top, float32 strip) pieces, top first, as one .npy of `shape`, atomically:
+    the same file save_raw writes, without holding the whole array."""
+    header = {"descr": np.lib.format.dtype_to_descr(np.dtype("<f4")), "fortran_order": False,
+              "shape": tuple(shape)}
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.lib.format.write_array_header_1_0(f, header)
+            expect = 0
+            for top, strip in strips:
+                assert top == expect, "strips must come in order"
+                f.write(np.ascontiguousarray(strip, dtype="<f4").tobytes())
+                expect += len(strip)
+            assert expect == shape[0]

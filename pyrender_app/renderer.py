@@ -159,10 +159,24 @@ class Renderer:
         self._begin(self.fbo)
         vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
 
+    def read_strips(self, rows: int = 64):
+        """Yield (top, strip): the image `rows` rows at a time, top first (SPEC 5),
+        each strip float32 (n, W, 4). The CLI streams them to its files, so a
+        1080p render never holds the whole float image (33 MB) beside the GL's."""
+        w, h = self.size
+        for top in range(0, h, rows):
+            n = min(rows, h - top)
+            strip = np.empty((n, w, 4), np.float32)
+            # GL's row 0 is the bottom: image rows top..top+n-1 are GL rows h-top-n..h-top-1
+            self.fbo.read_into(strip, viewport=(0, h - top - n, w, n), components=4, dtype="f4")
+            yield top, strip[::-1]
+
     def read(self) -> np.ndarray:
         w, h = self.size
-        data = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype="f4").reshape(h, w, 4)
-        return np.ascontiguousarray(data[::-1])  # row 0 = top (SPEC 5)
+        data = np.empty((h, w, 4), np.float32)
+        for top, strip in self.read_strips():
+            data[top:top + len(strip)] = strip
+        return data
 
     def render(self, options: Options = Options(), uber: bool = False) -> np.ndarray:
         """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""

@@ -151,3 +151,18 @@ def test_bad_render_options_exit_2_without_output(tmp_path, capsys, argv):
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert not (tmp_path / "x.jpg").exists() and not list(tmp_path.glob("*.png"))
+
+
+def test_streamed_files_equal_the_in_process_render(ctx, tmp_path):
+    # the CLI writes raw and PNG strip by strip (64 rows): 150 rows end on a partial strip
+    from pyrender_app.features import Options
+    from pyrender_app.images import to_rgba8
+    from pyrender_app.renderer import Renderer
+    from pyrender_app.scene import load_scene
+
+    raw, png, _ = render(tmp_path, UPPER.replace("ks = 1.0", "ks = 0.3"), "--width", "70", "--height", "150",
+                         "--method", "gouraud")
+    scene = load_scene(tmp_path / "scene.toml").with_size(70, 150)
+    direct = Renderer(ctx, scene).render(Options("gouraud"))
+    np.testing.assert_array_equal(raw, direct)
+    np.testing.assert_array_equal(png, to_rgba8(direct))
