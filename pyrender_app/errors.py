@@ -12,7 +12,8 @@ class InputError(Exception):
     def __init__(self, where: str, what: str):
         self.where = where
         self.what = what
-        super().__init__(f"{where}: {what}")
+        # one line on stderr even when a file name or a value holds a line break
+        super().__init__(f"{where}: {what}".replace("\r", "\\r").replace("\n", "\\n"))
 
 
 class NoOpenGLError(Exception):

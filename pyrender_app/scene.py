@@ -22,6 +22,14 @@ from .errors import InputError
 from .mesh import PRIMITIVE_KEYS, Mesh, load_mesh
 
 MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
+# Coordinates (translate, positions, target, mesh vertices after scale and
+# translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
+# past 1e8 a vertex cannot be placed to better than ~8 units and squared
+# lengths approach float32's range in Eq. 27-38. README: design choices.
+MAX_COORD = 1e8
+MAX_COEFF = 1e6           # colours, ka, kd, ks, intensity: radiance stays far from float32 overflow
+MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range distance
+MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
 MAX_LIGHTS = 8
 MAX_POSITIONAL_LIGHTS = 4  # point + spot: each takes interpolated F - P varyings
 LIGHT_TYPES = ("directional", "point", "spot")
@@ -114,7 +122,10 @@ class _Reader:
         v = self.raw(key, default)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             self.fail(key, f"expected a number, got {_show(v)}")
-        v = float(v)
+        f = _float(v)
+        if isinstance(v, int) and not math.isfinite(f):
+            self.fail(key, f"{_show(v)} is out of range")
+        v = f
         if not math.isfinite(v):
             self.fail(key, f"must be finite, got {v}")
         if v < lo or v > hi or (lo_open and v == lo) or (hi_open and v == hi):
@@ -129,18 +140,28 @@ class _Reader:
             self.fail(key, f"{v} is out of range [{lo}, {hi}]")
         return v
 
-    def vector(self, key, default, n=3, lo=-math.inf, nonzero=False):
+    def vector(self, key, default, n=3, lo=-math.inf, nonzero=False, hi=math.inf, bound=math.inf):
+        """n numbers, each >= lo and <= hi, |each| <= bound (bound: a coordinate)."""
         v = self.raw(key, default)
         if (not isinstance(v, list) or len(v) != n
                 or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in v)):
             self.fail(key, f"expected {n} numbers, got {_show(v)}")
-        v = tuple(float(x) for x in v)
+        if any(isinstance(x, int) and not math.isfinite(_float(x)) for x in v):
+            self.fail(key, f"{_show(v)} is out of range")
+        v = tuple(_float(x) for x in v)
         if not all(math.isfinite(x) for x in v):
-            self.fail(key, f"must be finite, got {list(v)}")
+            self.fail(key, f"must be finite, got {_show(list(v))}")
         if any(x < lo for x in v):
-            self.fail(key, f"every component must be >= {lo:g}, got {list(v)}")
-        if nonzero and not any(v):
-            self.fail(key, "must not be the zero vector")
+            self.fail(key, f"every component must be >= {lo:g}, got {_show(list(v))}")
+        if any(x > hi for x in v):
+            self.fail(key, f"every component must be <= {hi:g}, got {_show(list(v))}")
+        if any(abs(x) > bound for x in v):
+            self.fail(key, f"{_show(list(v))} is out of range: coordinates must lie within "
+                           f"[-{bound:g}, {bound:g}] (float32 precision)")
+        # the norm of a vector this short underflows in float64: it has no direction
+        if nonzero and not float(np.linalg.norm(v)) >= 1e-100:
+            self.fail(key, "must not be the zero vector" if not any(v) else
+                      f"{_show(list(v))} is too short to have a direction (length < 1e-100)")
         return v
 
     def choice(self, key, default, options):
@@ -158,7 +179,21 @@ class _Reader:
     def finish(self, allowed):
         for key in self.table:
             if key not in allowed:
-                self.fail(key, "unknown key")
+                self.fail(_key(key), "unknown key")
+
+
+def _float(x) -> float:
+    """float(x), with TOML's unbounded integers beyond float range as inf (then: must be finite)."""
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def _key(k) -> str:
+    """A key as it can be printed on one line: bare if it is a TOML bare key, else quoted."""
+    k = str(k)
+    return k if k and all(c.isascii() and (c.isalnum() or c in "_-") for c in k) else repr(k)
 
 
 def _show(v) -> str:
@@ -189,11 +224,11 @@ def _read_material(file, doc) -> Material:
     r = _Reader(file, _table(file, doc, "material"), "[material]")
     d = Material()
     m = Material(
-        color=r.vector("color", list(d.color), lo=0.0),
-        specular_color=r.vector("specular_color", list(d.specular_color), lo=0.0),
-        ka=r.number("ka", d.ka, lo=0.0),
-        kd=r.number("kd", d.kd, lo=0.0),
-        ks=r.number("ks", d.ks, lo=0.0),
+        color=r.vector("color", list(d.color), lo=0.0, hi=MAX_COEFF),
+        specular_color=r.vector("specular_color", list(d.specular_color), lo=0.0, hi=MAX_COEFF),
+        ka=r.number("ka", d.ka, lo=0.0, hi=MAX_COEFF),
+        kd=r.number("kd", d.kd, lo=0.0, hi=MAX_COEFF),
+        ks=r.number("ks", d.ks, lo=0.0, hi=MAX_COEFF),
         shininess=r.number("shininess", d.shininess, lo=0.0, hi=1e6, lo_open=True),
     )
     r.finish(r.used)
@@ -213,12 +248,14 @@ def _read_light(file, table, i) -> Light:
     d = Light(type=kind)
     # Keys that do not apply to this type (the SPEC example lists all of them
     # under one directional light) are read for type checking and then ignored.
-    direction = r.vector("direction", None, nonzero=True) if kind != "point" or r.has("direction") else None
-    position = r.vector("position", None) if kind != "directional" or r.has("position") else None
+    direction = (r.vector("direction", None, nonzero=True, bound=MAX_COORD)
+                 if kind != "point" or r.has("direction") else None)
+    position = (r.vector("position", None, bound=MAX_COORD)
+                if kind != "directional" or r.has("position") else None)
     exponent = r.number("exponent", d.exponent, lo=0.0, hi=1e6)
     attenuation = None
     if r.has("attenuation"):
-        attenuation = r.vector("attenuation", None, lo=0.0)
+        attenuation = r.vector("attenuation", None, lo=0.0, hi=MAX_ATTEN)
         if sum(attenuation) <= 0.0:
             r.fail("attenuation", "c0 + c1 + c2 must be positive")
         if attenuation[0] <= 0.0:
@@ -229,7 +266,7 @@ def _read_light(file, table, i) -> Light:
         position=position if kind != "directional" else None,
         exponent=exponent,
         attenuation=attenuation if kind != "directional" else None,
-        color=r.vector("color", list(d.color), lo=0.0),
+        color=r.vector("color", list(d.color), lo=0.0, hi=MAX_COEFF),
         intensity=r.number("intensity", d.intensity, lo=0.0, hi=1e6),
     )
     return light
@@ -259,16 +296,18 @@ def _read_camera(file, doc) -> Camera:
     r.finish(_CAMERA_KEYS)
     d = Camera()
     cam = Camera(
-        position=r.vector("position", list(d.position)),
-        target=r.vector("target", list(d.target)),
-        up=r.vector("up", list(d.up), nonzero=True),
+        position=r.vector("position", list(d.position), bound=MAX_COORD),
+        target=r.vector("target", list(d.target), bound=MAX_COORD),
+        up=r.vector("up", list(d.up), nonzero=True, bound=MAX_COORD),
         fov_y=r.number("fov_y", d.fov_y, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
         width=r.integer("width", d.width, 1, MAX_SIZE),
         height=r.integer("height", d.height, 1, MAX_SIZE),
-        near=r.number("near", d.near, lo=0.0, lo_open=True),
-        far=r.number("far", d.far, lo=0.0, lo_open=True),
+        near=r.number("near", d.near, lo=0.0, hi=MAX_DEPTH, lo_open=True),
+        far=r.number("far", d.far, lo=0.0, hi=MAX_DEPTH, lo_open=True),
         viewer=r.choice("viewer", d.viewer, VIEWERS),
     )
+    if 1.0 / math.tan(math.radians(cam.fov_y) / 2.0) > 1e30:
+        r.fail("fov_y", f"{cam.fov_y:g} is too small: the projection overflows float32")
     if cam.far <= cam.near:
         r.fail("far", f"must be greater than near ({cam.near:g}), got {cam.far:g}")
     fwd = np.subtract(cam.target, cam.position)
@@ -286,13 +325,16 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
     if has_path == has_prim:
         r.fail("", "give exactly one of path or primitive")
     normals = r.choice("normals", "file", NORMAL_MODES) if r.has("normals") else None
-    translate = r.vector("translate", [0.0, 0.0, 0.0])
-    scale = r.number("scale", 1.0, lo=0.0, lo_open=True)
+    translate = r.vector("translate", [0.0, 0.0, 0.0], bound=MAX_COORD)
+    scale = r.number("scale", 1.0, lo=0.0, hi=MAX_COORD, lo_open=True)
     if has_path:
-        path = base / r.string("path")
+        raw = r.string("path")
+        if any(ord(c) < 32 for c in raw):
+            r.fail("path", f"{_show(raw)} contains a control character")
+        path = base / raw
         r.finish({"path", "normals", "translate", "scale"})
-        return load_mesh(path=path, normals=normals, translate=translate, scale=scale,
-                         scene_file=file)
+        return _in_range(file, load_mesh(path=path, normals=normals, translate=translate, scale=scale,
+                                         scene_file=file))
     prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
     allowed = PRIMITIVE_KEYS[prim]
     r.finish({"primitive", "normals", "translate", "scale"} | set(allowed))
@@ -312,19 +354,31 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
                 r.fail(key, f"expected an integer or 2 integers in [1, 4096], got {_show(v)}")
             params[key] = tuple(v)
         elif kind == "vec2":
-            params[key] = r.vector(key, None, n=2, lo=0.0)
+            params[key] = r.vector(key, None, n=2, lo=0.0, hi=MAX_COORD)
             if min(params[key]) <= 0:
                 r.fail(key, "every component must be positive")
         elif kind == "vec3":
-            params[key] = r.vector(key, None, n=3, lo=0.0)
+            params[key] = r.vector(key, None, n=3, lo=0.0, hi=MAX_COORD)
             if min(params[key]) <= 0:
                 r.fail(key, "every component must be positive")
         else:
-            params[key] = r.number(key, None, lo=0.0, lo_open=True)
+            params[key] = r.number(key, None, lo=1e-8, hi=MAX_COORD)   # sizes: float32 needs a scale
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
-    return load_mesh(primitive=prim, params=params, normals=normals, translate=translate,
-                     scale=scale, scene_file=file)
+    return _in_range(file, load_mesh(primitive=prim, params=params, normals=normals, translate=translate,
+                                     scale=scale, scene_file=file))
+
+
+def _in_range(file, mesh: Mesh) -> Mesh:
+    """Vertices within MAX_COORD after scale and translate; finite unit normals."""
+    big = np.abs(mesh.positions).max(axis=1) > MAX_COORD
+    if np.any(big):
+        i = int(np.flatnonzero(big)[0])
+        raise InputError(file, f"[mesh]: vertex {i} lies at {_show(mesh.positions[i].tolist())} after scale "
+                               f"and translate: coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
+    if not np.all(np.isfinite(mesh.normals)):
+        raise InputError(file, "[mesh]: vertex normals are not finite (a mesh too small to have directions?)")
+    return mesh
 
 
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
@@ -332,9 +386,11 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise InputError(file, f"malformed TOML: {e}") from None
+    except RecursionError:   # tomllib recurses into nested arrays and inline tables
+        raise InputError(file, "malformed TOML: nested too deeply") from None
     for key in doc:
         if key not in ("mesh", "material", "lights", "camera"):
-            raise InputError(file, f"{key}: unknown key (expected mesh, material, lights, camera)")
+            raise InputError(file, f"{_key(key)}: unknown key (expected mesh, material, lights, camera)")
     base = Path(file).parent if base is None else base
     return Scene(
         path=file,

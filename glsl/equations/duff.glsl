@@ -1,5 +1,5 @@
 // Eq. 5 (Duff): N.L / |N| = p / sqrt(q), p = N.L, q = N.N. The caller passes
-// s = 1/sqrt(q) so that Eq. 34 can share it.
+// s = 1/sqrt(q) so that Eq. 34 can share it (safe_rsqrt: N = 0 in opposite_normals).
 float eq05_duff_diffuse(float p, float s) { return p * s; }
 
 // Eq. 34: I_s = L_z - r s p s, written for any V (the paper takes V = [0,0,-1],

@@ -6,7 +6,7 @@ vec3 eq28_halfway(vec3 n, vec3 Ni) { return n + Ni; }
 
 // Eq. 27: N' = 2H (H.n)/(H.H) - n: the unit face normal n wrapped about H.
 // |N'| = 1 for any H != 0; the guard gives N' = -n at H = 0 (hard case:
-// vertex normals facing away from the face).
+// normals_away, vertex normals facing away from the face).
 vec3 eq27_wrap_normal(vec3 H, vec3 n) {
     return 2.0 * H * (dot(H, n) * safe_inv(dot(H, H))) - n;
 }

@@ -1,4 +1,6 @@
 // Sections 5.1 and 6: unit vectors from unnormalized ones by the Eq. 27 wrap.
+// H.H guarded: H = S + L = 0 when a spot points away (hard case spot_pointing_away),
+// H = v + V = 0 when V = -v.
 
 // Eq. 36: L' = 2H (H.S)/(H.H) - S, H = S + L: S wrapped about H.
 vec3 eq36_wrap_light(vec3 H, vec3 S) {
