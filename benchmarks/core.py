@@ -226,12 +226,20 @@ def frame_times(rounds: int, frames: int, tmp: Path, pyrender_python: str | None
                                             {"PYOPENGL_PLATFORM": "egl", "PYTHONPATH": ""})
     times = {k: [] for k in workers}
     names = list(workers)
+    ratios = []  # per round: pyrender's median / ours, robust to load that changes between rounds
     for i in range(rounds):
+        this = {}
         for name in (names if i % 2 == 0 else names[::-1]):  # alternate who goes first
-            times[name].extend(workers[name].frames(frames))
+            this[name] = workers[name].frames(frames)
+            times[name].extend(this[name])
+        if len(this) == 2:
+            ratios.append(statistics.median(this["pyrender 0.1.45"]) / statistics.median(this["ours (phong)"]))
     for w in workers.values():
         w.close()
-    return {k: spread(v) for k, v in times.items()}, {k: w.info for k, w in workers.items()}
+    out = {k: spread(v) for k, v in times.items()}
+    if ratios:
+        out["ratio"] = spread(ratios)
+    return out, {k: w.info for k, w in workers.items()}
 
 
 # --- report ------------------------------------------------------------------------
@@ -259,10 +267,14 @@ def report(res) -> str:
     ft, info = res["frames"]
     ours = ft["ours (phong)"]
     for k, s in ft.items():
-        lines.append(f"| {W}x{H} render + readback, icosphere(3), {k} | | {fmt(s, 'ms/frame', 1)} |")
+        if k != "ratio":
+            lines.append(f"| {W}x{H} render + readback, icosphere(3), {k} | | {fmt(s, 'ms/frame', 1)} |")
     if "pyrender 0.1.45" in ft:
         ratio = ft["pyrender 0.1.45"]["median"] / ours["median"]
-        lines.append(f"| speed-up over pyrender (ratio of medians) | >= 4x | {ratio:.1f}x |")
+        lines.append(f"| speed-up over pyrender, ratio of medians | >= 4x | {ratio:.1f}x |")
+        lines.append(f"| speed-up over pyrender, per interleaved round | >= 4x | {fmt(ft['ratio'], 'x', 1)} |")
+        best = ft["pyrender 0.1.45"]["min"] / ours["min"]
+        lines.append(f"| speed-up over pyrender, ratio of fastest frames | >= 4x | {best:.1f}x |")
     else:
         lines.append("| pyrender 0.1.45 | | not measured: no `--pyrender-python` given |")
     lines += ["", "Cold start by stage (median of the staged child, ms): "
@@ -273,15 +285,20 @@ def report(res) -> str:
     return "\n".join(lines)
 
 
+END = "<!-- end of core numbers -->"
+
+
 def write_docs(text: str):
+    """Replace what lies between PLACEHOLDER and END in our section; prose around them stays."""
     doc = DOCS.read_text()
-    start = doc.index(SECTION) + len(SECTION)
-    nxt = doc.find("\n## ", start)
+    start = doc.index(SECTION)
+    nxt = doc.find("\n## ", start + len(SECTION))
     nxt = len(doc) if nxt < 0 else nxt
     body = doc[start:nxt]
-    notes = body.split(PLACEHOLDER)[0] if PLACEHOLDER in body else "\n\n"
-    doc = doc[:start] + notes.rstrip("\n") + "\n\n" + PLACEHOLDER + "\n\n" + text.strip() + "\n" + doc[nxt:]
-    DOCS.write_text(doc)
+    head = body.split(PLACEHOLDER)[0] if PLACEHOLDER in body else SECTION + "\n\n"
+    tail = body.split(END, 1)[1] if END in body else "\n"
+    body = head + PLACEHOLDER + "\n\n" + text.strip() + "\n\n" + END + tail
+    DOCS.write_text(doc[:start] + body + doc[nxt:])
 
 
 def main(argv=None):
