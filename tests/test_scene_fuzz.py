@@ -35,7 +35,7 @@ FILES = {
 }
 PATHS = tuple(FILES) + ("missing.obj", "", ".", "sub/../good.obj", "a\nb.obj", "/dev/null")
 
-settings.register_profile("fuzz", deadline=None, derandomize=True,
+settings.register_profile("fuzz", deadline=None, derandomize=True, database=None,
                           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 
