@@ -45,7 +45,7 @@ from .atomic import write_bytes, write_text
 from .features import Options
 
 WARMUP_ROUNDS = 2
-TARGET_SAMPLE_S = 0.05   # default K: enough frames for ~50 ms per sample
+TARGET_SAMPLE_S = 0.1    # default K: enough frames for ~100 ms per sample
 MAX_FRAMES = 1000
 MIN_FRAME_S = 0.001      # default layers: a frame of at least ~1 ms (fragment-bound on a GPU)
 MAX_LAYERS = 500
@@ -209,6 +209,7 @@ def run_bench(args) -> int:
         "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,
         "frames_per_sample": frames, "warmup_rounds": WARMUP_ROUNDS,
         "baseline_phong_ms": phong_median,
+        "samples_ms": {n: samples[n] for n in timed},   # per round, in round order
         "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,
                      "covered_fraction": covered / (w * h), "layers": layers,
                      "fragments_per_frame": covered * layers},

@@ -83,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--height", type=_size)
     b.add_argument("--repeats", type=_positive, default=15, help="timed rounds (default 15)")
     b.add_argument("--frames", type=_positive, default=None,
-                   help="draws per timed sample (default: enough for ~50 ms)")
+                   help="draws per timed sample (default: enough for ~100 ms)")
     b.add_argument("--no-specialization", action="store_true",
                    help="skip the specialized-vs-uber program measurement")
     b.add_argument("--layers", type=_positive, default=None,
