@@ -4,7 +4,26 @@ from __future__ import annotations
 
 import io
 
+import numpy as np
+
 ERROR_FLOOR = 1e-7  # exact methods sit at float32 rounding; a log axis needs a floor
+
+
+def _clusters(x, y, log):
+    """Indices grouped where points nearly coincide (exact methods do), so their labels join."""
+    groups = []
+    span_y = (max(y) - min(y)) or 1.0
+    for i in range(len(x)):
+        for g in groups:
+            j = g[0]
+            near_x = abs(x[i] - x[j]) <= 0.04 * max(x[j], 1e-12)
+            near_y = (abs(np.log10(y[i] / y[j])) < 0.3) if log else abs(y[i] - y[j]) < 0.04 * span_y
+            if near_x and near_y:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
 
 
 def error_vs_time(result: dict) -> bytes:
@@ -27,9 +46,9 @@ def error_vs_time(result: dict) -> bytes:
         y = [max(m[key], ERROR_FLOOR) if log else m[key] for m in ms]
         for i, n in enumerate(names):
             ax.errorbar([x[i]], [y[i]], xerr=[[xerr[0][i]], [xerr[1][i]]], fmt="o", capsize=4, label=n)
-            # alternate above/below: exact methods sit on top of each other
-            ax.annotate(n, (x[i], y[i]), textcoords="offset points", xytext=(5, 5 if i % 2 == 0 else -12),
-                        fontsize=8)
+        for group in _clusters(x, y, log):
+            ax.annotate(", ".join(names[i] for i in group), (x[group[0]], y[group[0]]),
+                        textcoords="offset points", xytext=(5, 5), fontsize=8)
         if log:
             ax.set_yscale("log")
         ax.set_xlabel("ms per frame (median; bars: min..max over rounds)")
