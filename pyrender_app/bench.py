@@ -133,7 +133,8 @@ def _progress(total: int, label: str):
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     p = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                 TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+                 TimeRemainingColumn(), console=Console(stderr=True), transient=True,
+                 auto_refresh=False)  # no refresh thread competing with the timed frames
     return p
 
 
@@ -184,7 +185,7 @@ def run_bench(args) -> int:
     total = len(s.names) + args.repeats * (2 if spec_variants else 1)
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
-        advance = (lambda: bar.advance(task)) if bar else None
+        advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, _ = accuracy(renderer, s.names, s.vectors, s.highlight, advance)
         samples = time_variants(variants, args.repeats, frames, advance, layers)
         spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
