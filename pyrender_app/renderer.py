@@ -90,6 +90,9 @@ def set_uniforms(prog, values: dict) -> None:
         if not isinstance(member, moderngl.Uniform):
             continue
         if isinstance(v, np.ndarray):
+            if v.ndim == 2 and v.shape[1] == member.dimension:
+                # a driver may shrink an array to its last element in use
+                v = v[: max(member.array_length, 1)]
             member.write(np.ascontiguousarray(v, "f4").tobytes())
         else:
             member.value = v
