@@ -1,0 +1,67 @@
+"""Where the uber program's cost comes from (docs/benchmarks.md, specialization).
+
+Times, interleaved, the phong program specialized to a diffuse-only
+directional scene against the uber program (every feature compiled in,
+switched off by uniforms) and two halfway variants: the uber source with its
+light-loop bounds made compile-time constants, and with its feature toggles
+made constants. Run: .venv/bin/python benchmarks/uber_breakdown.py
+"""
+
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from pyrender_app.features import Options, features
+from pyrender_app.platforms import create_context, renderer_string
+from pyrender_app.renderer import Renderer, scene_uniforms, set_uniforms
+from pyrender_app.scene import load_scene
+from pyrender_app.shaders import sources
+
+LOOPS = {"#define DIR_COUNT u_dir_count": "#define DIR_COUNT 1",
+         "#define POINT_COUNT u_point_count": "#define POINT_COUNT 0",
+         "#define SPOT_COUNT u_spot_count": "#define SPOT_COUNT 0"}
+TOGGLES = {"#define SPECULAR_ON u_specular_on": "#define SPECULAR_ON false",
+           "#define LOCAL_VIEWER_ON u_local_viewer_on": "#define LOCAL_VIEWER_ON false",
+           "#define ATTEN_ON u_atten_on": "#define ATTEN_ON false"}
+
+
+def patched(src, table):
+    for a, b in table.items():
+        src = src.replace(a, b)
+    return src
+
+
+def main(frames=20, rounds=12, warmup=2):
+    ctx = create_context()
+    s = load_scene("assets/demo.toml").with_size(640, 480)
+    s = replace(s, lights=(s.lights[0],), material=replace(s.material, ks=0.0)).with_camera(viewer="infinite")
+    r = Renderer(ctx, s)
+    vs_u, fs_u = sources(features(s, Options("phong"), uber=True))
+    variants = {
+        "specialized": (sources(features(s, Options("phong"))), False),
+        "uber": ((vs_u, fs_u), True),
+        "uber, constant loop bounds": ((patched(vs_u, LOOPS), patched(fs_u, LOOPS)), True),
+        "uber, constant toggles": ((vs_u, patched(fs_u, TOGGLES)), True),
+    }
+    vaos = {}
+    for name, ((vs, fs), uber) in variants.items():
+        prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
+        set_uniforms(prog, scene_uniforms(s, uber=uber))
+        vaos[name] = r._vao(prog)
+    times = {k: [] for k in vaos}
+    for _ in range(rounds):
+        for name, vao in vaos.items():
+            t = time.perf_counter()
+            for _ in range(frames):
+                r.draw(vao)
+            ctx.finish()
+            times[name].append((time.perf_counter() - t) / frames * 1e3)
+    print(f"{renderer_string(ctx)}, 640x480, median of {rounds - warmup} rounds x {frames} frames")
+    for name, t in times.items():
+        t = np.array(t[warmup:])
+        print(f"{name:28s} {np.median(t):7.3f} ms  (min {t.min():.3f}, max {t.max():.3f})")
+
+
+if __name__ == "__main__":
+    main()
