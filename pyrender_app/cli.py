@@ -52,6 +52,17 @@ def _shading_options(p, method_default="phong"):
                    help="phong: (R.V)^n (default); blinn: (N'.H_b)^n")
 
 
+def _many_methods_options(p):
+    """What compare and bench share: the scene, the methods and how they shade."""
+    p.add_argument("scene")
+    p.add_argument("--methods", help="comma-separated (default: all)")
+    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
+    p.add_argument("--width", type=_size)
+    p.add_argument("--height", type=_size)
+    p.add_argument("--out", required=True)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Shading without normalization (Hast, Barrera, Bengtsson 2001), "
                                        "rendered headless and measured against float64.")
@@ -66,21 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
 
     c = sub.add_parser("compare", help="every method against float64 phong: report.json, pictures, index.html")
-    c.add_argument("scene")
-    c.add_argument("--methods", help="comma-separated (default: all)")
-    c.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
-    c.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
-    c.add_argument("--width", type=_size)
-    c.add_argument("--height", type=_size)
-    c.add_argument("--out", required=True)
+    _many_methods_options(c)
 
     b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
-    b.add_argument("scene")
-    b.add_argument("--methods", help="comma-separated (default: all)")
-    b.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
-    b.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
-    b.add_argument("--width", type=_size)
-    b.add_argument("--height", type=_size)
+    _many_methods_options(b)
     b.add_argument("--repeats", type=_positive, default=15, help="timed rounds (default 15)")
     b.add_argument("--frames", type=_positive, default=None,
                    help="draws per timed sample (default: enough for ~100 ms)")
@@ -89,7 +89,6 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--layers", type=_positive, default=None,
                    help="times the mesh is drawn per frame (depth test <=, so every layer is shaded; "
                         "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
-    b.add_argument("--out", required=True)
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
     s.add_argument("--out", required=True)

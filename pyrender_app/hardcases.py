@@ -18,6 +18,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import primitives
 from .mesh import mesh_from_arrays
 from .scene import Camera, Light, Material, Scene, load_scene
 
@@ -46,20 +47,12 @@ class HardCase:
 
 def _grid(nx, ny, size=(2.0, 2.0)):
     """Vertices and CCW (seen from +z) faces of a grid in the z = 0 plane."""
-    xs = np.linspace(-size[0] / 2, size[0] / 2, nx + 1)
-    ys = np.linspace(-size[1] / 2, size[1] / 2, ny + 1)
-    gx, gy = np.meshgrid(xs, ys)
-    v = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
-    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
-    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
-    return v, np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    return primitives.plane(size, (nx, ny))
 
 
 def _icosphere(subdivisions=3, radius=1.0):
-    import trimesh
-    m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
-    v = np.asarray(m.vertices, np.float64)
-    return v, np.asarray(m.faces, np.int64), v / np.linalg.norm(v, axis=1, keepdims=True)
+    v, f = primitives.icosphere(subdivisions=subdivisions, radius=radius)
+    return v, f, v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
 def _unit(v):

@@ -65,25 +65,13 @@ def _unit_rows(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
-def _plane(size=(2.0, 2.0), count=(1, 1)):
-    """A grid in the XY plane facing +Z (towards the default camera)."""
-    nx, ny = count
-    xs = np.linspace(-size[0] / 2, size[0] / 2, nx + 1)
-    ys = np.linspace(-size[1] / 2, size[1] / 2, ny + 1)
-    gx, gy = np.meshgrid(xs, ys)
-    v = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
-    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
-    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
-    f = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
-    return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))
-
-
 def _primitive(name: str, p: dict):
     """(vertices, faces, analytic normals or None); numpy only (see primitives.py: no trimesh import)."""
     from . import primitives as prim
 
     if name == "plane":
-        return _plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
+        v, f = prim.plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
+        return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))
     if name == "icosphere":
         v, f = prim.icosphere(subdivisions=p.get("subdivisions", 3), radius=p.get("radius", 1.0))
         return v, f, _unit_rows(v)

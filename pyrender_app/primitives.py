@@ -116,3 +116,15 @@ def cylinder(radius=0.5, height=1.0, sections=32):
 
 def box(extents=(1.0, 1.0, 1.0)):
     return (BOX_VERTICES - 0.5) * np.asarray(extents, np.float64), BOX_FACES.copy()
+
+
+def plane(size=(2.0, 2.0), count=(1, 1)):
+    """A grid in the z = 0 plane, counter-clockwise seen from +z (the default camera)."""
+    nx, ny = count
+    xs = np.linspace(-size[0] / 2, size[0] / 2, nx + 1)
+    ys = np.linspace(-size[1] / 2, size[1] / 2, ny + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    v = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
+    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    return v, np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
