@@ -33,6 +33,35 @@ height = 48
 """
 
 
+def viewer_scene(width: int, height: int) -> str:
+    """The viewer tests' scene: a coarse sphere, a directional and a point light, a local viewer."""
+    return f"""
+[mesh]
+primitive = "icosphere"
+subdivisions = 1
+
+[material]
+color = [0.9, 0.6, 0.4]
+shininess = 20.0
+
+[[lights]]
+type = "directional"
+direction = [-0.5, -0.7, -1.0]
+intensity = 0.7
+
+[[lights]]
+type = "point"
+position = [1.5, 1.0, 2.0]
+attenuation = [1.0, 0.1, 0.0]
+
+[camera]
+position = [0.0, 0.4, 2.8]
+width = {width}
+height = {height}
+viewer = "local"
+"""
+
+
 @pytest.fixture(scope="session")
 def ctx():
     """The process-wide headless moderngl context (EGL, else OSMesa)."""

@@ -23,6 +23,8 @@ from pyrender_app import viewer_logic as logic
 from pyrender_app.features import Options
 from pyrender_app.scene import Camera, Light
 
+from conftest import viewer_scene
+
 TOL8 = 1.0 / 255.0
 
 coord = st.floats(-5, 5, allow_nan=False)
@@ -253,31 +255,7 @@ def test_status_line():
 
 # --- the drawing pipeline on the headless context ------------------------------
 
-SCENE = """
-[mesh]
-primitive = "icosphere"
-subdivisions = 1
-
-[material]
-color = [0.9, 0.6, 0.4]
-shininess = 20.0
-
-[[lights]]
-type = "directional"
-direction = [-0.5, -0.7, -1.0]
-intensity = 0.7
-
-[[lights]]
-type = "point"
-position = [1.5, 1.0, 2.0]
-attenuation = [1.0, 0.1, 0.0]
-
-[camera]
-position = [0.0, 0.4, 2.8]
-width = 96
-height = 72
-viewer = "local"
-"""
+SCENE = viewer_scene(96, 72)
 
 
 @pytest.fixture

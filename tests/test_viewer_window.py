@@ -30,31 +30,6 @@ import pytest
 TOL8 = 1.0 / 255.0
 W, H = 160, 120
 
-SCENE = f"""
-[mesh]
-primitive = "icosphere"
-subdivisions = 1
-
-[material]
-color = [0.9, 0.6, 0.4]
-shininess = 20.0
-
-[[lights]]
-type = "directional"
-direction = [-0.5, -0.7, -1.0]
-intensity = 0.7
-
-[[lights]]
-type = "point"
-position = [1.5, 1.0, 2.0]
-attenuation = [1.0, 0.1, 0.0]
-
-[camera]
-position = [0.0, 0.4, 2.8]
-width = {W}
-height = {H}
-viewer = "local"
-"""
 
 
 # --- the child process: a real window, driven -----------------------------------
@@ -125,7 +100,9 @@ if __name__ == "__main__" and sys.argv[1:2] == ["--drive"]:
 
 # --- the tests --------------------------------------------------------------------
 
-from conftest import APP, PYTHON, run_env, write_scene  # noqa: E402
+from conftest import APP, PYTHON, run_env, viewer_scene, write_scene  # noqa: E402
+
+SCENE = viewer_scene(W, H)
 
 
 @pytest.fixture(scope="module")
