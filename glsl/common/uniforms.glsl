@@ -11,6 +11,9 @@ uniform float u_shininess;       // n of Eq. 1
 #endif
 #if STAGE_NEEDS_VIEW
 uniform vec3 u_view_dir;         // v = normalize(E - T): V of an infinite viewer, axis of Eq. 38
+#define INFINITE_VIEW u_view_dir
+#else
+#define INFINITE_VIEW vec3(0.0)   // this stage computes no highlight: V is unused
 #endif
 
 #if NUM_DIR_LIGHTS > 0 && STAGE_LIGHTS

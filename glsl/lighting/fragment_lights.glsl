@@ -46,9 +46,5 @@ vec3 view_vector() {
 #endif
     }
 #endif
-#if STAGE_NEEDS_VIEW
-    return u_view_dir;
-#else
-    return vec3(0.0);
-#endif
+    return INFINITE_VIEW;
 }

@@ -24,9 +24,5 @@ vec3 view_vector() {
 #if LOCAL_VIEWER && STAGE_NEEDS_VIEW
     if (LOCAL_VIEWER_ON) return safe_normalize(-g_position);   // E - P, E = 0
 #endif
-#if STAGE_NEEDS_VIEW
-    return u_view_dir;
-#else
-    return vec3(0.0);
-#endif
+    return INFINITE_VIEW;
 }
