@@ -21,10 +21,16 @@ PRIMITIVE_KEYS = {
     "icosphere": {"subdivisions": "int", "radius": "float"},
     "uv_sphere": {"radius": "float", "count": "count"},
     "torus": {"major_radius": "float", "minor_radius": "float",
-              "major_sections": "int", "minor_sections": "int"},
-    "cylinder": {"radius": "float", "height": "float", "sections": "int"},
-    "box": {"extents": "vec3"},
+              "major_sections": "int", "minor_sections": "int", "count": "count"},
+    "cylinder": {"radius": "float", "height": "float", "sections": "int", "count": "int"},
+    "box": {"extents": "vec3", "size": "vec3"},
     "plane": {"size": "vec2", "count": "count"},
+}
+# Other names users reach for (trimesh's `count`, a box's `size`): alias -> the key it stands for.
+PRIMITIVE_ALIASES = {
+    "torus": {"count": ("major_sections", "minor_sections")},
+    "cylinder": {"count": ("sections",)},
+    "box": {"size": ("extents",)},
 }
 
 
@@ -69,6 +75,10 @@ def _primitive(name: str, p: dict):
     """(vertices, faces, analytic normals or None); numpy only (see primitives.py: no trimesh import)."""
     from . import primitives as prim
 
+    for alias, keys in PRIMITIVE_ALIASES.get(name, {}).items():
+        if alias in p:
+            value = p.pop(alias)
+            p.update(zip(keys, value if len(keys) > 1 else (value,)))
     if name == "plane":
         v, f = prim.plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
         return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))

@@ -19,7 +19,7 @@ except ModuleNotFoundError:  # Python 3.10
 import numpy as np
 
 from .errors import InputError
-from .mesh import PRIMITIVE_KEYS, Mesh, load_mesh
+from .mesh import PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh
 
 MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
 # Coordinates (translate, positions, target, mesh vertices after scale and
@@ -353,16 +353,20 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
                     or any(isinstance(x, bool) or not isinstance(x, int) or not 1 <= x <= 4096 for x in v)):
                 r.fail(key, f"expected an integer or 2 integers in [1, 4096], got {_show(v)}")
             params[key] = tuple(v)
-        elif kind == "vec2":
-            params[key] = r.vector(key, None, n=2, lo=0.0, hi=MAX_COORD)
-            if min(params[key]) <= 0:
-                r.fail(key, "every component must be positive")
-        elif kind == "vec3":
-            params[key] = r.vector(key, None, n=3, lo=0.0, hi=MAX_COORD)
+        elif kind in ("vec2", "vec3"):
+            n = int(kind[-1])
+            v = r.raw(key)
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                table[key] = [v] * n   # one number: the same size along every axis
+            params[key] = r.vector(key, None, n=n, lo=0.0, hi=MAX_COORD)
             if min(params[key]) <= 0:
                 r.fail(key, "every component must be positive")
         else:
             params[key] = r.number(key, None, lo=1e-8, hi=MAX_COORD)   # sizes: float32 needs a scale
+    for alias, keys in PRIMITIVE_ALIASES.get(prim, {}).items():
+        both = [k for k in keys if k in params]
+        if alias in params and both:
+            r.fail(alias, f"give {alias} or {both[0]}, not both")
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
     return _in_range(file, load_mesh(primitive=prim, params=params, normals=normals, translate=translate,

@@ -426,3 +426,29 @@ def test_rendering_a_primitive_scene_does_not_import_trimesh_or_scipy(tmp_path):
             "print(s, sorted({m.split('.')[0] for m in sys.modules} & {'trimesh', 'scipy', 'matplotlib'}))")
     p = subprocess.run([PYTHON, "-c", code], env=run_env(), capture_output=True, text=True, timeout=120)
     assert p.stdout.strip() == "0 []", p.stdout + p.stderr
+
+
+# --- primitive parameter aliases (README: design choices) ----------------------
+
+ALIAS_BASE = '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n[mesh]\n'
+
+
+@pytest.mark.parametrize("alias, canonical", [
+    ('primitive = "box"\nsize = 2.0', 'primitive = "box"\nextents = [2.0, 2.0, 2.0]'),
+    ('primitive = "box"\nsize = [1.0, 2.0, 3.0]', 'primitive = "box"\nextents = [1.0, 2.0, 3.0]'),
+    ('primitive = "cylinder"\ncount = 12', 'primitive = "cylinder"\nsections = 12'),
+    ('primitive = "torus"\ncount = [16, 8]', 'primitive = "torus"\nmajor_sections = 16\nminor_sections = 8'),
+    ('primitive = "plane"\nsize = 3.0', 'primitive = "plane"\nsize = [3.0, 3.0]'),
+])
+def test_primitive_aliases_build_the_same_mesh(alias, canonical):
+    from pyrender_app.scene import parse_scene
+    a, b = parse_scene(ALIAS_BASE + alias).mesh, parse_scene(ALIAS_BASE + canonical).mesh
+    assert a.faces.shape == b.faces.shape
+    np.testing.assert_array_equal(a.positions, b.positions)
+
+
+def test_alias_and_its_key_together_is_an_error():
+    from pyrender_app.errors import InputError
+    from pyrender_app.scene import parse_scene
+    with pytest.raises(InputError, match=r"\[mesh\]\.count: give count or major_sections, not both"):
+        parse_scene(ALIAS_BASE + 'primitive = "torus"\ncount = [16, 8]\nmajor_sections = 4')
