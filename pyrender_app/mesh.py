@@ -112,28 +112,27 @@ def _raw_file_arrays(path: Path):
     from trimesh.exchange.load import mesh_loaders
 
     ext = path.suffix.lower().lstrip(".")
-    normals = None
     if ext in mesh_loaders:
         with open(path, "rb") as f:
             kw = mesh_loaders[ext](f, file_type=ext)
         geoms = [g for g in (kw.get("geometry") or {}).values() if isinstance(g, dict)] \
             if isinstance(kw, dict) and "geometry" in kw else [kw]
-        # a scene (GLB) is taken raw only when its one node does not move the mesh;
-        # the graph is a deque for GLB, so it is listed before looking at it
+        # a scene (GLB, or an OBJ split by material) is taken raw only when no node
+        # moves its geometry; the graph is a deque for GLB, so it is listed first
         graph = list(kw.get("graph") or []) if isinstance(kw, dict) else []
-        placed = len(graph) <= 1 and all(
-            np.allclose(e.get("matrix", np.eye(4)), np.eye(4)) for e in graph if isinstance(e, dict))
-        if len(geoms) == 1 and isinstance(geoms[0], dict) and "vertices" in geoms[0] \
-                and "faces" in geoms[0] and placed:
-            g = geoms[0]
-            v = np.asarray(g["vertices"], dtype=np.float64)
-            f = np.asarray(g["faces"], dtype=np.int64)
-            vn = g.get("vertex_normals")
-            if vn is not None:
-                vn = np.asarray(vn, dtype=np.float64)
-                if vn.shape != v.shape:
-                    vn = None
-            return v, f, vn
+        placed = all(np.allclose(e.get("matrix", np.eye(4)), np.eye(4)) for e in graph if isinstance(e, dict))
+        if geoms and placed and all(isinstance(g, dict) and "vertices" in g and "faces" in g for g in geoms):
+            vs, fs, ns, offset = [], [], [], 0
+            for g in geoms:
+                v = np.asarray(g["vertices"], dtype=np.float64)
+                vn = g.get("vertex_normals")
+                vn = np.asarray(vn, dtype=np.float64) if vn is not None else None
+                vs.append(v)
+                fs.append(np.asarray(g["faces"], dtype=np.int64) + offset)
+                ns.append(vn if vn is not None and vn.shape == v.shape else None)
+                offset += len(v)
+            normals = None if any(n is None for n in ns) else np.concatenate(ns)
+            return np.concatenate(vs), np.concatenate(fs), normals
     loaded = trimesh.load(str(path), force="mesh", process=False)
     return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None
 

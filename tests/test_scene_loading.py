@@ -452,3 +452,13 @@ def test_alias_and_its_key_together_is_an_error():
     from pyrender_app.scene import parse_scene
     with pytest.raises(InputError, match=r"\[mesh\]\.count: give count or major_sections, not both"):
         parse_scene(ALIAS_BASE + 'primitive = "torus"\ncount = [16, 8]\nmajor_sections = 4')
+
+
+def test_obj_split_by_material_keeps_every_part_and_its_file_normals(tmp_path):
+    # trimesh's OBJ loader returns one geometry per material; all of it is the mesh
+    (tmp_path / "two.obj").write_text(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0.6 0 0.8\n"
+        "usemtl red\nf 1//1 2//1 3//1\nusemtl blue\nf 2//1 4//1 3//1\n")
+    scene = load_toml(tmp_path, ALIAS_BASE + 'path = "two.obj"')
+    assert len(scene.mesh.faces) == 2
+    np.testing.assert_allclose(scene.mesh.normals, np.tile([0.6, 0.0, 0.8], (len(scene.mesh.normals), 1)))
