@@ -17,10 +17,12 @@ only when a window is opened: its import already needs a display.
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
 import moderngl
+
 import numpy as np
 
 from . import viewer_logic as logic
@@ -215,6 +217,13 @@ def open_window(width: int, height: int, title: str = "pyrender-app view", vsync
         raise NoOpenGLError(f"view: cannot open an OpenGL 3.3 window ({_first_line(e)}): {NO_DISPLAY_HINT}") from None
 
 
+def open_headless_window(width: int, height: int):
+    """moderngl-window's headless window: an EGL context whose framebuffer stands in for the screen."""
+    from moderngl_window.context.headless import Window
+
+    return Window(size=(width, height), gl_version=(3, 3), backend="egl")
+
+
 def _first_line(e: Exception) -> str:
     s = str(e).strip()
     return s.splitlines()[0] if s else type(e).__name__
@@ -362,7 +371,16 @@ def run_viewer(args) -> int:
             raise InputError(args.screenshot, "--screenshot must name a .png file")
         check_writable(args.screenshot, "--screenshot")
     scene = load_scene(args.scene).with_size(args.width, args.height)
-    wnd = open_window(scene.camera.width, scene.camera.height, vsync=args.frames is None)
+    try:
+        wnd = open_window(scene.camera.width, scene.camera.height, vsync=args.frames is None)
+    except NoOpenGLError:
+        if args.frames is None:
+            raise  # an interactive session needs a real window
+        # A scripted capture needs no screen: draw the same frames into the headless
+        # window's framebuffer, which is then "what the window shows".
+        wnd = open_headless_window(scene.camera.width, scene.camera.height)
+        print(f"pyrender-app view: no window could open; drawing {args.frames} frame(s) "
+              "in moderngl-window's headless window instead", file=sys.stderr)
     try:
         viewer = Viewer(wnd, scene, options)
         if args.frames is None:

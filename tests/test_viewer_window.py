@@ -297,14 +297,29 @@ def _no_display_env():
     return env
 
 
-def test_cli_no_display_exits_3_with_one_line(scene_path, tmp_path):
-    shot = tmp_path / "shot.png"
-    p = subprocess.run(APP + ["view", str(scene_path), "--frames", "1", "--screenshot", str(shot)],
-                       env=_no_display_env(), capture_output=True, text=True, timeout=60)
+def test_cli_no_display_interactive_exits_3_with_one_line(scene_path):
+    p = subprocess.run(APP + ["view", str(scene_path)], env=_no_display_env(),
+                       capture_output=True, text=True, timeout=60)
     assert p.returncode == 3
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "cannot open a window" in lines[0] and "xvfb-run" in lines[0]
-    assert not shot.exists()
+
+
+def test_cli_no_display_scripted_capture_draws_headless(ctx, scene, scene_path, tmp_path):
+    # --frames needs no screen: the headless window's framebuffer is what it shows
+    from PIL import Image
+
+    shot = tmp_path / "shot.png"
+    p = subprocess.run(APP + ["view", str(scene_path), "--method", "unnormalized", "--frames", "2",
+                              "--screenshot", str(shot)],
+                       env=_no_display_env(), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "headless window" in lines[0]
+    img = np.asarray(Image.open(shot), float) / 255
+    ref, covered, inner = _reference(ctx, scene, "unnormalized")
+    assert np.abs(img - ref)[inner].max() <= TOL8
+    assert np.abs(img[~covered] - _background()).max() < 1e-6
 
 
 @pytest.mark.parametrize("args, where", [
@@ -314,7 +329,7 @@ def test_cli_no_display_exits_3_with_one_line(scene_path, tmp_path):
     (["--frames", "0"], "--frames"),
 ])
 def test_cli_bad_input_exits_2_before_any_window(scene_path, tmp_path, args, where):
-    # no display: reaching the window would exit 3, so 2 means it stopped before
+    # no display: reaching the window would fall back or exit 3, so 2 means it stopped before
     args = [a.format(tmp=tmp_path) for a in args]
     p = subprocess.run(APP + ["view", str(scene_path)] + args, env=_no_display_env(),
                        capture_output=True, text=True, timeout=60)
