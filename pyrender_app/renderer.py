@@ -141,8 +141,18 @@ class Renderer:
 
     # -- programs ---------------------------------------------------------
     def program(self, options: Options, uber: bool = False):
-        prog = self.programs.get(features(self.scene, options, uber))
-        return prog
+        try:
+            return self.programs.get(features(self.scene, options, uber))
+        except moderngl.Error as e:
+            # the one way a valid scene can fail to link: more interpolated
+            # F - P vectors than this GL has varyings for
+            positional = sum(1 for l in self.scene.lights if l.type != "directional")
+            message = str(e).lower()
+            if positional <= 4 or ("varying" not in message and "output" not in message):
+                raise
+            raise InputError(self.scene.path, f"[[lights]]: {positional} point/spot lights need more "
+                             f"interpolated varyings than this GL has (GL_MAX_VARYING_VECTORS = "
+                             f"{self.ctx.info.get('GL_MAX_VARYING_VECTORS')}); use fewer") from None
 
     def _vao(self, prog):
         vao = self._vaos.get(prog.glo)

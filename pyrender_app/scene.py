@@ -30,8 +30,7 @@ MAX_COORD = 1e8
 MAX_COEFF = 1e6           # colours, ka, kd, ks, intensity: radiance stays far from float32 overflow
 MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range distance
 MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
-MAX_LIGHTS = 8
-MAX_POSITIONAL_LIGHTS = 4  # point + spot: each takes interpolated F - P varyings
+MAX_LIGHTS = 8              # of any type: 8 point lights with reflect vectors need ~20 vec4 varyings
 LIGHT_TYPES = ("directional", "point", "spot")
 NORMAL_MODES = ("file", "smooth", "flat")
 VIEWERS = ("infinite", "local")
@@ -281,10 +280,6 @@ def _read_lights(file, doc) -> tuple:
     if len(lights) > MAX_LIGHTS:
         raise InputError(file, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
     out = tuple(_read_light(file, t, i) for i, t in enumerate(lights))
-    positional = sum(1 for l in out if l.type != "directional")
-    if positional > MAX_POSITIONAL_LIGHTS:
-        raise InputError(file, f"[[lights]]: {positional} point/spot lights, at most "
-                               f"{MAX_POSITIONAL_LIGHTS} are supported (each needs interpolated varyings)")
     return out
 
 

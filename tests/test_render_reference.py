@@ -266,3 +266,29 @@ height = 60
     assert ring.sum() > 200
     shown = img[img[..., 3] > 0, 0]
     assert np.all(np.isclose(shown, near_value, atol=1e-6) | np.isclose(shown, far_value, atol=1e-6))
+
+
+def _eight_positional_lights():
+    text = ""
+    for i, (x, y) in enumerate([(2, 0), (-2, 0), (0, 2), (0, -2), (1.5, 1.5), (-1.5, 1.5), (1.5, -1.5), (-1.5, -1.5)]):
+        if i % 2:
+            text += f'[[lights]]\ntype = "spot"\nposition = [{x}, {y}, 2.5]\ndirection = [{-x}, {-y}, -2.5]\n' \
+                    f'exponent = 4.0\nintensity = 0.3\n'
+        else:
+            text += f'[[lights]]\ntype = "point"\nposition = [{x}, {y}, 2.0]\nintensity = 0.3\n' \
+                    f'attenuation = [1.0, 0.1, 0.05]\n'
+    return text
+
+
+@pytest.mark.parametrize("method", ["phong", "hybrid", "reflection"])
+@pytest.mark.parametrize("vectors", ["exact", "reflect"])
+def test_eight_point_and_spot_lights_match_float64(ctx, tmp_path, method, vectors):
+    # the most varyings a scene can ask for: 8 interpolated F - P (+ wrap frames), N or H, E - P
+    r = Renderer(ctx, torus_scene(tmp_path, _eight_positional_lights(), "local").with_size(96, 72))
+    tri, bary = r.gbuffer()
+    options = Options(method, vectors)
+    img = r.render(options)
+    ref = reference_image(r, options, (tri, bary))
+    inner = (tri >= 0) & ~edge_mask(tri)
+    assert inner.sum() > 500
+    assert np.abs(img[..., :3] - ref[..., :3])[inner].max() <= TOL
