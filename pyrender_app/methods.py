@@ -7,8 +7,9 @@ by this rule:
 - from the varyings and uniforms to the two bases N'.L and R.V, as the GLSL
   in glsl/ is written, after inlining and with no common-subexpression
   elimination: a value the source computes twice counts twice (phong forms
-  N'.L for the diffuse and again inside Eq. 9; reflection forms H.H and
-  1/(H.H) in Eq. 29 and again in Eq. 27). A driver's compiler may share them.
+  N'.L for the diffuse and again inside Eq. 9). A driver's compiler may
+  share them. Reflection shares 2(H.n)/(H.H) between Eq. 27 and 29 in the
+  source itself, as the paper does (Section 4.3).
 - a vec3 dot product is 3 multiplies and 2 adds; vec3 +- vec3 is 3 adds;
   vec3 * scalar is 3 multiplies; a subtraction counts as an add;
   inversesqrt is 1 square root and 1 division (the paper's 1/sqrt(q));
@@ -65,8 +66,9 @@ METHODS = (
            "specular (Eq. 23-26): 4 adds, 1 div; diffuse: 1 add (an interpolated intensity)"),
     Method("reflection", "N' = 2H(H.n)/(H.H) - n, H = n + N interpolated; diff by Eq. 29",
            ("Eq. 28 H = n + N, interpolated as a varying", "Eq. 27 N' = 2H(H.n)/(H.H) - n",
-            "Eq. 29 N'.L = 2(H.L)(H.n)/(H.H) - n.L", "Eq. 34 R.V from N' with s = 1"),
-           False, {"adds": 21, "muls": 36, "divs": 2, "sqrts": 0},
+            "Eq. 29 N'.L = 2(H.L)(H.n)/(H.H) - n.L (sharing 2(H.n)/(H.H) with Eq. 27)",
+            "Eq. 34 R.V from N' with s = 1"),
+           False, {"adds": 17, "muls": 26, "divs": 1, "sqrts": 0},
            "diffuse (Eq. 30-32): 4 adds, 1 div; with the Eq. 34 highlight (Section 4.3): "
            "6 adds, 1 sub, 3 muls, 1 div",
            default_vectors="reflect"),

@@ -6,7 +6,7 @@ tests the code the fragment shader runs, in float32 on this GL.
 
     ev = GlslEval(ctx, ["equations/reflection_shading.glsl"],
                   inputs={"H": "vec3", "n": "vec3"},
-                  outputs={"Np": ("vec3", "eq27_wrap_normal(H, n)")})
+                  outputs={"Np": ("vec3", "eq27_wrap_normal(H, n, eq27_wrap_factor(H, n))")})
     ev(H=array_k3, n=array_k3)["Np"]  -> float32 (k, 3)
 
 Each input is a vertex attribute (`in`), each output a captured `out`.

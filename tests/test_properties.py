@@ -107,9 +107,9 @@ def eq27_glsl(ctx):
         ctx, ["equations/reflection_shading.glsl"],
         inputs={"H": "vec3", "n": "vec3", "N": "vec3", "X": "vec3"},
         outputs={
-            "Nw": ("vec3", "eq27_wrap_normal(H, n)"),
-            "Nw_halfway": ("vec3", "eq27_wrap_normal(eq28_halfway(n, N), n)"),
-            "NX29": ("float", "eq29_wrapped_dot(H, n, X)"),
+            "Nw": ("vec3", "eq27_wrap_normal(H, n, eq27_wrap_factor(H, n))"),
+            "Nw_halfway": ("vec3", "eq27_wrap_normal(eq28_halfway(n, N), n, eq27_wrap_factor(eq28_halfway(n, N), n))"),
+            "NX29": ("float", "eq29_wrapped_dot(H, n, X, eq27_wrap_factor(H, n))"),
         })
 
 

@@ -5,17 +5,17 @@
 #include "equations/duff.glsl"
 
 #define HIGHLIGHT_EXPONENT_SCALE 1.0
-struct Surface { vec3 H; vec3 n; };
+struct Surface { vec3 H; vec3 n; float w; };   // w = 2(H.n)/(H.H), shared by Eq. 27 and 29
 
-Surface surface_at_fragment() { return Surface(v_H, v_n); }
+Surface surface_at_fragment() { return Surface(v_H, v_n, eq27_wrap_factor(v_H, v_n)); }
 
-float surface_diffuse(Surface s, vec3 L) { return eq29_wrapped_dot(s.H, s.n, L); }
+float surface_diffuse(Surface s, vec3 L) { return eq29_wrapped_dot(s.H, s.n, L, s.w); }
 
 float surface_highlight(Surface s, vec3 L, vec3 V, float NL) {
 #if HIGHLIGHT_BLINN
-    return eq29_wrapped_dot(s.H, s.n, safe_normalize(L + V));
+    return eq29_wrapped_dot(s.H, s.n, safe_normalize(L + V), s.w);
 #else
-    vec3 Nw = eq27_wrap_normal(s.H, s.n);
+    vec3 Nw = eq27_wrap_normal(s.H, s.n, s.w);
     return eq34_rv_shared_rsqrt(NL, dot(Nw, V), 1.0, dot(L, V));
 #endif
 }
