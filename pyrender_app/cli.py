@@ -101,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--height", type=_size)
     v.add_argument("--frames", type=_positive, help="draw N frames, then exit")
     v.add_argument("--screenshot", help="with --frames: save what the window shows (PNG)")
+    v.add_argument("--keys", help="mode keys to press before the first frame, e.g. 5ds "
+                                  "(method 5, difference heat map, split): for scripted captures")
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
     return p

@@ -282,6 +282,10 @@ class Viewer:
             return
         if action != self.wnd.keys.ACTION_PRESS:
             return
+        self.press(name)
+
+    def press(self, name: str):
+        """A key press by its viewer_logic.KEYS name (the window's keys and `view --keys`)."""
         done = self.state.press(name)
         if done == "quit":
             self.wnd.close()
@@ -370,6 +374,9 @@ def run_viewer(args) -> int:
         if not str(args.screenshot).lower().endswith(".png"):
             raise InputError(args.screenshot, "--screenshot must name a .png file")
         check_writable(args.screenshot, "--screenshot")
+    for name in args.keys or "":
+        if name not in logic.KEYS or name in ("p", "q", "escape"):
+            raise InputError("--keys", f"{name!r} is not a mode key (use {''.join(sorted(k for k in logic.KEYS if len(k) == 1 and k not in 'pq'))})")
     scene = load_scene(args.scene).with_size(args.width, args.height)
     try:
         wnd = open_window(scene.camera.width, scene.camera.height, vsync=args.frames is None)
@@ -383,6 +390,9 @@ def run_viewer(args) -> int:
               "in moderngl-window's headless window instead", file=sys.stderr)
     try:
         viewer = Viewer(wnd, scene, options)
+        for name in args.keys or "":
+            viewer.press(name)
+            viewer.state.release(name)
         if args.frames is None:
             print("pyrender-app view: press h for the keys", flush=True)
         drawn = 0

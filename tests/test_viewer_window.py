@@ -327,6 +327,7 @@ def test_cli_no_display_scripted_capture_draws_headless(ctx, scene, scene_path, 
     (["--frames", "2", "--screenshot", "{tmp}/missing/a.png"], "missing"),  # folder does not exist
     (["--frames", "2", "--screenshot", "{tmp}/a.jpg"], "a.jpg"),         # not a PNG
     (["--frames", "0"], "--frames"),
+    (["--frames", "1", "--keys", "7x"], "--keys"),                     # not a mode key
 ])
 def test_cli_bad_input_exits_2_before_any_window(scene_path, tmp_path, args, where):
     # no display: reaching the window would fall back or exit 3, so 2 means it stopped before
@@ -337,3 +338,23 @@ def test_cli_bad_input_exits_2_before_any_window(scene_path, tmp_path, args, whe
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and where in lines[0] and "Traceback" not in p.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_keys_set_the_mode_of_a_scripted_capture(ctx, scene, scene_path, tmp_path):
+    # `--keys 7s`: method 7 (unnormalized) split against phong, as pressing 7 then s would
+    from PIL import Image
+
+    shot = tmp_path / "split.png"
+    p = subprocess.run(APP + ["view", str(scene_path), "--frames", "1", "--keys", "7s", "--screenshot", str(shot)],
+                       env=_no_display_env(), capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert "7:unnormalized" in p.stdout and "split" in p.stdout
+    img = np.asarray(Image.open(shot), float) / 255
+    ru, _, inner = _reference(ctx, scene, "unnormalized")
+    rp, _, _ = _reference(ctx, scene, "phong")
+    half = W // 2
+    left, right = inner.copy(), inner.copy()
+    left[:, half - 1:] = False
+    right[:, :half] = False
+    assert np.abs(img - ru)[left].max() <= TOL8
+    assert np.abs(img - rp)[right].max() <= TOL8
