@@ -225,18 +225,24 @@ def test_diff_view_is_a_heat_map_of_the_difference(driven, ctx, scene):
     assert (np.abs(img[inner] - zero).max(axis=-1) > 0.1).mean() > 0.3
 
 
-def test_split_view_shows_phong_on_the_right(driven, ctx, scene):
-    out, record = driven
-    img = _shot(out, "split_unnormalized")
-    assert record["split_unnormalized"]["split"] and not record["split_unnormalized"]["diff"]
-    ru, _, inner = _reference(ctx, scene, "unnormalized")
+def _assert_split(img, ctx, scene, method):
+    """Left half the method, right half phong (each as float64 says); returns the divider column + 1."""
+    rm, _, inner = _reference(ctx, scene, method)
     rp, _, _ = _reference(ctx, scene, "phong")
     half = W // 2
     left, right = inner.copy(), inner.copy()
     left[:, half - 1:] = False
     right[:, :half] = False
-    assert np.abs(img - ru)[left].max() <= TOL8
+    assert np.abs(img - rm)[left].max() <= TOL8
     assert np.abs(img - rp)[right].max() <= TOL8
+    return half
+
+
+def test_split_view_shows_phong_on_the_right(driven, ctx, scene):
+    out, record = driven
+    img = _shot(out, "split_unnormalized")
+    assert record["split_unnormalized"]["split"] and not record["split_unnormalized"]["diff"]
+    half = _assert_split(img, ctx, scene, "unnormalized")
     assert np.all(img[:, half - 1] == 1.0)
 
 
@@ -350,11 +356,4 @@ def test_cli_keys_set_the_mode_of_a_scripted_capture(ctx, scene, scene_path, tmp
     assert p.returncode == 0, p.stderr
     assert "7:unnormalized" in p.stdout and "split" in p.stdout
     img = np.asarray(Image.open(shot), float) / 255
-    ru, _, inner = _reference(ctx, scene, "unnormalized")
-    rp, _, _ = _reference(ctx, scene, "phong")
-    half = W // 2
-    left, right = inner.copy(), inner.copy()
-    left[:, half - 1:] = False
-    right[:, :half] = False
-    assert np.abs(img - ru)[left].max() <= TOL8
-    assert np.abs(img - rp)[right].max() <= TOL8
+    _assert_split(img, ctx, scene, "unnormalized")
