@@ -113,8 +113,29 @@ def parse_list(text: str | None, where: str = "--methods") -> tuple:
     return names
 
 
+def _recurrences() -> dict:
+    """The paper's inner loops per method (pyrender_app/scanline.py), with a label."""
+    from . import scanline as S
+
+    def reflection(N1, N2, L, n):
+        return S.reflection_diffuse(N1, N2, (0.0, 0.0, 1.0), L, n)
+
+    return {
+        "duff": (("Eq. 3-8 (diffuse)", S.duff_diffuse), ("+ Eq. 34 (highlight)", S.duff_with_highlight)),
+        "hybrid": (("Eq. 18-26 (highlight)", S.hybrid_highlight),),
+        "reflection": (("Eq. 28-32 (diffuse)", reflection),),
+    }
+
+
+def _measured(run) -> str:
+    """Operations per pixel, counted while the recurrence runs along an 8-pixel span."""
+    _, ops = run((0.0, 0.6, 0.8), (0.6, 0.0, 0.8), (0.0, 0.0, 1.0), 8)
+    return ", ".join(f"{ops[k]:g} {k}" for k in ("adds", "subs", "muls", "divs", "sqrts") if ops[k])
+
+
 def describe() -> str:
     """What `pyrender-app methods` prints: each method in SPEC order, then the vector equations."""
+    recurrences = _recurrences()
     lines = ["per-fragment counts: one directional light, infinite viewer, phong highlight, "
              "as our GLSL is written (rule: pyrender_app/methods.py)"]
     for i, m in enumerate(METHODS, 1):
@@ -124,6 +145,8 @@ def describe() -> str:
         lines.append(f"     per fragment (our GLSL): {o['adds']} adds, {o['muls']} muls, "
                      f"{o['divs']} divs, {o['sqrts']} sqrts")
         lines.append(f"     paper's count: {m.paper_ops or 'not given'}")
+        for label, run in recurrences.get(m.name, ()):
+            lines.append(f"     paper's recurrence {label}, run in float64 (scanline.py): {_measured(run)} per pixel")
         lines.append(f"     default --vectors: {m.default_vectors}")
     lines.append("light and view vectors (--vectors exact|reflect|reflect-literal): " + "; ".join(VECTOR_EQUATIONS))
     lines.append(HIGHLIGHT_EQUATIONS)
