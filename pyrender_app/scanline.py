@@ -87,6 +87,28 @@ def _run(n, step):
     return np.array(values), ops.per_pixel(n + 1)
 
 
+def _quadratic_ratio(num, den, n):
+    """p/q with p = ax^2 + bx + c and q = Dx^2 + Ex + F, both by second differences.
+
+    Inner loop (Eq. 23-26): p += dp; dp += d2p; q += dq; dq += d2q; p/q:
+    4 additions and 1 division per pixel.
+    """
+    (a, b, c), (D, E, F) = num, den
+    state = {"p": c, "dp": a + b, "q": F, "dq": D + E}   # p0 = c, dp0 = a + b, d2p = 2a
+    d2p, d2q = 2 * a, 2 * D
+
+    def step(ops):
+        p, q = Counted(state["p"], ops), Counted(state["q"], ops)
+        value = (p / q).v
+        state["p"] = (p + state["dp"]).v                    # Eq. 23
+        state["dp"] = (Counted(state["dp"], ops) + d2p).v   # Eq. 24
+        state["q"] = (q + state["dq"]).v                    # Eq. 25
+        state["dq"] = (Counted(state["dq"], ops) + d2q).v   # Eq. 26
+        return value
+
+    return _run(n, step)
+
+
 def duff_diffuse(N1, N2, L, n):
     """Eq. 3-8: I_d = p/sqrt(q), p = Ax + B, q = Cx^2 + Dx + E.
 
@@ -152,19 +174,7 @@ def hybrid_highlight(N1, N2, L, n):
     A = L[2] * D - A1 * A2                    # Eq. 22
     B = L[2] * E - A1 * B2 - A2 * B1
     C = L[2] * F - B1 * B2
-    state = {"p": C, "dp": A + B, "q": F, "dq": D + E}
-    d2p, d2q = 2 * A, 2 * D
-
-    def step(ops):
-        p, q = Counted(state["p"], ops), Counted(state["q"], ops)
-        value = (p / q).v                     # I_s = p/q
-        state["p"] = (p + state["dp"]).v      # Eq. 23
-        state["dp"] = (Counted(state["dp"], ops) + d2p).v   # Eq. 24
-        state["q"] = (q + state["dq"]).v      # Eq. 25
-        state["dq"] = (Counted(state["dq"], ops) + d2q).v   # Eq. 26
-        return value
-
-    return _run(n, step)
+    return _quadratic_ratio((A, B, C), (D, E, F), n)
 
 
 def reflection_diffuse(N1, N2, n_face, L, n):
@@ -180,20 +190,7 @@ def reflection_diffuse(N1, N2, n_face, L, n):
     A, B, C = 2 * A1 * A2, 2 * (A1 * B2 + A2 * B1), 2 * B1 * B2   # Eq. 30
     D, E, F = k @ k, 2 * (k @ m), m @ m       # Eq. 31: H.H
     G = n_face @ L                            # Eq. 32
-    a, b, c = A - G * D, B - G * E, C - G * F
-    state = {"p": c, "dp": a + b, "q": F, "dq": D + E}
-    d2p, d2q = 2 * a, 2 * D
-
-    def step(ops):
-        p, q = Counted(state["p"], ops), Counted(state["q"], ops)
-        value = (p / q).v
-        state["p"] = (p + state["dp"]).v
-        state["dp"] = (Counted(state["dp"], ops) + d2p).v
-        state["q"] = (q + state["dq"]).v
-        state["dq"] = (Counted(state["dq"], ops) + d2q).v
-        return value
-
-    return _run(n, step)
+    return _quadratic_ratio((A - G * D, B - G * E, C - G * F), (D, E, F), n)
 
 
 # The paper's stated per-pixel counts, for the tests and `pyrender-app methods`.
