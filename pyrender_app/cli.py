@@ -111,9 +111,11 @@ def build_parser() -> argparse.ArgumentParser:
 def _render(args) -> int:
     from pathlib import Path
 
+    import numpy as np
+
     from .atomic import check_writable
     from .features import Options
-    from .images import save_png
+    from .images import save_png, save_raw_strips, to_rgba8
     from .scene import load_scene
 
     options = Options(args.method, args.vectors, args.highlight).validate()
@@ -132,10 +134,6 @@ def _render(args) -> int:
 
     from .platforms import create_context
     from .renderer import Renderer
-
-    import numpy as np
-
-    from .images import save_raw_strips, to_rgba8
 
     renderer = Renderer(create_context(), scene)
     _, vao = renderer.prepare(options)

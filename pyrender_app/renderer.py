@@ -145,7 +145,8 @@ class Renderer:
             return self.programs.get(features(self.scene, options, uber))
         except moderngl.Error as e:
             # the one way a valid scene can fail to link: more interpolated
-            # F - P vectors than this GL has varyings for
+            # F - P vectors than this GL has varyings for (up to 4 positional
+            # lights always fit GL 3.3's minimum of 15 varying vectors)
             positional = sum(1 for l in self.scene.lights if l.type != "directional")
             message = str(e).lower()
             if positional <= 4 or ("varying" not in message and "output" not in message):
