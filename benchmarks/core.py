@@ -1,4 +1,4 @@
-"""Core renderer numbers (issue 2): cold start, peak memory, ms/frame against pyrender.
+"""Core renderer numbers: cold start, peak memory, ms/frame against pyrender.
 
     .venv/bin/python benchmarks/core.py                                  # table on stdout
     .venv/bin/python benchmarks/core.py --pyrender-python /tmp/pyrender-venv/bin/python \
@@ -33,7 +33,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 DOCS = REPO / "docs" / "benchmarks.md"
-SECTION = "## Core renderer (issue 2)"
+SECTION = "## Core renderer"
 PLACEHOLDER = "<!-- core numbers: benchmarks/core.py -->"
 APP = Path(sys.executable).with_name("pyrender-app")
 W, H = 1920, 1080
@@ -48,7 +48,7 @@ def mark(name):
     marks[name] = time.perf_counter()
 import numpy
 from pyrender_app import cli
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.images import save_png
 from pyrender_app.platforms import create_context
 from pyrender_app.renderer import Renderer
@@ -58,8 +58,8 @@ scene = load_scene(sys.argv[1])
 mark("scene + mesh")
 ctx = create_context()
 mark("GL context")
-r = Renderer(ctx, scene)
-prog, vao = r.prepare(Options())
+r = Renderer(ctx)
+prog, vao = r.prepare(scene, Options())
 mark("buffers + program")
 r.draw(vao)
 img = r.read()
@@ -75,22 +75,23 @@ print(json.dumps(out))
 
 OURS_WORKER = r"""
 import json, sys, time
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.platforms import create_context, renderer_string
 from pyrender_app.renderer import Renderer
 from pyrender_app.scene import load_scene
 ctx = create_context()
-r = Renderer(ctx, load_scene(sys.argv[1]))
+scene = load_scene(sys.argv[1])
+r = Renderer(ctx)
 opts = Options("phong")
-img = r.render(opts)                       # warm-up: compile, first allocation
+img = r.render(scene, opts)                       # warm-up: compile, first allocation
 print(json.dumps({"renderer": renderer_string(ctx), "covered": int(img[..., 3].sum()),
-                  "triangles": len(r.scene.mesh.faces)}), flush=True)
+                  "triangles": len(scene.mesh.faces)}), flush=True)
 for line in sys.stdin:
     n = int(line)
     times = []
     for _ in range(n):
         t = time.perf_counter()
-        img = r.render(opts)               # uniforms + draw + float32 RGBA readback (waits for the GPU)
+        img = r.render(scene, opts)        # uniforms + draw + float32 RGBA readback (waits for the GPU)
         times.append(1000 * (time.perf_counter() - t))
     print(json.dumps(times), flush=True)
 """

@@ -23,7 +23,7 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from pyrender_app import metrics, reference  # noqa: E402
-from pyrender_app.features import Options  # noqa: E402
+from pyrender_app.options import Options  # noqa: E402
 from pyrender_app.images import save_png  # noqa: E402
 from pyrender_app.methods import METHODS  # noqa: E402
 from pyrender_app.platforms import create_context, renderer_string  # noqa: E402
@@ -72,14 +72,14 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     scene = load_scene(a.scene).with_size(a.width, a.height)
     ctx = create_context()
-    r = Renderer(ctx, scene)
-    gbuf = r.gbuffer()
-    phong = reference.reference_image(r, Options("phong"), gbuf)
+    r = Renderer(ctx)
+    gbuf = r.gbuffer(scene)
+    phong = reference.reference_image(r, scene, Options("phong"), gbuf)
     covered = gbuf[0] >= 0
 
     rows = []
     for m in METHODS:
-        img = r.render(Options(m.name))
+        img = r.render(scene, Options(m.name))
         save_png(out / f"method-{m.name}.png", img)
         save_png(out / f"method-{m.name}-diff.png", heat_rgba(metrics.abs_diff(phong, img), covered))
         rows.append((m.name, m.default_vectors, metrics.max_abs_error(phong, img), metrics.rmse(phong, img),

@@ -12,11 +12,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from pyrender_app.features import Options, features
+from pyrender_app.options import Options
 from pyrender_app.platforms import create_context, renderer_string
-from pyrender_app.renderer import Renderer, scene_uniforms, set_uniforms
+from pyrender_app.program import describe, scene_uniforms
+from pyrender_app.renderer import Renderer, set_uniforms
 from pyrender_app.scene import load_scene
-from pyrender_app.shaders import sources
 
 LOOPS = {"#define DIR_COUNT u_dir_count": "#define DIR_COUNT 1",
          "#define POINT_COUNT u_point_count": "#define POINT_COUNT 0",
@@ -36,10 +36,11 @@ def main(frames=20, rounds=12, warmup=2):
     ctx = create_context()
     s = load_scene("assets/demo.toml").with_size(640, 480)
     s = replace(s, lights=(s.lights[0],), material=replace(s.material, ks=0.0)).with_camera(viewer="infinite")
-    r = Renderer(ctx, s)
-    vs_u, fs_u = sources(features(s, Options("phong"), uber=True))
+    r = Renderer(ctx)
+    r.use(s)
+    vs_u, fs_u = describe(s, Options("phong", uber=True)).sources()
     variants = {
-        "specialized": (sources(features(s, Options("phong"))), False),
+        "specialized": (describe(s, Options("phong")).sources(), False),
         "uber": ((vs_u, fs_u), True),
         "uber, constant loop bounds": ((patched(vs_u, LOOPS), patched(fs_u, LOOPS)), True),
         "uber, constant toggles": ((vs_u, patched(fs_u, TOGGLES)), True),

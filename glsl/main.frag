@@ -12,19 +12,7 @@
 #include "common/varyings.glsl"
 
 #if FRAGMENT_LIGHTING
-#if METHOD_PHONG
-#include "methods/phong.glsl"
-#elif METHOD_DUFF
-#include "methods/duff.glsl"
-#elif METHOD_HYBRID
-#include "methods/hybrid.glsl"
-#elif METHOD_REFLECTION
-#include "methods/reflection.glsl"
-#elif METHOD_NEWTON
-#include "methods/newton.glsl"
-#elif METHOD_UNNORMALIZED
-#include "methods/unnormalized.glsl"
-#endif
+#include METHOD_SURFACE         // the method's chunk, named by its registry record
 #include "lighting/light_sample.glsl"
 #include "lighting/fragment_lights.glsl"
 #include "lighting/accumulate.glsl"

@@ -3,7 +3,7 @@
 #define VARYING out
 #define STAGE_LIGHTS VERTEX_LIGHTING
 #define STAGE_POSITIONAL_VARYINGS FRAGMENT_LIGHTING
-#define STAGE_NEEDS_DIFFUSE VERTEX_DIFFUSE
+#define STAGE_NEEDS_DIFFUSE VERTEX_LIGHTING
 #define STAGE_NEEDS_SPECULAR VERTEX_SPECULAR
 #define STAGE_NEEDS_VIEW VERTEX_SPECULAR
 #include "common/defines.glsl"
@@ -12,14 +12,14 @@
 #include "common/varyings.glsl"
 #include "common/transform.glsl"
 
-#if NEEDS_N || VERTEX_LIGHTING || METHOD_REFLECTION
+#if NEEDS_N || VERTEX_LIGHTING || NEEDS_H
 in vec3 a_normal;            // N_i, unit length (SPEC 2)
 #endif
-#if METHOD_REFLECTION && FRAGMENT_LIGHTING
+#if NEEDS_H && FRAGMENT_LIGHTING
 in vec3 a_face_normal;       // n of the corner's triangle (meshes are de-indexed)
 #include "equations/reflection_shading.glsl"
 #endif
-#if PER_TRIANGLE_SCALE
+#if VECTORS_REFLECT
 in vec3 a_centroid;          // c of the corner's triangle, camera-relative
 // k = 1/|X - c|: one scale per triangle, so k(X - P) still interpolates
 // linearly and its length stays near 1 over the triangle.
@@ -45,7 +45,7 @@ void main() {
 #if NEEDS_N
     v_N = a_normal;                       // interpolated, never normalized here
 #endif
-#if METHOD_REFLECTION && FRAGMENT_LIGHTING
+#if NEEDS_H && FRAGMENT_LIGHTING
     v_H = eq28_halfway(a_face_normal, a_normal);
     v_n = a_face_normal;
 #endif

@@ -28,8 +28,6 @@ diffuse-only scene with one directional light against the uber program
 
 from __future__ import annotations
 
-import datetime
-import json
 import math
 import statistics
 import sys
@@ -38,11 +36,8 @@ from contextlib import nullcontext
 from dataclasses import replace
 
 import moderngl
-import numpy as np
 
 from . import methods as M
-from .atomic import write_bytes, write_text
-from .features import Options
 
 WARMUP_ROUNDS = 2
 TARGET_SAMPLE_S = 0.1    # default K: enough frames for ~100 ms per sample
@@ -159,78 +154,3 @@ def table(result: dict) -> str:
         lines.append(f"specialization (phong, diffuse-only directional): specialized {s['specialized_ms']:.3f} ms, "
                      f"uber {s['uber_ms']:.3f} ms -> specialized {s['speedup']:.3f}x faster")
     return "\n".join(lines)
-
-
-def run_bench(args) -> int:
-    from .compare import accuracy, setup
-
-    s = setup(args)
-    from .platforms import create_context, gl_version_string, renderer_string
-    from .renderer import Renderer
-
-    ctx = create_context()
-    renderer = Renderer(ctx, s.scene)
-    w, h = renderer.size
-    timed = s.names if "phong" in s.names else ("phong",) + s.names
-    variants = {n: (renderer, renderer.prepare(Options(n, s.vectors, s.highlight))[1]) for n in timed}
-
-    spec_variants = {}
-    if not args.no_specialization:
-        plain = Renderer(ctx, diffuse_directional(s.scene), renderer.programs)
-        spec_variants = {"specialized": (plain, plain.prepare(Options("phong"))[1]),
-                         "uber": (plain, plain.prepare(Options("phong"), uber=True)[1])}
-
-    layers = getattr(args, "layers", None) or layers_for(renderer, variants["phong"][1])
-    frames = args.frames or frames_for(renderer, variants["phong"][1], layers)
-    total = len(s.names) + args.repeats * (2 if spec_variants else 1)
-    with _progress(total, "bench") as bar:
-        task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
-        advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        acc, _ = accuracy(renderer, s.names, s.vectors, s.highlight, advance)
-        samples = time_variants(variants, args.repeats, frames, advance, layers)
-        spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
-                        if spec_variants else None)
-
-    tri, _ = renderer.gbuffer()
-    covered = int((tri >= 0).sum())
-    phong_median = statistics.median(samples["phong"])
-    methods = {}
-    for n in s.names:
-        entry = summary(samples[n])
-        # the median of same-round ratios: each pair ran back to back, so load that
-        # drifts over the run (a busy machine) cancels; phong's own ratio is exactly 1
-        entry["relative_to_phong"] = paired_ratio(samples[n], samples["phong"])
-        entry["max_abs_error"] = acc[n][1]["max_abs_error"]
-        entry["flip_mean"] = acc[n][1]["flip_mean"]
-        methods[n] = entry
-
-    result = {
-        "renderer": renderer_string(ctx), "gl_version": gl_version_string(ctx),
-        "width": w, "height": h, "repeats": args.repeats, "methods": methods,
-        "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,
-        "frames_per_sample": frames, "warmup_rounds": WARMUP_ROUNDS,
-        "baseline_phong_ms": phong_median,
-        "samples_ms": {n: samples[n] for n in timed},   # per round, in round order
-        "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,
-                     "covered_fraction": covered / (w * h), "layers": layers,
-                     "fragments_per_frame": covered * layers},
-        "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-    }
-    if spec_samples:
-        sp, ub = summary(spec_samples["specialized"]), summary(spec_samples["uber"])
-        plain = spec_variants["specialized"][0]
-        same = float(np.abs(plain.render(Options("phong")) - plain.render(Options("phong"), uber=True)).max())
-        result["specialization"] = {
-            "scene": "the bench scene's mesh and camera, one directional light, ks = 0, infinite viewer",
-            "method": "phong", "specialized_ms": sp["median_ms"], "uber_ms": ub["median_ms"],
-            "specialized_min_max_ms": [sp["min_ms"], sp["max_ms"]], "uber_min_max_ms": [ub["min_ms"], ub["max_ms"]],
-            "speedup": paired_ratio(spec_samples["uber"], spec_samples["specialized"]),
-            "max_abs_image_difference": same,
-        }
-
-    from .plots import error_vs_time
-    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
-    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
-    print(table(result))
-    print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
-    return 0

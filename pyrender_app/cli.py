@@ -1,4 +1,5 @@
-"""`pyrender-app` (and `python -m pyrender_app`): the command line of SPEC 5.
+"""`pyrender-app` (and `python -m pyrender_app`): parses the command line and
+dispatches to pyrender_app/commands/ (docs/scene-format.md: outputs).
 
 Exit status: 0 ok, 1 a check failed (stress found NaN/Inf), 2 bad input,
 3 no usable OpenGL. Bad input is one line on stderr, never a traceback, and
@@ -12,7 +13,7 @@ import sys
 
 from . import methods as M
 from .errors import InputError, NoOpenGLError
-from .scene import MAX_SIZE
+from .constants import MAX_SIZE
 
 PROG = "pyrender-app"
 
@@ -42,7 +43,7 @@ def _positive(text: str) -> int:
     return v
 
 
-def _shading_options(p, method_default="phong"):
+def _shading_options(p, method_default=M.REFERENCE):
     p.add_argument("--method", default=method_default, choices=M.NAMES, metavar="M",
                    help=f"one of {', '.join(M.NAMES)} (default {method_default})")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
@@ -108,91 +109,19 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _render(args) -> int:
-    from pathlib import Path
-
-    import numpy as np
-
-    from .atomic import check_writable
-    from .features import Options
-    from .images import save_png, save_raw_strips, to_rgba8
-    from .scene import load_scene
-
-    options = Options(args.method, args.vectors, args.highlight).validate()
-    output = args.output
-    if output is None and args.raw is None:
-        output = f"{Path(args.scene).stem}-{args.method}.png"
-    if output is not None:
-        if not str(output).lower().endswith(".png"):
-            raise InputError(output, "--output must name a .png file")
-        check_writable(output, "--output")
-    if args.raw is not None:
-        if not str(args.raw).lower().endswith(".npy"):
-            raise InputError(args.raw, "--raw must name a .npy file")
-        check_writable(args.raw, "--raw")
-    scene = load_scene(args.scene).with_size(args.width, args.height)
-
-    from .platforms import create_context
-    from .renderer import Renderer
-
-    renderer = Renderer(create_context(), scene)
-    _, vao = renderer.prepare(options)
-    renderer.draw(vao)
-    # Stream the readback: raw strips go straight to the file and PNG strips into
-    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
-    w, h = renderer.size
-    rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
-
-    def strips():
-        for top, strip in renderer.read_strips():
-            if rgba8 is not None:
-                to_rgba8(strip, out=rgba8[top:top + len(strip)])
-            yield top, strip
-
-    if args.raw is not None:
-        save_raw_strips(args.raw, (h, w, 4), strips())
-    else:
-        for _ in strips():
-            pass
-    renderer.release()
-    if output is not None:
-        save_png(output, rgba8)
-    return 0
+def _command(name: str):
+    """The command's run(args), imported only when it runs (view needs a display, bench matplotlib)."""
+    from importlib import import_module
+    return import_module(f".commands.{name}", __package__).run
 
 
-def _compare(args) -> int:
-    from .compare import run_compare
-    return run_compare(args)
-
-
-def _bench(args) -> int:
-    from .bench import run_bench
-    return run_bench(args)
-
-
-def _stress(args) -> int:
-    from .stress import run_stress
-    return run_stress(args)
-
-
-def _view(args) -> int:
-    from .viewer import run_viewer
-    return run_viewer(args)
-
-
-def _methods(args) -> int:
-    print(M.describe())
-    return 0
-
-
-COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _stress,
-            "view": _view, "methods": _methods}
+COMMANDS = ("render", "compare", "bench", "stress", "view", "methods")
 
 
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        return COMMANDS[args.command](args)
+        return _command(args.command)(args)
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status

@@ -9,15 +9,12 @@ method's error is what its own approximations (normals, vectors) cost.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from . import methods as M
-from .atomic import check_out_dir, write_text
-from .features import Options
+from .atomic import check_out_dir
+from .options import Options
 
 
 @dataclass
@@ -42,61 +39,20 @@ def setup(args) -> Setup:
 
 
 def reference_options(highlight: str) -> Options:
-    return Options("phong", "exact", highlight)
+    return Options(M.REFERENCE, "exact", highlight)
 
 
-def accuracy(renderer, names, vectors, highlight, progress=None):
+def accuracy(renderer, scene, names, vectors, highlight, progress=None):
     """{name: (GPU image, report entry, |diff| map, FLIP map)} and the float64 reference image."""
     from . import metrics
     from .reference import reference_image
 
-    ref = reference_image(renderer, reference_options(highlight))
+    ref = reference_image(renderer, scene, reference_options(highlight))
     out = {}
     for name in names:
-        img = renderer.render(Options(name, vectors, highlight))
+        img = renderer.render(scene, Options(name, vectors, highlight))
         entry, diff, emap = metrics.evaluate(ref, img)
         out[name] = (img, entry, diff, emap)
         if progress:
             progress()
     return out, ref
-
-
-def run_compare(args) -> int:
-    s = setup(args)
-    from . import report as R
-    from .images import png_bytes, save_png
-    from .metrics import nice_scale
-    from .platforms import create_context
-    from .renderer import Renderer
-    from .atomic import write_bytes
-
-    renderer = Renderer(create_context(), s.scene)
-    results, ref = accuracy(renderer, s.names, s.vectors, s.highlight)
-    w, h = renderer.size
-
-    report = {"scene": str(args.scene), "width": w, "height": h, "reference": "phong",
-              "methods": {n: results[n][1] for n in s.names}}
-    files = {"reference": "reference.png", "grid": "grid.png"}
-    save_png(s.out / "reference.png", ref.astype(np.float32))
-    rows = [[("reference: float64 phong", R.rgb8(ref))]]
-    for name in s.names:
-        img, entry, diff, emap = results[name]
-        top = nice_scale(entry["max_abs_error"])
-        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top}
-        files[name] = f
-        dpic, fpic = R.diff_picture(diff, top), R.flip_picture(emap)
-        save_png(s.out / f["image"], img)
-        write_bytes(s.out / f["diff"], png_bytes(dpic))
-        write_bytes(s.out / f["flip"], png_bytes(fpic))
-        rows.append([(name, R.rgb8(img)), (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", dpic),
-                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", fpic)])
-    write_bytes(s.out / "grid.png", png_bytes(R.grid(rows)))
-    write_text(s.out / "index.html", R.index_html(report, files, s.vectors, s.highlight))
-    write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")
-
-    print(f"{'method':<13}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, vs float64 phong)")
-    for name in s.names:
-        m = report["methods"][name]
-        print(f"{name:<13}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}")
-    print(f"wrote {s.out / 'index.html'}")
-    return 0

@@ -1,4 +1,4 @@
-"""Readback arrays -> files (SPEC 5): PNG clamped, no gamma; raw float32."""
+"""Readback arrays -> files (docs/scene-format.md: outputs): PNG clamped, no gamma; raw float32."""
 
 from __future__ import annotations
 
@@ -36,16 +36,9 @@ def save_png(path, img: np.ndarray) -> None:
     write_bytes(path, png_bytes(data))
 
 
-def save_raw(path, img: np.ndarray) -> None:
-    """float32 (H, W, 4): linear RGB before clamping, coverage; row 0 = top."""
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as f:
-            np.save(f, np.ascontiguousarray(img, dtype=np.float32))
-
-
 def save_raw_strips(path, shape, strips) -> None:
     """Write (top, float32 strip) pieces, top first, as one .npy of `shape`, atomically:
-    the same file save_raw writes, without holding the whole array."""
+    np.save's file for float32 (H, W, 4), row 0 = top, without holding the whole array."""
     header = {"descr": np.lib.format.dtype_to_descr(np.dtype("<f4")), "fortran_order": False,
               "shape": tuple(shape)}
     with atomic_path(path) as tmp:

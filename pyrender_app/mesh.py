@@ -7,8 +7,6 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 
 from __future__ import annotations
 
-import io
-import math
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -1,10 +1,15 @@
-"""Independent float64 evaluation of each method's formula (SPEC 3 and 4).
+"""Independent float64 evaluation of each method's formula (docs/scene-format.md: shading).
 
 The GPU supplies only visibility: a G-buffer of triangle id and
 perspective-correct barycentrics b. Everything else is computed here in
 float64 from the mesh data: P = sum b_i P_i, N = sum b_i N_i, H = n + N, the
-light and view vectors, and the method's own formula. The same guards as the
-GLSL (glsl/common/guards.glsl) are applied, so hard cases compare too.
+light and view vectors, and the method's own surface (its registry record,
+pyrender_app/surfaces.py). The same guards as the GLSL
+(glsl/common/guards.glsl) are applied, so hard cases compare too.
+
+Every guarded quantity is also shown to a `probe` (NO_PROBE by default): the
+stress audit (pyrender_app/stress.py) is one, so it reads these formulas
+rather than a copy of them.
 """
 
 from __future__ import annotations
@@ -12,172 +17,45 @@ from __future__ import annotations
 import numpy as np
 
 from . import camera as cam_math
-from .features import Options
-
-# The guard constants of glsl/common/guards.glsl (which says which hard case
-# needs each); tests/test_hardcases.py holds the two files equal.
-TINY2 = 1e-30
-TINY_DIST2 = 1e-12
-TINY = 1e-30
-ATTEN_FLOOR = 1e-6
+from .constants import ATTEN_FLOOR, TINY2, TINY_DIST2
+from .options import Options
+from .surfaces import UnitNormal, dot, eq27_wrap, eq35_light_vector, eq37_spot_base, pow01, safe_normalize
 
 
-def dot(a, b):
-    return np.einsum("...i,...i->...", a, b)
+class NoProbe:
+    """The probe interface: told each guarded quantity; this one ignores them."""
+
+    def squared(self, name, x, floor, scale2, where=None):
+        """A squared length x guarded by max(x, floor); scale2: its operands' size squared."""
+
+    def floor(self, name, x, floor):
+        """A denominator x guarded by max(x, floor)."""
+
+    def pow_base(self, base, exponent, where=None):
+        """A base of pow01 (clamped to [TINY, 1])."""
+
+    def gate(self, NL):
+        """N'.L, whose sign gates the highlight."""
 
 
-def safe_rsqrt(x):
-    return 1.0 / np.sqrt(np.maximum(x, TINY2))
+NO_PROBE = NoProbe()
 
 
-def safe_inv(x):
-    return 1.0 / np.maximum(x, TINY2)
+def _norm(v):
+    return np.sqrt(dot(v, v))
 
 
-def safe_normalize(v):
-    return v * safe_rsqrt(dot(v, v))[..., None]
-
-
-def pow01(base, e):
-    return np.clip(base, TINY, 1.0) ** e
-
-
-# --- the paper's equations, one function each (as in glsl/equations) -----
-
-def eq02_normalize(N):
-    return safe_normalize(N)
-
-
-def eq09_reflect_dot(Nu, L, V):
-    R = 2.0 * Nu * dot(L, Nu)[..., None] - L
-    return dot(R, V)
-
-
-def eq05_duff_diffuse(p, s):
-    return p * s
-
-
-def eq34_rv_shared_rsqrt(p, NV, s, LV):
-    return (2.0 * NV * s) * (p * s) - LV
-
-
-def eq10_rv_unnormalized(NL, NV, NN, LV):
-    return 2.0 * NL * NV * safe_inv(NN) - LV
-
-
-def eq27_wrap(H, u):
-    """Eq. 27 (and 36, 38): u wrapped about H, 2H(H.u)/(H.H) - u."""
-    return 2.0 * H * (dot(H, u) * safe_inv(dot(H, H)))[..., None] - u
-
-
-def eq29_wrapped_dot(H, n, X):
-    return 2.0 * dot(H, X) * dot(H, n) * safe_inv(dot(H, H)) - dot(n, X)
-
-
-def eq35_light_vector(FP):
-    return safe_normalize(FP)
-
-
-def eq37_spot_base(H, S):
-    HS = dot(H, S)
-    return 2.0 * HS * HS * safe_inv(dot(H, H)) - 1.0
-
-
-def newton_normalize(N):
-    return N * (0.5 * (3.0 - dot(N, N)))[..., None]
-
-
-# --- surfaces: N'.L and the highlight base per method ------------------
-
-class UnitNormal:
-    """phong, newton, unnormalized, and every vertex-stage evaluation."""
-    exponent_scale = 1.0
-
-    def __init__(self, Nu, blinn):
-        self.Nu, self.blinn = Nu, blinn
-
-    def diffuse(self, L):
-        return dot(self.Nu, L)
-
-    def highlight(self, L, V, NL):
-        if self.blinn:
-            return dot(self.Nu, safe_normalize(L + V))
-        return eq09_reflect_dot(self.Nu, L, V)
-
-
-class Duff:
-    exponent_scale = 1.0
-
-    def __init__(self, N, blinn):
-        self.N, self.s, self.blinn = N, safe_rsqrt(dot(N, N)), blinn
-
-    def diffuse(self, L):
-        return eq05_duff_diffuse(dot(self.N, L), self.s)
-
-    def highlight(self, L, V, NL):
-        if self.blinn:
-            return dot(self.N, safe_normalize(L + V)) * self.s
-        return eq34_rv_shared_rsqrt(dot(self.N, L), dot(self.N, V), self.s, dot(L, V))
-
-
-class Hybrid:
-    def __init__(self, N, blinn):
-        self.N, self.NN, self.blinn = N, dot(N, N), blinn
-        self.exponent_scale = 0.5 if blinn else 1.0
-
-    def diffuse(self, L):
-        return dot(self.N, L)
-
-    def highlight(self, L, V, NL):
-        if self.blinn:
-            NH = dot(self.N, safe_normalize(L + V))
-            return np.maximum(NH, 0.0) * NH * safe_inv(self.NN)
-        return eq10_rv_unnormalized(NL, dot(self.N, V), self.NN, dot(L, V))
-
-
-class Reflection:
-    exponent_scale = 1.0
-
-    def __init__(self, H, n, blinn):
-        self.H, self.n, self.blinn = H, n, blinn
-
-    def diffuse(self, L):
-        return eq29_wrapped_dot(self.H, self.n, L)
-
-    def highlight(self, L, V, NL):
-        if self.blinn:
-            return eq29_wrapped_dot(self.H, self.n, safe_normalize(L + V))
-        Nw = eq27_wrap(self.H, self.n)
-        return eq34_rv_shared_rsqrt(NL, dot(Nw, V), 1.0, dot(L, V))
-
-
-def fragment_surface(method, N, H, n, blinn):
-    if method == "phong":
-        return UnitNormal(eq02_normalize(N), blinn)
-    if method == "newton":
-        return UnitNormal(newton_normalize(N), blinn)
-    if method == "unnormalized":
-        return UnitNormal(N, blinn)
-    if method == "duff":
-        return Duff(N, blinn)
-    if method == "hybrid":
-        return Hybrid(N, blinn)
-    if method == "reflection":
-        return Reflection(H, n, blinn)
-    raise ValueError(method)
-
-
-# --- lights ------------------------------------------------------------
-
-def _atten(light, FP, L, k):
+def _atten(light, FP, L, k, probe):
     if light.attenuation is None:
         return 1.0
     c0, c1, c2 = light.attenuation
     d = dot(FP, L) / k
-    return 1.0 / np.maximum(c0 + d * (c1 + d * c2), ATTEN_FLOOR)
+    denom = c0 + d * (c1 + d * c2)
+    probe.floor("attenuation", denom, ATTEN_FLOOR)
+    return 1.0 / np.maximum(denom, ATTEN_FLOOR)
 
 
-def light_samples(scene, P, vectors="exact", centroid=None):
+def light_samples(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
     """[(L, radiance)] per light at camera-relative points P (..., 3).
 
     vectors: exact (Eq. 35), reflect (Eq. 36/37 with k = 1/|F - c| per
@@ -193,10 +71,17 @@ def light_samples(scene, P, vectors="exact", centroid=None):
             continue
         F = np.subtract(light.position, eye)
         k = np.ones(P.shape[:-1])
+        if vectors != "exact":
+            cc = np.broadcast_to(centroid, P.shape) if centroid.ndim == P.ndim else centroid
+            Fc = F - cc
+            if vectors == "reflect" or light.type == "point":
+                probe.squared("|F-c|^2 (k)", dot(Fc, Fc), TINY_DIST2, (_norm(F) + _norm(cc)) ** 2)
         if vectors == "reflect":
             Fc = F - centroid
             k = 1.0 / np.sqrt(np.maximum(dot(Fc, Fc), TINY_DIST2))
         FP = k[..., None] * (F - P)
+        if vectors == "exact":
+            probe.squared("|F-P|^2 (Eq. 35)", dot(F - P, F - P), TINY2, (_norm(F) + _norm(P)) ** 2)
         spot = 1.0
         if light.type == "point":
             if vectors == "exact":
@@ -204,7 +89,8 @@ def light_samples(scene, P, vectors="exact", centroid=None):
             else:
                 Fc = F - centroid
                 axis = Fc / np.sqrt(np.maximum(dot(Fc, Fc), TINY_DIST2))[..., None]
-                L = eq27_wrap(axis + FP, axis)  # Eq. 36 about normalize(F - c)
+                H = axis + FP
+                L = eq27_wrap(H, axis)  # Eq. 36 about normalize(F - c)
         else:
             S = light.toward_light
             if vectors == "exact":
@@ -214,47 +100,71 @@ def light_samples(scene, P, vectors="exact", centroid=None):
                 H = S + FP
                 L = eq27_wrap(H, np.broadcast_to(S, H.shape))  # Eq. 36
                 base = eq37_spot_base(H, S)
+            probe.pow_base(base, light.exponent)
             spot = pow01(base, light.exponent)
-        r = rad * (np.asarray(spot)[..., None] * np.asarray(_atten(light, FP, L, k))[..., None])
+        if vectors != "exact":
+            probe.squared("H.H (Eq. 36/37)", dot(H, H), TINY2, (1.0 + k * _norm(F - P)) ** 2)
+        r = rad * (np.asarray(spot)[..., None] * np.asarray(_atten(light, FP, L, k, probe))[..., None])
         out.append((L, np.broadcast_to(r, P.shape)))
     return out
 
 
-def view_vectors(scene, P, vectors="exact", centroid=None):
+def view_vectors(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
     v = cam_math.view_direction(scene.camera)
     if scene.camera.viewer == "infinite":
         return np.broadcast_to(v, P.shape)
     EP = -P
     if vectors == "exact":
+        probe.squared("|E-P|^2", dot(EP, EP), TINY2, dot(P, P))
         return safe_normalize(EP)
+    k = np.ones(P.shape[:-1])
     if vectors == "reflect":
+        cc = np.broadcast_to(centroid, P.shape) if centroid.ndim == P.ndim else centroid
+        probe.squared("|E-c|^2 (k)", dot(cc, cc), TINY_DIST2, dot(cc, cc))
         k = 1.0 / np.sqrt(np.maximum(dot(centroid, centroid), TINY_DIST2))
-        EP = EP * k[..., None]
-    return eq27_wrap(v + EP, np.broadcast_to(v, EP.shape))  # Eq. 38
+        scaled = EP * k[..., None]
+    else:
+        scaled = EP
+    H = v + scaled
+    probe.squared("H.H (Eq. 38)", dot(H, H), TINY2, (1.0 + k * _norm(EP)) ** 2)
+    return eq27_wrap(H, np.broadcast_to(v, EP.shape))  # Eq. 38
 
 
-def _lit(scene, surface, samples, V, diffuse=True, specular=True):
+def _lit(scene, surface, samples, V, diffuse=True, specular=True, probe=NO_PROBE):
     m = scene.material
     C, Cs = np.asarray(m.color), np.asarray(m.specular_color)
     total = 0.0
     for L, rad in samples:
         NL = surface.diffuse(L)
+        probe.gate(NL)
         c = 0.0
         if diffuse:
             c = c + m.kd * C * np.maximum(NL, 0.0)[..., None]
         if specular and m.ks > 0:
-            gate = (NL > 0.0).astype(np.float64)
-            spec = gate * pow01(surface.highlight(L, V, NL), m.shininess * surface.exponent_scale)
+            gate = NL > 0.0
+            if surface.blinn:
+                probe.squared("|L+V|^2 (Blinn)", dot(L + V, L + V), TINY2, 4.0, where=gate)
+            base = surface.highlight(L, V, NL)
+            exponent = m.shininess * surface.exponent_scale
+            probe.pow_base(base, exponent, where=gate)
+            spec = gate.astype(np.float64) * pow01(base, exponent)
             c = c + m.ks * Cs * spec[..., None]
         total = total + rad * c
     return total
 
 
-def shade(scene, options: Options, tri, bary) -> np.ndarray:
+def _stage(scene, surface, P, centroid, vectors, terms, probe):
+    """One stage's lighting: `terms` of the surface at P, with the stage's vectors."""
+    specular = "specular" in terms and scene.material.ks > 0
+    V = view_vectors(scene, P, vectors, centroid, probe if specular else NO_PROBE)
+    return _lit(scene, surface, light_samples(scene, P, vectors, centroid, probe), V,
+                diffuse="diffuse" in terms, specular="specular" in terms, probe=probe)
+
+
+def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere)."""
-    method = options.method
+    rec = options.record
     blinn = options.highlight == "blinn"
-    vectors = options.resolved_vectors()
     mesh = scene.mesh
     eye = np.asarray(scene.camera.position, np.float64)
     covered = tri >= 0
@@ -263,38 +173,33 @@ def shade(scene, options: Options, tri, bary) -> np.ndarray:
     corners = mesh.faces[t]                                   # (K, 3)
     Pc = mesh.positions[corners] - eye                        # (K, 3, 3) camera-relative
     Nc = mesh.normals[corners]
-    P = np.einsum("ki,kij->kj", b, Pc)
-    N = np.einsum("ki,kij->kj", b, Nc)
     m = scene.material
-    ambient = m.ka * np.asarray(m.color)
+    color = m.ka * np.asarray(m.color)                        # ambient
+    centroid = Pc.mean(axis=1)
 
-    out = np.zeros(tri.shape + (3,))
-    if method in ("gouraud", "hybrid"):
-        # SPEC 3 at each corner with exact vectors, then interpolated with b.
-        Vv = view_vectors(scene, Pc, "exact")
-        vc = ambient + _lit(scene, UnitNormal(Nc, blinn), light_samples(scene, Pc, "exact"), Vv,
-                            diffuse=True, specular=(method == "gouraud"))
+    if rec.vertex_terms:
+        # Eq. 1 at each corner with exact vectors, then interpolated with b.
+        vc = color + _stage(scene, UnitNormal(Nc, blinn), Pc, np.broadcast_to(centroid[:, None], Pc.shape),
+                            "exact", rec.vertex_terms, probe)
         color = np.einsum("ki,kij->kj", b, np.broadcast_to(vc, Pc.shape))
-        if method == "hybrid" and m.ks > 0:
-            centroid = Pc.mean(axis=1)
-            surf = fragment_surface("hybrid", N, None, None, blinn)
-            color = color + _lit(scene, surf, light_samples(scene, P, vectors, centroid),
-                                 view_vectors(scene, P, vectors, centroid), diffuse=False)
-    else:
-        centroid = Pc.mean(axis=1)
+    if rec.fragment_terms:
+        P = np.einsum("ki,kij->kj", b, Pc)
+        N = np.einsum("ki,kij->kj", b, Nc)
         n = mesh.face_normals()[t]
         H = n + N                                              # Eq. 28
-        surf = fragment_surface(method, N, H, n, blinn)
-        color = ambient + _lit(scene, surf, light_samples(scene, P, vectors, centroid),
-                               view_vectors(scene, P, vectors, centroid))
+        surface = rec.surface(N, H, n, blinn, probe)
+        if "diffuse" in rec.fragment_terms or m.ks > 0 or probe is not NO_PROBE:
+            color = color + _stage(scene, surface, P, centroid, options.resolved_vectors(),
+                                   rec.fragment_terms, probe)
+    out = np.zeros(tri.shape + (3,))
     out[covered] = color
     return out
 
 
-def reference_image(renderer, options: Options = Options(), gbuf=None):
+def reference_image(renderer, scene, options: Options = Options(), gbuf=None):
     """float64 (H, W, 4): the method's formula in float64, coverage in alpha."""
-    tri, bary = gbuf if gbuf is not None else renderer.gbuffer()
-    rgb = shade(renderer.scene, options, tri, bary)
+    tri, bary = gbuf if gbuf is not None else renderer.gbuffer(scene)
+    rgb = shade(scene, options, tri, bary)
     return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
 
 

@@ -1,4 +1,9 @@
-"""Scene + options -> program -> GL draw -> float32 readback (SPEC 5 raw layout).
+"""Program description -> GL draw -> float32 readback (docs/scene-format.md: raw layout).
+
+`Renderer` holds GL state only (programs, the mesh's vertex buffers, the
+render target) and is given the scene at each call, as pyrender's
+renderer.render(scene, flags): buffers are uploaded again only when the mesh
+or the eye changes, the target only when the size does.
 
 Meshes are de-indexed: three corners per triangle, each carrying its
 triangle's face normal n and centroid c, and a barycentric corner id for the
@@ -10,9 +15,10 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from . import camera as cam_math
+from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS
 from .errors import InputError
-from .features import UBER_LIGHTS, Options, features
+from .options import Options
+from .program import describe, gbuffer_program
 from .shaders import ProgramCache
 
 ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid", "a_bary")
@@ -30,55 +36,6 @@ def corner_arrays(scene) -> dict:
         "a_centroid": np.repeat(mesh.centroids() - eye, 3, axis=0).astype("f4"),
         "a_bary": np.tile(np.eye(3), (len(f), 1)).astype("f4"),
     }
-
-
-def light_uniforms(scene, uber: bool = False) -> dict:
-    """Uniform name -> float32 array, padded to the compiled array length."""
-    eye = np.asarray(scene.camera.position, np.float64)
-    by_type = {t: [l for l in scene.lights if l.type == t] for t in ("directional", "point", "spot")}
-    u = {}
-
-    def put(name, rows, n, width):
-        a = np.zeros((n, width), np.float64)
-        if rows:
-            a[: len(rows)] = np.asarray(rows, np.float64).reshape(len(rows), width)
-        u[name] = a.astype("f4")
-
-    for t, prefix in (("directional", "u_dir"), ("point", "u_point"), ("spot", "u_spot")):
-        lights = by_type[t]
-        n = UBER_LIGHTS[t] if uber else len(lights)
-        if n == 0:
-            continue
-        put(f"{prefix}_radiance", [l.radiance for l in lights], n, 3)
-        if t == "directional":
-            put("u_dir_L", [l.toward_light for l in lights], n, 3)
-        else:
-            put(f"{prefix}_pos", [np.subtract(l.position, eye) for l in lights], n, 3)
-            put(f"{prefix}_atten", [l.attenuation or (1.0, 0.0, 0.0) for l in lights], n, 3)
-        if t == "spot":
-            put("u_spot_S", [l.toward_light for l in lights], n, 3)
-            put("u_spot_exponent", [[l.exponent] for l in lights], n, 1)
-    if uber:
-        u["u_dir_count"] = len(by_type["directional"])
-        u["u_point_count"] = len(by_type["point"])
-        u["u_spot_count"] = len(by_type["spot"])
-        u["u_specular_on"] = scene.material.ks > 0
-        u["u_atten_on"] = any(l.attenuation is not None for l in scene.lights)
-        u["u_local_viewer_on"] = scene.camera.viewer == "local"
-    return u
-
-
-def scene_uniforms(scene, uber: bool = False) -> dict:
-    m, c = scene.material, scene.camera
-    u = {
-        "u_view_proj": cam_math.view_projection(c).T.astype("f4"),  # column-major
-        "u_view_dir": cam_math.view_direction(c).astype("f4"),
-        "u_color": np.asarray(m.color, "f4"),
-        "u_specular_color": np.asarray(m.specular_color, "f4"),
-        "u_ka": m.ka, "u_kd": m.kd, "u_ks": m.ks, "u_shininess": m.shininess,
-    }
-    u.update(light_uniforms(scene, uber))
-    return u
 
 
 def set_uniforms(prog, values: dict) -> None:
@@ -109,67 +66,107 @@ def _flip_rows(a: np.ndarray, chunk: int = 64) -> None:
         bottom[...] = saved[::-1]
 
 
-class Renderer:
-    """Draws one scene at its camera size; programs cached per feature set."""
+def _check_size(ctx, w, h):
+    limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384), ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384))
+    if w > limit or h > limit:
+        raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
 
-    def __init__(self, ctx, scene, programs: ProgramCache | None = None):
+
+class Renderer:
+    """GL state for drawing scenes: programs cached per description key, the
+    current mesh's buffers and a float32 target at the current camera size."""
+
+    def __init__(self, ctx, programs: ProgramCache | None = None):
         self.ctx = ctx
-        self.scene = scene
         # `is None`: an empty cache is falsy (len 0) and must still be shared
         self.programs = programs if programs is not None else ProgramCache(ctx)
-        w, h = scene.camera.width, scene.camera.height
-        limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384), ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384))
-        if w > limit or h > limit:
-            raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
-        self.size = (w, h)
-        self.buffers = {k: ctx.buffer(v.tobytes()) for k, v in corner_arrays(scene).items()}
-        self.vertex_count = len(scene.mesh.faces) * 3
-        self.color = ctx.renderbuffer((w, h), components=4, dtype="f4")
-        self.depth = ctx.depth_renderbuffer((w, h))
-        self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        self.size = None
+        self.vertex_count = 0
+        self._buffers = {}
+        self._geometry = None       # (mesh, eye) the buffers hold
         self._vaos = {}
-        self._uniforms = {}
+        self.fbo = self._color = self._depth = None
 
     def release(self):
+        self._release_geometry()
+        self._release_target()
+
+    def _release_geometry(self):
         for v in self._vaos.values():
             v.release()
-        for b in self.buffers.values():
+        for b in self._buffers.values():
             b.release()
-        self.fbo.release()
-        self.color.release()
-        self.depth.release()
+        self._vaos, self._buffers, self._geometry = {}, {}, None
 
-    # -- programs ---------------------------------------------------------
-    def program(self, options: Options, uber: bool = False):
+    def _release_target(self):
+        for o in (self.fbo, self._color, self._depth):
+            if o is not None:
+                o.release()
+        self.fbo = self._color = self._depth = None
+
+    # -- scene state --------------------------------------------------------
+    def use(self, scene) -> None:
+        """Make the buffers and target match this scene (uploads only what changed)."""
+        w, h = scene.camera.width, scene.camera.height
+        if self.size != (w, h):
+            _check_size(self.ctx, w, h)
+            self._release_target()
+            self._color = self.ctx.renderbuffer((w, h), components=4, dtype="f4")
+            self._depth = self.ctx.depth_renderbuffer((w, h))
+            self.fbo = self.ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
+            self.size = (w, h)
+        geometry = (scene.mesh, scene.camera.position)
+        if self._geometry is not None and self._geometry[0] is scene.mesh and self._geometry[1] == geometry[1]:
+            return
+        arrays = corner_arrays(scene)
+        if self._geometry is not None and self._geometry[0] is scene.mesh:
+            # same mesh, new eye: positions are stored camera-relative (P - E)
+            for name, data in arrays.items():
+                self._buffers[name].write(data.tobytes())
+        else:
+            self._release_geometry()
+            self._buffers = {k: self.ctx.buffer(v.tobytes()) for k, v in arrays.items()}
+            self.vertex_count = len(scene.mesh.faces) * 3
+        self._geometry = geometry
+
+    # -- programs -----------------------------------------------------------
+    def _compile(self, scene, description):
         try:
-            return self.programs.get(features(self.scene, options, uber))
+            return self.programs.get(description.defines, description.vertex, description.fragment,
+                                     description.chunks)
         except moderngl.Error as e:
             # the one way a valid scene can fail to link: more interpolated
-            # F - P vectors than this GL has varyings for (up to 4 positional
-            # lights always fit GL 3.3's minimum of 15 varying vectors)
-            positional = sum(1 for l in self.scene.lights if l.type != "directional")
+            # F - P vectors than this GL has varyings for
+            positional = sum(1 for l in scene.lights if l.type != "directional")
             message = str(e).lower()
-            if positional <= 4 or ("varying" not in message and "output" not in message):
+            if positional <= ALWAYS_LINKING_POSITIONAL_LIGHTS or ("varying" not in message and "output" not in message):
                 raise
-            raise InputError(self.scene.path, f"[[lights]]: {positional} point/spot lights need more "
+            raise InputError(scene.path, f"[[lights]]: {positional} point/spot lights need more "
                              f"interpolated varyings than this GL has (GL_MAX_VARYING_VECTORS = "
                              f"{self.ctx.info.get('GL_MAX_VARYING_VECTORS')}); use fewer") from None
+
+    def program(self, scene, options: Options = Options()):
+        return self._compile(scene, describe(scene, options))
 
     def _vao(self, prog):
         vao = self._vaos.get(prog.glo)
         if vao is None:
-            content = [(self.buffers[a], "3f", a) for a in ATTRIBUTES if a in prog]
+            content = [(self._buffers[a], "3f", a) for a in ATTRIBUTES if a in prog]
             vao = self.ctx.vertex_array(prog, content)
             self._vaos[prog.glo] = vao
         return vao
 
-    def prepare(self, options: Options, uber: bool = False):
-        """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
-        prog = self.program(options, uber)
-        set_uniforms(prog, scene_uniforms(self.scene, uber))
+    def _prepare(self, scene, description):
+        self.use(scene)
+        prog = self._compile(scene, description)
+        set_uniforms(prog, description.uniforms)
         return prog, self._vao(prog)
 
-    # -- drawing ----------------------------------------------------------
+    def prepare(self, scene, options: Options = Options()):
+        """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
+        return self._prepare(scene, describe(scene, options))
+
+    # -- drawing ------------------------------------------------------------
     def _begin(self, fbo):
         ctx = self.ctx
         fbo.use()
@@ -181,13 +178,15 @@ class Renderer:
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
 
     def draw(self, vao):
+        """Clear the target and draw a prepared VAO into it."""
         self._begin(self.fbo)
         vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
 
     def read_strips(self, rows: int = 64):
-        """Yield (top, strip): the image `rows` rows at a time, top first (SPEC 5),
-        each strip float32 (n, W, 4). The CLI streams them to its files, so a
-        1080p render never holds the whole float image (33 MB) beside the GL's."""
+        """Yield (top, strip): the image `rows` rows at a time, top first
+        (docs/scene-format.md), each strip float32 (n, W, 4). The CLI streams them
+        to its files, so a 1080p render never holds the whole float image (33 MB)
+        beside the GL's."""
         w, h = self.size
         for top in range(0, h, rows):
             n = min(rows, h - top)
@@ -202,20 +201,23 @@ class Renderer:
         # instead of bytes + a flipped copy (1080p: 33 MB each, and ~2 ms faster)
         data = np.empty((h, w, 4), np.float32)
         self.fbo.read_into(data, components=4, dtype="f4")
-        _flip_rows(data)  # GL's row 0 is the bottom; SPEC 5's is the top
+        _flip_rows(data)  # GL's row 0 is the bottom; the raw layout's is the top
         return data
 
-    def render(self, options: Options = Options(), uber: bool = False) -> np.ndarray:
-        """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""
-        _, vao = self.prepare(options, uber)
+    def draw_scene(self, scene, options: Options = Options()) -> None:
+        """Draw (scene, options) into the target (self.fbo), not read back."""
+        _, vao = self.prepare(scene, options)
         self.draw(vao)
+
+    def render(self, scene, options: Options = Options()) -> np.ndarray:
+        """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""
+        self.draw_scene(scene, options)
         return self.read()
 
-    def gbuffer(self):
+    def gbuffer(self, scene):
         """(triangle id (H, W) int64, -1 where uncovered; barycentrics (H, W, 3) float64)."""
-        prog = self.programs.get({}, "gbuffer.vert", "gbuffer.frag")
-        set_uniforms(prog, {"u_view_proj": scene_uniforms(self.scene)["u_view_proj"]})
-        self.draw(self._vao(prog))
+        _, vao = self._prepare(scene, gbuffer_program(scene))
+        self.draw(vao)
         g = self.read().astype(np.float64)
         tri = np.rint(g[..., 3]).astype(np.int64) - 1
         return tri, g[..., :3]

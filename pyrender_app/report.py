@@ -1,4 +1,4 @@
-"""Pictures and the HTML page of `compare`: heat maps with their colour scale, a grid.
+"""Pictures of `compare`: heat maps with their colour scale, a grid.
 
 Heat maps keep the render's pixels one to one; the colour scale is a strip
 drawn below them, so a reader knows what full brightness means.
@@ -6,12 +6,9 @@ drawn below them, so a reader knows what full brightness means.
 
 from __future__ import annotations
 
-import html
-
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from . import methods as M
 from .images import to_rgba8
 
 BAR_H = 14
@@ -85,50 +82,3 @@ def grid(rows: list) -> np.ndarray:
             out.paste(t, (gap + j * (GRID_TILE_W + gap), y))
         y += h + gap
     return np.asarray(out)
-
-
-def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -> str:
-    """The page: metrics table, then each method's picture, difference and FLIP map."""
-    e = html.escape
-    rows = []
-    for name, m in report["methods"].items():
-        exact = "exact" if M.get(name).exact else "approximation"
-        rows.append(
-            f"<tr><td>{e(name)}</td><td>{exact}</td><td>{m['max_abs_error']:.3g}</td>"
-            f"<td>{m['rmse']:.3g}</td><td>{m['flip_mean']:.4f}</td><td>{m['nan_pixels']}</td>"
-            f"<td>{m['covered_pixels']}</td></tr>")
-    figures = []
-    for name in report["methods"]:
-        f = files[name]
-        figures.append(
-            f"<h3>{e(name)}</h3><div class=row>"
-            f"<figure><img src='{e(f['image'])}'><figcaption>render</figcaption></figure>"
-            f"<figure><img src='{e(f['diff'])}'><figcaption>|render - reference| (max over RGB), "
-            f"scale 0..{f['diff_top']:g}</figcaption></figure>"
-            f"<figure><img src='{e(f['flip'])}'><figcaption>FLIP error (0..1)</figcaption></figure></div>")
-    return f"""<!doctype html>
-<html><head><meta charset="utf-8"><title>compare: {e(report['scene'])}</title>
-<style>
-body {{ font-family: sans-serif; margin: 1.5em; }}
-table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #999; padding: 3px 8px; text-align: right; }}
-td:first-child, td:nth-child(2) {{ text-align: left; }}
-.row {{ display: flex; gap: 10px; flex-wrap: wrap; }} figure {{ margin: 0; }}
-img {{ max-width: 420px; image-rendering: pixelated; border: 1px solid #ccc; }}
-</style></head><body>
-<h1>{e(report['scene'])}: every method against float64 Phong</h1>
-<p>{report['width']}x{report['height']}; --vectors {e(vectors or 'method default')},
---highlight {e(highlight)}. Errors are over covered pixels of RGB clamped to [0, 1], against the
-float64 evaluation of exact Phong (<code>pyrender_app/reference.py</code>). FLIP is LDR-FLIP
-(flip-evaluator), mean over covered pixels. Difference maps are magnified: full brightness is the
-value printed at the right end of each colour strip.</p>
-<table><tr><th>method</th><th></th><th>max abs error</th><th>RMSE</th><th>FLIP mean</th>
-<th>NaN pixels</th><th>covered pixels</th></tr>
-{chr(10).join(rows)}
-</table>
-<h2>Reference</h2><figure><img src='{e(files['reference'])}'><figcaption>float64 Phong</figcaption></figure>
-<h2>Grid</h2><img src='{e(files['grid'])}' style='max-width: 100%'>
-<h2>Methods</h2>
-{chr(10).join(figures)}
-<p>Data: <a href='report.json'>report.json</a></p>
-</body></html>
-"""

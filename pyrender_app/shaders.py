@@ -12,6 +12,8 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
+from .constants import GLSL_DEFINES
+
 GLSL_VERSION = "#version 330 core"
 
 
@@ -58,13 +60,16 @@ def _eval(expr: str, macros: dict, depth: int = 0) -> int:
     return int(bool(eval("".join(out) or "0", {"__builtins__": {}}, {})))  # noqa: S307 - tokens checked above
 
 
-def preprocess(name: str, defines: dict) -> str:
+def preprocess(name: str, defines: dict, chunks: dict | None = None) -> str:
     """Resolve #include (once per file), #if/#ifdef/#ifndef/#elif/#else/#endif.
 
-    #define lines in active code are kept for the GLSL compiler and also
-    recorded, so later #if lines can test them.
+    `#include NAME` (unquoted) includes the file chunks[NAME]: how a program
+    description picks its method's chunk. The constants of GLSL_DEFINES and
+    `defines` head the source as #defines. #define lines in active code are
+    kept for the GLSL compiler and also recorded, so later #if lines can test them.
     """
-    macros = {k: str(v) for k, v in defines.items()}
+    chunks = chunks or {}
+    macros = {k: str(v) for k, v in {**GLSL_DEFINES, **defines}.items()}
     seen: set[str] = set()
     out: list[str] = []
 
@@ -104,7 +109,12 @@ def preprocess(name: str, defines: dict) -> str:
                 if not active:
                     continue
                 if d == "include":
-                    emit(arg.strip().strip('"'))
+                    target = arg.split("//")[0].strip()
+                    if not target.startswith('"'):
+                        if target not in chunks:
+                            raise ValueError(f"{fname}:{lineno}: #include {target}: no chunk given")
+                        target = chunks[target]
+                    emit(target.strip('"'))
                     continue
                 if d == "define":
                     parts = arg.split(None, 1)
@@ -117,28 +127,31 @@ def preprocess(name: str, defines: dict) -> str:
             raise ValueError(f"{fname}: unterminated #if")
 
     emit(name)
-    header = [GLSL_VERSION] + [f"#define {k} {v}" for k, v in sorted(defines.items())]
+    header = ([GLSL_VERSION] + [f"#define {k} {v}" for k, v in GLSL_DEFINES.items()]
+              + [f"#define {k} {v}" for k, v in sorted(defines.items())])
     # drop blank-line runs left by removed blocks
     body = re.sub(r"\n{3,}", "\n\n", "\n".join(out))
     return "\n".join(header) + "\n" + body + "\n"
 
 
-def sources(defines: dict, vertex: str = "main.vert", fragment: str = "main.frag") -> tuple:
-    return preprocess(vertex, defines), preprocess(fragment, defines)
+def sources(defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
+            chunks: dict | None = None) -> tuple:
+    return preprocess(vertex, defines, chunks), preprocess(fragment, defines, chunks)
 
 
 class ProgramCache:
-    """moderngl programs keyed by their defines (one cache per context)."""
+    """moderngl programs keyed by their sources' inputs (one cache per context)."""
 
     def __init__(self, ctx):
         self.ctx = ctx
         self._programs = {}
 
-    def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag"):
-        key = (vertex, fragment, tuple(sorted(defines.items())))
+    def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
+            chunks: dict | None = None):
+        key = (vertex, fragment, tuple(sorted(defines.items())), tuple(sorted((chunks or {}).items())))
         prog = self._programs.get(key)
         if prog is None:
-            vs, fs = sources(defines, vertex, fragment)
+            vs, fs = sources(defines, vertex, fragment, chunks)
             prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
             self._programs[key] = prog
         return prog

@@ -17,22 +17,20 @@ only when a window is opened: its import already needs a display.
 
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 
 import moderngl
-
 import numpy as np
 
 from . import viewer_logic as logic
+from .constants import ERROR_BLOCK
 from .errors import InputError, NoOpenGLError
-from .features import Options
-from .renderer import Renderer, corner_arrays
+from .options import Options
+from .renderer import Renderer
 from .shaders import ProgramCache
 
 BACKGROUND = (0.18, 0.18, 0.20)   # uncovered pixels: not black, so inferno's 0 stands out
-ERROR_BLOCK = 16                  # glsl/viewer/max_error.frag BLOCK
 HEAT_MAP = "inferno"
 NO_DISPLAY_HINT = ("run it on a desktop, or under a virtual X server: "
                    "xvfb-run -a pyrender-app view SCENE (Debian/Ubuntu: apt-get install xvfb)")
@@ -50,11 +48,13 @@ class ViewPipeline:
 
     def __init__(self, ctx, scene, programs: ProgramCache | None = None):
         self.ctx = ctx
-        self.programs = programs or ProgramCache(ctx)
+        # `is None`: an empty cache is falsy (len 0) and must still be shared
+        self.programs = programs if programs is not None else ProgramCache(ctx)
         self.scene = scene
-        self.renderer = None
-        self._eye = None
+        # programs are shared: a resize or a new eye re-uploads, but compiles nothing
+        self.renderer = Renderer(ctx, self.programs)
         self._targets = []
+        self._target_size = None
         self.screen_prog = self.programs.get({}, "viewer/screen.vert", "viewer/screen.frag")
         self.error_prog = self.programs.get({}, "viewer/screen.vert", "viewer/max_error.frag")
         self.overlay_prog = self.programs.get({}, "viewer/screen.vert", "viewer/overlay.frag")
@@ -77,32 +77,22 @@ class ViewPipeline:
         self.scene = scene
 
     def _sync(self):
-        scene, r = self.scene, self.renderer
-        if r is None or r.size != self.size:
-            if r is not None:
-                r.release()
-                for t in self._targets:
-                    t.release()
-            # programs are shared: a resize re-uploads the mesh but compiles nothing
-            self.renderer = r = Renderer(self.ctx, scene, self.programs)
-            w, h = self.size
-            self.main_tex = self.ctx.texture((w, h), 4, dtype="f4")
-            self.ref_tex = self.ctx.texture((w, h), 4, dtype="f4")
-            self.main_fbo = self.ctx.framebuffer([self.main_tex])
-            self.ref_fbo = self.ctx.framebuffer([self.ref_tex])
-            ew, eh = -(-w // ERROR_BLOCK), -(-h // ERROR_BLOCK)
-            self.err_tex = self.ctx.texture((ew, eh), 1, dtype="f4")
-            self.err_fbo = self.ctx.framebuffer([self.err_tex])
-            self._targets = [self.main_fbo, self.ref_fbo, self.main_tex, self.ref_tex, self.err_fbo, self.err_tex]
-            for t in (self.main_tex, self.ref_tex):
-                t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._eye = scene.camera.position
-        elif scene.camera.position != self._eye:
-            # positions are stored camera-relative (P - E): a new eye means new vertex data
-            for name, data in corner_arrays(scene).items():
-                r.buffers[name].write(data.tobytes())
-            self._eye = scene.camera.position
-        r.scene = scene  # uniforms (camera, lights) are read from it at each prepare
+        """The method's and phong's textures at the scene's size."""
+        if self._target_size == self.size:
+            return
+        for t in self._targets:
+            t.release()
+        w, h = self._target_size = self.size
+        self.main_tex = self.ctx.texture((w, h), 4, dtype="f4")
+        self.ref_tex = self.ctx.texture((w, h), 4, dtype="f4")
+        self.main_fbo = self.ctx.framebuffer([self.main_tex])
+        self.ref_fbo = self.ctx.framebuffer([self.ref_tex])
+        ew, eh = -(-w // ERROR_BLOCK), -(-h // ERROR_BLOCK)
+        self.err_tex = self.ctx.texture((ew, eh), 1, dtype="f4")
+        self.err_fbo = self.ctx.framebuffer([self.err_tex])
+        self._targets = [self.main_fbo, self.ref_fbo, self.main_tex, self.ref_tex, self.err_fbo, self.err_tex]
+        for t in (self.main_tex, self.ref_tex):
+            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
 
     def render_views(self, options: Options, reference: Options) -> float:
         """Draw the method and phong into their textures; returns the method's ms.
@@ -114,13 +104,11 @@ class ViewPipeline:
         ctx, r = self.ctx, self.renderer
         ctx.finish()
         t0 = time.perf_counter()
-        _, vao = r.prepare(options)
-        r.draw(vao)
+        r.draw_scene(self.scene, options)
         ctx.finish()
         self.draw_ms = (time.perf_counter() - t0) * 1e3
         ctx.copy_framebuffer(self.main_fbo, r.fbo)
-        _, vao = r.prepare(reference)
-        r.draw(vao)
+        r.draw_scene(self.scene, reference)
         ctx.copy_framebuffer(self.ref_fbo, r.fbo)
         return self.draw_ms
 
@@ -361,52 +349,3 @@ class Viewer:
 
 def _cam_fields(cam) -> dict:
     return {"position": cam.position, "target": cam.target, "up": cam.up}
-
-
-def run_viewer(args) -> int:
-    from .atomic import check_writable
-    from .scene import load_scene
-
-    options = Options(args.method, args.vectors, args.highlight).validate()
-    if args.screenshot is not None:
-        if args.frames is None:
-            raise InputError("--screenshot", "needs --frames N (the frame to capture)")
-        if not str(args.screenshot).lower().endswith(".png"):
-            raise InputError(args.screenshot, "--screenshot must name a .png file")
-        check_writable(args.screenshot, "--screenshot")
-    for name in args.keys or "":
-        if name not in logic.KEYS or name in ("p", "q", "escape"):
-            raise InputError("--keys", f"{name!r} is not a mode key (use {''.join(sorted(k for k in logic.KEYS if len(k) == 1 and k not in 'pq'))})")
-    scene = load_scene(args.scene).with_size(args.width, args.height)
-    try:
-        wnd = open_window(scene.camera.width, scene.camera.height, vsync=args.frames is None)
-    except NoOpenGLError:
-        if args.frames is None:
-            raise  # an interactive session needs a real window
-        # A scripted capture needs no screen: draw the same frames into the headless
-        # window's framebuffer, which is then "what the window shows".
-        wnd = open_headless_window(scene.camera.width, scene.camera.height)
-        print(f"pyrender-app view: no window could open; drawing {args.frames} frame(s) "
-              "in moderngl-window's headless window instead", file=sys.stderr)
-    try:
-        viewer = Viewer(wnd, scene, options)
-        for name in args.keys or "":
-            viewer.press(name)
-            viewer.state.release(name)
-        if args.frames is None:
-            print("pyrender-app view: press h for the keys", flush=True)
-        drawn = 0
-        while not wnd.is_closing:
-            viewer.frame()
-            drawn += 1
-            if args.frames is not None and drawn >= args.frames:
-                if args.screenshot is not None:
-                    viewer.save_screenshot(args.screenshot)  # the back buffer, before the swap
-                break
-            wnd.swap_buffers()
-        for p in viewer.saved:
-            print(f"saved {p}")
-        print(viewer.status)
-    finally:
-        wnd.close()
-    return 0

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import methods as M
-from .features import Options
+from .options import Options
 
 ORBIT_RAD_PER_PX = 0.01
 ZOOM_PER_STEP = 0.9            # distance factor per scroll step toward the target
@@ -125,8 +125,6 @@ def move_lights(lights, cam, dx: float, dy: float, world_up=None, rad_per_px: fl
     Directional lights turn their direction, point lights their position about
     the target, spot lights both. Dragging right moves the lights right on screen.
     """
-    from dataclasses import replace as rep
-
     world_up = cam.up if world_up is None else world_up
     _, r, _ = camera_frame(cam)
     target = np.asarray(cam.target, np.float64)
@@ -144,7 +142,7 @@ def move_lights(lights, cam, dx: float, dy: float, world_up=None, rad_per_px: fl
             changes["direction"] = tuple(float(x) for x in turn(light.direction))
         if light.position is not None and light.type in ("point", "spot"):
             changes["position"] = tuple(float(x) for x in target + turn(np.subtract(light.position, target)))
-        out.append(rep(light, **changes))
+        out.append(replace(light, **changes))
     return tuple(out)
 
 
@@ -183,7 +181,7 @@ class ViewerState:
     """Everything the keys switch. method_index is 0-based into methods.NAMES."""
 
     method_index: int = 0
-    vectors: str | None = None      # None: the method's default (SPEC 4)
+    vectors: str | None = None      # None: the method's default (its registry record)
     highlight: str = "phong"
     diff: bool = False
     split: bool = False
@@ -208,7 +206,7 @@ class ViewerState:
 
     def reference_options(self) -> Options:
         """Phong with exact vectors and the same highlight: what the error is measured against."""
-        return Options("phong", "exact", self.highlight)
+        return Options(M.REFERENCE, "exact", self.highlight)
 
     def press(self, key: str) -> str | None:
         """Apply a key press; returns the action name, or None for an unbound key."""

@@ -101,13 +101,14 @@ def test_bench_bad_input_exits_2(tmp_path, capsys):
 
 def test_overdraw_layers_shade_the_same_picture(ctx, tmp_path):
     """Layers after the first pass the <= depth test: more fragments, the same image."""
-    from pyrender_app.features import Options
+    from pyrender_app.options import Options
     from pyrender_app.renderer import Renderer
     from pyrender_app.scene import load_scene
 
-    r = Renderer(ctx, load_scene(write_scene(tmp_path, SCENE)))
-    once = r.render(Options("phong"))
-    _, vao = r.prepare(Options("phong"))
+    s = load_scene(write_scene(tmp_path, SCENE))
+    r = Renderer(ctx)
+    once = r.render(s, Options("phong"))
+    _, vao = r.prepare(s, Options("phong"))
     bench._draw_frames(r, vao, 1, layers=3)
     assert (r.read() == once).all()
 

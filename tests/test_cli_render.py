@@ -155,7 +155,7 @@ def test_bad_render_options_exit_2_without_output(tmp_path, capsys, argv):
 
 def test_streamed_files_equal_the_in_process_render(ctx, tmp_path):
     # the CLI writes raw and PNG strip by strip (64 rows): 150 rows end on a partial strip
-    from pyrender_app.features import Options
+    from pyrender_app.options import Options
     from pyrender_app.images import to_rgba8
     from pyrender_app.renderer import Renderer
     from pyrender_app.scene import load_scene
@@ -163,6 +163,6 @@ def test_streamed_files_equal_the_in_process_render(ctx, tmp_path):
     raw, png, _ = render(tmp_path, UPPER.replace("ks = 1.0", "ks = 0.3"), "--width", "70", "--height", "150",
                          "--method", "gouraud")
     scene = load_scene(tmp_path / "scene.toml").with_size(70, 150)
-    direct = Renderer(ctx, scene).render(Options("gouraud"))
+    direct = Renderer(ctx).render(scene, Options("gouraud"))
     np.testing.assert_array_equal(raw, direct)
     np.testing.assert_array_equal(png, to_rgba8(direct))

@@ -65,8 +65,9 @@ def test_report_numbers_tell_exact_from_approximate(ctx, compared):
     from pyrender_app.renderer import Renderer
     from pyrender_app.scene import load_scene
 
-    renderer = Renderer(ctx, load_scene(scene))
-    tri, _ = renderer.gbuffer()
+    s = load_scene(scene)
+    renderer = Renderer(ctx)
+    tri, _ = renderer.gbuffer(s)
     ms = r["methods"]
     for name, m in ms.items():
         assert m["covered_pixels"] == int((tri >= 0).sum()) > 0
@@ -82,9 +83,9 @@ def test_report_numbers_tell_exact_from_approximate(ctx, compared):
         assert ms[name]["max_abs_error"] > 1e-3, name
     assert ms["unnormalized"]["rmse"] > ms["newton"]["rmse"]   # one Newton step helps
     # the report's numbers are of this method against the independent float64 Phong
-    ref = np.clip(reference_image(renderer)[..., :3], 0, 1)
-    from pyrender_app.features import Options
-    img = np.clip(renderer.render(Options("newton"))[..., :3], 0, 1)
+    ref = np.clip(reference_image(renderer, s)[..., :3], 0, 1)
+    from pyrender_app.options import Options
+    img = np.clip(renderer.render(s, Options("newton"))[..., :3], 0, 1)
     cov = tri >= 0
     assert ms["newton"]["max_abs_error"] == pytest.approx(np.abs(ref - img)[cov].max(), rel=1e-6)
 

@@ -17,9 +17,9 @@ import pytest
 
 from pyrender_app import hardcases as HC
 from pyrender_app import methods as M
-from pyrender_app import reference as R
 from pyrender_app import stress
-from pyrender_app.features import Options, features
+from pyrender_app.options import Options
+from pyrender_app.program import describe
 from pyrender_app.renderer import Renderer
 
 GLSL_GUARDS = Path(__file__).resolve().parent.parent / "glsl" / "common" / "guards.glsl"
@@ -141,9 +141,9 @@ def test_rv_above_one_highlight_never_exceeds_its_largest_value(ctx):
     s = HC.BY_NAME["rv_above_one"].scene()
     m = s.material
     top = np.asarray(m.color) * (m.ka + m.kd) + m.ks * np.asarray(m.specular_color)
-    r = Renderer(ctx, s)
+    r = Renderer(ctx)
     for method in M.NAMES:
-        img = r.render(Options(method))
+        img = r.render(s, Options(method))
         cov = img[..., 3] > 0.5
         assert cov.any()
         assert np.all(img[cov][:, :3] <= top + 1e-6), method
@@ -186,7 +186,7 @@ def test_audit_counts_below_the_floor_on_a_crafted_triangle():
 
 def test_unguarded_is_an_opt_in_define_only():
     s = HC.BY_NAME["point_light_on_vertex"].scene()
-    on, off = features(s, Options("gouraud")), features(s, Options("gouraud", guards=False))
+    on, off = describe(s, Options("gouraud")).defines, describe(s, Options("gouraud", guards=False)).defines
     assert "UNGUARDED" not in on and off.pop("UNGUARDED") == 1 and off == on
 
 
@@ -197,13 +197,6 @@ def test_unguarded_demonstration_shows_what_the_guards_prevent(rows):
     # k = 1/|F - c| = inf on the triangle holding the light
     assert demo["point_light_at_centroid/phong/reflect/phong"]["nonfinite_pixels"] > 0
     assert all(r["demonstration"] for r in demo.values())
-
-
-def test_guard_constants_are_the_same_in_glsl_and_the_float64_twin():
-    text = GLSL_GUARDS.read_text()
-    consts = {k: float(v) for k, v in re.findall(r"const float (\w+) = ([0-9.e+-]+);", text)}
-    assert consts == {"TINY2": R.TINY2, "TINY_DIST2": R.TINY_DIST2, "TINY": R.TINY,
-                      "ATTEN_FLOOR": R.ATTEN_FLOOR}
 
 
 def test_every_guard_in_the_glsl_says_which_hard_case_needs_it():

@@ -17,9 +17,10 @@ import pytest
 
 from conftest import APP, PYTHON, REPO, run_env
 from pyrender_app import methods as M
-from pyrender_app.features import Options, features
+from pyrender_app.options import Options
+from pyrender_app.program import describe
 from pyrender_app.scene import parse_scene
-from pyrender_app.shaders import glsl_dir, sources
+from pyrender_app.shaders import glsl_dir
 
 SPEC_ORDER = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
 
@@ -40,11 +41,11 @@ def strip_comments(src: str) -> str:
 
 
 def fragment(method, sc=None, **kw) -> str:
-    return strip_comments(sources(features(sc or scene(), Options(method, **kw)))[1])
+    return strip_comments(describe(sc or scene(), Options(method, **kw)).sources()[1])
 
 
 def vertex(method, sc=None, **kw) -> str:
-    return strip_comments(sources(features(sc or scene(), Options(method, **kw)))[0])
+    return strip_comments(describe(sc or scene(), Options(method, **kw)).sources()[0])
 
 
 # --- the command --------------------------------------------------------------
@@ -105,10 +106,12 @@ def parse_functions(src: str) -> dict:
 
 
 def parse_globals(src: str) -> dict:
-    """Types of uniforms, varyings, consts and struct members ("Surface.N")."""
+    """Types of uniforms, varyings, consts, float #defines and struct members ("Surface.N")."""
     types = {}
     for m in re.finditer(r"^\s*(?:flat\s+)?(?:uniform|in|out|const|VARYING)\s+(\w+)\s+(\w+)", src, re.M):
         types[m.group(2)] = m.group(1)
+    for m in re.finditer(r"^#define (\w+) [0-9.]+e[0-9+-]+$", src, re.M):   # the guard floors
+        types[m.group(1)] = "float"
     for m in re.finditer(r"struct\s+(\w+)\s*\{([^}]*)\}", src):
         for t, name in re.findall(r"(\w+)\s+(\w+)\s*;", m.group(2)):
             types[f"{m.group(1)}.{name}"] = t

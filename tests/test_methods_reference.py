@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 
 from pyrender_app import reference as ref
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.methods import HIGHLIGHTS, NAMES, VECTOR_MODES
 from pyrender_app.renderer import Renderer
 from pyrender_app.scene import parse_scene
@@ -99,20 +99,21 @@ class Bench:
 
     def get(self, key, text):
         if key not in self.items:
-            r = Renderer(self.ctx, parse_scene(text, f"<{key}>"))
-            tri, bary = r.gbuffer()
+            s = parse_scene(text, f"<{key}>")
+            r = Renderer(self.ctx)
+            tri, bary = r.gbuffer(s)
             interior = (tri >= 0) & ~ref.edge_mask(tri)
-            self.items[key] = (r, (tri, bary), interior)
+            self.items[key] = (r, s, (tri, bary), interior)
         return self.items[key]
 
     def reference(self, key, options):
         if (key, options) not in self.refs:
-            r, gbuf, _ = self.items[key]
-            self.refs[key, options] = ref.reference_image(r, options, gbuf)
+            r, s, gbuf, _ = self.items[key]
+            self.refs[key, options] = ref.reference_image(r, s, options, gbuf)
         return self.refs[key, options]
 
     def release(self):
-        for r, _, _ in self.items.values():
+        for r, _, _, _ in self.items.values():
             r.release()
 
 
@@ -134,11 +135,11 @@ def _check(img, want, interior, what):
                          ids=[f"{l}-{v}-{m}-{h}-{x or 'default'}" for l, v, m, h, x in CASES])
 def test_method_matches_its_own_float64_formula(bench, light, viewer, method, highlight, vectors):
     key = (light, viewer)
-    r, gbuf, interior = bench.get(key, scene_text(light, viewer))
+    r, s, gbuf, interior = bench.get(key, scene_text(light, viewer))
     # most of the picture is away from edges: the comparison is not vacuous
     assert interior.sum() > 0.25 * (gbuf[0] >= 0).sum() > 500
     options = Options(method, vectors, highlight)
-    img = r.render(options)
+    img = r.render(s, options)
     _check(img, bench.reference(key, options), interior, f"{method} {options}")
     if method == "duff":
         # duff is exact: it equals float64 phong (with the same light/view vectors) entirely
@@ -156,8 +157,8 @@ SPEC_CASES = [(light, viewer, hl, vec)
 def test_hybrid_specular_equals_float64_phong(bench, light, viewer, highlight, vectors):
     """ka = kd = 0 leaves only hybrid's per-fragment specular: it is float64 Phong's."""
     key = (light, viewer, "specular only")
-    r, gbuf, interior = bench.get(key, scene_text(light, viewer, ka=0.0, kd=0.0))
-    img = r.render(Options("hybrid", vectors, highlight))
+    r, s, gbuf, interior = bench.get(key, scene_text(light, viewer, ka=0.0, kd=0.0))
+    img = r.render(s, Options("hybrid", vectors, highlight))
     phong = bench.reference(key, Options("phong", vectors, highlight))
     assert phong[..., :3][interior].max() > 0.2   # there is a highlight to compare
     _check(img, phong, interior, f"hybrid specular {highlight} {vectors}")
@@ -176,8 +177,8 @@ APPROX_MARGIN = {
 @pytest.mark.parametrize("method", list(APPROX_MARGIN))
 def test_approximations_differ_from_phong_on_a_coarse_mesh(bench, method):
     key = ("directional", "infinite")
-    r, gbuf, interior = bench.get(key, scene_text(*key))
-    img = np.clip(r.render(Options(method)), 0.0, 1.0)
+    r, s, gbuf, interior = bench.get(key, scene_text(*key))
+    img = np.clip(r.render(s, Options(method)), 0.0, 1.0)
     phong = np.clip(bench.reference(key, Options("phong")), 0.0, 1.0)
     err = np.abs(img[..., :3] - phong[..., :3])[interior].max()
     assert err > APPROX_MARGIN[method], f"{method} is within {err:.3g} of phong on 80 triangles"
@@ -188,7 +189,7 @@ def test_reflect_vectors_differ_from_exact(bench, vectors):
     """The wraps of Eq. 36-38 are approximations; the paper's literal unscaled form
     (|F - P| ~ 2.5 here, so S + L is far from halfway) is the worse one."""
     key = ("spot", "local")
-    r, gbuf, interior = bench.get(key, scene_text(*key))
+    r, s, gbuf, interior = bench.get(key, scene_text(*key))
     exact = bench.reference(key, Options("phong", "exact"))
     errs = {v: np.abs(bench.reference(key, Options("phong", v))[..., :3] - exact[..., :3])[interior].max()
             for v in ("reflect", "reflect-literal")}

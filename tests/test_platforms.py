@@ -80,14 +80,15 @@ def test_no_egl_driver_exits_3_in_a_real_process(tmp_path):
 RENDER = """
 import sys
 import numpy as np
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.platforms import create_context, renderer_string
 from pyrender_app.renderer import Renderer
 from pyrender_app.scene import load_scene
 ctx = create_context()
 print("osmesa" if "osmesa" in (getattr(ctx, "extra", None) or {}) else "egl", renderer_string(ctx))
-r = Renderer(ctx, load_scene(sys.argv[1]))
-np.save(sys.argv[2], np.stack([r.render(Options(m)) for m in ("phong", "gouraud")]))
+s = load_scene(sys.argv[1])
+r = Renderer(ctx)
+np.save(sys.argv[2], np.stack([r.render(s, Options(m)) for m in ("phong", "gouraud")]))
 """
 
 

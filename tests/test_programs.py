@@ -17,9 +17,10 @@ import pytest
 
 from conftest import load_toml
 from pyrender_app import methods as M
-from pyrender_app.features import Options, features
+from pyrender_app.options import Options
+from pyrender_app.program import describe
 from pyrender_app.renderer import Renderer
-from pyrender_app.shaders import ProgramCache, sources
+from pyrender_app.shaders import ProgramCache
 
 DIR = '[[lights]]\ntype = "directional"\ndirection = [0.0, -1.0, -1.0]\n'
 DIR2 = '[[lights]]\ntype = "directional"\ndirection = [1.0, 0.5, -1.0]\ncolor = [0.2, 0.4, 1.0]\n'
@@ -49,7 +50,7 @@ def scene(tmp_path):
 
 def glsl(scene, method="phong", uber=False, **kw):
     """(vertex, fragment) source as the driver receives it."""
-    return sources(features(scene, Options(method, **kw), uber=uber))
+    return describe(scene, Options(method, uber=uber, **kw)).sources()
 
 
 def mentions(src: str, name: str) -> bool:
@@ -59,7 +60,7 @@ def mentions(src: str, name: str) -> bool:
 
 
 def program(ctx, scene, method="phong", uber=False, **kw):
-    return Renderer(ctx, scene).program(Options(method, **kw), uber=uber)
+    return Renderer(ctx).program(scene, Options(method, uber=uber, **kw))
 
 
 def assert_absent(ctx, scene, method, names, uber=False):
@@ -164,25 +165,25 @@ def test_programs_are_cached_by_feature_key(ctx, scene):
     # a different mesh, light direction, colour and camera: the same features
     b = scene(DIR2, material="color = [0.0, 1.0, 0.0]\nks = 0.9", camera="position = [0.0, 1.0, 4.0]",
               mesh='primitive = "torus"')
-    ra, rb = Renderer(ctx, a, cache), Renderer(ctx, b, cache)
-    p = ra.program(Options("phong"))
-    assert ra.program(Options("phong")) is p
-    assert rb.program(Options("phong")) is p
+    r = Renderer(ctx, cache)
+    p = r.program(a, Options("phong"))
+    assert r.program(a, Options("phong")) is p
+    assert r.program(b, Options("phong")) is p
     assert len(cache) == 1
     different = [
-        ra.program(Options("gouraud")),
-        ra.program(Options("phong"), uber=True),
-        ra.program(Options("phong", highlight="blinn")),
-        Renderer(ctx, scene(DIR, material="ks = 0.0"), cache).program(Options("phong")),
-        Renderer(ctx, scene(DIR, camera='viewer = "local"'), cache).program(Options("phong")),
-        Renderer(ctx, scene(DIR + DIR2), cache).program(Options("phong")),
-        Renderer(ctx, scene(POINT), cache).program(Options("phong")),
-        Renderer(ctx, scene(POINT_ATT), cache).program(Options("phong")),
+        r.program(a, Options("gouraud")),
+        r.program(a, Options("phong", uber=True)),
+        r.program(a, Options("phong", highlight="blinn")),
+        r.program(scene(DIR, material="ks = 0.0"), Options("phong")),
+        r.program(scene(DIR, camera='viewer = "local"'), Options("phong")),
+        r.program(scene(DIR + DIR2), Options("phong")),
+        r.program(scene(POINT), Options("phong")),
+        r.program(scene(POINT_ATT), Options("phong")),
     ]
     assert len({id(x) for x in [p] + different}) == len(different) + 1
     assert len(cache) == len(different) + 1
     # and asking again builds nothing new
-    assert ra.program(Options("gouraud")) is different[0]
+    assert r.program(a, Options("gouraud")) is different[0]
     assert len(cache) == len(different) + 1
 
 
@@ -216,10 +217,10 @@ width = 96
 height = 72
 {camera}
 """)
-    r = Renderer(ctx, s)
+    r = Renderer(ctx)
     for method in M.NAMES:
-        special = r.render(Options(method))
-        uber = r.render(Options(method), uber=True)
+        special = r.render(s, Options(method))
+        uber = r.render(s, Options(method, uber=True))
         assert special[..., 3].sum() > 1000  # the torus is in view
         np.testing.assert_array_equal(uber[..., 3], special[..., 3])
         # Same formulas in the same order, so the images agree to float32 rounding:

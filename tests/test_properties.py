@@ -22,7 +22,8 @@ from hypothesis.extra.numpy import arrays
 
 from glsl_eval import GlslEval
 from pyrender_app import reference as ref
-from pyrender_app.features import Options
+from pyrender_app import surfaces as eqs
+from pyrender_app.options import Options
 from pyrender_app.renderer import Renderer
 from pyrender_app.scene import parse_scene
 
@@ -61,13 +62,13 @@ def _basis_dots(fn, *args):
 @given(N=scaled(-10, 10), L=units, V=units)
 def test_prop21_float64_R_from_any_length_N_equals_R_from_unit_N(N, L, V):
     """Eq. 10 with N of any length == Eq. 9 with N/|N| (reference.py's functions)."""
-    NL, NV, NN, LV = ref.dot(N, L), ref.dot(N, V), ref.dot(N, N), ref.dot(L, V)
-    rv10 = ref.eq10_rv_unnormalized(NL, NV, NN, LV)
-    rv09 = ref.eq09_reflect_dot(ref.eq02_normalize(N), L, V)
+    NL, NV, NN, LV = eqs.dot(N, L), eqs.dot(N, V), eqs.dot(N, N), eqs.dot(L, V)
+    rv10 = eqs.eq10_rv_unnormalized(NL, NV, NN, LV)
+    rv09 = eqs.eq09_reflect_dot(eqs.eq02_normalize(N), L, V)
     np.testing.assert_allclose(rv10, rv09, rtol=0, atol=F64_TOL)
     # the whole vector, not only one dot product: R_i = R.e_i
-    R10 = np.stack([ref.eq10_rv_unnormalized(NL, N[:, i], NN, L[:, i]) for i in range(3)], axis=-1)
-    R09 = _basis_dots(lambda Nu, L_, e: ref.eq09_reflect_dot(Nu, L_, e), ref.eq02_normalize(N), L)
+    R10 = np.stack([eqs.eq10_rv_unnormalized(NL, N[:, i], NN, L[:, i]) for i in range(3)], axis=-1)
+    R09 = _basis_dots(lambda Nu, L_, e: eqs.eq09_reflect_dot(Nu, L_, e), eqs.eq02_normalize(N), L)
     np.testing.assert_allclose(R10, R09, rtol=0, atol=F64_TOL)
     np.testing.assert_allclose(np.linalg.norm(R10, axis=1), 1.0, rtol=0, atol=F64_TOL)
 
@@ -96,7 +97,7 @@ def test_prop21_glsl_R_from_any_length_N_equals_R_from_unit_N(prop21_glsl, N, L,
     # |N| in [1e-6, 1e6]: N.N stays far inside float32's range and above the TINY2 guard
     np.testing.assert_allclose(out["rv10"], out["rv09"], rtol=0, atol=F32_TOL)
     N32, L32, V32 = (a.astype(np.float32).astype(np.float64) for a in (N, L, V))
-    exact = ref.eq09_reflect_dot(ref.eq02_normalize(N32), L32, V32)
+    exact = eqs.eq09_reflect_dot(eqs.eq02_normalize(N32), L32, V32)
     np.testing.assert_allclose(out["rv10"], exact, rtol=0, atol=F32_TOL)
     np.testing.assert_allclose(np.linalg.norm(out["R10"].astype(np.float64), axis=1), 1.0, rtol=0, atol=F32_TOL)
 
@@ -122,9 +123,9 @@ def test_eq27_wrapped_normal_is_unit_for_any_H_not_near_zero(eq27_glsl, H, n, N,
     np.testing.assert_allclose(np.linalg.norm(Nw, axis=1), 1.0, rtol=0, atol=F32_TOL)
     # and it is the float64 Eq. 27 of the same float32 inputs (so not just any unit vector)
     H32, n32, N32, X32 = (a.astype(np.float32).astype(np.float64) for a in (H, n, N, X))
-    np.testing.assert_allclose(Nw, ref.eq27_wrap(H32, n32), rtol=0, atol=F32_TOL)
+    np.testing.assert_allclose(Nw, eqs.eq27_wrap(H32, n32), rtol=0, atol=F32_TOL)
     # Eq. 29 is N'.X without forming N'
-    np.testing.assert_allclose(out["NX29"], ref.dot(Nw, X32), rtol=0, atol=F32_TOL)
+    np.testing.assert_allclose(out["NX29"], eqs.dot(Nw, X32), rtol=0, atol=F32_TOL)
     # H = n + N exactly halfway (|N| = 1, Eq. 28) gives back N itself, away from n + N = 0
     far = np.linalg.norm(n32 + N32, axis=1) > 0.1
     np.testing.assert_allclose(out["Nw_halfway"].astype(np.float64)[far], N32[far], rtol=0, atol=F32_TOL)
@@ -157,8 +158,8 @@ def test_eq36_37_38_wraps_give_unit_vectors_and_consistent_spot_base(wraps_glsl,
     np.testing.assert_allclose(np.linalg.norm(Lw, axis=1), 1.0, rtol=0, atol=F32_TOL)
     np.testing.assert_allclose(np.linalg.norm(Vw, axis=1), 1.0, rtol=0, atol=F32_TOL)
     np.testing.assert_allclose(out["SL37"][ok], out["SLw"][ok], rtol=0, atol=F32_TOL)
-    np.testing.assert_allclose(out["SL37"][ok], ref.eq37_spot_base(H, S32)[ok], rtol=0, atol=F32_TOL)
-    np.testing.assert_allclose(Lw, ref.eq27_wrap(H, S32)[ok], rtol=0, atol=F32_TOL)
+    np.testing.assert_allclose(out["SL37"][ok], eqs.eq37_spot_base(H, S32)[ok], rtol=0, atol=F32_TOL)
+    np.testing.assert_allclose(Lw, eqs.eq27_wrap(H, S32)[ok], rtol=0, atol=F32_TOL)
     # a unit L is its own wrap: H = S + L is then exactly halfway
     unit = np.abs(np.linalg.norm(L32, axis=1) - 1.0) < 1e-6
     np.testing.assert_allclose(Lw[unit[ok]], L32[ok & unit], rtol=0, atol=F32_TOL)
@@ -206,12 +207,12 @@ def refinement_table(ctx, light, viewer):
     rows = []
     for k in range(5):
         scene = _refine_scene(k, light, viewer)
-        r = Renderer(ctx, scene)
+        r = Renderer(ctx)
         try:
-            gbuf = r.gbuffer()
+            gbuf = r.gbuffer(scene)
             covered = gbuf[0] >= 0
-            got = np.clip(r.render(Options("reflection"))[..., :3], 0.0, 1.0)
-            want = np.clip(ref.reference_image(r, Options("phong"), gbuf)[..., :3], 0.0, 1.0)
+            got = np.clip(r.render(scene, Options("reflection"))[..., :3], 0.0, 1.0)
+            want = np.clip(ref.reference_image(r, scene, Options("phong"), gbuf)[..., :3], 0.0, 1.0)
         finally:
             r.release()
         d = (got - want)[covered]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import load_toml
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.reference import edge_mask, reference_image
 from pyrender_app.renderer import Renderer
 
@@ -66,16 +66,17 @@ viewer = "{viewer}"
 @pytest.mark.parametrize("viewer", ["infinite", "local"])
 @pytest.mark.parametrize("lights", list(LIGHTS))
 def test_phong_and_gouraud_match_float64(ctx, tmp_path, lights, viewer):
-    r = Renderer(ctx, torus_scene(tmp_path, LIGHTS[lights], viewer))
-    gbuf = r.gbuffer()
+    s = torus_scene(tmp_path, LIGHTS[lights], viewer)
+    r = Renderer(ctx)
+    gbuf = r.gbuffer(s)
     tri = gbuf[0]
     covered = tri >= 0
     inner = covered & ~edge_mask(tri)
     assert inner.sum() > 3000  # most of the torus is tested
     refs = {}
     for method in ("phong", "gouraud"):
-        img = r.render(Options(method))
-        ref = reference_image(r, Options(method), gbuf)
+        img = r.render(s, Options(method))
+        ref = reference_image(r, s, Options(method), gbuf)
         refs[method] = ref
         np.testing.assert_array_equal(img[..., 3], covered.astype(np.float32))  # GPU coverage = G-buffer's
         np.testing.assert_array_equal(img[~covered], 0.0)
@@ -88,10 +89,11 @@ def test_phong_and_gouraud_match_float64(ctx, tmp_path, lights, viewer):
 
 def test_spot_cone_and_attenuation_are_visible(ctx, tmp_path):
     # guards against the comparisons above passing on a trivially lit scene
-    plain = Renderer(ctx, torus_scene(tmp_path, POINT, "infinite")).render()
-    att = Renderer(ctx, torus_scene(tmp_path, LIGHTS["point attenuated"], "infinite")).render()
+    plain = Renderer(ctx).render(torus_scene(tmp_path, POINT, "infinite"))
+    att = Renderer(ctx).render(torus_scene(tmp_path, LIGHTS["point attenuated"], "infinite"))
     assert np.all(att[..., :3] <= plain[..., :3] + 1e-6) and (plain - att)[..., :3].max() > 0.1
-    spot = reference_image(Renderer(ctx, torus_scene(tmp_path, SPOT, "infinite")))
+    spot_scene = torus_scene(tmp_path, SPOT, "infinite")
+    spot = reference_image(Renderer(ctx), spot_scene)
     cov = spot[..., 3] > 0
     ambient = 0.05 * np.array([0.85, 0.55, 0.35])
     # the cone lights part of the torus brightly and leaves part nearly dark
@@ -189,13 +191,13 @@ def test_plane_covers_exactly_the_pixel_centres_it_contains(ctx, tmp_path, camer
     decided = margin > 1 / 64
     assert (~decided).sum() <= 0.05 * (2 * (s.camera.width + s.camera.height))
     assert 0.05 < expected.mean() < 0.6
-    r = Renderer(ctx, s)
-    img = r.render()
+    r = Renderer(ctx)
+    img = r.render(s)
     np.testing.assert_array_equal((img[..., 3] > 0)[decided], expected[decided])
     np.testing.assert_array_equal(np.unique(img[..., 3]), [0.0, 1.0])
     # the G-buffer's perspective-correct barycentrics put P where the ray through the
     # pixel centre meets the plane (float32 barycentrics: ~1e-6 of the plane's size)
-    tri, bary = r.gbuffer()
+    tri, bary = r.gbuffer(s)
     np.testing.assert_array_equal(tri >= 0, img[..., 3] > 0)
     hit = hits_on_plane_z0(s.camera)
     cov = tri >= 0
@@ -204,10 +206,10 @@ def test_plane_covers_exactly_the_pixel_centres_it_contains(ctx, tmp_path, camer
 
 
 def test_back_faces_are_culled(ctx, tmp_path):
-    front = Renderer(ctx, plane_scene(tmp_path)).render()
+    front = Renderer(ctx).render(plane_scene(tmp_path))
     assert front[..., 3].sum() > 1000
     # the same plane seen from behind (it faces +Z; the camera is at z = -3)
-    back = Renderer(ctx, plane_scene(tmp_path, "position = [0.0, 0.0, -3.0]")).render()
+    back = Renderer(ctx).render(plane_scene(tmp_path, "position = [0.0, 0.0, -3.0]"))
     np.testing.assert_array_equal(back, 0.0)
     # and flipped by a mirrored winding in a mesh file, seen from the front
     (tmp_path / "cw.obj").write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 3 2\nf 1 4 3\n")
@@ -215,8 +217,8 @@ def test_back_faces_are_culled(ctx, tmp_path):
     common = '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n[camera]\nwidth = 40\nheight = 30\n'
     cw = load_toml(tmp_path, f'[mesh]\npath = "cw.obj"\nnormals = "flat"\n{common}', "cw.toml")
     ccw = load_toml(tmp_path, f'[mesh]\npath = "ccw.obj"\nnormals = "flat"\n{common}', "ccw.toml")
-    assert Renderer(ctx, cw).render()[..., 3].sum() == 0
-    assert Renderer(ctx, ccw).render()[..., 3].sum() > 300
+    assert Renderer(ctx).render(cw)[..., 3].sum() == 0
+    assert Renderer(ctx).render(ccw)[..., 3].sum() > 300
 
 
 NEAR = "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
@@ -252,7 +254,7 @@ direction = [0.0, 0.0, -1.0]
 width = 60
 height = 60
 """)
-    img = Renderer(ctx, s).render()
+    img = Renderer(ctx).render(s)
     near_value = 0.1 + 0.8 * 1.0                 # ka + kd (n.L), n.L = 1
     far_value = 0.1 + 0.8 / math.sqrt(2.0)
     # rays meet z = 0.5 from z = 3 where they would meet z = 0 from z = 2.5
@@ -284,11 +286,12 @@ def _eight_positional_lights():
 @pytest.mark.parametrize("vectors", ["exact", "reflect"])
 def test_eight_point_and_spot_lights_match_float64(ctx, tmp_path, method, vectors):
     # the most varyings a scene can ask for: 8 interpolated F - P (+ wrap frames), N or H, E - P
-    r = Renderer(ctx, torus_scene(tmp_path, _eight_positional_lights(), "local").with_size(96, 72))
-    tri, bary = r.gbuffer()
+    s = torus_scene(tmp_path, _eight_positional_lights(), "local").with_size(96, 72)
+    r = Renderer(ctx)
+    tri, bary = r.gbuffer(s)
     options = Options(method, vectors)
-    img = r.render(options)
-    ref = reference_image(r, options, (tri, bary))
+    img = r.render(s, options)
+    ref = reference_image(r, s, options, (tri, bary))
     inner = (tri >= 0) & ~edge_mask(tri)
     assert inner.sum() > 500
     assert np.abs(img[..., :3] - ref[..., :3])[inner].max() <= TOL

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pyrender_app import reference as ref
+from pyrender_app import surfaces as ref
 from pyrender_app import scanline as S
 
 # Forward differences accumulate rounding: after n steps of a quadratic the

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from pyrender_app import camera as cam_math
 from pyrender_app import methods as M
 from pyrender_app import viewer_logic as logic
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.scene import Camera, Light
 
 from conftest import viewer_scene
@@ -291,9 +291,9 @@ def _reference(ctx, scene, options):
     from pyrender_app.reference import edge_mask, reference_image
     from pyrender_app.renderer import Renderer
 
-    r = Renderer(ctx, scene)
-    tri, bary = r.gbuffer()
-    ref = reference_image(r, options, (tri, bary))
+    r = Renderer(ctx)
+    tri, bary = r.gbuffer(scene)
+    ref = reference_image(r, scene, options, (tri, bary))
     r.release()
     covered = tri >= 0
     return np.clip(ref[..., :3], 0, 1), covered, covered & ~edge_mask(tri)

@@ -37,7 +37,7 @@ W, H = 160, 120
 def drive(scene_path: str, out: str) -> None:
     from dataclasses import asdict
 
-    from pyrender_app.features import Options
+    from pyrender_app.options import Options
     from pyrender_app.scene import load_scene
     from pyrender_app.viewer import Viewer, open_window
 
@@ -152,13 +152,13 @@ def _shot(out, name):
 
 def _reference(ctx, scene, method):
     """float64 clamped RGB, coverage and interior (no triangle edge in 3x3) masks."""
-    from pyrender_app.features import Options
+    from pyrender_app.options import Options
     from pyrender_app.reference import edge_mask, reference_image
     from pyrender_app.renderer import Renderer
 
-    r = Renderer(ctx, scene)
-    tri, bary = r.gbuffer()
-    ref = reference_image(r, Options(method), (tri, bary))
+    r = Renderer(ctx)
+    tri, bary = r.gbuffer(scene)
+    ref = reference_image(r, scene, Options(method), (tri, bary))
     r.release()
     covered = tri >= 0
     return np.clip(ref[..., :3], 0, 1), covered, covered & ~edge_mask(tri)

@@ -1,44 +1,42 @@
 // Guards for the denominators of the paper's formulas and for every pow base.
 // Each is one max() or clamp(), branch-free, and only matters in a hard case
-// of the stress catalogue (pyrender_app/hardcases.py, issue 5). The float64
-// twin in pyrender_app/reference.py uses the same constants.
+// of the stress catalogue (pyrender_app/hardcases.py). The floors are
+// #defines written by the preprocessor from pyrender_app/constants.py, which
+// the float64 twin (pyrender_app/reference.py) reads too.
 //
 // UNGUARDED = 1 compiles the formulas as the paper writes them, for the stress
 // report's demonstration rows only (Options(guards=False)); never the default.
 
-// Smallest squared length we divide by (float32 normal range starts at 1e-38).
+// TINY2: smallest squared length we divide by (float32 normal range starts at 1e-38).
 // N.N: opposite_normals (N = 0 inside a triangle), phong Eq. 2, duff Eq. 5/34,
 //   hybrid Eq. 10.
 // H.H of Eq. 27/29: normals_away (H = n + N = 0 at a vertex).
 // H.H of Eq. 36/37/38: spot_pointing_away (H = S + L = 0).
 // |F - P|^2 of Eq. 35: point_light_on_vertex (F = P at a vertex).
 // L + V of Blinn's half vector: backlight (L = -V exactly).
-const float TINY2 = 1e-30;
 
-// Squared-distance floor for the per-triangle scale k = 1/|F - c| (and
+// TINY_DIST2: squared-distance floor for the per-triangle scale k = 1/|F - c| (and
 // 1/|E - c|) of reflect vectors: point_light_at_centroid (F = c gives k = inf
 // and k (F - P) = inf or NaN over the whole triangle); k stays <= 1e6.
-const float TINY_DIST2 = 1e-12;
 
-// Floor of a pow base: pow(0, 0) = exp2(0 * log2(0)) is NaN, so a spot light
+// TINY: floor of a pow base: pow(0, 0) = exp2(0 * log2(0)) is NaN, so a spot light
 // with exponent 0 lighting a point outside its cone (spot_exponent_zero)
 // needs base >= TINY to give 0^0 = 1.
-const float TINY = 1e-30;
 
-// Attenuation denominator floor, 1/(c0 + c1 d + c2 d^2): with --vectors reflect
+// ATTEN_FLOOR: attenuation denominator floor, 1/(c0 + c1 d + c2 d^2): with --vectors reflect
 // the recovered d = (F - P).L' may be negative where L' is far from F - P
 // (literal wrap on scaled_1e-4 / point_light_at_centroid), so the denominator
 // can reach 0 even though c0 > 0.
-const float ATTEN_FLOOR = 1e-6;
+
 
 #if UNGUARDED
 float guard_floor(float x, float lo) { return x; }
-// SPEC 3's max(base, 0) stays (it is the formula); the [TINY, 1] clamp goes:
+// The lighting formula's max(base, 0) stays (it is the formula); the [TINY, 1] clamp goes:
 // R.V a rounding step above 1 (rv_above_one) then gives pow(1 + ulp, n) > 1.
 float pow01(float base, float e) { return pow(max(base, 0.0), e); }
 #else
 float guard_floor(float x, float lo) { return max(x, lo); }
-// Every base of a power is clamped to [0, 1] first (SPEC 3): R.V a rounding
+// Every base of a power is clamped to [0, 1] first (docs/scene-format.md: shading): R.V a rounding
 // step above 1 (rv_above_one, shininess_10000) would otherwise exceed the
 // largest highlight, and the TINY floor keeps pow(0, 0) = 1.
 float pow01(float base, float e) { return pow(clamp(base, TINY, 1.0), e); }

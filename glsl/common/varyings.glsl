@@ -5,7 +5,7 @@
 #if NEEDS_N
 VARYING vec3 v_N;            // N = sum b_i N_i, not unit length
 #endif
-#if METHOD_REFLECTION && FRAGMENT_LIGHTING
+#if NEEDS_H && FRAGMENT_LIGHTING
 VARYING vec3 v_H;            // H = n + N, interpolated per Eq. 28
 flat VARYING vec3 v_n;       // n: the triangle's unit face normal
 #endif

@@ -5,7 +5,6 @@ uniform sampler2D u_main;
 uniform sampler2D u_ref;
 uniform ivec2 u_size;            // render target size
 out vec4 frag_color;
-#define BLOCK 16
 
 vec3 shown(vec4 c) {
     vec3 rgb = clamp(c.rgb, 0.0, 1.0);

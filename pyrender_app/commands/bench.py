@@ -1,0 +1,97 @@
+"""`pyrender-app bench SCENE --out DIR`: each method timed side by side, beside its error.
+
+How it times: pyrender_app/bench.py. Writes DIR/bench.json (docs/scene-format.md:
+its layout) and DIR/error_vs_time.png.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import statistics
+
+import numpy as np
+
+from .. import methods as M
+from ..atomic import write_bytes, write_text
+from ..bench import (WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio,
+                     summary, table, time_variants)
+from ..compare import accuracy, setup
+from ..options import Options
+from ..platforms import create_context, gl_version_string, renderer_string
+from ..plots import error_vs_time
+from ..renderer import Renderer
+
+
+def run(args) -> int:
+    s = setup(args)
+
+    ctx = create_context()
+    renderer = Renderer(ctx)
+    renderer.use(s.scene)
+    w, h = renderer.size
+    base = M.REFERENCE
+    timed = s.names if base in s.names else (base,) + s.names
+    variants = {n: (renderer, renderer.prepare(s.scene, Options(n, s.vectors, s.highlight))[1]) for n in timed}
+
+    spec_variants = {}
+    if not args.no_specialization:
+        plain_scene = diffuse_directional(s.scene)
+        plain = Renderer(ctx, renderer.programs)
+        spec_variants = {"specialized": (plain, plain.prepare(plain_scene, Options(base))[1]),
+                         "uber": (plain, plain.prepare(plain_scene, Options(base, uber=True))[1])}
+
+    layers = getattr(args, "layers", None) or layers_for(renderer, variants[base][1])
+    frames = args.frames or frames_for(renderer, variants[base][1], layers)
+    total = len(s.names) + args.repeats * (2 if spec_variants else 1)
+    with _progress(total, "bench") as bar:
+        task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
+        advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
+        acc, _ = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
+        samples = time_variants(variants, args.repeats, frames, advance, layers)
+        spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
+                        if spec_variants else None)
+
+    tri, _ = renderer.gbuffer(s.scene)
+    covered = int((tri >= 0).sum())
+    phong_median = statistics.median(samples[base])
+    methods = {}
+    for n in s.names:
+        entry = summary(samples[n])
+        # the median of same-round ratios: each pair ran back to back, so load that
+        # drifts over the run (a busy machine) cancels; phong's own ratio is exactly 1
+        entry["relative_to_phong"] = paired_ratio(samples[n], samples[base])
+        entry["max_abs_error"] = acc[n][1]["max_abs_error"]
+        entry["flip_mean"] = acc[n][1]["flip_mean"]
+        methods[n] = entry
+
+    result = {
+        "renderer": renderer_string(ctx), "gl_version": gl_version_string(ctx),
+        "width": w, "height": h, "repeats": args.repeats, "methods": methods,
+        "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,
+        "frames_per_sample": frames, "warmup_rounds": WARMUP_ROUNDS,
+        "baseline_phong_ms": phong_median,
+        "samples_ms": {n: samples[n] for n in timed},   # per round, in round order
+        "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,
+                     "covered_fraction": covered / (w * h), "layers": layers,
+                     "fragments_per_frame": covered * layers},
+        "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+    }
+    if spec_samples:
+        sp, ub = summary(spec_samples["specialized"]), summary(spec_samples["uber"])
+        plain = spec_variants["specialized"][0]
+        same = float(np.abs(plain.render(plain_scene, Options(base))
+                            - plain.render(plain_scene, Options(base, uber=True))).max())
+        result["specialization"] = {
+            "scene": "the bench scene's mesh and camera, one directional light, ks = 0, infinite viewer",
+            "method": base, "specialized_ms": sp["median_ms"], "uber_ms": ub["median_ms"],
+            "specialized_min_max_ms": [sp["min_ms"], sp["max_ms"]], "uber_min_max_ms": [ub["min_ms"], ub["max_ms"]],
+            "speedup": paired_ratio(spec_samples["uber"], spec_samples["specialized"]),
+            "max_abs_image_difference": same,
+        }
+
+    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
+    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    print(table(result))
+    print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
+    return 0

@@ -1,0 +1,57 @@
+"""`pyrender-app compare SCENE --out DIR`: every method against float64 phong.
+
+Writes DIR/report.json (docs/scene-format.md: its layout), DIR/reference.png,
+DIR/METHOD.png, DIR/METHOD-diff.png (|difference| heat map with its scale),
+DIR/METHOD-flip.png (FLIP error map), DIR/grid.png and DIR/index.html.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .. import methods as M
+from .. import report as R
+from ..atomic import write_bytes, write_text
+from ..compare import accuracy, setup
+from ..images import png_bytes, save_png
+from ..metrics import nice_scale
+from ..pages import index_html
+from ..platforms import create_context
+from ..renderer import Renderer
+
+
+def run(args) -> int:
+    s = setup(args)
+
+    renderer = Renderer(create_context())
+    results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight)
+    w, h = renderer.size
+
+    report = {"scene": str(args.scene), "width": w, "height": h, "reference": M.REFERENCE,
+              "methods": {n: results[n][1] for n in s.names}}
+    files = {"reference": "reference.png", "grid": "grid.png"}
+    save_png(s.out / "reference.png", ref.astype(np.float32))
+    rows = [[(f"reference: float64 {M.REFERENCE}", R.rgb8(ref))]]
+    for name in s.names:
+        img, entry, diff, emap = results[name]
+        top = nice_scale(entry["max_abs_error"])
+        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top}
+        files[name] = f
+        dpic, fpic = R.diff_picture(diff, top), R.flip_picture(emap)
+        save_png(s.out / f["image"], img)
+        write_bytes(s.out / f["diff"], png_bytes(dpic))
+        write_bytes(s.out / f["flip"], png_bytes(fpic))
+        rows.append([(name, R.rgb8(img)), (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", dpic),
+                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", fpic)])
+    write_bytes(s.out / "grid.png", png_bytes(R.grid(rows)))
+    write_text(s.out / "index.html", index_html(report, files, s.vectors, s.highlight))
+    write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")
+
+    print(f"{'method':<13}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, vs float64 phong)")
+    for name in s.names:
+        m = report["methods"][name]
+        print(f"{name:<13}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}")
+    print(f"wrote {s.out / 'index.html'}")
+    return 0

@@ -1,0 +1,55 @@
+"""`pyrender-app render SCENE`: one method to PNG and/or raw float32 (docs/scene-format.md)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import check_writable
+from ..errors import InputError
+from ..images import save_png, save_raw_strips, to_rgba8
+from ..options import Options
+from ..platforms import create_context
+from ..renderer import Renderer
+from ..scene import load_scene
+
+
+def run(args) -> int:
+
+    options = Options(args.method, args.vectors, args.highlight).validate()
+    output = args.output
+    if output is None and args.raw is None:
+        output = f"{Path(args.scene).stem}-{args.method}.png"
+    if output is not None:
+        if not str(output).lower().endswith(".png"):
+            raise InputError(output, "--output must name a .png file")
+        check_writable(output, "--output")
+    if args.raw is not None:
+        if not str(args.raw).lower().endswith(".npy"):
+            raise InputError(args.raw, "--raw must name a .npy file")
+        check_writable(args.raw, "--raw")
+    scene = load_scene(args.scene).with_size(args.width, args.height)
+
+    renderer = Renderer(create_context())
+    renderer.draw_scene(scene, options)
+    # Stream the readback: raw strips go straight to the file and PNG strips into
+    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
+    w, h = renderer.size
+    rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
+
+    def strips():
+        for top, strip in renderer.read_strips():
+            if rgba8 is not None:
+                to_rgba8(strip, out=rgba8[top:top + len(strip)])
+            yield top, strip
+
+    if args.raw is not None:
+        save_raw_strips(args.raw, (h, w, 4), strips())
+    else:
+        for _ in strips():
+            pass
+    renderer.release()
+    if output is not None:
+        save_png(output, rgba8)
+    return 0

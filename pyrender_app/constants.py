@@ -1,0 +1,53 @@
+"""Every limit and guard floor, named once.
+
+The validator and loader read their ranges from here; the GLSL reads the
+guard floors and the viewer's error block as #defines that the preprocessor
+(pyrender_app/shaders.py) writes from GLSL_DEFINES, so the float32 programs
+and their float64 twin (pyrender_app/reference.py) cannot drift apart.
+docs/scene-format.md gives each limit's user-facing range.
+"""
+
+from __future__ import annotations
+
+# --- scene limits (docs/scene-format.md) ------------------------------------
+MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
+# Coordinates (translate, positions, target, mesh vertices after scale and
+# translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
+# past 1e8 a vertex cannot be placed to better than ~8 units and squared
+# lengths approach float32's range in Eq. 27-38. README: design choices.
+MAX_COORD = 1e8
+MAX_COEFF = 1e6           # colours, ka, kd, ks: radiance stays far from float32 overflow
+MAX_INTENSITY = 1e6       # a light's intensity, for the same reason
+MAX_SHININESS = 1e6       # the Phong exponent n
+MAX_SPOT_EXPONENT = 1e6   # Warn's spot exponent
+MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range distance
+MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
+MAX_LIGHTS = 8            # of any type: 8 point lights with reflect vectors need ~20 vec4 varyings
+MAX_FOCAL = 1e30          # 1/tan(fov_y/2) beyond this overflows the float32 projection
+MIN_DIRECTION_LENGTH = 1e-100   # a vector shorter than this has no direction in float64
+MIN_PRIMITIVE_SIZE = 1e-8       # primitive radii and sizes: float32 needs a scale
+MAX_SUBDIVISIONS = 7      # icosphere: 20 * 4^7 = 327680 triangles
+MIN_SECTIONS = 3          # cylinder/torus/uv-sphere sections around a circle
+MAX_SECTIONS = 4096       # sections and plane/box counts along one side
+MIN_PARALLEL_SINE = 1e-6  # camera up closer than this to the view direction is parallel
+
+# Light counts compiled into the "uber" program (every feature in, switched by uniforms).
+UBER_LIGHTS = {"directional": 4, "point": 2, "spot": 2}
+# Up to this many point/spot lights always fit GL 3.3's minimum of 15 varying vectors.
+ALWAYS_LINKING_POSITIONAL_LIGHTS = 4
+
+# --- guard floors (glsl/common/guards.glsl says which hard case needs each) ---
+TINY2 = 1e-30             # smallest squared length we divide by (float32 normals start at 1e-38)
+TINY_DIST2 = 1e-12        # squared-distance floor of the per-triangle scale k = 1/|F - c|: k <= 1e6
+TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
+ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
+FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
+
+# --- viewer --------------------------------------------------------------------
+ERROR_BLOCK = 16          # the viewer's max-error pass reduces BLOCK x BLOCK pixels per texel
+
+# Passed to every GLSL program as #defines (float literals keep GLSL's float type).
+GLSL_DEFINES = {
+    "TINY2": repr(TINY2), "TINY_DIST2": repr(TINY_DIST2), "TINY": repr(TINY),
+    "ATTEN_FLOOR": repr(ATTEN_FLOOR), "BLOCK": str(ERROR_BLOCK),
+}
