@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .constants import FLOAT64_TINY
 from .errors import InputError
 
 # parameters each primitive takes: "int", "float", "count" (int or [int, int]), "vec2", "vec3"
@@ -54,9 +55,9 @@ class Mesh:
         s = self.normals[self.faces].sum(axis=1)
         n_len = np.linalg.norm(n, axis=1)
         s_len = np.linalg.norm(s, axis=1)
-        fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
+        fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, FLOAT64_TINY)[:, None], [0.0, 0.0, 1.0])
         with np.errstate(invalid="ignore", divide="ignore"):
-            unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
+            unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, FLOAT64_TINY)[:, None], fallback)
         flip = np.einsum("ij,ij->i", unit, s) < 0
         unit[flip] *= -1.0
         return unit
@@ -214,7 +215,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
         tri = v[f]
         fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
         length = np.linalg.norm(fn, axis=1)
-        fn = np.where(length[:, None] > 0, fn / np.maximum(length, 1e-300)[:, None], [0.0, 0.0, 1.0])
+        fn = np.where(length[:, None] > 0, fn / np.maximum(length, FLOAT64_TINY)[:, None], [0.0, 0.0, 1.0])
         v = tri.reshape(-1, 3)
         n = np.repeat(fn, 3, axis=0)
         f = np.arange(len(v)).reshape(-1, 3)

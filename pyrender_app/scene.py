@@ -1,8 +1,9 @@
-"""Scene file (TOML, SPEC 1) -> validated, immutable Scene.
+"""Scene file (TOML, docs/scene-format.md) -> validated, immutable Scene.
 
 Every error names the file and the key: `scene.toml: [lights][0].direction: ...`.
-Keys shown in SPEC 1 are optional with the defaults shown there, except the
+Every key is optional with the default docs/scene-format.md gives, except the
 mesh source, the lights, each light's type, and its direction or position.
+Ranges come from pyrender_app/constants.py.
 """
 
 from __future__ import annotations
@@ -18,19 +19,12 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
+from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
+                        MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
+                        MIN_DIRECTION_LENGTH, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .errors import InputError
 from .mesh import PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh
 
-MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
-# Coordinates (translate, positions, target, mesh vertices after scale and
-# translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
-# past 1e8 a vertex cannot be placed to better than ~8 units and squared
-# lengths approach float32's range in Eq. 27-38. README: design choices.
-MAX_COORD = 1e8
-MAX_COEFF = 1e6           # colours, ka, kd, ks, intensity: radiance stays far from float32 overflow
-MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range distance
-MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
-MAX_LIGHTS = 8              # of any type: 8 point lights with reflect vectors need ~20 vec4 varyings
 LIGHT_TYPES = ("directional", "point", "spot")
 NORMAL_MODES = ("file", "smooth", "flat")
 VIEWERS = ("infinite", "local")
@@ -158,9 +152,9 @@ class _Reader:
             self.fail(key, f"{_show(list(v))} is out of range: coordinates must lie within "
                            f"[-{bound:g}, {bound:g}] (float32 precision)")
         # the norm of a vector this short underflows in float64: it has no direction
-        if nonzero and not float(np.linalg.norm(v)) >= 1e-100:
+        if nonzero and not float(np.linalg.norm(v)) >= MIN_DIRECTION_LENGTH:
             self.fail(key, "must not be the zero vector" if not any(v) else
-                      f"{_show(list(v))} is too short to have a direction (length < 1e-100)")
+                      f"{_show(list(v))} is too short to have a direction (length < {MIN_DIRECTION_LENGTH:g})")
         return v
 
     def choice(self, key, default, options):
@@ -228,7 +222,7 @@ def _read_material(file, doc) -> Material:
         ka=r.number("ka", d.ka, lo=0.0, hi=MAX_COEFF),
         kd=r.number("kd", d.kd, lo=0.0, hi=MAX_COEFF),
         ks=r.number("ks", d.ks, lo=0.0, hi=MAX_COEFF),
-        shininess=r.number("shininess", d.shininess, lo=0.0, hi=1e6, lo_open=True),
+        shininess=r.number("shininess", d.shininess, lo=0.0, hi=MAX_SHININESS, lo_open=True),
     )
     r.finish(r.used)
     return m
@@ -245,13 +239,13 @@ def _read_light(file, table, i) -> Light:
     r.finish(_LIGHT_KEYS)
     kind = r.choice("type", None, LIGHT_TYPES)
     d = Light(type=kind)
-    # Keys that do not apply to this type (the SPEC example lists all of them
+    # Keys that do not apply to this type (a scene may list all of them
     # under one directional light) are read for type checking and then ignored.
     direction = (r.vector("direction", None, nonzero=True, bound=MAX_COORD)
                  if kind != "point" or r.has("direction") else None)
     position = (r.vector("position", None, bound=MAX_COORD)
                 if kind != "directional" or r.has("position") else None)
-    exponent = r.number("exponent", d.exponent, lo=0.0, hi=1e6)
+    exponent = r.number("exponent", d.exponent, lo=0.0, hi=MAX_SPOT_EXPONENT)
     attenuation = None
     if r.has("attenuation"):
         attenuation = r.vector("attenuation", None, lo=0.0, hi=MAX_ATTEN)
@@ -266,7 +260,7 @@ def _read_light(file, table, i) -> Light:
         exponent=exponent,
         attenuation=attenuation if kind != "directional" else None,
         color=r.vector("color", list(d.color), lo=0.0, hi=MAX_COEFF),
-        intensity=r.number("intensity", d.intensity, lo=0.0, hi=1e6),
+        intensity=r.number("intensity", d.intensity, lo=0.0, hi=MAX_INTENSITY),
     )
     return light
 
@@ -301,14 +295,14 @@ def _read_camera(file, doc) -> Camera:
         far=r.number("far", d.far, lo=0.0, hi=MAX_DEPTH, lo_open=True),
         viewer=r.choice("viewer", d.viewer, VIEWERS),
     )
-    if 1.0 / math.tan(math.radians(cam.fov_y) / 2.0) > 1e30:
+    if 1.0 / math.tan(math.radians(cam.fov_y) / 2.0) > MAX_FOCAL:
         r.fail("fov_y", f"{cam.fov_y:g} is too small: the projection overflows float32")
     if cam.far <= cam.near:
         r.fail("far", f"must be greater than near ({cam.near:g}), got {cam.far:g}")
     fwd = np.subtract(cam.target, cam.position)
     if not np.linalg.norm(fwd) > 0:
         r.fail("target", "must differ from position")
-    if np.linalg.norm(np.cross(fwd / np.linalg.norm(fwd), cam.up)) < 1e-6 * np.linalg.norm(cam.up):
+    if np.linalg.norm(np.cross(fwd / np.linalg.norm(fwd), cam.up)) < MIN_PARALLEL_SINE * np.linalg.norm(cam.up):
         r.fail("up", "must not be parallel to target - position")
     return cam
 
@@ -338,15 +332,15 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
         if not r.has(key):
             continue
         if kind == "int":
-            params[key] = r.integer(key, None, 0 if key == "subdivisions" else 3,
-                                    7 if key == "subdivisions" else 4096)
+            params[key] = r.integer(key, None, 0 if key == "subdivisions" else MIN_SECTIONS,
+                                    MAX_SUBDIVISIONS if key == "subdivisions" else MAX_SECTIONS)
         elif kind == "count":
             v = r.raw(key)
             if isinstance(v, int) and not isinstance(v, bool):
                 v = [v, v]
             if (not isinstance(v, list) or len(v) != 2
-                    or any(isinstance(x, bool) or not isinstance(x, int) or not 1 <= x <= 4096 for x in v)):
-                r.fail(key, f"expected an integer or 2 integers in [1, 4096], got {_show(v)}")
+                    or any(isinstance(x, bool) or not isinstance(x, int) or not 1 <= x <= MAX_SECTIONS for x in v)):
+                r.fail(key, f"expected an integer or 2 integers in [1, {MAX_SECTIONS}], got {_show(v)}")
             params[key] = tuple(v)
         elif kind in ("vec2", "vec3"):
             n = int(kind[-1])
@@ -357,7 +351,7 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
             if min(params[key]) <= 0:
                 r.fail(key, "every component must be positive")
         else:
-            params[key] = r.number(key, None, lo=1e-8, hi=MAX_COORD)   # sizes: float32 needs a scale
+            params[key] = r.number(key, None, lo=MIN_PRIMITIVE_SIZE, hi=MAX_COORD)   # sizes: float32 needs a scale
     for alias, keys in PRIMITIVE_ALIASES.get(prim, {}).items():
         both = [k for k in keys if k in params]
         if alias in params and both:
