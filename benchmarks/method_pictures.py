@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/method_pictures.py [--scene assets/demo.toml] [--width 320 --height 240]
 
-For each method of SPEC 4, with its default options: the picture the real
+For each method of the registry, with its default options: the picture the real
 renderer draws (RGB clamped to [0, 1], 8-bit, no gamma, alpha = coverage, as
 `render` writes it), and its difference from the float64 evaluation of
 phong (reference.py), max over the three clamped channels, shown as a heat

@@ -13,7 +13,7 @@
 #include "common/transform.glsl"
 
 #if NEEDS_N || VERTEX_LIGHTING || NEEDS_H
-in vec3 a_normal;            // N_i, unit length (SPEC 2)
+in vec3 a_normal;            // N_i, unit length (docs/scene-format.md)
 #endif
 #if NEEDS_H && FRAGMENT_LIGHTING
 in vec3 a_face_normal;       // n of the corner's triangle (meshes are de-indexed)

@@ -1,6 +1,6 @@
 """`pyrender-app compare`: every method against the float64 evaluation of exact Phong.
 
-Writes DIR/report.json (SPEC 5, exactly its keys), DIR/reference.png,
+Writes DIR/report.json (docs/scene-format.md, exactly its keys), DIR/reference.png,
 DIR/METHOD.png, DIR/METHOD-diff.png (|difference| heat map with its scale),
 DIR/METHOD-flip.png (FLIP error map), DIR/grid.png and DIR/index.html.
 The reference is Phong with exact vectors and the chosen --highlight, so a

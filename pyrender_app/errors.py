@@ -1,4 +1,4 @@
-"""The two ways the program refuses to go on, each with its exit status (SPEC 5)."""
+"""The two ways the program refuses to go on, each with its exit status (docs/scene-format.md: errors)."""
 
 
 class InputError(Exception):

@@ -1,4 +1,4 @@
-"""The hard-case catalogue (issue 5): scenes where the paper's formulas divide
+"""The hard-case catalogue: scenes where the paper's formulas divide
 by something that vanishes, raise a base above 1, or lose float32 precision.
 
 Each case is built by code: most as Scene dataclasses over arrays
@@ -345,7 +345,7 @@ CASES = (
              "collinear corners, repeated indices): no geometric normal, no pixels, but their corners "
              "still run through the vertex shader.", _degenerate_triangles, vectors=ALL_VECTORS),
     HardCase("non_unit_file_normals", "The OBJ's normals have lengths from 1e-3 to 1e3; loading must "
-             "normalize them (SPEC 2) or interpolation weights them by length.", _non_unit_file_normals,
+             "normalize them on load or interpolation weights them by length.", _non_unit_file_normals,
              vectors=ALL_VECTORS),
     HardCase("long_thin_triangles", "Strips 200 wide and 0.1 high cross the whole frame and are clipped; "
              "perspective-correct interpolation runs over long spans with fast-turning normals.",

@@ -1,4 +1,4 @@
-"""Meshes: loaded with trimesh or built as primitives; unit vertex normals (SPEC 2).
+"""Meshes: loaded with trimesh or built as primitives; unit vertex normals (docs/scene-format.md).
 
 A Mesh keeps float64 data. The renderer de-indexes it (three corners per
 triangle) so every corner can carry its triangle's face normal n and centroid,
@@ -45,7 +45,7 @@ class Mesh:
         return self.positions[self.faces]
 
     def face_normals(self) -> np.ndarray:
-        """Unit geometric normal n of each triangle, turned to the side of N0+N1+N2 (SPEC 2).
+        """Unit geometric normal n of each triangle, turned to the side of N0+N1+N2 (docs/scene-format.md).
 
         A zero-area triangle has no geometric normal: it takes normalize(N0+N1+N2)
         (it covers no pixel, but its corners still go through the vertex shader).
@@ -208,7 +208,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
         zero = (length == 0) & used
         if np.any(zero):
             raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
-        n = file_n / np.where(length > 0, length, 1.0)[:, None]  # SPEC 2: normalized on load
+        n = file_n / np.where(length > 0, length, 1.0)[:, None]  # normalized on load (docs/scene-format.md)
     elif mode == "smooth":
         n = _smooth_normals(v, f, where, merge=path is not None)
     else:  # flat: one corner per face, each with the face's normal

@@ -1,4 +1,4 @@
-"""Errors of one rendered image against a reference, over covered pixels (SPEC 5).
+"""Errors of one rendered image against a reference, over covered pixels (docs/scene-format.md: report.json).
 
 Both images are (H, W, 4): RGB, coverage in alpha. Errors are taken on RGB
 clamped to [0, 1] (what the PNG shows); a non-finite value is mapped as the

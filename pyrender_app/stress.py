@@ -1,4 +1,4 @@
-"""`pyrender-app stress --out DIR`: every hard case x every method (issue 5).
+"""`pyrender-app stress --out DIR`: every hard case x every method.
 
 For each case (pyrender_app/hardcases.py), method and vector mode it renders
 the guarded program (the product) and the UNGUARDED one (the paper's
@@ -60,7 +60,7 @@ GUARDS = {
 }
 
 DEMONSTRATION_NOTE = ("Rows with guarded = false run the UNGUARDED program (the paper's formulas as written, "
-                      "no floors or clamps; SPEC 3's max(., 0) kept): a demonstration of what the guards "
+                      "no floors or clamps; the lighting formula's max(., 0) kept): a demonstration of what the guards "
                       "prevent, not the product. Only guarded rows decide the exit status.")
 
 

@@ -1,4 +1,4 @@
-"""Issue 5 point 4: a catalogue of wrong inputs, each through the real CLI.
+"""A catalogue of wrong inputs, each through the real CLI.
 
 Every one must exit with status 2, print exactly one line on stderr that
 names the file (or option) and the key or value and says what is wrong, print

@@ -13,7 +13,7 @@ from test_compare import SCENE
 from pyrender_app import bench, cli
 from pyrender_app import methods as M
 
-SPEC_KEYS = {"renderer", "gl_version", "width", "height", "repeats", "methods"}
+REQUIRED_KEYS = {"renderer", "gl_version", "width", "height", "repeats", "methods"}
 METHOD_KEYS = {"median_ms", "min_ms", "max_ms", "relative_to_phong", "max_abs_error", "flip_mean"}
 FAST = ["--repeats", "2", "--frames", "1", "--width", "40", "--height", "30"]
 
@@ -31,7 +31,7 @@ def test_bench_schema(ctx, benched):
     out, b = benched
     from pyrender_app.platforms import gl_version_string, renderer_string
 
-    assert SPEC_KEYS <= set(b)
+    assert REQUIRED_KEYS <= set(b)
     assert b["renderer"] == renderer_string(ctx) and b["gl_version"] == gl_version_string(ctx)
     assert (b["width"], b["height"], b["repeats"]) == (40, 30, 2)
     assert list(b["methods"]) == list(M.NAMES)

@@ -1,4 +1,4 @@
-"""Issue 2 point 6: `pyrender-app render` writes what SPEC 5 says.
+"""`pyrender-app render` writes what docs/scene-format.md says.
 
 raw: float32 (H, W, 4), row 0 the top, linear RGB before clamping, alpha =
 coverage with RGB 0 where uncovered. PNG: RGB clamped, 8 bits, no gamma,
@@ -139,7 +139,7 @@ def test_python_dash_m_methods_lists_every_method(tmp_path):
     for name in ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized"):
         assert name in p.stdout
     assert set(M.NAMES) == {"phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized"}
-    assert "Eq. 5" in p.stdout and "Eq. 9" in p.stdout  # with their equations (SPEC 4)
+    assert "Eq. 5" in p.stdout and "Eq. 9" in p.stdout  # with their equations
 
 
 @pytest.mark.parametrize("argv", [["render", "SCENE", "--output", "x.jpg"],

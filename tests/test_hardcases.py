@@ -1,4 +1,4 @@
-"""Issue 5: every hard case x every method stays finite, and stays close to
+"""Every hard case x every method stays finite, and stays close to
 its own float64 formula wherever that formula is well conditioned.
 
 One sweep (pyrender_app.stress.sweep) renders every case with every method,
@@ -65,7 +65,7 @@ def test_catalogue_scenes_are_small_and_what_they_claim():
     for c in HC.CASES:
         s = c.scene()
         assert s.camera.width <= 200 and s.camera.height <= 150, c.name
-        assert np.allclose(np.linalg.norm(s.mesh.normals, axis=1), 1.0), c.name  # SPEC 2, also for file normals
+        assert np.allclose(np.linalg.norm(s.mesh.normals, axis=1), 1.0), c.name  # unit after loading, also for file normals
     # a few of the constructions, checked in float64 where they are exact by design
     away = HC.BY_NAME["normals_away"].scene()
     n = away.mesh.face_normals()

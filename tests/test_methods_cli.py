@@ -22,7 +22,7 @@ from pyrender_app.program import describe
 from pyrender_app.scene import parse_scene
 from pyrender_app.shaders import glsl_dir
 
-SPEC_ORDER = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
+METHOD_ORDER = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
 
 _MESH = '[mesh]\nprimitive = "icosphere"\nsubdivisions = 1\n'
 _CAM = '[camera]\nwidth = 32\nheight = 24\nviewer = "{viewer}"\n'
@@ -60,10 +60,10 @@ def run_methods(cmd):
 def test_methods_command_lists_every_method_in_spec_order_with_equations_and_counts():
     out = run_methods(APP)
     heads = re.findall(r"^(\d+)\. (\w+)", out, re.M)
-    assert [name for _, name in heads] == list(SPEC_ORDER)
+    assert [name for _, name in heads] == list(METHOD_ORDER)
     assert [int(i) for i, _ in heads] == list(range(1, 8))
     blocks = re.split(r"^\d+\. ", out, flags=re.M)[1:]
-    for name, block in zip(SPEC_ORDER, blocks):
+    for name, block in zip(METHOD_ORDER, blocks):
         m = M.get(name)
         for eq in m.equations:
             assert eq in block, (name, eq)
@@ -297,7 +297,7 @@ float f(vec3 a, vec3 b, float s) {
     assert c.ops["muls"] == 16
 
 
-@pytest.mark.parametrize("method", SPEC_ORDER)
+@pytest.mark.parametrize("method", METHOD_ORDER)
 def test_op_counts_match_the_glsl_as_written(method):
     assert count_fragment_ops(method) == M.get(method).ops
 
@@ -305,7 +305,7 @@ def test_op_counts_match_the_glsl_as_written(method):
 def test_op_counts_say_what_the_paper_says_about_square_roots():
     """No square root per fragment for hybrid, reflection (the paper's point), newton,
     unnormalized, gouraud; exactly one, shared, for phong and duff."""
-    for name in SPEC_ORDER:
+    for name in METHOD_ORDER:
         assert M.get(name).ops["sqrts"] == (1 if name in ("phong", "duff") else 0), name
     # duff shares its 1/sqrt: no more divisions than phong
     assert M.get("duff").ops["divs"] == M.get("phong").ops["divs"] == 1

@@ -146,14 +146,14 @@ def test_method_matches_its_own_float64_formula(bench, light, viewer, method, hi
         _check(img, bench.reference(key, Options("phong", vectors, highlight)), interior, "duff vs phong")
 
 
-SPEC_CASES = [(light, viewer, hl, vec)
+HYBRID_CASES = [(light, viewer, hl, vec)
               for light, viewer in SCENES
               for hl in HIGHLIGHTS
               for vec in vector_modes(light, viewer)]
 
 
-@pytest.mark.parametrize("light,viewer,highlight,vectors", SPEC_CASES,
-                         ids=[f"{l}-{v}-{h}-{x or 'default'}" for l, v, h, x in SPEC_CASES])
+@pytest.mark.parametrize("light,viewer,highlight,vectors", HYBRID_CASES,
+                         ids=[f"{l}-{v}-{h}-{x or 'default'}" for l, v, h, x in HYBRID_CASES])
 def test_hybrid_specular_equals_float64_phong(bench, light, viewer, highlight, vectors):
     """ka = kd = 0 leaves only hybrid's per-fragment specular: it is float64 Phong's."""
     key = (light, viewer, "specular only")

@@ -1,4 +1,4 @@
-"""Issue 2 point 2: EGL by default, OSMesa where EGL is missing, exit status 3
+"""EGL by default, OSMesa where EGL is missing, exit status 3
 with one line saying what to install when no GL context can be made.
 
 libosmesa6 is installed by .ci/run, so the OSMesa path is tested, never skipped.

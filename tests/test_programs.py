@@ -1,4 +1,4 @@
-"""Issue 2 point 4: a scene's program holds only what its features need, programs
+"""A scene's program holds only what its features need, programs
 are cached by their feature key, and the uber program (every feature compiled
 in, switched by uniforms) renders the same image as the specialized one.
 

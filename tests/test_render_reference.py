@@ -1,6 +1,6 @@
-"""Issue 2 points 5 and 7: phong and gouraud on the GPU against the independent
+"""Phong and gouraud on the GPU against the independent
 float64 evaluation (reference.py) for every light type and both viewers, and
-the geometry of SPEC 2: coverage, culling, depth, pixel-centre sampling.
+the geometry of docs/scene-format.md: coverage, culling, depth, pixel-centre sampling.
 """
 
 from __future__ import annotations
@@ -132,7 +132,7 @@ def basis(cam):
 
 
 def pixel_rays(cam):
-    """World direction of the ray through each pixel centre (SPEC 2), (H, W, 3)."""
+    """World direction of the ray through each pixel centre (docs/scene-format.md), (H, W, 3)."""
     w, h = cam.width, cam.height
     x = 2.0 * (np.arange(w) + 0.5) / w - 1.0
     y = 1.0 - 2.0 * (np.arange(h) + 0.5) / h        # row 0 is the top

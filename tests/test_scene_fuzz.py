@@ -1,4 +1,4 @@
-"""Issue 5 point 4: fuzz the scene loader. Whatever the input, scene.parse_scene
+"""Fuzz the scene loader. Whatever the input, scene.parse_scene
 returns a valid Scene or raises the one-line InputError; no other exception
 escapes, and no warning is printed (it would be a second stderr line).
 
@@ -69,7 +69,7 @@ def assert_valid(s: Scene):
     m = s.mesh
     assert len(m.faces) > 0 and m.faces.min() >= 0 and m.faces.max() < len(m.positions)
     assert np.all(np.isfinite(m.positions)) and np.abs(m.positions).max() <= MAX_COORD
-    assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0)          # SPEC 2
+    assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0)          # unit after loading
     assert 1 <= len(s.lights) <= 8
     for light in s.lights:
         assert light.type in ("directional", "point", "spot")

@@ -1,7 +1,7 @@
-"""Issue 2 point 3: good scenes load (SPEC 1 defaults, primitives, mesh files,
+"""Good scenes load (documented defaults, primitives, mesh files,
 normals = file|smooth|flat, translate and scale). Bad inputs live elsewhere.
 
-Expected values come from SPEC 1 text, from geometry worked out by hand, or
+Expected values come from docs/scene-format.md, from geometry worked out by hand, or
 from trimesh's own exporters (the files are written here, then read back).
 """
 
@@ -50,12 +50,12 @@ def assert_unit(n):
     np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-12)
 
 
-# --- SPEC 1 defaults ------------------------------------------------------
+# --- documented defaults ------------------------------------------------------
 
 def test_minimal_scene_takes_the_spec_defaults(scene_from):
     s = scene_from(mesh_scene('primitive = "icosphere"'))
     m, c, (light,) = s.material, s.camera, s.lights
-    # values copied from SPEC 1, not from the dataclasses under test
+    # values copied from docs/scene-format.md, not from the dataclasses under test
     assert (m.color, m.specular_color) == ((1.0, 1.0, 1.0), (1.0, 1.0, 1.0))
     assert (m.ka, m.kd, m.ks, m.shininess) == (0.05, 0.7, 0.5, 40.0)
     assert (c.position, c.target, c.up) == ((0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
@@ -68,7 +68,7 @@ def test_minimal_scene_takes_the_spec_defaults(scene_from):
 
 
 def test_spec_example_scene_loads_verbatim(scene_from):
-    # SPEC 1's example, with a primitive for the mesh file; its one directional
+    # the documented example, with a primitive for the mesh file; its one directional
     # light lists position, exponent and attenuation too, which must be accepted.
     s = scene_from("""
 [mesh]

@@ -188,7 +188,7 @@ def test_toggles():
 
 def test_vectors_toggle_starts_from_the_methods_default():
     s = logic.ViewerState.from_options(Options("reflection"))
-    assert s.options().resolved_vectors() == "reflect"  # SPEC 4: reflection defaults to reflect
+    assert s.options().resolved_vectors() == "reflect"  # reflection's registry default is reflect
     s.press("v")
     assert s.options().resolved_vectors() == "exact"
     s.press("1")

@@ -1,4 +1,4 @@
-// Eq. 1, I = Kd(N.L) + Ks(R.V)^n, for one light as SPEC 3 writes it:
+// Eq. 1, I = Kd(N.L) + Ks(R.V)^n, for one light as docs/scene-format.md (shading) writes it:
 // radiance * (kd C diff + ks C_s spec), diff = max(N'.L, 0) and
 // spec = (R.V or N'.H_b)^n only where N'.L > 0; accumulate_lights sums it.
 // STAGE_NEEDS_* say which terms this stage computes (hybrid splits them).

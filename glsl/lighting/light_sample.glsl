@@ -1,5 +1,5 @@
 // One light as seen from one point: the unit vector L toward it and the
-// radiance that reaches the point, intensity * color * spot * atten (SPEC 3).
+// radiance that reaches the point, intensity * color * spot * atten (docs/scene-format.md: shading).
 struct LightSample { vec3 L; vec3 radiance; };
 
 #if USE_ATTENUATION

@@ -10,7 +10,7 @@ struct Surface { vec3 Nu; };
 
 float surface_diffuse(Surface s, vec3 L) { return dot(s.Nu, L); }
 
-#if USE_SPECULAR && STAGE_NEEDS_SPECULAR   // no highlight code when ks = 0 (SPEC 1)
+#if USE_SPECULAR && STAGE_NEEDS_SPECULAR   // no highlight code when ks = 0
 float surface_highlight(Surface s, vec3 L, vec3 V, float NL) {
 #if HIGHLIGHT_BLINN
     return dot(s.Nu, safe_normalize(L + V));   // Section 4.2: N'.H_b

@@ -1,5 +1,5 @@
 // Viewer screen pass: shows the method's float32 render clamped to [0, 1]
-// (as the PNG of SPEC 5 stores it), or its magnified difference from phong as
+// (as the PNG stores it, docs/scene-format.md), or its magnified difference from phong as
 // a heat map, optionally split with phong on the right. The render targets
 // are the size of the window, so texel = pixel (texelFetch, no filtering).
 uniform sampler2D u_main;        // the method, float32 RGB + coverage
