@@ -1,6 +1,7 @@
-"""Shared fixtures and helpers (import them: `from conftest import write_scene, load_toml`).
+"""Shared fixtures and helpers (import them: `from conftest import scene_toml, load_toml`).
 
-Kept small and stable: a session-wide GL context, and scene TOML -> file -> Scene.
+Kept small and stable: a session-wide GL context, the one scene builder
+(scene_toml) and scene TOML -> file -> Scene.
 """
 
 from __future__ import annotations
@@ -17,49 +18,39 @@ PYTHON = sys.executable
 _SCRIPT = Path(sys.executable).with_name("pyrender-app")
 APP = [str(_SCRIPT)] if _SCRIPT.exists() else [PYTHON, "-m", "pyrender_app"]
 
+def _body(table) -> str:
+    """A table's keys as TOML: a dict, or TOML text as it is."""
+    if isinstance(table, dict):
+        import tomli_w
+        return tomli_w.dumps(table)
+    return table
+
+
+def scene_toml(mesh, lights, material="", camera="") -> str:
+    """The tests' one scene builder: TOML text of a scene.
+
+    mesh, material, camera: a table's keys (a dict, or TOML text without the
+    header); lights: a list of light tables (dicts or TOML text), or TOML text
+    holding its own [[lights]] headers.
+    """
+    if not isinstance(lights, str):
+        lights = "".join(f"[[lights]]\n{_body(l)}\n" for l in lights)
+    return (f"[mesh]\n{_body(mesh)}\n[material]\n{_body(material)}\n{lights}\n"
+            f"[camera]\n{_body(camera)}\n")
+
+
 # A minimal valid scene: a unit icosphere, one directional light, a 64x48 camera.
-MINIMAL_SCENE = """
-[mesh]
-primitive = "icosphere"
-subdivisions = 2
-
-[[lights]]
-type = "directional"
-direction = [0.0, -1.0, -1.0]
-
-[camera]
-width = 64
-height = 48
-"""
+MINIMAL_SCENE = scene_toml('primitive = "icosphere"\nsubdivisions = 2',
+                           ['type = "directional"\ndirection = [0.0, -1.0, -1.0]'], camera="width = 64\nheight = 48")
 
 
 def viewer_scene(width: int, height: int) -> str:
     """The viewer tests' scene: a coarse sphere, a directional and a point light, a local viewer."""
-    return f"""
-[mesh]
-primitive = "icosphere"
-subdivisions = 1
-
-[material]
-color = [0.9, 0.6, 0.4]
-shininess = 20.0
-
-[[lights]]
-type = "directional"
-direction = [-0.5, -0.7, -1.0]
-intensity = 0.7
-
-[[lights]]
-type = "point"
-position = [1.5, 1.0, 2.0]
-attenuation = [1.0, 0.1, 0.0]
-
-[camera]
-position = [0.0, 0.4, 2.8]
-width = {width}
-height = {height}
-viewer = "local"
-"""
+    return scene_toml('primitive = "icosphere"\nsubdivisions = 1',
+                      ['type = "directional"\ndirection = [-0.5, -0.7, -1.0]\nintensity = 0.7',
+                       'type = "point"\nposition = [1.5, 1.0, 2.0]\nattenuation = [1.0, 0.1, 0.0]'],
+                      material="color = [0.9, 0.6, 0.4]\nshininess = 20.0",
+                      camera=f'position = [0.0, 0.4, 2.8]\nwidth = {width}\nheight = {height}\nviewer = "local"')
 
 
 @pytest.fixture(scope="session")

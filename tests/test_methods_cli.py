@@ -15,7 +15,7 @@ import subprocess
 
 import pytest
 
-from conftest import APP, PYTHON, REPO, run_env
+from conftest import APP, PYTHON, REPO, run_env, scene_toml
 from pyrender_app import methods as M
 from pyrender_app.options import Options
 from pyrender_app.program import describe
@@ -24,8 +24,8 @@ from pyrender_app.shaders import glsl_dir
 
 METHOD_ORDER = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
 
-_MESH = '[mesh]\nprimitive = "icosphere"\nsubdivisions = 1\n'
-_CAM = '[camera]\nwidth = 32\nheight = 24\nviewer = "{viewer}"\n'
+_MESH = 'primitive = "icosphere"\nsubdivisions = 1'
+_CAM = 'width = 32\nheight = 24\nviewer = "{viewer}"'
 DIRECTIONAL = '[[lights]]\ntype = "directional"\ndirection = [0.0, -1.0, -1.0]\n'
 POSITIONAL = ('[[lights]]\ntype = "point"\nposition = [1.5, 1.0, 2.0]\nattenuation = [1.0, 0.1, 0.05]\n'
               '[[lights]]\ntype = "spot"\nposition = [0.0, 1.5, 2.0]\ndirection = [0.0, -1.0, -1.2]\n'
@@ -33,7 +33,7 @@ POSITIONAL = ('[[lights]]\ntype = "point"\nposition = [1.5, 1.0, 2.0]\nattenuati
 
 
 def scene(lights=DIRECTIONAL, viewer="infinite", material=""):
-    return parse_scene(f"{_MESH}[material]\n{material}\n{lights}{_CAM.format(viewer=viewer)}")
+    return parse_scene(scene_toml(_MESH, lights, material, _CAM.format(viewer=viewer)))
 
 
 def strip_comments(src: str) -> str:

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import scene_toml
 
 from pyrender_app import reference as ref
 from pyrender_app.options import Options
@@ -54,26 +55,11 @@ TORUS = 'primitive = "torus"\nmajor_radius = 0.8\nminor_radius = 0.4\nmajor_sect
 
 
 def scene_text(light: str, viewer: str, ka=0.05, kd=0.7, mesh=None) -> str:
-    lights = "\n".join(f"[[lights]]\n{l}" for l in _LIGHTS[light])
-    mesh = mesh or (TORUS if light == "all" else ICOSPHERE)
-    return f"""
-[mesh]
-{mesh}
-[material]
-color = [0.8, 0.5, 0.3]
-specular_color = [1.0, 0.9, 0.8]
-ka = {ka}
-kd = {kd}
-ks = 0.5
-shininess = 40.0
-{lights}
-[camera]
-position = [0.3, 0.5, 3.0]
-target = [0.0, 0.0, 0.0]
-width = {W}
-height = {H}
-viewer = "{viewer}"
-"""
+    return scene_toml(mesh or (TORUS if light == "all" else ICOSPHERE), _LIGHTS[light],
+                      {"color": [0.8, 0.5, 0.3], "specular_color": [1.0, 0.9, 0.8], "ka": ka, "kd": kd,
+                       "ks": 0.5, "shininess": 40.0},
+                      {"position": [0.3, 0.5, 3.0], "target": [0.0, 0.0, 0.0], "width": W, "height": H,
+                       "viewer": viewer})
 
 
 SCENES = [(light, viewer) for light in _LIGHTS for viewer in ("infinite", "local")]

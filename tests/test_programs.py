@@ -15,7 +15,7 @@ import moderngl
 import numpy as np
 import pytest
 
-from conftest import load_toml
+from conftest import load_toml, scene_toml
 from pyrender_app import methods as M
 from pyrender_app.options import Options
 from pyrender_app.program import describe
@@ -38,8 +38,7 @@ UBER_NAMES = ("u_dir_count", "u_point_count", "u_spot_count", "u_specular_on", "
 
 
 def scene_text(lights, material="", camera="", mesh='primitive = "icosphere"\nsubdivisions = 1'):
-    return (f"[mesh]\n{mesh}\n[material]\n{material}\n{lights}\n"
-            f"[camera]\nwidth = 32\nheight = 24\n{camera}\n")
+    return scene_toml(mesh, lights, material, f"width = 32\nheight = 24\n{camera}")
 
 
 @pytest.fixture

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import scene_toml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -185,20 +186,9 @@ REFINE_SCENES = {
 
 
 def _refine_scene(subdivisions, light, viewer):
-    return parse_scene(f"""
-[mesh]
-primitive = "icosphere"
-subdivisions = {subdivisions}
-[material]
-shininess = 40.0
-[[lights]]
-{light}
-[camera]
-position = [0.0, 0.0, 3.0]
-width = 160
-height = 120
-viewer = "{viewer}"
-""")
+    return parse_scene(scene_toml(f'primitive = "icosphere"\nsubdivisions = {subdivisions}', [light],
+                                  "shininess = 40.0",
+                                  f'position = [0.0, 0.0, 3.0]\nwidth = 160\nheight = 120\nviewer = "{viewer}"'))
 
 
 def refinement_table(ctx, light, viewer):

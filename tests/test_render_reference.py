@@ -11,7 +11,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from conftest import load_toml
+from conftest import load_toml, scene_toml
 from pyrender_app.options import Options
 from pyrender_app.reference import edge_mask, reference_image
 from pyrender_app.renderer import Renderer
@@ -44,23 +44,10 @@ LIGHTS = {
 
 def torus_scene(tmp_path, lights, viewer):
     # a coarse torus: large triangles, so interpolated N is far from unit length
-    return load_toml(tmp_path, f"""
-[mesh]
-primitive = "torus"
-major_sections = 16
-minor_sections = 8
-minor_radius = 0.45
-[material]
-color = [0.85, 0.55, 0.35]
-shininess = 60.0
-{lights}
-[camera]
-position = [0.0, -2.2, 2.6]
-up = [0.0, 0.0, 1.0]
-width = 160
-height = 120
-viewer = "{viewer}"
-""")
+    return load_toml(tmp_path, scene_toml(
+        'primitive = "torus"\nmajor_sections = 16\nminor_sections = 8\nminor_radius = 0.45', lights,
+        "color = [0.85, 0.55, 0.35]\nshininess = 60.0",
+        f'position = [0.0, -2.2, 2.6]\nup = [0.0, 0.0, 1.0]\nwidth = 160\nheight = 120\nviewer = "{viewer}"'))
 
 
 @pytest.mark.parametrize("viewer", ["infinite", "local"])
@@ -104,22 +91,10 @@ def test_spot_cone_and_attenuation_are_visible(ctx, tmp_path):
 # --- geometry: culling, depth, sampling -------------------------------------------
 
 def plane_scene(tmp_path, camera="", mesh_extra=""):
-    return load_toml(tmp_path, f"""
-[mesh]
-primitive = "plane"
-size = [1.3, 0.7]
-translate = [0.35, 0.2, 0.0]
-{mesh_extra}
-[material]
-ks = 0.0
-[[lights]]
-type = "directional"
-direction = [0.0, 0.0, -1.0]
-[camera]
-width = 120
-height = 90
-{camera}
-""")
+    return load_toml(tmp_path, scene_toml(
+        f'primitive = "plane"\nsize = [1.3, 0.7]\ntranslate = [0.35, 0.2, 0.0]\n{mesh_extra}',
+        ['type = "directional"\ndirection = [0.0, 0.0, -1.0]'], "ks = 0.0",
+        f"width = 120\nheight = 90\n{camera}"))
 
 
 def basis(cam):

@@ -198,7 +198,19 @@ def test_random_scene_documents_give_a_scene_or_a_one_line_error(folder, doc):
 
 
 def test_the_fuzzers_reach_valid_scenes_too(folder):
-    # the strategies are not all rejections: a well-formed document still loads
+    # the strategy's own documents are not all rejections (nor all accepted): a
+    # fuzzer whose every output fails to load would test only the error paths
+    outcomes = []
+
+    @settings(settings.get_profile("fuzz"), max_examples=200)
+    @given(doc=documents())
+    def sample(doc):
+        outcomes.append(load(tomli_w.dumps(doc), folder) is not None)
+
+    sample()
+    assert len(outcomes) >= 200
+    assert 0.1 * len(outcomes) < sum(outcomes) < 0.9 * len(outcomes), f"{sum(outcomes)} of {len(outcomes)} loaded"
+    # and a well-formed document still loads
     doc = {"mesh": {"primitive": "icosphere", "subdivisions": 1},
            "lights": [{"type": "spot", "position": [1.0, 1.0, 1.0], "direction": [-1.0, -1.0, -1.0]}],
            "camera": {"width": 16, "height": 12, "viewer": "local"}}

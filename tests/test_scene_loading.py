@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import load_toml, write_scene
+from conftest import load_toml, scene_toml, write_scene
 from pyrender_app.errors import InputError
 
 LIGHT = """
@@ -21,8 +21,8 @@ direction = [0.0, -1.0, -1.0]
 """
 
 
-def mesh_scene(mesh_table: str) -> str:
-    return f"[mesh]\n{mesh_table}\n{LIGHT}"
+def mesh_scene(mesh_table: str, camera: str = "") -> str:
+    return scene_toml(mesh_table, LIGHT, camera=camera)
 
 
 def unit(v):
@@ -420,7 +420,7 @@ def test_rendering_a_primitive_scene_does_not_import_trimesh_or_scipy(tmp_path):
     # trimesh imports scipy: ~60 MB and a large share of the cold start (docs/benchmarks.md)
     import subprocess
     from conftest import PYTHON, run_env
-    scene = write_scene(tmp_path, mesh_scene('primitive = "torus"') + "[camera]\nwidth = 16\nheight = 12\n")
+    scene = write_scene(tmp_path, mesh_scene('primitive = "torus"', "width = 16\nheight = 12"))
     code = ("import sys; from pyrender_app.cli import main; "
             f"s = main(['render', {str(scene)!r}, '--raw', {str(tmp_path / 'x.npy')!r}]); "
             "print(s, sorted({m.split('.')[0] for m in sys.modules} & {'trimesh', 'scipy', 'matplotlib'}))")
