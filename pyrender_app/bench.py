@@ -113,10 +113,10 @@ def summary(ms: list) -> dict:
 
 def diffuse_directional(scene):
     """The scene's mesh and camera, one directional light, no specular, infinite viewer."""
-    from .scene import Light
+    from .scene import DirectionalLight
 
-    d = next((l.direction for l in scene.lights if l.type == "directional"), (-0.4, -0.6, -1.0))
-    return replace(scene.with_lights([Light("directional", direction=tuple(d))]),
+    d = next((l.direction for l in scene.lights if isinstance(l, DirectionalLight)), (-0.4, -0.6, -1.0))
+    return replace(scene.with_lights([DirectionalLight(direction=tuple(d))]),
                    material=replace(scene.material, ks=0.0)).with_camera(viewer="infinite")
 
 

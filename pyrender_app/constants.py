@@ -32,7 +32,9 @@ MAX_SECTIONS = 4096       # sections and plane/box counts along one side
 MIN_PARALLEL_SINE = 1e-6  # camera up closer than this to the view direction is parallel
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
-UBER_LIGHTS = {"directional": 4, "point": 2, "spot": 2}
+UBER_DIRECTIONAL_LIGHTS = 4
+UBER_POINT_LIGHTS = 2
+UBER_SPOT_LIGHTS = 2
 # Up to this many point/spot lights always fit GL 3.3's minimum of 15 varying vectors.
 ALWAYS_LINKING_POSITIONAL_LIGHTS = 4
 

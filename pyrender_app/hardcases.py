@@ -20,7 +20,7 @@ import numpy as np
 
 from . import primitives
 from .mesh import mesh_from_arrays
-from .scene import Camera, Light, Material, Scene, load_scene
+from .scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight, load_scene
 
 ALL_VECTORS = ("exact", "reflect", "reflect-literal")
 
@@ -67,21 +67,20 @@ def _cam(position=(0.0, 0.0, 2.5), target=(0.0, 0.0, 0.0), up=(0.0, 1.0, 0.0), f
                   near=near, far=far, viewer=viewer)
 
 
-def _dir(direction, intensity=1.0, color=(1.0, 1.0, 1.0)) -> Light:
-    return Light(type="directional", direction=tuple(map(float, direction)), intensity=intensity,
-                 color=color)
+def _dir(direction, intensity=1.0, color=(1.0, 1.0, 1.0)) -> DirectionalLight:
+    return DirectionalLight(direction=tuple(map(float, direction)), intensity=intensity, color=color)
 
 
-def _point(position, attenuation=None, intensity=1.0) -> Light:
-    return Light(type="point", position=tuple(map(float, position)),
-                 attenuation=None if attenuation is None else tuple(map(float, attenuation)),
-                 intensity=intensity)
+def _point(position, attenuation=None, intensity=1.0) -> PointLight:
+    return PointLight(position=tuple(map(float, position)),
+                      attenuation=None if attenuation is None else tuple(map(float, attenuation)),
+                      intensity=intensity)
 
 
-def _spot(position, direction, exponent, attenuation=None, intensity=1.0) -> Light:
-    return Light(type="spot", position=tuple(map(float, position)), direction=tuple(map(float, direction)),
-                 exponent=float(exponent), intensity=intensity,
-                 attenuation=None if attenuation is None else tuple(map(float, attenuation)))
+def _spot(position, direction, exponent, attenuation=None, intensity=1.0) -> SpotLight:
+    return SpotLight(position=tuple(map(float, position)), direction=tuple(map(float, direction)),
+                     exponent=float(exponent), intensity=intensity,
+                     attenuation=None if attenuation is None else tuple(map(float, attenuation)))
 
 
 MAT = Material(color=(0.8, 0.6, 0.4), ka=0.05, kd=0.7, ks=0.5, shininess=40.0)
@@ -345,7 +344,7 @@ CASES = (
              "collinear corners, repeated indices): no geometric normal, no pixels, but their corners "
              "still run through the vertex shader.", _degenerate_triangles, vectors=ALL_VECTORS),
     HardCase("non_unit_file_normals", "The OBJ's normals have lengths from 1e-3 to 1e3; loading must "
-             "normalize them on load or interpolation weights them by length.", _non_unit_file_normals,
+             "normalize them, or interpolation weights them by length.", _non_unit_file_normals,
              vectors=ALL_VECTORS),
     HardCase("long_thin_triangles", "Strips 200 wide and 0.1 high cross the whole frame and are clipped; "
              "perspective-correct interpolation runs over long spans with fast-turning normals.",

@@ -16,8 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import camera as cam_math
-from .constants import UBER_LIGHTS
+from .constants import UBER_DIRECTIONAL_LIGHTS, UBER_POINT_LIGHTS, UBER_SPOT_LIGHTS
 from .options import Options
+from .scene import DirectionalLight, PointLight, SpotLight
 from .shaders import sources
 
 MAIN_VERTEX, MAIN_FRAGMENT = "main.vert", "main.frag"
@@ -42,19 +43,59 @@ class Program:
         return sources(self.defines, self.vertex, self.fragment, self.chunks)
 
 
-def light_counts(lights) -> dict:
-    counts = {"directional": 0, "point": 0, "spot": 0}
-    for light in lights:
-        counts[light.type] += 1
-    return counts
+@dataclass(frozen=True)
+class LightLayout:
+    """How one light class reaches GLSL: its count define, uniform arrays and uber size."""
+    count_define: str
+    count_uniform: str
+    uber_count: int
+    uniforms: tuple          # (uniform name, row width, row(light, eye) -> numbers)
+
+
+def _radiance(light, eye):
+    return light.radiance
+
+
+def _position(light, eye):
+    return np.subtract(light.position, eye)      # F - E: camera-relative, as the mesh
+
+
+def _atten(light, eye):
+    return light.attenuation or (1.0, 0.0, 0.0)  # (1, 0, 0): no attenuation
+
+
+def _toward(light, eye):
+    return light.toward_light
+
+
+def _exponent(light, eye):
+    return [light.exponent]
+
+
+LIGHT_LAYOUTS = {
+    DirectionalLight: LightLayout("NUM_DIR_LIGHTS", "u_dir_count", UBER_DIRECTIONAL_LIGHTS,
+                                  (("u_dir_radiance", 3, _radiance), ("u_dir_L", 3, _toward))),
+    PointLight: LightLayout("NUM_POINT_LIGHTS", "u_point_count", UBER_POINT_LIGHTS,
+                            (("u_point_radiance", 3, _radiance), ("u_point_pos", 3, _position),
+                             ("u_point_atten", 3, _atten))),
+    SpotLight: LightLayout("NUM_SPOT_LIGHTS", "u_spot_count", UBER_SPOT_LIGHTS,
+                           (("u_spot_radiance", 3, _radiance), ("u_spot_pos", 3, _position),
+                            ("u_spot_atten", 3, _atten), ("u_spot_S", 3, _toward),
+                            ("u_spot_exponent", 1, _exponent))),
+}
+
+
+def _by_class(lights) -> dict:
+    return {cls: [l for l in lights if type(l) is cls] for cls in LIGHT_LAYOUTS}
 
 
 def defines(scene, options: Options) -> tuple:
     """(defines, chunks) for this scene and options."""
     rec, uber = options.record, options.uber
-    counts = UBER_LIGHTS if uber else light_counts(scene.lights)
+    by_class = _by_class(scene.lights)
+    counts = {cls: (lay.uber_count if uber else len(by_class[cls])) for cls, lay in LIGHT_LAYOUTS.items()}
     specular = uber or scene.material.ks > 0
-    atten = uber or any(l.attenuation is not None for l in scene.lights)
+    atten = uber or any(getattr(l, "attenuation", None) is not None for l in scene.lights)
     local = uber or scene.camera.viewer == "local"
 
     per_vertex = "vertex_lighting" in rec.needs
@@ -62,14 +103,12 @@ def defines(scene, options: Options) -> tuple:
     frag_specular = specular and "specular" in rec.fragment_terms
     frag_lighting = frag_diffuse or frag_specular
     frag_local = local and frag_specular
-    positional = counts["point"] + counts["spot"] > 0
+    positional = any(counts[cls] for cls in LIGHT_LAYOUTS if cls.positional)
     interpolated_vectors = frag_lighting and (positional or frag_local)
     vectors = options.resolved_vectors() if interpolated_vectors else "exact"
 
     d = {
-        "NUM_DIR_LIGHTS": counts["directional"],
-        "NUM_POINT_LIGHTS": counts["point"],
-        "NUM_SPOT_LIGHTS": counts["spot"],
+        **{lay.count_define: counts[cls] for cls, lay in LIGHT_LAYOUTS.items()},
         "USE_SPECULAR": int(specular),
         "USE_ATTENUATION": int(atten),
         "LOCAL_VIEWER": int(local),
@@ -97,35 +136,23 @@ def defines(scene, options: Options) -> tuple:
 def light_uniforms(scene, uber: bool = False) -> dict:
     """Uniform name -> float32 array, padded to the compiled array length."""
     eye = np.asarray(scene.camera.position, np.float64)
-    by_type = {t: [l for l in scene.lights if l.type == t] for t in ("directional", "point", "spot")}
     u = {}
-
-    def put(name, rows, n, width):
-        a = np.zeros((n, width), np.float64)
-        if rows:
-            a[: len(rows)] = np.asarray(rows, np.float64).reshape(len(rows), width)
-        u[name] = a.astype("f4")
-
-    for t, prefix in (("directional", "u_dir"), ("point", "u_point"), ("spot", "u_spot")):
-        lights = by_type[t]
-        n = UBER_LIGHTS[t] if uber else len(lights)
+    for cls, lights in _by_class(scene.lights).items():
+        lay = LIGHT_LAYOUTS[cls]
+        n = lay.uber_count if uber else len(lights)
         if n == 0:
             continue
-        put(f"{prefix}_radiance", [l.radiance for l in lights], n, 3)
-        if t == "directional":
-            put("u_dir_L", [l.toward_light for l in lights], n, 3)
-        else:
-            put(f"{prefix}_pos", [np.subtract(l.position, eye) for l in lights], n, 3)
-            put(f"{prefix}_atten", [l.attenuation or (1.0, 0.0, 0.0) for l in lights], n, 3)
-        if t == "spot":
-            put("u_spot_S", [l.toward_light for l in lights], n, 3)
-            put("u_spot_exponent", [[l.exponent] for l in lights], n, 1)
+        for name, width, row in lay.uniforms:
+            rows = [row(l, eye) for l in lights]
+            a = np.zeros((n, width), np.float64)
+            if rows:
+                a[: len(rows)] = np.asarray(rows, np.float64).reshape(len(rows), width)
+            u[name] = a.astype("f4")
     if uber:
-        u["u_dir_count"] = len(by_type["directional"])
-        u["u_point_count"] = len(by_type["point"])
-        u["u_spot_count"] = len(by_type["spot"])
+        for cls, lights in _by_class(scene.lights).items():
+            u[LIGHT_LAYOUTS[cls].count_uniform] = len(lights)
         u["u_specular_on"] = scene.material.ks > 0
-        u["u_atten_on"] = any(l.attenuation is not None for l in scene.lights)
+        u["u_atten_on"] = any(getattr(l, "attenuation", None) is not None for l in scene.lights)
         u["u_local_viewer_on"] = scene.camera.viewer == "local"
     return u
 

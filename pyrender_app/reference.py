@@ -19,6 +19,7 @@ import numpy as np
 from . import camera as cam_math
 from .constants import ATTEN_FLOOR, TINY2, TINY_DIST2
 from .options import Options
+from .scene import DirectionalLight, PointLight
 from .surfaces import UnitNormal, dot, eq27_wrap, eq35_light_vector, eq37_spot_base, pow01, safe_normalize
 
 
@@ -65,7 +66,7 @@ def light_samples(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
     out = []
     for light in scene.lights:
         rad = light.radiance
-        if light.type == "directional":
+        if isinstance(light, DirectionalLight):
             L = np.broadcast_to(light.toward_light, P.shape)
             out.append((L, np.broadcast_to(rad, P.shape)))
             continue
@@ -74,7 +75,7 @@ def light_samples(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
         if vectors != "exact":
             cc = np.broadcast_to(centroid, P.shape) if centroid.ndim == P.ndim else centroid
             Fc = F - cc
-            if vectors == "reflect" or light.type == "point":
+            if vectors == "reflect" or isinstance(light, PointLight):
                 probe.squared("|F-c|^2 (k)", dot(Fc, Fc), TINY_DIST2, (_norm(F) + _norm(cc)) ** 2)
         if vectors == "reflect":
             Fc = F - centroid
@@ -83,7 +84,7 @@ def light_samples(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
         if vectors == "exact":
             probe.squared("|F-P|^2 (Eq. 35)", dot(F - P, F - P), TINY2, (_norm(F) + _norm(P)) ** 2)
         spot = 1.0
-        if light.type == "point":
+        if isinstance(light, PointLight):
             if vectors == "exact":
                 L = eq35_light_vector(FP)
             else:

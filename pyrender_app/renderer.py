@@ -137,7 +137,7 @@ class Renderer:
         except moderngl.Error as e:
             # the one way a valid scene can fail to link: more interpolated
             # F - P vectors than this GL has varyings for
-            positional = sum(1 for l in scene.lights if l.type != "directional")
+            positional = sum(1 for l in scene.lights if l.positional)
             message = str(e).lower()
             if positional <= ALWAYS_LINKING_POSITIONAL_LIGHTS or ("varying" not in message and "output" not in message):
                 raise

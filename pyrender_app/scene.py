@@ -9,7 +9,8 @@ Ranges come from pyrender_app/constants.py.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
+from typing import ClassVar
 from pathlib import Path
 
 try:
@@ -25,7 +26,6 @@ from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, M
 from .errors import InputError
 from .mesh import PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh
 
-LIGHT_TYPES = ("directional", "point", "spot")
 NORMAL_MODES = ("file", "smooth", "flat")
 VIEWERS = ("infinite", "local")
 
@@ -40,25 +40,67 @@ class Material:
     shininess: float = 40.0
 
 
+def _radiance(light) -> np.ndarray:
+    return light.intensity * np.asarray(light.color, dtype=np.float64)
+
+
+def _toward(direction) -> np.ndarray:
+    """-normalize(direction): L of a directional light, S of a spot light."""
+    d = np.asarray(direction, dtype=np.float64)
+    return -d / np.linalg.norm(d)
+
+
+# Typed lights, each with only its own fields (as pyrender's). `type` is the
+# scene file's name for the class (docs/scene-format.md: [[lights]]).
+
 @dataclass(frozen=True)
-class Light:
-    type: str
-    direction: tuple | None = None   # the way the light travels (directional, spot)
-    position: tuple | None = None    # F (point, spot)
-    exponent: float = 20.0           # spot: Warn's n
-    attenuation: tuple | None = None  # (c0, c1, c2) or None: not computed
+class DirectionalLight:
+    direction: tuple                 # the way the light travels
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
+    type: ClassVar[str] = "directional"
+    positional: ClassVar[bool] = False
 
-    @property
-    def radiance(self) -> np.ndarray:
-        return self.intensity * np.asarray(self.color, dtype=np.float64)
+    radiance = property(_radiance)
 
     @property
     def toward_light(self) -> np.ndarray:
-        """-normalize(direction): L of a directional light, S of a spot light."""
-        d = np.asarray(self.direction, dtype=np.float64)
-        return -d / np.linalg.norm(d)
+        """L = -normalize(direction)."""
+        return _toward(self.direction)
+
+
+@dataclass(frozen=True)
+class PointLight:
+    position: tuple                  # F
+    attenuation: tuple | None = None  # (c0, c1, c2) or None: not computed
+    color: tuple = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    type: ClassVar[str] = "point"
+    positional: ClassVar[bool] = True
+
+    radiance = property(_radiance)
+
+
+@dataclass(frozen=True)
+class SpotLight:
+    position: tuple                  # F
+    direction: tuple                 # the way the light travels
+    exponent: float = 20.0           # Warn's n in (S.L)^n
+    attenuation: tuple | None = None
+    color: tuple = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    type: ClassVar[str] = "spot"
+    positional: ClassVar[bool] = True
+
+    radiance = property(_radiance)
+
+    @property
+    def toward_light(self) -> np.ndarray:
+        """S = -normalize(direction)."""
+        return _toward(self.direction)
+
+
+LIGHT_CLASSES = {cls.type: cls for cls in (DirectionalLight, PointLight, SpotLight)}
 
 
 @dataclass(frozen=True)
@@ -231,38 +273,32 @@ def _read_material(file, doc) -> Material:
 _LIGHT_KEYS = {"type", "direction", "position", "exponent", "attenuation", "color", "intensity"}
 
 
-def _read_light(file, table, i) -> Light:
+def _read_light(file, table, i):
     where = f"[lights][{i}]"
     if not isinstance(table, dict):
         raise InputError(file, f"{where}: expected a table, got {_show(table)}")
     r = _Reader(file, table, where)
     r.finish(_LIGHT_KEYS)
-    kind = r.choice("type", None, LIGHT_TYPES)
-    d = Light(type=kind)
+    cls = LIGHT_CLASSES[r.choice("type", None, tuple(LIGHT_CLASSES))]
+    own = {f.name for f in fields(cls)}
     # Keys that do not apply to this type (a scene may list all of them
     # under one directional light) are read for type checking and then ignored.
-    direction = (r.vector("direction", None, nonzero=True, bound=MAX_COORD)
-                 if kind != "point" or r.has("direction") else None)
-    position = (r.vector("position", None, bound=MAX_COORD)
-                if kind != "directional" or r.has("position") else None)
-    exponent = r.number("exponent", d.exponent, lo=0.0, hi=MAX_SPOT_EXPONENT)
-    attenuation = None
+    values = {}
+    if "direction" in own or r.has("direction"):
+        values["direction"] = r.vector("direction", None, nonzero=True, bound=MAX_COORD)
+    if "position" in own or r.has("position"):
+        values["position"] = r.vector("position", None, bound=MAX_COORD)
+    values["exponent"] = r.number("exponent", SpotLight.exponent, lo=0.0, hi=MAX_SPOT_EXPONENT)
     if r.has("attenuation"):
         attenuation = r.vector("attenuation", None, lo=0.0, hi=MAX_ATTEN)
         if sum(attenuation) <= 0.0:
             r.fail("attenuation", "c0 + c1 + c2 must be positive")
         if attenuation[0] <= 0.0:
             r.fail("attenuation", "c0 must be positive (1/(c0 + c1 d + c2 d^2) at d = 0)")
-    light = Light(
-        type=kind,
-        direction=direction if kind != "point" else None,
-        position=position if kind != "directional" else None,
-        exponent=exponent,
-        attenuation=attenuation if kind != "directional" else None,
-        color=r.vector("color", list(d.color), lo=0.0, hi=MAX_COEFF),
-        intensity=r.number("intensity", d.intensity, lo=0.0, hi=MAX_INTENSITY),
-    )
-    return light
+        values["attenuation"] = attenuation
+    values["color"] = r.vector("color", [1.0, 1.0, 1.0], lo=0.0, hi=MAX_COEFF)
+    values["intensity"] = r.number("intensity", 1.0, lo=0.0, hi=MAX_INTENSITY)
+    return cls(**{k: v for k, v in values.items() if k in own})
 
 
 def _read_lights(file, doc) -> tuple:

@@ -138,9 +138,9 @@ def move_lights(lights, cam, dx: float, dy: float, world_up=None, rad_per_px: fl
     out = []
     for light in lights:
         changes = {}
-        if light.direction is not None and light.type in ("directional", "spot"):
+        if getattr(light, "direction", None) is not None:
             changes["direction"] = tuple(float(x) for x in turn(light.direction))
-        if light.position is not None and light.type in ("point", "spot"):
+        if getattr(light, "position", None) is not None:
             changes["position"] = tuple(float(x) for x in target + turn(np.subtract(light.position, target)))
         out.append(replace(light, **changes))
     return tuple(out)

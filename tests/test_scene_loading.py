@@ -52,7 +52,7 @@ def assert_unit(n):
 
 # --- documented defaults ------------------------------------------------------
 
-def test_minimal_scene_takes_the_spec_defaults(scene_from):
+def test_minimal_scene_takes_the_documented_defaults(scene_from):
     s = scene_from(mesh_scene('primitive = "icosphere"'))
     m, c, (light,) = s.material, s.camera, s.lights
     # values copied from docs/scene-format.md, not from the dataclasses under test
@@ -61,13 +61,13 @@ def test_minimal_scene_takes_the_spec_defaults(scene_from):
     assert (c.position, c.target, c.up) == ((0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
     assert (c.fov_y, c.width, c.height, c.near, c.far, c.viewer) == (45.0, 800, 600, 0.01, 100.0, "infinite")
     assert light.type == "directional" and light.direction == (0.0, -1.0, -1.0)
-    assert (light.color, light.intensity, light.attenuation) == ((1.0, 1.0, 1.0), 1.0, None)
+    assert (light.color, light.intensity, getattr(light, "attenuation", None)) == ((1.0, 1.0, 1.0), 1.0, None)
     np.testing.assert_allclose(light.toward_light, unit([0.0, 1.0, 1.0]), atol=1e-15)
     # translate 0 and scale 1: the unit icosphere stays on the unit sphere at the origin
     np.testing.assert_allclose(np.linalg.norm(s.mesh.positions, axis=1), 1.0, atol=1e-12)
 
 
-def test_spec_example_scene_loads_verbatim(scene_from):
+def test_documented_example_scene_loads_verbatim(scene_from):
     # the documented example, with a primitive for the mesh file; its one directional
     # light lists position, exponent and attenuation too, which must be accepted.
     s = scene_from("""
@@ -106,7 +106,7 @@ far = 100.0
 viewer = "infinite"
 """)
     assert s.lights[0].type == "directional"
-    assert s.lights[0].attenuation is None  # does not apply to a directional light
+    assert getattr(s.lights[0], "attenuation", None) is None  # does not apply to a directional light
 
 
 def test_every_key_is_read(scene_from):
@@ -150,8 +150,8 @@ viewer = "local"
         ("spot", (1.0, 2.0, 3.0), 3.0, (1.0, 0.5, 0.25), 2.0)
     np.testing.assert_allclose(spot.toward_light, [0.0, 0.0, 1.0])  # S = -normalize(direction)
     np.testing.assert_allclose(spot.radiance, [1.0, 2.0, 0.5])     # intensity * color
-    assert (point.type, point.position, point.attenuation, point.exponent) == \
-        ("point", (-1.0, 0.0, 4.0), None, 20.0)
+    assert (point.type, point.position, point.attenuation, getattr(point, "exponent", None)) == \
+        ("point", (-1.0, 0.0, 4.0), None, None)   # a point light has no exponent (typed lights)
     assert (c.position, c.target, c.up, c.fov_y, c.width, c.height, c.near, c.far, c.viewer) == \
         ((0.0, 1.0, 5.0), (0.0, 0.5, 0.0), (0.0, 0.0, 1.0), 30.0, 33, 17, 0.5, 20.0, "local")
 

@@ -21,7 +21,7 @@ from pyrender_app import camera as cam_math
 from pyrender_app import methods as M
 from pyrender_app import viewer_logic as logic
 from pyrender_app.options import Options
-from pyrender_app.scene import Camera, Light
+from pyrender_app.scene import Camera, DirectionalLight, PointLight, SpotLight
 
 from conftest import viewer_scene
 
@@ -132,9 +132,9 @@ def test_resize_sets_the_aspect():
 @given(pixels, pixels)
 def test_light_drag_turns_the_rig_about_the_target(dx, dy):
     cam = Camera(position=(0.0, 0.0, 3.0), target=(0.0, 0.5, 0.0))
-    lights = (Light("directional", direction=(0.0, -1.0, -1.0)),
-              Light("point", position=(1.0, 2.0, 2.0)),
-              Light("spot", position=(2.0, 0.0, 1.0), direction=(-2.0, 0.0, -1.5)))
+    lights = (DirectionalLight(direction=(0.0, -1.0, -1.0)),
+              PointLight(position=(1.0, 2.0, 2.0)),
+              SpotLight(position=(2.0, 0.0, 1.0), direction=(-2.0, 0.0, -1.5)))
     moved = logic.move_lights(lights, cam, dx, dy)
     t = np.asarray(cam.target)
     d0, d1 = np.asarray(lights[0].direction), np.asarray(moved[0].direction)
@@ -146,16 +146,16 @@ def test_light_drag_turns_the_rig_about_the_target(dx, dy):
         a, b = np.asarray(light.direction), t - np.asarray(light.position)
         return np.dot(a, b) / np.linalg.norm(a) / np.linalg.norm(b)
     assert cos_to_target(moved[2]) == pytest.approx(cos_to_target(lights[2]), abs=1e-12)
-    assert moved[0].type == "directional" and moved[0].position is None
+    assert moved[0].type == "directional" and getattr(moved[0], "position", None) is None
 
 
 def test_light_drag_right_moves_the_light_right():
     cam = Camera(position=(0.0, 0.0, 3.0), target=(0.0, 0.0, 0.0))
-    (p,) = logic.move_lights((Light("point", position=(0.0, 0.0, 2.0)),), cam, 20, 0)
+    (p,) = logic.move_lights((PointLight(position=(0.0, 0.0, 2.0)),), cam, 20, 0)
     assert p.position[0] > 0.1
-    (q,) = logic.move_lights((Light("point", position=(0.0, 0.0, 2.0)),), cam, 0, 20)
+    (q,) = logic.move_lights((PointLight(position=(0.0, 0.0, 2.0)),), cam, 0, 20)
     assert q.position[1] < -0.1  # drag down: the light goes down
-    assert logic.move_lights((Light("point", position=(0.0, 0.0, 2.0)),), cam, 0, 0)[0].position == (0, 0, 2)
+    assert logic.move_lights((PointLight(position=(0.0, 0.0, 2.0)),), cam, 0, 0)[0].position == (0, 0, 2)
 
 
 # --- keys and modes --------------------------------------------------------------
