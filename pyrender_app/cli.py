@@ -49,7 +49,7 @@ def _shading_options(p, method_default=M.REFERENCE):
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
                    help="light/view vectors: exact (default; reflection: reflect), reflect "
                         "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
-    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong",
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT,
                    help="phong: (R.V)^n (default); blinn: (N'.H_b)^n")
 
 
@@ -58,7 +58,7 @@ def _many_methods_options(p):
     p.add_argument("scene")
     p.add_argument("--methods", help="comma-separated (default: all)")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
-    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default="phong")
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT)
     p.add_argument("--width", type=_size)
     p.add_argument("--height", type=_size)
     p.add_argument("--out", required=True)

@@ -18,6 +18,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import methods as M
 from . import primitives
 from .mesh import mesh_from_arrays
 from .scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight, load_scene
@@ -31,7 +32,7 @@ class HardCase:
     why: str
     build: Callable[[Path], Scene]      # argument: a scratch folder for mesh/scene files
     vectors: tuple = ("exact",)         # vector modes worth rendering (positional lights / local viewer: all)
-    highlights: tuple = ("phong",)
+    highlights: tuple = (M.DEFAULT_HIGHLIGHT,)
     bounded: bool = True                # False: the exact answer is undefined somewhere (N = 0,
                                         # F = P) or float32 cannot resolve it (R.V = 1 at n = 1e6),
                                         # so no bound against float64 phong is claimed for exact methods
@@ -351,7 +352,7 @@ CASES = (
              _long_thin_triangles, vectors=ALL_VECTORS),
     HardCase("backlight", "The light shines from behind the sphere straight at the camera: L = -V "
              "exactly, so Blinn's half vector normalize(L + V) is 0/0.", _backlight,
-             highlights=("phong", "blinn")),
+             highlights=M.HIGHLIGHTS),
 )
 
 BY_NAME = {c.name: c for c in CASES}

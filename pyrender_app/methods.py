@@ -155,7 +155,8 @@ NAMES = tuple(m.name for m in METHODS)
 VECTOR_MODES = ("exact", "reflect", "reflect-literal")
 # The exact method: the baseline of every error and of bench's relative_to_phong.
 REFERENCE = METHODS[0].name
-HIGHLIGHTS = ("phong", "blinn")
+HIGHLIGHTS = ("phong", "blinn")   # --highlight: (R.V)^n or (N'.H_b)^n
+DEFAULT_HIGHLIGHT = HIGHLIGHTS[0]
 
 
 def get(name: str, where: str = "--method") -> Method:

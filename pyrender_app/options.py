@@ -12,7 +12,7 @@ from .errors import InputError
 class Options:
     method: str = M.REFERENCE
     vectors: str | None = None      # None: the method's default
-    highlight: str = "phong"
+    highlight: str = M.DEFAULT_HIGHLIGHT
     guards: bool = True             # False: UNGUARDED formulas (stress demonstration only)
     uber: bool = False              # True: every feature compiled in, switched by uniforms
 

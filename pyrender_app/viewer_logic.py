@@ -182,7 +182,7 @@ class ViewerState:
 
     method_index: int = 0
     vectors: str | None = None      # None: the method's default (its registry record)
-    highlight: str = "phong"
+    highlight: str = M.DEFAULT_HIGHLIGHT
     diff: bool = False
     split: bool = False
     light_mode: bool = False
@@ -219,7 +219,8 @@ class ViewerState:
         if action == "method":
             self.method_index = arg
         elif action == "highlight":
-            self.highlight = "blinn" if self.highlight == "phong" else "phong"
+            i = M.HIGHLIGHTS.index(self.highlight)
+            self.highlight = M.HIGHLIGHTS[(i + 1) % len(M.HIGHLIGHTS)]
         elif action == "vectors":
             on = self.options().resolved_vectors() != "exact"
             self.vectors = "exact" if on else "reflect"

@@ -1,0 +1,81 @@
+"""The package's shape: imports flow one way, and only the registry names a method.
+
+Read from the source with ast (nothing is imported or run), so these hold for
+code paths no other test reaches.
+"""
+
+from __future__ import annotations
+
+import ast
+
+from conftest import REPO
+
+from pyrender_app import methods as M
+
+PACKAGE = REPO / "pyrender_app"
+
+
+def _modules() -> dict:
+    """dotted module name (relative to the package) -> parsed source."""
+    out = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(PACKAGE).with_suffix("")
+        parts = [p for p in rel.parts if p != "__init__"]
+        out[".".join(parts) or "__init__"] = ast.parse(path.read_text(), str(path))
+    return out
+
+
+def _imports(name: str, tree, modules) -> set:
+    """Package modules `name` imports, at any depth (lazy imports inside functions count)."""
+    package = name.split(".")[:-1] if name in modules and not _is_package(name, modules) else name.split(".")
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = package[: len(package) - node.level + 1] if node.level > 1 else package
+            target = ".".join(base + ([node.module] if node.module else []))
+            for alias in node.names:
+                full = f"{target}.{alias.name}" if target else alias.name
+                found.add(full if full in modules else target)
+    return {m for m in found if m in modules and m != name}
+
+
+def _is_package(name, modules) -> bool:
+    return any(other.startswith(name + ".") for other in modules)
+
+
+def test_the_import_graph_has_no_cycles():
+    modules = _modules()
+    graph = {name: _imports(name, tree, modules) for name, tree in modules.items()}
+    assert graph["program"] >= {"options", "scene", "shaders"}   # the walk sees real imports
+    state = {}
+
+    def visit(node, path):
+        if state.get(node) == "done":
+            return
+        assert state.get(node) != "open", " -> ".join(path + [node])
+        state[node] = "open"
+        for nxt in sorted(graph[node]):
+            visit(nxt, path + [node])
+        state[node] = "done"
+
+    for name in sorted(graph):
+        visit(name, [])
+
+
+def test_only_the_command_line_imports_the_commands():
+    modules = _modules()
+    for name, tree in modules.items():
+        if name.startswith("commands") or name in ("cli", "__main__"):
+            continue
+        imported = _imports(name, tree, modules)
+        assert not any(m.startswith("commands") for m in imported), name
+        assert "cli" not in imported, name
+
+
+def test_no_module_outside_the_registry_names_a_method():
+    names = set(M.NAMES)
+    for name, tree in _modules().items():
+        if name == "methods":
+            continue
+        literals = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+        assert not literals & names, f"pyrender_app/{name}.py names {sorted(literals & names)}"
