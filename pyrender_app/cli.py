@@ -115,9 +115,6 @@ def _command(name: str):
     return import_module(f".commands.{name}", __package__).run
 
 
-COMMANDS = ("render", "compare", "bench", "stress", "view", "methods")
-
-
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)

@@ -28,7 +28,7 @@ def run(args) -> int:
 
     ctx = create_context()
     renderer = Renderer(ctx)
-    renderer.use(s.scene)
+    renderer.use(s.scene)   # uploads the mesh and checks the size against this GL's limit
     w, h = renderer.size
     base = M.REFERENCE
     timed = s.names if base in s.names else (base,) + s.names
