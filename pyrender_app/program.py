@@ -19,7 +19,7 @@ from . import camera as cam_math
 from .constants import UBER_DIRECTIONAL_LIGHTS, UBER_POINT_LIGHTS, UBER_SPOT_LIGHTS
 from .options import Options
 from .scene import DirectionalLight, PointLight, SpotLight
-from .shaders import sources
+from .shaders import program_key, sources
 
 MAIN_VERTEX, MAIN_FRAGMENT = "main.vert", "main.frag"
 
@@ -35,8 +35,7 @@ class Program:
     @property
     def key(self) -> tuple:
         """The program cache key: what the sources depend on (never the uniforms)."""
-        return (self.vertex, self.fragment, tuple(sorted(self.defines.items())),
-                tuple(sorted(self.chunks.items())))
+        return program_key(self.defines, self.vertex, self.fragment, self.chunks)
 
     def sources(self) -> tuple:
         """(vertex source, fragment source) as handed to the driver."""

@@ -139,6 +139,11 @@ def sources(defines: dict, vertex: str = "main.vert", fragment: str = "main.frag
     return preprocess(vertex, defines, chunks), preprocess(fragment, defines, chunks)
 
 
+def program_key(defines: dict, vertex: str, fragment: str, chunks: dict | None = None) -> tuple:
+    """What a program's sources depend on: the cache key."""
+    return (vertex, fragment, tuple(sorted(defines.items())), tuple(sorted((chunks or {}).items())))
+
+
 class ProgramCache:
     """moderngl programs keyed by their sources' inputs (one cache per context)."""
 
@@ -148,7 +153,7 @@ class ProgramCache:
 
     def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
             chunks: dict | None = None):
-        key = (vertex, fragment, tuple(sorted(defines.items())), tuple(sorted((chunks or {}).items())))
+        key = program_key(defines, vertex, fragment, chunks)
         prog = self._programs.get(key)
         if prog is None:
             vs, fs = sources(defines, vertex, fragment, chunks)

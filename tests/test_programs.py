@@ -20,7 +20,7 @@ from pyrender_app import methods as M
 from pyrender_app.options import Options
 from pyrender_app.program import describe
 from pyrender_app.renderer import Renderer
-from pyrender_app.shaders import ProgramCache
+from pyrender_app.shaders import ProgramCache, glsl_dir
 
 DIR = '[[lights]]\ntype = "directional"\ndirection = [0.0, -1.0, -1.0]\n'
 DIR2 = '[[lights]]\ntype = "directional"\ndirection = [1.0, 0.5, -1.0]\ncolor = [0.2, 0.4, 1.0]\n'
@@ -227,3 +227,29 @@ height = 72
         # with uniform bounds, uniform switches) differs; a few ulp of values <= ~2.
         err = np.abs(uber[..., :3] - special[..., :3]).max()
         assert err <= 1e-6, f"{method}: uber differs from specialized by {err:g}"
+
+
+# --- the program description --------------------------------------------------------
+
+def test_the_description_is_the_cache_key_and_the_uniforms_are_not(scene):
+    a = scene(DIR, material="color = [1.0, 0.0, 0.0]")
+    b = scene(DIR2, material="color = [0.0, 1.0, 0.0]")
+    da, db = describe(a, Options("phong")), describe(b, Options("phong"))
+    assert da.key == db.key                                        # same features: one program
+    assert not np.array_equal(da.uniforms["u_color"], db.uniforms["u_color"])
+    keys = {describe(a, Options(m)).key for m in M.NAMES}
+    assert len(keys) == len(M.NAMES)                               # each method its own program
+    assert describe(a, Options("phong", uber=True)).key != da.key
+    assert describe(a, Options("phong", guards=False)).key != da.key
+
+
+def test_every_registry_record_names_a_chunk_and_a_float64_surface():
+    for m in M.METHODS:
+        assert "gl" in m.engines, m.name
+        if m.fragment_terms:
+            chunk = glsl_dir() / m.glsl
+            assert chunk.is_file(), m.glsl
+            assert "surface_at_fragment" in chunk.read_text(), m.glsl
+            assert callable(m.surface), m.name
+        else:
+            assert m.glsl is None and m.surface is None, m.name
