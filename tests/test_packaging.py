@@ -27,3 +27,12 @@ def test_every_glsl_file_is_package_data():
     missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) and f.count("/") == pat.count("/")
                                            for pat in patterns)]
     assert missing == []
+
+
+def test_every_python_package_is_installed():
+    # a sub-package missing from `packages` (commands/, platforms/) imports in a
+    # checkout and is absent from a wheel
+    listed = set(tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(REPO).parts) for p in (REPO / "pyrender_app").rglob("__init__.py")
+             if "__pycache__" not in p.parts}
+    assert found and found <= listed, found - listed
