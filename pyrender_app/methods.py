@@ -74,10 +74,15 @@ class Method:
     extra: Mapping = field(default_factory=dict)   # an engine's own fields, by engine name
 
     def __post_init__(self):
-        assert set(self.vertex_terms) | set(self.fragment_terms) <= set(TERMS), self.name
-        assert set(self.needs) <= set(NEEDS), self.name
-        assert ("vertex_lighting" in self.needs) == bool(self.vertex_terms), self.name
-        assert bool(self.fragment_terms) == (self.glsl is not None) == (self.surface is not None), self.name
+        """A record that contradicts itself fails at import, not in a layer that asks it."""
+        ok = (set(self.vertex_terms) | set(self.fragment_terms) <= set(TERMS)
+              and set(self.needs) <= set(NEEDS)
+              and ("vertex_lighting" in self.needs) == bool(self.vertex_terms)
+              and bool(self.fragment_terms) == (self.surface is not None)
+              # a GL method with a fragment stage names its chunk; a scan-line-only one need not
+              and ("gl" not in self.engines or bool(self.fragment_terms) == (self.glsl is not None)))
+        if not ok:
+            raise ValueError(f"method record {self.name!r} is inconsistent")
 
     @property
     def stage(self) -> str:
