@@ -1,7 +1,8 @@
 """Issue 2 point 2: EGL by default, OSMesa where EGL is missing, exit status 3
 with one line saying what to install when no GL context can be made.
 
-libosmesa6 is installed by .ci/run, so the OSMesa path is tested, never skipped.
+The OSMesa tests need libosmesa6: .ci/run installs it and sets CI=true, where a
+missing library fails them; elsewhere they skip naming the package (tests/optional.py).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import subprocess
 import numpy as np
 
 from conftest import APP, PYTHON, run_env, write_scene
+from optional import OSMESA, require
 from pyrender_app import cli, platforms
 from pyrender_app.platforms import egl, osmesa
 
@@ -92,6 +94,7 @@ np.save(sys.argv[2], np.stack([r.render(Options(m)) for m in ("phong", "gouraud"
 
 
 def test_osmesa_renders_the_same_image_as_egl(tmp_path):
+    require(OSMESA)
     scene = write_scene(tmp_path, SCENE)
     out = {}
     for name in ("egl", "osmesa"):
@@ -110,6 +113,7 @@ def test_osmesa_renders_the_same_image_as_egl(tmp_path):
 
 
 def test_osmesa_is_the_fallback_when_egl_fails(tmp_path):
+    require(OSMESA)
     scene = write_scene(tmp_path, SCENE)
     p = subprocess.run(APP + ["render", str(scene), "--raw", "x.npy"], cwd=tmp_path,
                        env=run_env(**NO_EGL), capture_output=True, text=True, timeout=120)

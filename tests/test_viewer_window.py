@@ -1,7 +1,8 @@
 """The real viewer window under Xvfb: what it shows, key and mouse handling, the CLI.
 
-Xvfb is started here on a free display (-displayfd picks it); if Xvfb is
-missing the tests FAIL (.ci/run installs it). The window runs in a child
+Xvfb is started here on a free display (-displayfd picks it); without Xvfb
+or Mesa's GLX the window tests skip naming the package, and fail under CI=true
+(.ci/run installs both; tests/optional.py). The window runs in a child
 process (this file run as a script, `drive` below) because its GLX context
 must not share this process with the headless EGL context of the other
 tests. The driver feeds events through moderngl-window's pyglet handlers
@@ -101,6 +102,7 @@ if __name__ == "__main__" and sys.argv[1:2] == ["--drive"]:
 # --- the tests --------------------------------------------------------------------
 
 from conftest import APP, PYTHON, run_env, viewer_scene, write_scene  # noqa: E402
+from optional import GLX, XVFB, require  # noqa: E402
 
 SCENE = viewer_scene(W, H)
 
@@ -108,9 +110,8 @@ SCENE = viewer_scene(W, H)
 @pytest.fixture(scope="module")
 def display():
     """A private Xvfb server; its display name (":N")."""
+    require(XVFB, GLX)
     xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        pytest.fail("Xvfb is not installed: apt-get install xvfb xauth (.ci/run installs it)")
     r, w = os.pipe()
     proc = subprocess.Popen([xvfb, "-displayfd", str(w), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
                             pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
