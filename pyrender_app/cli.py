@@ -19,7 +19,16 @@ PROG = "pyrender-app"
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2 (argparse prints usage otherwise)
-        raise InputError(self.prog, message)
+        # main() prints "pyrender-app: error: "; name only the subcommand, if any
+        raise InputError(self.prog.removeprefix(PROG).strip() or "command line", message)
+
+    def parse_args(self, args=None, namespace=None):
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:
+            cmd = getattr(ns, "command", None) or ""
+            raise InputError(cmd or "command line", f"unrecognized arguments: {' '.join(extra)} "
+                                                     f"(see {PROG} {cmd} --help)".replace("  ", " "))
+        return ns
 
 
 def _size(text: str) -> int:
@@ -157,6 +166,9 @@ def _render(args) -> int:
     renderer.release()
     if output is not None:
         save_png(output, rgba8)
+    for path in (args.raw, output):
+        if path is not None:
+            print(f"wrote {path}")
     return 0
 
 
@@ -192,7 +204,15 @@ COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        return COMMANDS[args.command](args)
+        status = COMMANDS[args.command](args)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return status
+    except BrokenPipeError:
+        # the reader stopped early (`| head`): what it read is what it wanted; the
+        # work is done, so exit quietly. Point stdout at /dev/null for the final flush.
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status

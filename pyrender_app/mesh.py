@@ -173,7 +173,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
               scene_file: str = "<scene>") -> Mesh:
     where = f"{scene_file}: [mesh]"
     if path is not None:
-        where = str(path)
+        where = f"{scene_file}: [mesh].path {path}"
         if not path.is_file():
             raise InputError(scene_file, f"[mesh].path: mesh file {path} not found")
         try:

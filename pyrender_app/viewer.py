@@ -206,10 +206,16 @@ def read_framebuffer(fbo, size) -> np.ndarray:
 def open_window(width: int, height: int, title: str = "pyrender-app view", vsync: bool = True,
                 resizable: bool = True):
     """A moderngl-window pyglet window with a GL 3.3 core context; NoOpenGLError if none opens."""
+    import os
+
+    display = os.environ.get("DISPLAY")
+    if not display:  # pyglet would say 'Cannot connect to "None"'
+        raise NoOpenGLError(f"view: cannot open a window: no display (DISPLAY is not set); {NO_DISPLAY_HINT}")
     try:
         from moderngl_window.context.pyglet import Window
     except Exception as e:  # pyglet's import already connects to the display
-        raise NoOpenGLError(f"view: cannot open a window ({_first_line(e)}): {NO_DISPLAY_HINT}") from None
+        why = f"no X display answers at DISPLAY={display}" if "Cannot connect" in str(e) else _first_line(e)
+        raise NoOpenGLError(f"view: cannot open a window: {why}; {NO_DISPLAY_HINT}") from None
     try:
         return Window(title=title, size=(width, height), gl_version=(3, 3), resizable=resizable,
                       vsync=vsync, visible=True, cursor=True)

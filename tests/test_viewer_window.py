@@ -310,6 +310,7 @@ def test_cli_no_display_interactive_exits_3_with_one_line(scene_path):
     assert p.returncode == 3
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "cannot open a window" in lines[0] and "xvfb-run" in lines[0]
+    assert "no display (DISPLAY is not set)" in lines[0] and '"None"' not in lines[0]
 
 
 def test_cli_no_display_scripted_capture_draws_headless(ctx, scene, scene_path, tmp_path):
