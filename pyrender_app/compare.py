@@ -65,7 +65,7 @@ def run_compare(args) -> int:
     s = setup(args)
     from . import report as R
     from .images import png_bytes, save_png
-    from .metrics import nice_scale
+    from .metrics import coverage, nice_scale
     from .platforms import create_context
     from .renderer import Renderer
     from .atomic import write_bytes
@@ -82,14 +82,20 @@ def run_compare(args) -> int:
     for name in s.names:
         img, entry, diff, emap = results[name]
         top = nice_scale(entry["max_abs_error"])
-        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top}
+        caption = R.diff_caption(top, M.get(name).exact, entry["max_abs_error"])
+        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top,
+             "diff_caption": caption}
         files[name] = f
-        dpic, fpic = R.diff_picture(diff, top), R.flip_picture(emap)
+        covered = coverage(ref) | coverage(img)
+        dpic, fpic = R.diff_picture(diff, top, covered, caption), R.flip_picture(emap, covered)
         save_png(s.out / f["image"], img)
         write_bytes(s.out / f["diff"], png_bytes(dpic))
         write_bytes(s.out / f["flip"], png_bytes(fpic))
-        rows.append([(name, R.rgb8(img)), (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", dpic),
-                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", fpic)])
+        rows.append([(name, R.rgb8(img)),
+                     (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", R.heat(diff, top, "inferno", covered),
+                      (top, "inferno", caption)),
+                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", R.heat(emap, 1.0, "magma", covered),
+                      (1.0, "magma", "FLIP"))])
     write_bytes(s.out / "grid.png", png_bytes(R.grid(rows)))
     write_text(s.out / "index.html", R.index_html(report, files, s.vectors, s.highlight))
     write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")

@@ -9,6 +9,13 @@ from PIL import Image
 
 from .atomic import atomic_path, write_bytes
 
+# Uncovered pixels. The PNG keeps them transparent (alpha = coverage); wherever a
+# picture is shown opaque (grid.png, heat maps, the compare page, the viewer) they
+# are this dark grey: not black, so a heat map's 0 (black) stays distinct from "no surface".
+BACKGROUND = (0.18, 0.18, 0.20)
+BACKGROUND8 = tuple(round(c * 255) for c in BACKGROUND)
+BACKGROUND_CSS = "#{:02x}{:02x}{:02x}".format(*BACKGROUND8)
+
 
 def to_rgba8(img: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, no gamma; alpha = coverage."""

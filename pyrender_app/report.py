@@ -12,21 +12,34 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from . import methods as M
-from .images import to_rgba8
+from .images import BACKGROUND8, BACKGROUND_CSS, to_rgba8
 
+FONT_PX = 15        # every label, legible at 100% (Pillow's scalable default font)
 BAR_H = 14
-TEXT_H = 14
-LABEL_H = 16
-GRID_TILE_W = 240
+TEXT_H = FONT_PX + 5
+LABEL_H = FONT_PX + 6
+GRID_TILE_W = 320   # half the demo's width: a grid row of three fits a 1024-pixel screen
+ROUNDING = 1e-4     # an exact method whose max error is below this differs by float32 rounding only
 
 
-def _font():
-    return ImageFont.load_default()
+def _font(size: int = FONT_PX):
+    return ImageFont.load_default(size=size)
 
 
 def rgb8(img: np.ndarray) -> np.ndarray:
-    """Float (H, W, 4) render -> uint8 RGB as the PNG shows it (black where uncovered)."""
-    return to_rgba8(img)[..., :3].copy()
+    """Float (H, W, 4) render -> uint8 RGB as the PNG shows it, BACKGROUND where uncovered."""
+    rgba = to_rgba8(img)
+    return np.where(rgba[..., 3:] > 0, rgba[..., :3], np.array(BACKGROUND8, np.uint8))
+
+
+def heat(values: np.ndarray, top: float, cmap: str, covered: np.ndarray | None = None) -> np.ndarray:
+    """(H, W) values 0..top -> uint8 RGB through cmap, BACKGROUND where not covered."""
+    from .metrics import colormap
+
+    rgb = colormap(values, top, cmap)
+    if covered is not None:
+        rgb[~covered] = BACKGROUND8
+    return rgb
 
 
 def with_scale(picture: np.ndarray, top: float, cmap: str, caption: str) -> np.ndarray:
@@ -34,46 +47,60 @@ def with_scale(picture: np.ndarray, top: float, cmap: str, caption: str) -> np.n
     from .metrics import colormap
 
     h, w = picture.shape[:2]
-    w_out = max(w, 160)
+    w_out = max(w, 200)
     canvas = Image.new("RGB", (w_out, h + BAR_H + TEXT_H), (255, 255, 255))
     canvas.paste(Image.fromarray(picture), (0, 0))
     ramp = colormap(np.tile(np.linspace(0.0, 1.0, w_out), (BAR_H, 1)), 1.0, cmap)
     canvas.paste(Image.fromarray(ramp), (0, h))
     d = ImageDraw.Draw(canvas)
     font = _font()
-    d.text((2, h + BAR_H + 1), "0", fill=(0, 0, 0), font=font)
+    y = h + BAR_H + 2
+    d.text((2, y), "0", fill=(0, 0, 0), font=font)
     right = f"{top:g}"
     rw = d.textlength(right, font=font)
-    d.text((w_out - rw - 2, h + BAR_H + 1), right, fill=(0, 0, 0), font=font)
+    d.text((w_out - rw - 2, y), right, fill=(0, 0, 0), font=font)
+    # the caption fits between "0" and the top value, or is shortened to fit
+    room = w_out - rw - 2 * d.textlength("0 ", font=font) - 8
+    while caption and d.textlength(caption, font=font) > room:
+        caption = caption[:-2] + "…" if len(caption) > 2 else ""
     cw = d.textlength(caption, font=font)
-    if cw + rw + 24 < w_out:
-        d.text(((w_out - cw) / 2, h + BAR_H + 1), caption, fill=(0, 0, 0), font=font)
+    d.text(((w_out - cw) / 2, y), caption, fill=(0, 0, 0), font=font)
     return np.asarray(canvas)
 
 
-def diff_picture(diff: np.ndarray, top: float) -> np.ndarray:
-    from .metrics import colormap
-    return with_scale(colormap(diff, top, "inferno"), top, "inferno", f"|diff| x{1 / top:g}")
+def diff_caption(top: float, exact: bool, max_error: float) -> str:
+    """What a difference map shows: an exact method's is float32 rounding, said so."""
+    if exact and max_error < ROUNDING:
+        return "float32 rounding only"
+    return f"|diff| x{1 / top:g}"
 
 
-def flip_picture(emap: np.ndarray) -> np.ndarray:
-    from .metrics import colormap
-    return with_scale(colormap(emap, 1.0, "magma"), 1.0, "magma", "FLIP")
+def diff_picture(diff: np.ndarray, top: float, covered: np.ndarray | None = None,
+                 caption: str | None = None) -> np.ndarray:
+    return with_scale(heat(diff, top, "inferno", covered), top, "inferno", caption or f"|diff| x{1 / top:g}")
 
 
-def _labelled(picture: np.ndarray, label: str, width: int) -> Image.Image:
+def flip_picture(emap: np.ndarray, covered: np.ndarray | None = None) -> np.ndarray:
+    return with_scale(heat(emap, 1.0, "magma", covered), 1.0, "magma", "FLIP")
+
+
+def _labelled(picture: np.ndarray, label: str, width: int, scale=None) -> Image.Image:
+    """A tile: label above, the picture resized to width, then (top, cmap, caption)'s colour
+    strip drawn at the tile's own size so its text stays legible."""
     im = Image.fromarray(picture)
-    scale = width / im.width
-    im = im.resize((width, max(1, round(im.height * scale))), Image.LANCZOS)
+    im = im.resize((width, max(1, round(im.height * width / im.width))), Image.LANCZOS)
+    if scale is not None:
+        im = Image.fromarray(with_scale(np.asarray(im), *scale))
     tile = Image.new("RGB", (width, im.height + LABEL_H), (255, 255, 255))
     tile.paste(im, (0, LABEL_H))
-    ImageDraw.Draw(tile).text((2, 1), label, fill=(0, 0, 0), font=_font())
+    ImageDraw.Draw(tile).text((2, 2), label, fill=(0, 0, 0), font=_font())
     return tile
 
 
 def grid(rows: list) -> np.ndarray:
-    """rows: [[(label, uint8 RGB picture), ...], ...] -> one picture, tiles GRID_TILE_W wide."""
-    tiles = [[_labelled(p, label, GRID_TILE_W) for label, p in row] for row in rows]
+    """rows: [[(label, uint8 RGB picture[, (top, cmap, caption)]), ...], ...] -> one picture,
+    tiles GRID_TILE_W wide; a tile with a scale gets its colour strip after resizing."""
+    tiles = [[_labelled(t[1], t[0], GRID_TILE_W, *t[2:]) for t in row] for row in rows]
     ncols = max(len(r) for r in tiles)
     row_h = [max(t.height for t in r) for r in tiles]
     gap = 4
@@ -85,6 +112,11 @@ def grid(rows: list) -> np.ndarray:
             out.paste(t, (gap + j * (GRID_TILE_W + gap), y))
         y += h + gap
     return np.asarray(out)
+
+
+def _rounding_note(f: dict) -> str:
+    cap = f.get("diff_caption", "")
+    return f": <b>{html.escape(cap)}</b>" if cap.startswith("float32") else ""
 
 
 def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -> str:
@@ -104,29 +136,32 @@ def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -
             f"<h3>{e(name)}</h3><div class=row>"
             f"<figure><img src='{e(f['image'])}'><figcaption>render</figcaption></figure>"
             f"<figure><img src='{e(f['diff'])}'><figcaption>|render - reference| (max over RGB), "
-            f"scale 0..{f['diff_top']:g}</figcaption></figure>"
+            f"scale 0..{f['diff_top']:g}{_rounding_note(f)}</figcaption></figure>"
             f"<figure><img src='{e(f['flip'])}'><figcaption>FLIP error (0..1)</figcaption></figure></div>")
     return f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>compare: {e(report['scene'])}</title>
 <style>
-body {{ font-family: sans-serif; margin: 1.5em; }}
+body {{ font-family: sans-serif; margin: 1.5em; max-width: 100%; }}
 table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #999; padding: 3px 8px; text-align: right; }}
 td:first-child, td:nth-child(2) {{ text-align: left; }}
 .row {{ display: flex; gap: 10px; flex-wrap: wrap; }} figure {{ margin: 0; }}
-img {{ max-width: 420px; image-rendering: pixelated; border: 1px solid #ccc; }}
+img {{ max-width: min(420px, 100%); height: auto; image-rendering: pixelated; border: 1px solid #ccc;
+       background: {BACKGROUND_CSS}; }}
+figure {{ max-width: 100%; }} figcaption {{ max-width: 420px; }}
 </style></head><body>
 <h1>{e(report['scene'])}: every method against float64 Phong</h1>
 <p>{report['width']}x{report['height']}; --vectors {e(vectors or 'method default')},
 --highlight {e(highlight)}. Errors are over covered pixels of RGB clamped to [0, 1], against the
 float64 evaluation of exact Phong (<code>pyrender_app/reference.py</code>). FLIP is LDR-FLIP
 (flip-evaluator), mean over covered pixels. Difference maps are magnified: full brightness is the
-value printed at the right end of each colour strip.</p>
+value printed at the right end of each colour strip. Uncovered pixels are transparent in the PNGs and
+shown on dark grey ({BACKGROUND_CSS}) here, in grid.png and in the viewer.</p>
 <table><tr><th>method</th><th></th><th>max abs error</th><th>RMSE</th><th>FLIP mean</th>
 <th>NaN pixels</th><th>covered pixels</th></tr>
 {chr(10).join(rows)}
 </table>
 <h2>Reference</h2><figure><img src='{e(files['reference'])}'><figcaption>float64 Phong</figcaption></figure>
-<h2>Grid</h2><img src='{e(files['grid'])}' style='max-width: 100%'>
+<h2>Grid</h2><img src='{e(files['grid'])}' style='max-width: 100%; image-rendering: auto'>
 <h2>Methods</h2>
 {chr(10).join(figures)}
 <p>Data: <a href='report.json'>report.json</a></p>

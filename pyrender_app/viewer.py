@@ -27,11 +27,11 @@ import numpy as np
 
 from . import viewer_logic as logic
 from .errors import InputError, NoOpenGLError
+from .images import BACKGROUND  # uncovered pixels, as in every opaque picture
 from .features import Options
 from .renderer import Renderer, corner_arrays
 from .shaders import ProgramCache
 
-BACKGROUND = (0.18, 0.18, 0.20)   # uncovered pixels: not black, so inferno's 0 stands out
 ERROR_BLOCK = 16                  # glsl/viewer/max_error.frag BLOCK
 HEAT_MAP = "inferno"
 NO_DISPLAY_HINT = ("run it on a desktop, or under a virtual X server: "
