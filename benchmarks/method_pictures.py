@@ -4,7 +4,7 @@
 
 For each method of SPEC 4, with its default options: the picture the real
 renderer draws (RGB clamped to [0, 1], 8-bit, no gamma, alpha = coverage, as
-`render` writes it), and its difference from the float64 evaluation of
+`render` writes it, shown on the background grey), and its difference from the float64 evaluation of
 phong (reference.py), max over the three clamped channels, shown as a heat
 map from 0 (black) to DIFF_SCALE (and above: white-yellow). Prints the
 markdown table of max abs error, RMSE and mean FLIP (pyrender_app.metrics,
@@ -23,6 +23,7 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from pyrender_app import metrics, reference  # noqa: E402
+from pyrender_app import report as R  # noqa: E402
 from pyrender_app.features import Options  # noqa: E402
 from pyrender_app.images import save_png  # noqa: E402
 from pyrender_app.methods import METHODS  # noqa: E402
@@ -32,16 +33,6 @@ from pyrender_app.scene import load_scene  # noqa: E402
 
 DIFF_SCALE = 0.05          # |error| that maps to the top of the colour map
 COLORMAP = "inferno"
-
-
-def heat_rgba(diff: np.ndarray, covered: np.ndarray) -> np.ndarray:
-    """(H, W) error -> float RGBA in [0, 1]; transparent where uncovered."""
-    from matplotlib import colormaps
-
-    rgba = colormaps[COLORMAP](np.clip(diff / DIFF_SCALE, 0.0, 1.0))
-    rgba[..., 3] = covered
-    rgba[~covered, :3] = 0.0
-    return rgba
 
 
 def save_scale(path: Path, width: int) -> None:
@@ -80,8 +71,9 @@ def main(argv=None) -> int:
     rows = []
     for m in METHODS:
         img = r.render(Options(m.name))
-        save_png(out / f"method-{m.name}.png", img)
-        save_png(out / f"method-{m.name}-diff.png", heat_rgba(metrics.abs_diff(phong, img), covered))
+        # opaque, uncovered pixels on the one background grey, as compare's grid shows them
+        save_png(out / f"method-{m.name}.png", R.rgb8(img))
+        save_png(out / f"method-{m.name}-diff.png", R.heat(metrics.abs_diff(phong, img), DIFF_SCALE, COLORMAP, covered))
         rows.append((m.name, m.default_vectors, metrics.max_abs_error(phong, img), metrics.rmse(phong, img),
                      metrics.flip_mean(phong, img)))
     save_scale(out / "method-diff-scale.png", a.width)

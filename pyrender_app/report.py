@@ -19,7 +19,8 @@ BAR_H = 14
 TEXT_H = FONT_PX + 5
 LABEL_H = FONT_PX + 6
 GRID_TILE_W = 320   # half the demo's width: a grid row of three fits a 1024-pixel screen
-ROUNDING = 1e-4     # an exact method whose max error is below this differs by float32 rounding only
+ROUNDING = 5e-4     # exact methods below this differ by float32 rounding only: float32 R.V magnified
+                    # by the highlight exponent (demo, n = 40: ~7e-5) stays far below it
 
 
 def _font(size: int = FONT_PX):
@@ -145,7 +146,7 @@ body {{ font-family: sans-serif; margin: 1.5em; max-width: 100%; }}
 table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #999; padding: 3px 8px; text-align: right; }}
 td:first-child, td:nth-child(2) {{ text-align: left; }}
 .row {{ display: flex; gap: 10px; flex-wrap: wrap; }} figure {{ margin: 0; }}
-img {{ max-width: min(420px, 100%); height: auto; image-rendering: pixelated; border: 1px solid #ccc;
+img {{ max-width: min(420px, 100%); height: auto; border: 1px solid #ccc;
        background: {BACKGROUND_CSS}; }}
 figure {{ max-width: 100%; }} figcaption {{ max-width: 420px; }}
 </style></head><body>
@@ -161,7 +162,7 @@ shown on dark grey ({BACKGROUND_CSS}) here, in grid.png and in the viewer.</p>
 {chr(10).join(rows)}
 </table>
 <h2>Reference</h2><figure><img src='{e(files['reference'])}'><figcaption>float64 Phong</figcaption></figure>
-<h2>Grid</h2><img src='{e(files['grid'])}' style='max-width: 100%; image-rendering: auto'>
+<h2>Grid</h2><img src='{e(files['grid'])}' style='max-width: 100%'>
 <h2>Methods</h2>
 {chr(10).join(figures)}
 <p>Data: <a href='report.json'>report.json</a></p>
