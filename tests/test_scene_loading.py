@@ -425,7 +425,7 @@ def test_rendering_a_primitive_scene_does_not_import_trimesh_or_scipy(tmp_path):
             f"s = main(['render', {str(scene)!r}, '--raw', {str(tmp_path / 'x.npy')!r}]); "
             "print(s, sorted({m.split('.')[0] for m in sys.modules} & {'trimesh', 'scipy', 'matplotlib'}))")
     p = subprocess.run([PYTHON, "-c", code], env=run_env(), capture_output=True, text=True, timeout=120)
-    assert p.stdout.strip() == "0 []", p.stdout + p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "0 []", p.stdout + p.stderr  # after render's "wrote x.npy"
 
 
 # --- primitive parameter aliases (README: design choices) ----------------------
