@@ -9,10 +9,11 @@ METHODS := phong gouraud duff hybrid reflection newton unnormalized
 
 setup: $(VENV)/.installed
 
+# PYTHONWARNINGS: setuptools warns on every editable install that the checkout is
+# the source, which is what an editable install is for.
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	# setuptools warns on every editable install that the checkout is the source: it is meant to be
 	PYTHONWARNINGS='ignore:Editable installation' $(PY) -m pip install -q -e '.[test]'
 	touch $@
 
