@@ -53,8 +53,12 @@ def test_one_background_for_uncovered_pixels(compared):
         pic = np.asarray(Image.open(compared / name))[:120, :160]
         assert (pic[uncovered] == BACKGROUND8).all(), name
         assert not (pic[~uncovered] == BACKGROUND8).all(axis=-1).any(), name  # no heat colour is the grey
-    grid = np.asarray(Image.open(compared / "grid.png"))
-    assert (grid == BACKGROUND8).all(axis=-1).sum() > 0.2 * 5 * R.GRID_TILE_W ** 2 * 0.75
+    # grid.png: every tile's corners (the demo has a margin) are the grey, up to resampling's rounding
+    grid = np.asarray(Image.open(compared / "grid.png")).astype(int)
+    tile_h = R.GRID_TILE_W * 120 // 160
+    for x in (4, 4 + R.GRID_TILE_W + 4, 4 + 2 * (R.GRID_TILE_W + 4)):
+        for y in (4 + R.LABEL_H + tile_h + 4 + R.LABEL_H + 2, 4 + R.LABEL_H + tile_h + 4 + R.LABEL_H + tile_h - 3):
+            assert np.abs(grid[y, x + 2] - BACKGROUND8).max() <= 1, (x, y, grid[y, x + 2])
     page = (compared / "index.html").read_text()
     assert f"background: {R.BACKGROUND_CSS}" in page  # transparent PNGs shown on the same grey
     assert R.BACKGROUND_CSS == "#{:02x}{:02x}{:02x}".format(*(round(c * 255) for c in BACKGROUND))
