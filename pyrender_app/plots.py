@@ -9,16 +9,12 @@ import numpy as np
 ERROR_FLOOR = 1e-7  # exact methods sit at float32 rounding; a log axis needs a floor
 
 
-def _clusters(x, y, log):
-    """Indices grouped where points nearly coincide (exact methods do), so their labels join."""
+def _clusters(points_px, radius_px=8.0):
+    """Indices grouped where markers overlap on screen (exact methods do), so their labels join."""
     groups = []
-    span_y = (max(y) - min(y)) or 1.0
-    for i in range(len(x)):
+    for i, p in enumerate(points_px):
         for g in groups:
-            j = g[0]
-            near_x = abs(x[i] - x[j]) <= 0.04 * max(x[j], 1e-12)
-            near_y = (abs(np.log10(y[i] / y[j])) < 0.3) if log else abs(y[i] - y[j]) < 0.04 * span_y
-            if near_x and near_y:
+            if np.hypot(*(p - points_px[g[0]])) <= radius_px:
                 g.append(i)
                 break
         else:
@@ -57,9 +53,8 @@ def _separate(ax, texts, dpi, gap_px=2.0, rounds=200):
                 texts[lo].xyann = (texts[lo].xyann[0], texts[lo].xyann[1] - push)
                 texts[hi].xyann = (texts[hi].xyann[0], texts[hi].xyann[1] + push)
                 moved = True
-        if not moved:
+        if not moved:  # get_window_extent places each annotation afresh: no redraw needed
             return
-        ax.figure.canvas.draw()
 
 
 def figure(result: dict):
@@ -77,16 +72,13 @@ def figure(result: dict):
     fig = Figure(figsize=(10, 4.2), dpi=dpi, layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, 2)
-    labels = []
+    panels = []
     for ax, key, label, log in ((axes[0], "max_abs_error", "max |error| (clamped RGB)", True),
                                 (axes[1], "flip_mean", "mean FLIP error", False)):
         y = [max(m[key], ERROR_FLOOR) if log else m[key] for m in ms]
         for i, n in enumerate(names):
             ax.errorbar([x[i]], [y[i]], xerr=[[xerr[0][i]], [xerr[1][i]]], fmt="o", capsize=4, label=n)
-        texts = [ax.annotate(", ".join(names[i] for i in group), (x[group[0]], y[group[0]]),
-                             textcoords="offset points", xytext=(6, 6), fontsize=8, ha="left", va="bottom")
-                 for group in _clusters(x, y, log)]
-        labels.append((ax, texts))
+        panels.append((ax, y))
         if log:
             ax.set_yscale("log")
             ax.margins(y=0.12)
@@ -99,8 +91,12 @@ def figure(result: dict):
     fig.suptitle(f"{result.get('scene', '')} {result['width']}x{result['height']} on {result['renderer']}",
                  fontsize=10)
     fig.canvas.draw()
-    fig.set_layout_engine("none")  # keep the axes where they are while labels move
-    for ax, texts in labels:
+    fig.set_layout_engine("none")  # the axes stay where they are while labels are placed
+    for ax, y in panels:
+        px = ax.transData.transform(np.column_stack([x, y]))
+        texts = [ax.annotate(", ".join(names[i] for i in group), (x[group[0]], y[group[0]]),
+                             textcoords="offset points", xytext=(6, 6), fontsize=8, ha="left", va="bottom")
+                 for group in _clusters(px)]
         _separate(ax, texts, dpi)
     return fig
 

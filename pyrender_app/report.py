@@ -21,6 +21,7 @@ LABEL_H = FONT_PX + 6
 GRID_TILE_W = 320   # half the demo's width: a grid row of three fits a 1024-pixel screen
 ROUNDING = 5e-4     # exact methods below this differ by float32 rounding only: float32 R.V magnified
                     # by the highlight exponent (demo, n = 40: ~7e-5) stays far below it
+ROUNDING_CAPTION = "float32 rounding only"
 
 
 def _font(size: int = FONT_PX):
@@ -72,13 +73,13 @@ def with_scale(picture: np.ndarray, top: float, cmap: str, caption: str) -> np.n
 def diff_caption(top: float, exact: bool, max_error: float) -> str:
     """What a difference map shows: an exact method's is float32 rounding, said so."""
     if exact and max_error < ROUNDING:
-        return "float32 rounding only"
+        return ROUNDING_CAPTION
     return f"|diff| x{1 / top:g}"
 
 
 def diff_picture(diff: np.ndarray, top: float, covered: np.ndarray | None = None,
                  caption: str | None = None) -> np.ndarray:
-    return with_scale(heat(diff, top, "inferno", covered), top, "inferno", caption or f"|diff| x{1 / top:g}")
+    return with_scale(heat(diff, top, "inferno", covered), top, "inferno", caption or diff_caption(top, False, 0.0))
 
 
 def flip_picture(emap: np.ndarray, covered: np.ndarray | None = None) -> np.ndarray:
@@ -116,8 +117,7 @@ def grid(rows: list) -> np.ndarray:
 
 
 def _rounding_note(f: dict) -> str:
-    cap = f.get("diff_caption", "")
-    return f": <b>{html.escape(cap)}</b>" if cap.startswith("float32") else ""
+    return f": <b>{ROUNDING_CAPTION}</b>" if f.get("diff_caption") == ROUNDING_CAPTION else ""
 
 
 def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -> str:

@@ -119,7 +119,8 @@ def test_error_vs_time_labels_do_not_overlap(points):
     for ax in fig.axes:
         frame = ax.get_window_extent(renderer)
         boxes = [t.get_window_extent(renderer) for t in ax.texts]
-        assert boxes
+        named = sorted(n for t in ax.texts for n in t.get_text().split(", "))
+        assert named == sorted(points)  # every method labelled once
         for i, a in enumerate(boxes):
             assert frame.x0 <= a.x0 and a.x1 <= frame.x1 and frame.y0 <= a.y0 and a.y1 <= frame.y1
             for b in boxes[i + 1:]:
