@@ -22,8 +22,11 @@ def _clusters(points_px, radius_px=8.0):
     return groups
 
 
-def _separate(ax, texts, dpi, gap_px=2.0, rounds=200):
-    """Move labels apart vertically (and inside the axes) until no two boxes overlap."""
+MARKER_R_PX = 5.0  # half the size of a point's marker on screen
+
+
+def _separate(ax, texts, markers, dpi, gap_px=2.0, rounds=200):
+    """Move labels vertically until none overlaps another, a marker (display px) or the frame."""
     renderer = ax.figure.canvas.get_renderer()
     px_to_pt = 72.0 / dpi
     frame = ax.get_window_extent(renderer)
@@ -43,6 +46,15 @@ def _separate(ax, texts, dpi, gap_px=2.0, rounds=200):
             elif b.y1 > frame.y1:
                 t.xyann = (t.xyann[0], dy - (b.y1 - frame.y1 + gap_px) * px_to_pt)
                 moved = True
+            for mx, my in markers:
+                r = MARKER_R_PX
+                if b.x1 <= mx - r or mx + r <= b.x0 or b.y1 <= my - r or my + r <= b.y0:
+                    continue
+                up = (b.y0 + b.y1) / 2 >= my
+                shift = (my + r - b.y0 + gap_px) if up else -(b.y1 - (my - r) + gap_px)
+                t.xyann = (t.xyann[0], t.xyann[1] + shift * px_to_pt)
+                moved = True
+                break
         for i in range(len(texts)):
             for j in range(i + 1, len(texts)):
                 a, b = boxes[i], boxes[j]
@@ -95,9 +107,10 @@ def figure(result: dict):
     for ax, y in panels:
         px = ax.transData.transform(np.column_stack([x, y]))
         texts = [ax.annotate(", ".join(names[i] for i in group), (x[group[0]], y[group[0]]),
-                             textcoords="offset points", xytext=(6, 6), fontsize=8, ha="left", va="bottom")
+                             textcoords="offset points", xytext=(6, 6), fontsize=8, ha="left", va="bottom",
+                             bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.8))
                  for group in _clusters(px)]
-        _separate(ax, texts, dpi)
+        _separate(ax, texts, px, dpi)
     return fig
 
 

@@ -112,16 +112,21 @@ def _result(points):
     {f"m{i}": (2.0 + 0.03 * i, 0.1 * (1 + 0.05 * i), 0.05 + 0.002 * i) for i in range(7)},
 ])
 def test_error_vs_time_labels_do_not_overlap(points):
-    from pyrender_app.plots import figure
+    from pyrender_app.plots import MARKER_R_PX, figure
 
     fig = figure(_result(points))
     renderer = fig.canvas.get_renderer()
     for ax in fig.axes:
         frame = ax.get_window_extent(renderer)
+        markers = [ax.transData.transform(line.get_xydata()[0]) for line in ax.lines if line.get_marker() == "o"]
+        assert len(markers) == len(points)
         boxes = [t.get_window_extent(renderer) for t in ax.texts]
         named = sorted(n for t in ax.texts for n in t.get_text().split(", "))
         assert named == sorted(points)  # every method labelled once
         for i, a in enumerate(boxes):
             assert frame.x0 <= a.x0 and a.x1 <= frame.x1 and frame.y0 <= a.y0 and a.y1 <= frame.y1
+            for mx, my in markers:  # no label covers a point
+                r = MARKER_R_PX
+                assert a.x1 <= mx - r or mx + r <= a.x0 or a.y1 <= my - r or my + r <= a.y0, (a, mx, my)
             for b in boxes[i + 1:]:
                 assert a.x1 <= b.x0 or b.x1 <= a.x0 or a.y1 <= b.y0 or b.y1 <= a.y0, (a, b)
