@@ -12,6 +12,7 @@ import sys
 
 from . import methods as M
 from .errors import InputError, NoOpenGLError
+from .pipes import quiet_when_closed
 from .scene import MAX_SIZE
 
 PROG = "pyrender-app"
@@ -204,15 +205,8 @@ COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        status = COMMANDS[args.command](args)
-        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
-        return status
-    except BrokenPipeError:
-        # the reader stopped early (`| head`): what it read is what it wanted; the
-        # work is done, so exit quietly. Point stdout at /dev/null for the final flush.
-        import os
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+        with quiet_when_closed():  # `| head`: the command still finishes, with its own status
+            return COMMANDS[args.command](args)
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status
