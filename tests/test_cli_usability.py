@@ -65,3 +65,9 @@ def test_mesh_read_error_names_scene_file_and_key(tmp_path, name, data):
     line, = p.stderr.strip().splitlines()
     assert line.startswith("pyrender-app: error: my_scene.toml: [mesh].path ") and name in line, line
     assert "Traceback" not in p.stderr and not (tmp_path / "x.npy").exists()
+
+
+def test_closed_stdout_keeps_the_commands_own_status(tmp_path):
+    status, err = _closed_stdout(["render", "missing.toml", "--output", "x.png"], tmp_path)
+    assert status == 2
+    assert err.startswith("pyrender-app: error: missing.toml") and len(err.strip().splitlines()) == 1
