@@ -14,13 +14,23 @@ import sys
 from . import methods as M
 from .errors import InputError, NoOpenGLError
 from .constants import MAX_SIZE
+from .pipes import quiet_when_closed
 
 PROG = "pyrender-app"
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2 (argparse prints usage otherwise)
-        raise InputError(self.prog, message)
+        # main() prints "pyrender-app: error: "; name only the subcommand, if any
+        raise InputError(self.prog.removeprefix(PROG).strip() or "command line", message)
+
+    def parse_args(self, args=None, namespace=None):
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:
+            cmd = getattr(ns, "command", None) or ""
+            raise InputError(cmd or "command line", f"unrecognized arguments: {' '.join(extra)} "
+                                                     f"(see {PROG} {cmd} --help)".replace("  ", " "))
+        return ns
 
 
 def _size(text: str) -> int:
@@ -118,7 +128,8 @@ def _command(name: str):
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        return _command(args.command)(args)
+        with quiet_when_closed():  # `| head`: the command still finishes, with its own status
+            return _command(args.command)(args)
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status

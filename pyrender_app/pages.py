@@ -5,6 +5,8 @@ from __future__ import annotations
 import html
 
 from . import methods as M
+from .images import BACKGROUND_CSS
+from .report import ROUNDING_CAPTION
 from .stress import DEMONSTRATION_NOTE, GUARDS
 
 
@@ -66,6 +68,10 @@ def stress_html(report: dict) -> str:
     return "\n".join(out) + "\n"
 
 
+def _rounding_note(f: dict) -> str:
+    return f": <b>{ROUNDING_CAPTION}</b>" if f.get("diff_caption") == ROUNDING_CAPTION else ""
+
+
 def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -> str:
     """The page: metrics table, then each method's picture, difference and FLIP map."""
     e = html.escape
@@ -83,23 +89,26 @@ def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -
             f"<h3>{e(name)}</h3><div class=row>"
             f"<figure><img src='{e(f['image'])}'><figcaption>render</figcaption></figure>"
             f"<figure><img src='{e(f['diff'])}'><figcaption>|render - reference| (max over RGB), "
-            f"scale 0..{f['diff_top']:g}</figcaption></figure>"
+            f"scale 0..{f['diff_top']:g}{_rounding_note(f)}</figcaption></figure>"
             f"<figure><img src='{e(f['flip'])}'><figcaption>FLIP error (0..1)</figcaption></figure></div>")
     return f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>compare: {e(report['scene'])}</title>
 <style>
-body {{ font-family: sans-serif; margin: 1.5em; }}
+body {{ font-family: sans-serif; margin: 1.5em; max-width: 100%; }}
 table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #999; padding: 3px 8px; text-align: right; }}
 td:first-child, td:nth-child(2) {{ text-align: left; }}
 .row {{ display: flex; gap: 10px; flex-wrap: wrap; }} figure {{ margin: 0; }}
-img {{ max-width: 420px; image-rendering: pixelated; border: 1px solid #ccc; }}
+img {{ max-width: min(420px, 100%); height: auto; border: 1px solid #ccc;
+       background: {BACKGROUND_CSS}; }}
+figure {{ max-width: 100%; }} figcaption {{ max-width: 420px; }}
 </style></head><body>
 <h1>{e(report['scene'])}: every method against float64 Phong</h1>
 <p>{report['width']}x{report['height']}; --vectors {e(vectors or 'method default')},
 --highlight {e(highlight)}. Errors are over covered pixels of RGB clamped to [0, 1], against the
 float64 evaluation of exact Phong (<code>pyrender_app/reference.py</code>). FLIP is LDR-FLIP
 (flip-evaluator), mean over covered pixels. Difference maps are magnified: full brightness is the
-value printed at the right end of each colour strip.</p>
+value printed at the right end of each colour strip. Uncovered pixels are transparent in the PNGs and
+shown on dark grey ({BACKGROUND_CSS}) here, in grid.png and in the viewer.</p>
 <table><tr><th>method</th><th></th><th>max abs error</th><th>RMSE</th><th>FLIP mean</th>
 <th>NaN pixels</th><th>covered pixels</th></tr>
 {chr(10).join(rows)}

@@ -26,11 +26,10 @@ import numpy as np
 from . import viewer_logic as logic
 from .constants import ERROR_BLOCK
 from .errors import InputError, NoOpenGLError
+from .images import BACKGROUND  # uncovered pixels, as in every opaque picture
 from .options import Options
 from .renderer import Renderer
 from .shaders import ProgramCache
-
-BACKGROUND = (0.18, 0.18, 0.20)   # uncovered pixels: not black, so inferno's 0 stands out
 HEAT_MAP = "inferno"
 NO_DISPLAY_HINT = ("run it on a desktop, or under a virtual X server: "
                    "xvfb-run -a pyrender-app view SCENE (Debian/Ubuntu: apt-get install xvfb)")
@@ -194,10 +193,16 @@ def read_framebuffer(fbo, size) -> np.ndarray:
 def open_window(width: int, height: int, title: str = "pyrender-app view", vsync: bool = True,
                 resizable: bool = True):
     """A moderngl-window pyglet window with a GL 3.3 core context; NoOpenGLError if none opens."""
+    import os
+
+    display = os.environ.get("DISPLAY")
+    if not display:  # pyglet would say 'Cannot connect to "None"'
+        raise NoOpenGLError(f"view: cannot open a window: no display (DISPLAY is not set); {NO_DISPLAY_HINT}")
     try:
         from moderngl_window.context.pyglet import Window
     except Exception as e:  # pyglet's import already connects to the display
-        raise NoOpenGLError(f"view: cannot open a window ({_first_line(e)}): {NO_DISPLAY_HINT}") from None
+        why = f"no X display answers at DISPLAY={display}" if "Cannot connect" in str(e) else _first_line(e)
+        raise NoOpenGLError(f"view: cannot open a window: {why}; {NO_DISPLAY_HINT}") from None
     try:
         return Window(title=title, size=(width, height), gl_version=(3, 3), resizable=resizable,
                       vsync=vsync, visible=True, cursor=True)

@@ -16,7 +16,6 @@ from ..scene import load_scene
 
 
 def run(args) -> int:
-
     options = Options(args.method, args.vectors, args.highlight).validate()
     output = args.output
     if output is None and args.raw is None:
@@ -52,4 +51,7 @@ def run(args) -> int:
     renderer.release()
     if output is not None:
         save_png(output, rgba8)
+    for path in (args.raw, output):
+        if path is not None:
+            print(f"wrote {path}")
     return 0
