@@ -105,6 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
                                   "(method 5, difference heat map, split): for scripted captures")
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
+
+    cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
+    cl.add_argument("--out", required=True)
+    cl.add_argument("--repeats", type=_positive, default=31, help="timed rounds per timing (default 31)")
     return p
 
 
@@ -185,8 +189,13 @@ def _methods(args) -> int:
     return 0
 
 
+def _claims(args) -> int:
+    from .claims import run_claims
+    return run_claims(args)
+
+
 COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _stress,
-            "view": _view, "methods": _methods}
+            "view": _view, "methods": _methods, "claims": _claims}
 
 
 def main(argv=None) -> int:

@@ -1,0 +1,135 @@
+"""`pyrender-app claims --out DIR`: measure every claim, write DIR/claims.json and DIR/claims.html.
+
+Sizes are chosen so the whole run takes about a minute on 2 cores (README);
+every output is written whole or not at all (temp file, then rename).
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import platform
+import sys
+from pathlib import Path
+
+from ..atomic import check_out_dir, write_text
+from . import catalogue, cpu, gl, maths, scenes
+from .counts import inner_counts, setup_counts
+from .provider import measure_scanline
+
+REPEATS = 31                     # timed rounds per GL timing (a shared machine: many short rounds)
+REFINEMENT_LEVELS = (1, 2, 3, 4)
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _progress():
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(TextColumn("{task.description:<42}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                    TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                    disable=not sys.stderr.isatty())
+
+
+def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
+    """Every measurement the claims need: {name: numbers}. `progress(label)` marks each step."""
+    step = progress or (lambda label: None)
+    from ..platforms import create_context, renderer_string
+
+    data = {}
+    step("Prop. 2.1, Eq. 37 spot, Blinn fit (numpy)")
+    data["prop21"] = maths.prop21()
+    data["spot"] = maths.spot()
+    data["blinn"] = maths.blinn_fit()
+    step("wrap axis on the demo mesh, F - P counts")
+    demo = scenes.demo()
+    data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction])
+    data["fp"] = {"counts": maths.f_minus_p_counts()}
+    step("operation costs and F - P loops (numba)")
+    data["fp"]["timing"] = cpu.f_minus_p_ratio()
+    step("scan-line engine (provider)")
+    data["scanline"] = measure_scanline(repeats)
+    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(),
+                      "latency_ns": cpu.op_latencies_ns()}
+
+    ctx = create_context()
+    data["machine"] = {"cpu": cpu_name(), "cores": _cores(), "renderer": renderer_string(ctx),
+                       "python": platform.python_version(), "system": f"{platform.system()} {platform.release()}"}
+    data["gl"] = {"timing": {}, "accuracy": {"cases": {}, "refinement": []}}
+    step("GL timing: fragment-bound sphere")
+    data["gl"]["timing"]["fullscreen 960x540"] = gl.timing(ctx, scenes.fullscreen(), repeats)
+    step("GL timing: demo")
+    data["gl"]["timing"]["demo"] = gl.timing(ctx, scenes.demo(), repeats)
+    step("GL accuracy: demo, 1280-triangle blob")
+    data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(ctx, demo, ("reflection", "duff", "hybrid", "gouraud"))
+    data["gl"]["accuracy"]["cases"]["blob"] = gl.accuracy(ctx, scenes.blob(out))
+    for k in REFINEMENT_LEVELS:
+        step(f"GL accuracy: icosphere({k})")
+        data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))
+    data["gpu"] = None
+    return data
+
+
+def _cores() -> int:
+    import os
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+STEPS = 7 + len(REFINEMENT_LEVELS)   # the step() calls in measure
+
+
+def _finite(x):
+    """JSON has no inf/nan: write them as strings."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return "inf" if x > 0 else ("-inf" if x < 0 else "nan")
+    if isinstance(x, dict):
+        return {str(k): _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    return x
+
+
+def run_claims(args) -> int:
+    out = check_out_dir(args.out)
+    started = datetime.datetime.now(datetime.timezone.utc)
+    with _progress() as bar:
+        task = bar.add_task("claims", total=STEPS)
+
+        def step(label):
+            if step.calls:
+                bar.advance(task)
+            step.calls += 1
+            bar.update(task, description=label)
+            bar.refresh()
+
+        step.calls = 0
+        data = measure(out, getattr(args, "repeats", REPEATS), step)
+        bar.update(task, completed=STEPS)
+    claims = catalogue.evaluate(data)
+    seconds = (datetime.datetime.now(datetime.timezone.utc) - started).total_seconds()
+    doc = {"claims": _finite(claims),
+           "machine": data["machine"], "date": started.isoformat(timespec="seconds"),
+           "seconds": round(seconds, 1),
+           "engines": {"gl": data["machine"]["renderer"],
+                       "scanline": (data["scanline"] or {}).get("engine", "not yet measured"),
+                       "gpu": "not measured"}}
+    from .page import html
+
+    write_text(out / "claims.html", html(doc, data))
+    write_text(out / "claims.json", json.dumps(doc, indent=2) + "\n")
+    width = max(len(c["id"]) for c in claims)
+    for c in claims:
+        cond = c["measured"].get("condition")
+        print(f"{c['id']:<{width}}  {c['verdict']:<11}  {cond or ''}")
+    print(f"wrote {out / 'claims.json'} and {out / 'claims.html'} ({seconds:.0f} s)")
+    return 0

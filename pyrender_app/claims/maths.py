@@ -1,0 +1,181 @@
+"""The paper's mathematical claims, measured in float64 numpy, independent of any renderer.
+
+Each function returns plain numbers (and curves for the page); the verdicts
+are made from them in record.py.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..reference import dot, eq27_wrap, eq37_spot_base
+
+
+def unit_vectors(rng, count: int) -> np.ndarray:
+    v = rng.normal(size=(count, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+# --- Prop. 2.1 ----------------------------------------------------------------
+
+def prop21(samples: int = 20000, seed: int = 1) -> dict:
+    """Eq. 10 with N of length 1e-3..1e3 against Eq. 9 with N' = N/|N|: the largest |R10 - R9|."""
+    rng = np.random.default_rng(seed)
+    Nu, L = unit_vectors(rng, samples), unit_vectors(rng, samples)
+    length = 10.0 ** rng.uniform(-3, 3, samples)
+    N = Nu * length[:, None]
+    R9 = 2.0 * Nu * dot(L, Nu)[:, None] - L                   # Eq. 9
+    R10 = 2.0 * N * (dot(N, L) / dot(N, N))[:, None] - L       # Eq. 10
+    err = np.abs(R10 - R9).max()
+    return {"samples": samples, "normal_lengths": [float(length.min()), float(length.max())],
+            "max_abs_difference": float(err),
+            "max_abs_unit_length_error": float(np.abs(np.linalg.norm(R10, axis=1) - 1.0).max())}
+
+
+# --- Section 5.1: the Eq. 37 spot ---------------------------------------------
+
+def spot_bases(theta: np.ndarray, distance: float) -> dict:
+    """S.L of a point at angle theta from the spot axis S, ||F - P|| = distance.
+
+    exact: Eq. 35 (= cos theta). literal: Eq. 37 with H = S + (F - P) as the paper writes it.
+    scaled: Eq. 37 with F - P scaled by 1/||F - P|| at the triangle's centroid, as our reflect
+    mode does; here the point itself stands for its centroid, so the scaled length is 1."""
+    S = np.array([0.0, 0.0, 1.0])
+    l = np.stack([np.sin(theta), np.zeros_like(theta), np.cos(theta)], axis=-1)
+    out = {"exact": dot(l, S)}
+    for name, length in (("literal", distance), ("scaled", 1.0)):
+        out[name] = eq37_spot_base(S + length * l, S)
+    return out
+
+
+def half_width_deg(theta: np.ndarray, base: np.ndarray, exponent: float) -> float:
+    """The angle where (S.L)^exponent first falls to 1/2, by dense sampling and linear
+    interpolation between samples; inf when it never does."""
+    f = np.clip(base, 0.0, 1.0) ** exponent
+    below = np.nonzero(f <= 0.5)[0]
+    if len(below) == 0:
+        return float("inf")
+    i = below[0]
+    if i == 0:
+        return 0.0
+    t = (f[i - 1] - 0.5) / (f[i - 1] - f[i])
+    return float(np.degrees(theta[i - 1] + t * (theta[i] - theta[i - 1])))
+
+
+SPOT_DISTANCES = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0, 8.0)
+
+
+def spot(exponent: float = 20.0, distances=SPOT_DISTANCES, samples: int = 20001) -> dict:
+    theta = np.linspace(0.0, np.pi, samples)
+    rows = {}
+    for d in distances:
+        b = spot_bases(theta, d)
+        rows[d] = {k: half_width_deg(theta, v, exponent) for k, v in b.items()}
+    S = np.array([0.0, 0.0, 1.0])
+    l = np.stack([np.sin(theta), np.zeros_like(theta), np.cos(theta)], axis=-1)
+    band = [half_width_deg(theta, eq37_spot_base(S + k * l, S), exponent) for k in (0.95, 1.05)]
+    return {"exponent": exponent, "half_width_deg": rows, "scaled_band": band}
+
+
+# --- Section 4.2: the Blinn exponent -------------------------------------------
+
+def hemisphere(count: int, rng) -> np.ndarray:
+    """Directions uniform in solid angle over z > 0."""
+    v = unit_vectors(rng, count)
+    v[:, 2] = np.abs(v[:, 2])
+    return v
+
+
+def blinn_fit(shininess=(10.0, 40.0, 100.0), pairs: int = 40000, seed: int = 2) -> dict:
+    """For each n, the m minimizing the mean of ((N.H)^m - (R.V)^n)^2 over L and V uniform in
+    solid angle over the hemisphere of N = z (least squares over the whole lobe, zero where
+    R.V <= 0). Fitted on log m by a bounded scalar search (scipy.optimize)."""
+    from scipy.optimize import minimize_scalar
+
+    rng = np.random.default_rng(seed)
+    N = np.array([0.0, 0.0, 1.0])
+    L, V = hemisphere(pairs, rng), hemisphere(pairs, rng)
+    R = 2.0 * N * dot(L, N)[:, None] - L                       # Eq. 9
+    H = (L + V) / np.linalg.norm(L + V, axis=1, keepdims=True)
+    rv, nh = np.clip(dot(R, V), 0.0, 1.0), np.clip(H @ N, 0.0, 1.0)
+    ang_rv, ang_nh = np.arccos(dot(R, V).clip(-1, 1)), np.arccos(nh)
+    # the in-plane setting: L at elevation a, V at elevation b, opposite azimuths (both in N's plane)
+    a, b = np.meshgrid(np.linspace(0.0, np.pi / 2, 301), np.linspace(0.0, np.pi / 2, 301))
+    rv_p = np.clip(np.cos(np.abs(a - b)), 0.0, 1.0)          # R.V = cos(a - b) in the plane
+    nh_p = np.cos(np.abs(a - b) / 2)                         # H bisects L and V: N.H = cos((a - b)/2)
+    fits, in_plane = {}, {}
+    for n in shininess:
+        fits[n] = _fit_exponent(nh, rv ** n, n, minimize_scalar)
+        in_plane[n] = _fit_exponent(nh_p.ravel(), rv_p.ravel() ** n, n, minimize_scalar)["factor"]
+    excess = ang_nh - ang_rv
+    lit = rv ** min(shininess) > 0.01                         # where the narrowest lobe still shows
+    return {"pairs": pairs, "fits": fits, "in_plane": in_plane,
+            "max_angle_excess_deg": float(np.degrees(excess.max())),
+            "excess_fraction_in_highlight": float((excess[lit] > 1e-9).mean()),
+            "samples": (nh, rv)}
+
+
+def _fit_exponent(nh, target, n, minimize_scalar) -> dict:
+    def loss(logm):
+        return float(np.mean((nh ** np.exp(logm) - target) ** 2))
+
+    res = minimize_scalar(loss, bounds=(np.log(n / 4), np.log(n * 16)), method="bounded",
+                          options={"xatol": 1e-6})
+    m = float(np.exp(res.x))
+    return {"m": m, "factor": m / n, "rms_residual": float(np.sqrt(res.fun)),
+            "rms_residual_m_equal_n": float(np.sqrt(loss(np.log(n))))}
+
+
+# --- Section 4.1: the wrap axis -----------------------------------------------
+
+def wrap_error_deg(psi: np.ndarray, length: float) -> np.ndarray:
+    """Angle between N' = Eq. 27 (unit axis u wrapped about H = u + N) and N/|N|,
+    for N at angle psi from u with |N| = length."""
+    u = np.array([0.0, 0.0, 1.0])
+    N = length * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], axis=-1)
+    Nw = eq27_wrap(u + N, np.broadcast_to(u, N.shape))
+    c = dot(Nw, N / length) / np.linalg.norm(Nw, axis=-1)
+    return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def wrap_axis(mesh, L, samples_per_triangle: int = 16, seed: int = 3) -> dict:
+    """On a mesh: N interpolated inside each triangle (random barycentrics), wrapped by Eq. 27
+    about the face normal n (the paper's choice) and about the light vector L (the choice
+    Section 4.1 warns against). Errors are angles to N/|N|; 'leaks' counts samples that face
+    away from the light (N.L < 0) yet come out lit (N'.L > 0)."""
+    rng = np.random.default_rng(seed)
+    b = rng.dirichlet((1.0, 1.0, 1.0), size=(len(mesh.faces), samples_per_triangle))
+    Nc = mesh.normals[mesh.faces]                              # (F, 3, 3)
+    N = np.einsum("fsi,fij->fsj", b, Nc).reshape(-1, 3)
+    n = np.repeat(mesh.face_normals(), samples_per_triangle, axis=0)
+    L = np.broadcast_to(np.asarray(L, float) / np.linalg.norm(L), N.shape)
+    Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
+    out = {"samples": len(N), "min_normal_length": float(np.linalg.norm(N, axis=1).min())}
+    for name, axis in (("face_normal", n), ("light", L)):
+        Nw = eq27_wrap(axis + N, axis)
+        err = np.degrees(np.arccos(np.clip(dot(Nw, Nu), -1.0, 1.0)))
+        leaks = (dot(Nu, L) < 0) & (dot(Nw, L) > 0)
+        i = int(np.argmax(err))
+        out[name] = {"max_error_deg": float(err.max()), "p99_error_deg": float(np.percentile(err, 99)),
+                     "leaking_samples": int(leaks.sum()),
+                     "worst": {"angle_N_axis_deg": float(np.degrees(np.arccos(np.clip(dot(Nu[i], axis[i]), -1, 1)))),
+                               "normal_length": float(np.linalg.norm(N[i])), "H_length": float(np.linalg.norm(axis[i] + N[i]))}}
+    return out
+
+
+# --- Section 5: interpolating F - P -------------------------------------------
+
+def f_minus_p_counts(pixels: int = 8) -> dict:
+    """Operations per pixel of the two ways to have F - P along a span, counted while they run."""
+    from ..scanline import Counted, Ops
+
+    F, P0, dP = (1.0, 2.0, 3.0), (0.1, 0.2, 0.3), (0.01, 0.02, 0.03)
+    FP0 = [f - p for f, p in zip(F, P0)]
+    a, b = Ops(), Ops()
+    fp = [Counted(x, a) for x in FP0]
+    p = [Counted(x, b) for x in P0]
+    for _ in range(pixels):
+        fp = [c - d for c, d in zip(fp, dP)]                  # F - P advanced: 3 per pixel
+        p = [c + d for c, d in zip(p, dP)]                    # P advanced ...
+        _ = [f - c for f, c in zip(F, p)]                     # ... then F - P formed: 3 more
+    return {"interpolate_F_minus_P": a.per_pixel(pixels), "interpolate_P_then_subtract": b.per_pixel(pixels)}

@@ -1,0 +1,160 @@
+"""One claim's record, and the pure rules that turn numbers into a verdict.
+
+A record is what claims.json holds per claim: id, section, statement,
+verdict (holds | fails | conditional), measured (the numbers, and for a
+timing the engine), how. Every verdict below is a function of its inputs
+only, so a crafted measurement flips it (tests/test_claims.py).
+"""
+
+from __future__ import annotations
+
+import statistics
+
+VERDICTS = ("holds", "fails", "conditional")
+NOT_MEASURED = "not yet measured"
+KEYS = ("id", "section", "statement", "verdict", "measured", "how")
+
+
+def record(id: str, section: str, statement: str, verdict: tuple, measured: dict, how: str) -> dict:
+    """verdict: (word, condition or None); a conditional verdict must name its condition."""
+    word, condition = verdict
+    if word not in VERDICTS:
+        raise ValueError(f"{id}: verdict {word!r}")
+    if word == "conditional" and not condition:
+        raise ValueError(f"{id}: a conditional verdict names its condition")
+    measured = dict(measured)
+    if condition:
+        measured["condition"] = condition
+    return {"id": id, "section": section, "statement": statement, "verdict": word,
+            "measured": measured, "how": how}
+
+
+def ratio_summary(ratios) -> dict:
+    """Per-round ratios -> median, quartiles, min, max, rounds (the spread quoted with a ratio)."""
+    r = sorted(float(x) for x in ratios)
+    if not r:
+        raise ValueError("no ratios")
+    q = statistics.quantiles(r, n=4, method="inclusive") if len(r) > 1 else [r[0]] * 3
+    return {"median": statistics.median(r), "q25": q[0], "q75": q[2], "min": r[0], "max": r[-1],
+            "rounds": len(r)}
+
+
+def faster(summary: dict) -> str:
+    """'holds' when the first variant is faster in at least 3 of 4 rounds (ratio's q75 < 1),
+    'fails' when it is slower in at least 3 of 4 (q25 > 1), else 'tie' (within the spread)."""
+    if summary["q75"] < 1.0:
+        return "holds"
+    if summary["q25"] > 1.0:
+        return "fails"
+    return "tie"
+
+
+def across_engines(per_engine: dict) -> tuple:
+    """{engine: 'holds'|'fails'|'tie'|None (not measured)} -> (verdict, condition).
+
+    Over the engines measured: holds on all -> holds; on none -> fails;
+    on some -> conditional, naming where it holds. Engines not measured do
+    not vote (measured says which they are)."""
+    done = {e: v for e, v in per_engine.items() if v is not None}
+    if not done:
+        raise ValueError("no engine measured")
+    good = [e for e, v in done.items() if v == "holds"]
+    if len(good) == len(done):
+        return "holds", None
+    if not good:
+        return "fails", None
+    bad = [f"{e} ({done[e]})" for e in done if e not in good]
+    return "conditional", f"holds on {', '.join(good)}; not on {', '.join(bad)}"
+
+
+def counts_match(measured: dict, stated: dict) -> tuple:
+    """{loop: counts or None} against the paper's {loop: counts} -> (verdict, condition).
+
+    Loops not measured (None) do not vote; any mismatch fails."""
+    done = {k: v for k, v in measured.items() if v is not None}
+    if not done:
+        raise ValueError("no count measured")
+    wrong = [k for k, v in done.items() if any(v.get(op, 0) != stated[k].get(op, 0) for op in set(v) | set(stated[k]))]
+    return ("fails", None) if wrong else ("holds", None)
+
+
+def prop21(max_rel_error: float, tolerance: float) -> tuple:
+    return ("holds", None) if max_rel_error <= tolerance else ("fails", None)
+
+
+def narrower(half_width: dict, exact: float, tolerance_deg: float = 0.01) -> tuple:
+    """half_width: {||F-P||: literal half-width angle (deg; inf: never falls to half)}.
+
+    holds where every sampled distance narrows the spot (by more than tolerance_deg, the
+    sampling's resolution), fails where none does; conditional names where it holds."""
+    narrow = sorted(d for d, a in half_width.items() if a < exact - tolerance_deg)
+    if len(narrow) == len(half_width):
+        return "holds", None
+    if not narrow:
+        return "fails", None
+    wide = sorted(d for d in half_width if d not in narrow)
+    if max(wide) < min(narrow):
+        return "conditional", (f"narrower only where ||F - P|| is longer than 1 scene unit (sampled: "
+                               f"narrower from {min(narrow):g}; as wide or wider at {max(wide):g} and below)")
+    return "conditional", f"narrower at ||F - P|| in {narrow}, not at {wide}"
+
+
+def higher_exponent(factor: float, max_angle_excess_deg: float) -> tuple:
+    """factor = fitted m / n; max_angle_excess = max over samples of angle(N, H) - angle(R, V)."""
+    if factor > 1.0 and max_angle_excess_deg <= 1e-9:
+        return "holds", None
+    if factor > 1.0:
+        return "conditional", (f"the fit needs m > n, but angle(N, H) exceeds angle(R, V) at some "
+                               f"samples (by up to {max_angle_excess_deg:.3g} deg)")
+    return "fails", None
+
+
+def wrap_axis(face_axis_error_deg: float, light_axis_error_deg: float, limit_deg: float) -> tuple:
+    """holds when the face normal axis stays within limit and L as the axis exceeds it."""
+    if face_axis_error_deg <= limit_deg < light_axis_error_deg:
+        return "holds", None
+    return "fails", None
+
+
+def cheaper(ops_a: dict, ops_b: dict, time_ratio: dict | None) -> tuple:
+    """a cheaper than b: by count (strictly fewer operations of no kind more), and by time if timed."""
+    by_count = all(ops_a.get(k, 0) <= ops_b.get(k, 0) for k in set(ops_a) | set(ops_b)) and ops_a != ops_b
+    if time_ratio is None:
+        return ("holds", None) if by_count else ("fails", None)
+    t = faster(time_ratio)
+    if by_count and t == "holds":
+        return "holds", None
+    if not by_count and t != "holds":
+        return "fails", None
+    return "conditional", ("fewer operations, but not faster within the spread" if by_count
+                           else "faster, though not fewer operations")
+
+
+def indistinguishable(cases: dict, flip_limit: float, max_limit: float) -> tuple:
+    """cases: {label: {"flip_mean", "max_abs_error", "triangles"}}. holds when every case is
+    under both limits, fails when none is, conditional names the cases that pass."""
+    ok = {k for k, c in cases.items() if c["flip_mean"] <= flip_limit and c["max_abs_error"] <= max_limit}
+    if len(ok) == len(cases):
+        return "holds", None
+    if not ok:
+        return "fails", None
+    tris = [cases[k]["triangles"] for k in ok]
+    bad = [k for k in cases if k not in ok]
+    return "conditional", (f"under FLIP {flip_limit} and max error {max_limit} only for "
+                           f"{', '.join(sorted(ok))} (>= {min(tris)} triangles); not for {', '.join(bad)}")
+
+
+def break_even(setup_extra: float, saving_per_pixel: float) -> float:
+    """Pixels per span after which a larger setup is paid back: inf if the inner loop saves nothing."""
+    if saving_per_pixel <= 0:
+        return float("inf")
+    return max(0.0, setup_extra / saving_per_pixel)
+
+
+def break_even_verdict(span_px: float, typical_span_px: float) -> tuple:
+    if span_px == float("inf"):
+        return "fails", None
+    if span_px <= 1.0:
+        return "holds", None
+    return "conditional", (f"pays back only on spans longer than {span_px:.1f} pixels "
+                           f"(a typical span here: {typical_span_px:.0f} pixels)")

@@ -1,0 +1,113 @@
+"""The scenes the claims are measured on, built from scene-file text (docs/scene-format.md),
+so the command needs no file from the repository."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..primitives import icosphere
+from ..scene import parse_scene
+
+# The built-in demo (assets/demo.toml; tests/test_claims.py holds the two equal).
+DEMO = """
+[mesh]
+primitive = "torus"
+major_radius = 1.0
+minor_radius = 0.45
+major_sections = 20
+minor_sections = 10
+
+[material]
+color = [0.85, 0.55, 0.35]
+specular_color = [1.0, 1.0, 1.0]
+ka = 0.05
+kd = 0.7
+ks = 0.5
+shininess = 40.0
+
+[[lights]]
+type = "directional"
+direction = [-0.4, -0.6, -1.0]
+intensity = 0.8
+
+[[lights]]
+type = "point"
+position = [1.6, 1.2, 1.6]
+attenuation = [1.0, 0.05, 0.02]
+color = [0.9, 0.95, 1.0]
+
+[camera]
+position = [0.0, -2.2, 2.6]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 0.0, 1.0]
+fov_y = 45.0
+width = 640
+height = 480
+viewer = "local"
+"""
+
+_LIGHTS = """
+[material]
+color = [0.8, 0.8, 0.75]
+shininess = 40.0
+
+[[lights]]
+type = "directional"
+direction = [-0.4, -0.6, -1.0]
+intensity = 0.8
+
+[[lights]]
+type = "point"
+position = [1.5, 1.5, 2.0]
+attenuation = [1.0, 0.1, 0.02]
+
+[camera]
+position = [0.0, 0.0, 3.2]
+width = {w}
+height = {h}
+viewer = "local"
+"""
+
+# The fragment-bound timing scene: a coarse sphere from close by, covering the frame
+# (as assets/bench_fullscreen.toml), at a size that keeps a frame near 5 ms on llvmpipe.
+FULLSCREEN = """
+[mesh]
+primitive = "icosphere"
+subdivisions = 1
+""" + _LIGHTS.replace("position = [0.0, 0.0, 3.2]", "position = [0.0, 0.0, 1.35]")
+
+
+def demo():
+    return parse_scene(DEMO, "<claims: demo>")
+
+
+def fullscreen(w=960, h=540):
+    return parse_scene(FULLSCREEN.format(w=w, h=h), "<claims: fullscreen sphere>")
+
+
+def refined(subdivisions: int, w=240, h=180):
+    """The icosphere at a subdivision level: 20 * 4^k triangles, the demo's two lights."""
+    text = f'[mesh]\nprimitive = "icosphere"\nsubdivisions = {subdivisions}\n' + _LIGHTS.format(w=w, h=h)
+    return parse_scene(text, f"<claims: icosphere({subdivisions})>")
+
+
+def blob_obj(subdivisions: int = 3) -> str:
+    """A lumpy sphere as OBJ text: 20 * 4^k triangles (1280 at k = 3, about the paper's
+    1416-triangle statue), normals left to the loader (smooth)."""
+    v, f = icosphere(subdivisions)
+    r = 1.0 + 0.18 * np.sin(3 * v[:, 0]) * np.cos(2 * v[:, 1]) + 0.1 * np.sin(4 * v[:, 2])
+    v = v * r[:, None]
+    lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in v]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in f]
+    return "\n".join(lines) + "\n"
+
+
+def blob(folder: Path, w=480, h=480):
+    """The blob scene; its OBJ is written into `folder` (the claims output, so it can be inspected)."""
+    from ..atomic import write_text
+
+    write_text(Path(folder) / "blob.obj", blob_obj())
+    text = '[mesh]\npath = "blob.obj"\n' + _LIGHTS.format(w=w, h=h)
+    return parse_scene(text, "<claims: blob>", base=Path(folder))

@@ -1,0 +1,318 @@
+"""`pyrender-app claims`: each verdict is computed from data (crafted measurements flip it),
+the mathematical claims hold when checked independently of the command, and claims.json
+has the keys of its contract."""
+
+import copy
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+from conftest import APP, REPO, run_env
+
+from pyrender_app.claims import catalogue as C
+from pyrender_app.claims import counts, maths, provider, record as V, scenes
+
+IDS = ("prop-2.1", "duff-op-count", "hybrid-op-count", "reflection-op-count", "reflection-faster-than-duff",
+       "hybrid-faster-than-phong", "eq34-faster-than-eq33", "reflection-indistinguishable", "spot-narrower-eq37",
+       "blinn-needs-higher-exponent", "interpolate-f-minus-p", "wrap-axis-fails", "break-even-span")
+
+
+def ratios(median, lo=None, hi=None):
+    """A ratio summary with quartiles lo..hi around the median."""
+    lo = median - 0.01 if lo is None else lo
+    hi = median + 0.01 if hi is None else hi
+    return {"median": median, "q25": lo, "q75": hi, "min": lo - 0.01, "max": hi + 0.01, "rounds": 9}
+
+
+def accuracy_case(triangles, flip, max_err):
+    return {"triangles": triangles, "mean_span_px": 20.0,
+            "methods": {"reflection": {"flip_mean": flip, "max_abs_error": max_err, "rmse": max_err / 10}}}
+
+
+@pytest.fixture(scope="module")
+def base():
+    """Measurements: the mathematical ones real (cheap), the GL and CPU timings crafted."""
+    demo = scenes.demo()
+    return {
+        "prop21": maths.prop21(samples=2000),
+        "spot": maths.spot(samples=4001),
+        "blinn": maths.blinn_fit(pairs=4000),
+        "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], samples_per_triangle=4),
+        "fp": {"counts": maths.f_minus_p_counts(), "timing": {"ratio": ratios(0.7)}},
+        "scanline": None,
+        "counts": {"inner": counts.inner_counts(None), "setup": counts.setup_counts(),
+                   "latency_ns": {"adds": 1.0, "subs": 1.0, "muls": 1.0, "divs": 4.0, "sqrts": 6.0}},
+        "machine": {"cpu": "test cpu", "cores": 2, "renderer": "test renderer", "python": "3", "system": "x"},
+        "gl": {"timing": {"demo": {"scene": "demo", "size": [64, 48],
+                                   "ratios": {"hybrid/phong": ratios(0.9), "reflection/duff": ratios(1.1)}}},
+               "accuracy": {"cases": {"demo": accuracy_case(400, 0.013, 0.015),
+                                      "blob": accuracy_case(1280, 0.001, 0.002)},
+                            "refinement": [accuracy_case(80 * 4 ** k, 0.01 / 4 ** k, 0.01 / 2 ** k)
+                                           for k in range(3)]}},
+        "gpu": None,
+    }
+
+
+def verdict(claim, data):
+    r = claim(data)
+    assert r["verdict"] in V.VERDICTS
+    if r["verdict"] == "conditional":
+        assert r["measured"]["condition"]
+    return r["verdict"]
+
+
+def changed(base, path, value):
+    d = copy.deepcopy(base)
+    *head, last = path
+    node = d
+    for k in head:
+        node = node[k]
+    node[last] = value
+    return d
+
+
+# --- every verdict flips with its data ---------------------------------------------
+
+def test_prop21_verdict_follows_the_measured_difference(base):
+    assert verdict(C.prop21, base) == "holds"
+    assert verdict(C.prop21, changed(base, ["prop21", "max_abs_difference"], 1e-6)) == "fails"
+
+
+@pytest.mark.parametrize("claim, loop", [(C.duff_op_count, "duff-diffuse"), (C.hybrid_op_count, "hybrid-specular"),
+                                         (C.reflection_op_count, "reflection-diffuse")])
+def test_op_count_verdicts_follow_the_counts(base, claim, loop):
+    assert verdict(claim, base) == "holds"
+    wrong = dict(base["counts"]["inner"][loop], adds=base["counts"]["inner"][loop]["adds"] + 1)
+    assert verdict(claim, changed(base, ["counts", "inner", loop], wrong)) == "fails"
+
+
+def test_op_counts_not_measured_are_said_so_and_do_not_vote(base):
+    r = C.reflection_op_count(base)
+    assert r["measured"]["measured"]["reflection-eq34"] == V.NOT_MEASURED
+    assert r["measured"]["measured"]["reflection-diffuse"] == counts.PAPER_LOOPS["reflection-diffuse"][2]
+
+
+def test_timing_verdicts_follow_the_ratios_and_name_the_engine(base):
+    assert verdict(C.hybrid_faster_than_phong, base) == "holds"
+    assert verdict(C.reflection_faster_than_duff, base) == "fails"
+    tie = changed(base, ["gl", "timing", "demo", "ratios", "hybrid/phong"], ratios(0.99, 0.97, 1.02))
+    assert verdict(C.hybrid_faster_than_phong, tie) == "fails"
+    # the scan-line engine plugs in: faster there, slower on GL -> conditional, naming the engine
+    engine = changed(base, ["scanline"], {"engine": "scanline float32 (test)",
+                                          "ratios": {"reflection/duff": [0.8, 0.82, 0.79, 0.81]}})
+    r = C.reflection_faster_than_duff(engine)
+    assert r["verdict"] == "conditional" and "scanline float32 (test)" in r["measured"]["condition"]
+    assert r["measured"]["scanline"]["ratio"]["median"] == pytest.approx(0.805)
+    assert C.reflection_faster_than_duff(base)["measured"]["scanline"] == V.NOT_MEASURED
+    assert "gl_demo" in r["measured"] and r["measured"]["gl_demo"]["engine"].startswith("GL")
+
+
+def test_eq34_verdict_from_latencies_until_the_engine_times_it(base):
+    assert verdict(C.eq34_faster_than_eq33, base) == "conditional"
+    cheap_div = changed(base, ["counts", "latency_ns", "divs"], 1.5)
+    assert verdict(C.eq34_faster_than_eq33, cheap_div) == "fails"
+    timed = changed(base, ["scanline"], {"engine": "e", "ratios": {"eq34/eq33": [0.7, 0.72, 0.71]}})
+    assert verdict(C.eq34_faster_than_eq33, timed) == "holds"
+    slower = changed(base, ["scanline"], {"engine": "e", "ratios": {"eq34/eq33": [1.2, 1.25, 1.22]}})
+    assert verdict(C.eq34_faster_than_eq33, slower) == "fails"
+
+
+def test_indistinguishable_verdict_follows_flip_and_max_error(base):
+    assert verdict(C.reflection_indistinguishable, base) == "holds"
+    coarse = changed(base, ["gl", "accuracy", "cases", "demo"], accuracy_case(400, 0.05, 0.2))
+    r = C.reflection_indistinguishable(coarse)
+    assert r["verdict"] == "conditional" and "demo" in r["measured"]["condition"]
+    bad = copy.deepcopy(base)
+    for c in list(bad["gl"]["accuracy"]["cases"].values()) + bad["gl"]["accuracy"]["refinement"]:
+        c["methods"]["reflection"]["max_abs_error"] = 0.5
+    assert verdict(C.reflection_indistinguishable, bad) == "fails"
+
+
+def test_spot_verdict_follows_the_half_widths(base):
+    assert verdict(C.spot_narrower_eq37, base) == "conditional"
+    far = copy.deepcopy(base)
+    far["spot"]["half_width_deg"] = {d: r for d, r in far["spot"]["half_width_deg"].items() if d > 1.0}
+    assert verdict(C.spot_narrower_eq37, far) == "holds"
+    near = copy.deepcopy(base)
+    near["spot"]["half_width_deg"] = {d: r for d, r in near["spot"]["half_width_deg"].items() if d <= 1.0}
+    assert verdict(C.spot_narrower_eq37, near) == "fails"
+
+
+def test_blinn_verdict_follows_the_fit_and_the_angles(base):
+    assert verdict(C.blinn_needs_higher_exponent, base) == "conditional"
+    assert verdict(C.blinn_needs_higher_exponent, changed(base, ["blinn", "max_angle_excess_deg"], 0.0)) == "holds"
+    low = copy.deepcopy(base)
+    for f in low["blinn"]["fits"].values():
+        f["factor"] = 0.9
+    assert verdict(C.blinn_needs_higher_exponent, low) == "fails"
+
+
+def test_wrap_axis_verdict_follows_the_errors(base):
+    assert verdict(C.wrap_axis_fails, base) == "holds"
+    assert verdict(C.wrap_axis_fails, changed(base, ["wrap", "light", "max_error_deg"], 0.5)) == "fails"
+    assert verdict(C.wrap_axis_fails, changed(base, ["wrap", "face_normal", "max_error_deg"], 5.0)) == "fails"
+
+
+def test_f_minus_p_verdict_follows_count_and_time(base):
+    assert verdict(C.interpolate_f_minus_p, base) == "holds"
+    slow = changed(base, ["fp", "timing"], {"ratio": ratios(1.1)})
+    assert verdict(C.interpolate_f_minus_p, slow) == "conditional"
+    untimed = changed(base, ["fp", "timing"], None)
+    r = C.interpolate_f_minus_p(untimed)
+    assert r["verdict"] == "holds" and r["measured"]["timing"] == V.NOT_MEASURED
+
+
+def test_break_even_verdict_follows_costs(base):
+    r = C.break_even_span(base)
+    # latency model: extra setup (6 adds + 3 subs + 17 muls) * 1 ns over a saving of sqrt - add = 5 ns
+    assert r["measured"]["latency_model"]["break_even_px"] == pytest.approx(26 / 5)
+    assert r["verdict"] == "conditional"
+    free_sqrt = changed(base, ["counts", "latency_ns", "sqrts"], 1.0)
+    assert verdict(C.break_even_span, free_sqrt) == "fails"
+    timed = changed(base, ["scanline"], {"engine": "e", "span_ns": {"duff": {"setup": 50, "pixel": 10},
+                                                                  "reflection": {"setup": 60, "pixel": 5}}})
+    r = C.break_even_span(timed)
+    assert r["measured"]["timed"]["break_even_px"] == pytest.approx(2.0)
+
+
+def test_every_claim_is_in_the_catalogue_once(base):
+    got = [r["id"] for r in C.evaluate(base)]
+    assert sorted(got) == sorted(IDS) and len(set(got)) == len(got)
+
+
+# --- the mathematics, checked independently ------------------------------------------
+
+def test_prop21_holds_for_normals_of_any_length():
+    m = maths.prop21(samples=5000, seed=9)
+    assert m["max_abs_difference"] < 1e-12 and m["normal_lengths"][0] < 0.01 < 100 < m["normal_lengths"][1]
+
+
+def test_spot_half_width_matches_the_closed_form():
+    """Eq. 37 wraps S about H = S + d l: the wrapped angle is 2 atan2(d sin t, 1 + d cos t), so
+    the half-width t solves sin(t - p/2) = sin(p/2) / d, p the exact half-width."""
+    s = maths.spot(exponent=20.0, distances=(0.5, 1.0, 2.0, 8.0))
+    p = math.acos(0.5 ** (1 / 20.0))
+    for d, row in s["half_width_deg"].items():
+        want = math.degrees(p / 2 + math.asin(math.sin(p / 2) / d))
+        assert row["exact"] == pytest.approx(math.degrees(p), abs=0.01)
+        assert row["literal"] == pytest.approx(want, abs=0.01), d
+        assert row["scaled"] == pytest.approx(math.degrees(p), abs=0.01)
+    assert s["half_width_deg"][8.0]["literal"] < s["half_width_deg"][2.0]["literal"] < math.degrees(p) \
+        < s["half_width_deg"][0.5]["literal"]
+
+
+def test_blinn_exponent_is_four_times_in_the_plane_and_less_over_the_hemisphere():
+    """In the plane of incidence angle(N, H) is half angle(R, V): cos(a/2)^m ~ cos(a)^n near
+    the peak needs m = 4n (second-order expansion). Over the hemisphere the fit is lower."""
+    b = maths.blinn_fit(shininess=(100.0,), pairs=8000)
+    assert b["in_plane"][100.0] == pytest.approx(4.0, rel=0.02)
+    assert 1.5 < b["fits"][100.0]["factor"] < 4.0
+    assert b["fits"][100.0]["rms_residual"] < b["fits"][100.0]["rms_residual_m_equal_n"]
+
+
+def test_n_h_angle_can_exceed_r_v_angle_at_grazing_light_and_view():
+    L, V = np.array([-0.746, -0.666, 0.0037]), np.array([0.813, 0.582, 0.0094])
+    L, V, N = L / np.linalg.norm(L), V / np.linalg.norm(V), np.array([0.0, 0.0, 1.0])
+    R = 2 * N * (N @ L) - L
+    H = (L + V) / np.linalg.norm(L + V)
+    assert math.acos(H @ N) > math.acos(R @ V) + math.radians(45)
+
+
+def test_wrap_error_matches_the_closed_form_and_the_hard_case():
+    psi = np.radians(np.linspace(1, 179, 50))
+    for rho in (0.8, 0.95):
+        want = np.degrees(np.abs(2 * np.arctan2(rho * np.sin(psi), 1 + rho * np.cos(psi)) - psi))
+        np.testing.assert_allclose(maths.wrap_error_deg(psi, rho), want, atol=1e-6)
+    assert maths.wrap_error_deg(psi, 1.0).max() < 1e-6          # a unit N: H is exactly halfway
+    demo = scenes.demo()
+    w = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], samples_per_triangle=4)
+    assert w["face_normal"]["max_error_deg"] < 1.0 < 90.0 < w["light"]["max_error_deg"]
+    assert w["light"]["worst"]["H_length"] < 0.2 and w["light"]["leaking_samples"] > 0
+
+
+def test_counts_of_f_minus_p_and_of_span_setup_by_hand():
+    c = maths.f_minus_p_counts()
+    assert sum(c["interpolate_F_minus_P"].values()) == 3 and sum(c["interpolate_P_then_subtract"].values()) == 6
+    s = counts.setup_counts()
+    # Duff: k = (N2 - N1) * (1/n): 3 sub, 1 div, 3 mul; A, B: 2 dots; C, D, E: 3 dots + 1 mul;
+    # dq0 = C + D: 1 add; d2q = 2C: 1 mul.  A dot is 3 mul + 2 add.
+    assert s["duff-diffuse"] == {"adds": 4 + 6 + 1, "subs": 3, "muls": 3 + 6 + 10 + 1, "divs": 1, "sqrts": 0}
+    # reflection: k: 3 sub 1 div 3 mul; 4 dots; A, B, C: 7 mul 1 add; D, E, F: 3 dots + 1 mul;
+    # A - GD etc.: 3 mul 3 sub; dp0, d2p, dq0, d2q: 2 add 2 mul
+    assert s["reflection-diffuse"] == {"adds": 8 + 1 + 6 + 2, "subs": 6, "muls": 3 + 12 + 7 + 10 + 3 + 2,
+                                       "divs": 1, "sqrts": 0}
+
+
+def test_break_even_rule():
+    assert V.break_even(20.0, 4.0) == 5.0
+    assert V.break_even(20.0, 0.0) == math.inf
+    assert V.break_even_verdict(math.inf, 10)[0] == "fails"
+    assert V.break_even_verdict(0.5, 10)[0] == "holds"
+
+
+def test_mean_span_counts_runs_of_one_triangle():
+    from pyrender_app.claims.gl import mean_span
+    tri = np.array([[-1, 0, 0, 0, 1, 1], [2, 2, -1, -1, 2, 2]])
+    assert mean_span(tri) == pytest.approx(9 / 4)
+
+
+# --- the scan-line engine's measurements plug in --------------------------------------
+
+def test_provider_absent_means_not_measured_and_present_means_used(monkeypatch):
+    import pyrender_app.scanline as S
+    if not hasattr(S, "measure_for_claims"):
+        assert provider.measure_scanline() is None
+    counted = dict(counts.PAPER_LOOPS["reflection-eq34"][2])
+    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {
+        "engine": "fake", "op_counts": {"reflection-eq34": counted}}, raising=False)
+    got = provider.measure_scanline(3)
+    assert got["engine"] == "fake"
+    assert counts.inner_counts(got)["reflection-eq34"] == counted
+    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {"ratio": {}}, raising=False)
+    with pytest.raises(ValueError, match="unknown keys"):
+        provider.measure_scanline(3)
+
+
+def test_demo_scene_is_the_asset():
+    from pyrender_app.scene import load_scene
+    a, b = load_scene(REPO / "assets" / "demo.toml"), scenes.demo()
+    assert (a.material, a.lights, a.camera) == (b.material, b.lights, b.camera)
+    np.testing.assert_array_equal(a.mesh.positions, b.mesh.positions)
+
+
+# --- the command --------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def claims_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("claims")
+    p = subprocess.run(APP + ["claims", "--out", str(out), "--repeats", "1"], capture_output=True, text=True,
+                       env=run_env(), timeout=300)
+    return p, out
+
+
+def test_claims_json_has_the_contract_keys(claims_run):
+    p, out = claims_run
+    assert p.returncode == 0, p.stderr
+    doc = json.loads((out / "claims.json").read_text())
+    got = {c["id"]: c for c in doc["claims"]}
+    assert set(IDS) <= set(got)
+    for c in doc["claims"]:
+        assert tuple(c) == V.KEYS
+        assert c["verdict"] in V.VERDICTS and isinstance(c["measured"], dict) and c["how"] and c["statement"]
+        if c["verdict"] == "conditional":
+            assert c["measured"]["condition"]
+    for claim in ("reflection-faster-than-duff", "hybrid-faster-than-phong"):
+        m = got[claim]["measured"]
+        assert m["gl_demo"]["engine"].startswith("GL") and "median" in m["gl_demo"]["ratio"]
+    html = (out / "claims.html").read_text()
+    assert all(f"id='{i}'" in html for i in IDS) and html.count("data:image/png;base64,") >= 5
+    assert not list(out.glob(".*.tmp*"))
+
+
+def test_claims_out_naming_a_file_exits_2(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    p = subprocess.run(APP + ["claims", "--out", str(f)], capture_output=True, text=True, env=run_env())
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
