@@ -316,3 +316,23 @@ def test_claims_out_naming_a_file_exits_2(tmp_path):
     f.write_text("x")
     p = subprocess.run(APP + ["claims", "--out", str(f)], capture_output=True, text=True, env=run_env())
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
+
+
+def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
+    import sys
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import claims_table
+
+    doc = {"claims": C.evaluate(base), "machine": base["machine"], "date": "today", "seconds": 1.0,
+           "engines": {"gl": "test renderer", "scanline": "not yet measured", "gpu": "not measured"}}
+    t = claims_table.table(doc)
+    assert "`test renderer`" in t and "test cpu" in t
+    rows = [r for r in t.splitlines() if r.startswith("| `")]
+    assert len(rows) == len(IDS)
+    timed = [r for r in rows if "faster" in r.split("|")[1]]
+    assert timed and all(r.rstrip(" |").endswith("not measured") for r in timed)
+    readme = tmp_path / "README.md"
+    readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n")
+    claims_table.write_between_markers(readme, t)
+    text = readme.read_text()
+    assert "STALE ROW" not in text and text.startswith("a\n") and text.endswith("b\n") and "`prop-2.1`" in text

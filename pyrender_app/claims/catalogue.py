@@ -83,6 +83,8 @@ def _faster(claim, data, pair, statement, section):
     else:
         m["scanline"] = NOT_MEASURED
     m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
+    m["outcome_by_engine"] = {e: ("faster" if v == "holds" else "slower" if v == "fails" else
+                                  "within the spread") for e, v in per.items()}
     return record(claim, section, statement, V.across_engines(per), m,
                   f"time({pair.replace('/', ') / time(')}) per interleaved round (bench's harness: "
                   "warm-up, order rotated each round, ctx.finish() + perf_counter); median with "
@@ -203,10 +205,10 @@ def interpolate_f_minus_p(data):
     f = data["fp"]
     ops_a, ops_b = f["counts"]["interpolate_F_minus_P"], f["counts"]["interpolate_P_then_subtract"]
     timed = _scanline(data, "ratios").get("fp/p-then-subtract")
-    m = {"counts_per_pixel": f["counts"]}
+    m = {"counts_per_pixel": f["counts"], "scanline": NOT_MEASURED}
     if timed is not None:
-        t, m["timing"] = V.ratio_summary(timed), {"engine": _engine(data)}
-        m["timing"]["ratio"] = t
+        t = V.ratio_summary(timed)
+        m["timing"] = m["scanline"] = {"engine": _engine(data), "ratio": t}
     elif f.get("timing"):
         t = f["timing"]["ratio"]
         m["timing"] = {"engine": "numba float32 span loop on this CPU (not the scan-line engine)", **f["timing"]}
@@ -258,5 +260,102 @@ CLAIMS = (prop21, duff_op_count, hybrid_op_count, reflection_op_count, reflectio
           blinn_needs_higher_exponent, interpolate_f_minus_p, wrap_axis_fails, break_even_span)
 
 
+# --- one line of numbers per claim (measured["summary"]: README table, page) ------
+
+def _fmt_counts(c):
+    if not isinstance(c, dict):
+        return str(c)
+    return " ".join(f"{v:g} {k[:-1]}" for k, v in c.items() if v) or "0"
+
+
+def _ratio(r):
+    return f"{r['median']:.3f} (IQR {r['q25']:.3f}-{r['q75']:.3f}, n={r['rounds']})"
+
+
+def _s_counts(m):
+    done = [k for k, v in m["measured"].items() if v != NOT_MEASURED]
+    todo = [k for k, v in m["measured"].items() if v == NOT_MEASURED]
+    text = "; ".join(f"{k}: {_fmt_counts(m['measured'][k])} (paper {_fmt_counts(m['paper'][k])})" for k in done)
+    return text + (f"; not yet measured: {', '.join(todo)}" if todo else "")
+
+
+def _s_faster(m):
+    gl = [f"{k[3:]}: {_ratio(v['ratio'])}" for k, v in m.items() if k.startswith("gl_")]
+    return "GL time ratio " + "; ".join(gl)
+
+
+def _s_eq34(m):
+    if isinstance(m["scanline"], dict):
+        return f"scan-line time ratio {_ratio(m['scanline']['ratio'])}"
+    lat = m["latency_ns"]
+    return ("loops not yet timed; " + (f"float32 latency div {lat['divs']:.2f} ns, mul {lat['muls']:.2f} ns"
+                                       if isinstance(lat, dict) else "latencies not measured"))
+
+
+def _s_indist(m):
+    cases = "; ".join(f"{k} ({c['triangles']} tri): FLIP {c['flip_mean']:.4f}, max {c['max_abs_error']:.3f}"
+                      for k, c in m["cases"].items())
+    ref = ", ".join(f"{r['triangles']}: {r['flip_mean']:.4f}" for r in m["refinement"])
+    return f"{cases}; icosphere FLIP by triangles {ref}"
+
+
+def _s_spot(m):
+    lit = m["literal_half_width_deg"]
+    return (f"half-width (n = {m['exponent']:g}): exact {m['exact_half_width_deg']:.2f} deg; literal F - P: "
+            + ", ".join(f"{a:.1f} at {d}" for d, a in lit.items() if d in ("0.5", "1.0", "2.0", "8.0"))
+            + f"; scaled: {next(iter(m['scaled_half_width_deg'].values())):.2f}")
+
+
+def _s_blinn(m):
+    f = ", ".join(f"n={float(n):g}: {v:.2f}" for n, v in m["factor_by_n"].items())
+    p = ", ".join(f"{v:.2f}" for v in m["in_plane_factor_by_n"].values())
+    return (f"m/n over the hemisphere {f}; in the plane of incidence {p}; angle(N,H) > angle(R,V) "
+            f"by up to {m['max_angle_excess_deg']:.0f} deg")
+
+
+def _s_wrap(m):
+    f, l = m["face_normal"], m["light"]
+    return (f"max error of N': face normal {f['max_error_deg']:.2f} deg, L {l['max_error_deg']:.0f} deg "
+            f"(|H| = {l['worst']['H_length']:.3f} there), {l['leaking_samples']} of {m['samples']} samples lit "
+            f"from behind")
+
+
+def _s_fp(m):
+    c = m["counts_per_pixel"]
+    t = m["timing"]
+    timed = f"; time ratio {_ratio(t['ratio'])} ({t['engine']})" if isinstance(t, dict) else "; not timed"
+    return (f"{sum(c['interpolate_F_minus_P'].values()):g} vs {sum(c['interpolate_P_then_subtract'].values()):g} "
+            f"operations per pixel{timed}")
+
+
+def _s_break_even(m):
+    s = m["setup_ops_per_span"]
+    text = (f"setup {sum(s['reflection-diffuse'].values())} vs {sum(s['duff-diffuse'].values())} operations "
+            f"per span")
+    if isinstance(m.get("timed"), dict):
+        return text + f"; timed: {m['timed']['break_even_px']:.1f} px"
+    lm = m.get("latency_model")
+    if lm:
+        text += (f"; latency model: {lm['extra_setup_ns']:.1f} ns extra setup / {lm['saving_per_pixel_ns']:.2f} "
+                 f"ns saved per pixel = {lm['break_even_px']:.1f} px")
+    return text + f"; mean span {m['typical_span_px']:.0f} px"
+
+
+SUMMARIES = {
+    "prop-2.1": lambda m: f"max |Eq. 10 - Eq. 9| = {m['max_abs_difference']:.1e} over {m['samples']} normals of "
+                          f"length {m['normal_lengths'][0]:.0e}-{m['normal_lengths'][1]:.0e}",
+    "duff-op-count": _s_counts, "hybrid-op-count": _s_counts, "reflection-op-count": _s_counts,
+    "reflection-faster-than-duff": _s_faster, "hybrid-faster-than-phong": _s_faster,
+    "eq34-faster-than-eq33": _s_eq34, "reflection-indistinguishable": _s_indist,
+    "spot-narrower-eq37": _s_spot, "blinn-needs-higher-exponent": _s_blinn, "wrap-axis-fails": _s_wrap,
+    "interpolate-f-minus-p": _s_fp, "break-even-span": _s_break_even,
+}
+
+
 def evaluate(data) -> list:
-    return [claim(data) for claim in CLAIMS]
+    out = []
+    for claim in CLAIMS:
+        r = claim(data)
+        r["measured"]["summary"] = SUMMARIES[r["id"]](r["measured"])
+        out.append(r)
+    return out

@@ -156,9 +156,11 @@ def wrap_axis(mesh, L, samples_per_triangle: int = 16, seed: int = 3) -> dict:
         err = np.degrees(np.arccos(np.clip(dot(Nw, Nu), -1.0, 1.0)))
         leaks = (dot(Nu, L) < 0) & (dot(Nw, L) > 0)
         i = int(np.argmax(err))
+        angle = np.degrees(np.arccos(np.clip(dot(Nu, axis), -1.0, 1.0)))
         out[name] = {"max_error_deg": float(err.max()), "p99_error_deg": float(np.percentile(err, 99)),
+                     "max_angle_N_axis_deg": float(angle.max()),
                      "leaking_samples": int(leaks.sum()),
-                     "worst": {"angle_N_axis_deg": float(np.degrees(np.arccos(np.clip(dot(Nu[i], axis[i]), -1, 1)))),
+                     "worst": {"angle_N_axis_deg": float(angle[i]),
                                "normal_length": float(np.linalg.norm(N[i])), "H_length": float(np.linalg.norm(axis[i] + N[i]))}}
     return out
 

@@ -57,6 +57,8 @@ def spot_plot(spot: dict) -> str:
     b.fill_between(d, min(lo, hi), max(lo, hi), color="C2", alpha=0.2, label="scaled, point 5% off the centroid")
     b.axvline(1.0, color="grey", lw=0.5)
     b.set_xscale("log")
+    b.set_xticks(d, [f"{x:g}" for x in d])
+    b.minorticks_off()
     b.set_xlabel("||F - P|| (scene units)")
     b.set_ylabel("half-width angle (degrees)")
     b.legend(fontsize=8)
@@ -93,8 +95,8 @@ def wrap_plot(wrap: dict) -> str:
     psi = np.radians(np.linspace(0, 180, 721))
     for length in (0.8, 0.9, 0.95, 0.99):
         a.plot(np.degrees(psi), maths.wrap_error_deg(psi, length), label=f"|N| = {length:g}")
-    worst = wrap["face_normal"]["worst"]["angle_N_axis_deg"]
-    a.axvspan(0, worst, color="C2", alpha=0.2, label=f"face normal as axis, demo mesh (<= {worst:.0f} deg)")
+    widest = wrap["face_normal"]["max_angle_N_axis_deg"]
+    a.axvspan(0, widest, color="C2", alpha=0.2, label=f"face normal as axis, demo mesh (<= {widest:.0f} deg)")
     a.set_xlabel("angle between N and the wrap axis (degrees)")
     a.set_ylabel("error of N' (degrees)")
     a.legend(fontsize=8)
@@ -106,6 +108,7 @@ def wrap_plot(wrap: dict) -> str:
         b.annotate(f"max {vals[i]:.2g} deg\n{wrap[k]['leaking_samples']} leaking", (i, vals[i]), ha="center",
                    va="bottom", fontsize=8)
     b.set_yscale("log")
+    b.set_ylim(top=max(vals) * 20)
     b.set_ylabel("max error of N' on the demo (degrees)")
     b.set_title("the demo's torus, key light")
     return _png(fig)
@@ -115,11 +118,10 @@ def error_time_plot(data: dict) -> str:
     fig, (a, b) = _figure()
     t = data["gl"]["timing"]["demo"]["relative_to_phong"]
     acc = data["gl"]["accuracy"]["cases"]["demo"]["methods"]
-    for name in t:
-        e = acc.get(name, {"flip_mean": 0.0, "max_abs_error": 1e-6}) if name != "phong" else \
-            {"flip_mean": 0.0, "max_abs_error": 1e-6}
-        a.scatter([t[name]], [e["flip_mean"]], label=name)
-        a.annotate(name, (t[name], e["flip_mean"]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    for i, name in enumerate(t):
+        flip = acc[name]["flip_mean"] if name in acc else 0.0     # phong is the reference
+        a.scatter([t[name]], [flip], label=name)
+        a.annotate(name, (t[name], flip), textcoords="offset points", xytext=(4, 4 + 9 * (i % 2)), fontsize=8)
     a.set_xlabel("time relative to phong (GL engine, demo)")
     a.set_ylabel("mean FLIP against float64 phong")
     a.set_title(f"GL: {data['machine']['renderer']}", fontsize=9)
@@ -181,6 +183,7 @@ def html(doc: dict, data: dict) -> str:
                      f"{c['verdict']}</span></h2><p><b>Section {c['section']}.</b> {H.escape(c['statement'])}</p>")
         if cond:
             parts.append(f"<p><b>Condition:</b> {H.escape(cond)}</p>")
+        parts.append(f"<p><b>Measured:</b> {H.escape(c['measured'].get('summary', ''))}</p>")
         parts.append(f"<p><b>How:</b> {H.escape(c['how'])}</p>")
         if c["id"] in PLOTS:
             parts.append(f"<img style='max-width:100%' src='data:image/png;base64,{PLOTS[c['id']](data)}'>")
