@@ -40,7 +40,7 @@ def base():
         "spot": maths.spot(samples=4001),
         "blinn": maths.blinn_fit(pairs=4000),
         "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], samples_per_triangle=4),
-        "fp": {"counts": maths.f_minus_p_counts(), "timing": {"ratio": ratios(0.7)}},
+        "fp": {"counts": counts.f_minus_p_counts(), "timing": {"ratio": ratios(0.7)}},
         "scanline": None,
         "counts": {"inner": counts.inner_counts(None), "setup": counts.setup_counts(),
                    "latency_ns": {"adds": 1.0, "subs": 1.0, "muls": 1.0, "divs": 4.0, "sqrts": 6.0}},
@@ -233,7 +233,7 @@ def test_wrap_error_matches_the_closed_form_and_the_hard_case():
 
 
 def test_counts_of_f_minus_p_and_of_span_setup_by_hand():
-    c = maths.f_minus_p_counts()
+    c = counts.f_minus_p_counts()
     assert sum(c["interpolate_F_minus_P"].values()) == 3 and sum(c["interpolate_P_then_subtract"].values()) == 6
     s = counts.setup_counts()
     # Duff: k = (N2 - N1) * (1/n): 3 sub, 1 div, 3 mul; A, B: 2 dots; C, D, E: 3 dots + 1 mul;

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..atomic import check_out_dir, write_text
 from . import catalogue, cpu, gl, maths, scenes
-from .counts import inner_counts, setup_counts
+from .counts import f_minus_p_counts, inner_counts, setup_counts
 from .provider import measure_scanline
 
 REPEATS = 31                     # timed rounds per GL timing (a shared machine: many short rounds)
@@ -54,7 +54,7 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     step("wrap axis on the demo mesh, F - P counts")
     demo = scenes.demo()
     data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction])
-    data["fp"] = {"counts": maths.f_minus_p_counts()}
+    data["fp"] = {"counts": f_minus_p_counts()}
     step("operation costs and F - P loops (numba)")
     data["fp"]["timing"] = cpu.f_minus_p_ratio()
     step("scan-line engine (provider)")

@@ -5,6 +5,7 @@ of each operation (for the break-even span).
 The counted recurrences are pyrender_app/scanline.py's (four of the ten
 loops); the scan-line engine supplies the other loops through
 provider.measure_scanline, and until then they are reported as not measured.
+This is the one module of the package that imports the scan-line code.
 """
 
 from __future__ import annotations
@@ -57,6 +58,24 @@ def inner_counts(provider: dict | None) -> dict:
     ours = our_recurrences()
     theirs = (provider or {}).get("op_counts", {})
     return {k: theirs.get(k, ours.get(k)) for k in PAPER_LOOPS}
+
+
+# --- Section 5: interpolating F - P ---------------------------------------------
+
+def f_minus_p_counts(pixels: int = 8) -> dict:
+    """Operations per pixel of the two ways to have F - P along a span, counted while they run."""
+    from ..scanline import Counted, Ops
+
+    F, P0, dP = (1.0, 2.0, 3.0), (0.1, 0.2, 0.3), (0.01, 0.02, 0.03)
+    FP0 = [f - p for f, p in zip(F, P0)]
+    a, b = Ops(), Ops()
+    fp = [Counted(x, a) for x in FP0]
+    p = [Counted(x, b) for x in P0]
+    for _ in range(pixels):
+        fp = [c - d for c, d in zip(fp, dP)]                  # F - P advanced: 3 per pixel
+        p = [c + d for c, d in zip(p, dP)]                    # P advanced ...
+        _ = [f - c for f, c in zip(F, p)]                     # ... then F - P formed: 3 more
+    return {"interpolate_F_minus_P": a.per_pixel(pixels), "interpolate_P_then_subtract": b.per_pixel(pixels)}
 
 
 # --- per-span setup, counted as it runs ----------------------------------------

@@ -163,21 +163,3 @@ def wrap_axis(mesh, L, samples_per_triangle: int = 16, seed: int = 3) -> dict:
                      "worst": {"angle_N_axis_deg": float(angle[i]),
                                "normal_length": float(np.linalg.norm(N[i])), "H_length": float(np.linalg.norm(axis[i] + N[i]))}}
     return out
-
-
-# --- Section 5: interpolating F - P -------------------------------------------
-
-def f_minus_p_counts(pixels: int = 8) -> dict:
-    """Operations per pixel of the two ways to have F - P along a span, counted while they run."""
-    from ..scanline import Counted, Ops
-
-    F, P0, dP = (1.0, 2.0, 3.0), (0.1, 0.2, 0.3), (0.01, 0.02, 0.03)
-    FP0 = [f - p for f, p in zip(F, P0)]
-    a, b = Ops(), Ops()
-    fp = [Counted(x, a) for x in FP0]
-    p = [Counted(x, b) for x in P0]
-    for _ in range(pixels):
-        fp = [c - d for c, d in zip(fp, dP)]                  # F - P advanced: 3 per pixel
-        p = [c + d for c, d in zip(p, dP)]                    # P advanced ...
-        _ = [f - c for f, c in zip(F, p)]                     # ... then F - P formed: 3 more
-    return {"interpolate_F_minus_P": a.per_pixel(pixels), "interpolate_P_then_subtract": b.per_pixel(pixels)}

@@ -125,12 +125,14 @@ def error_time_plot(data: dict) -> str:
     a.set_xlabel("time relative to phong (GL engine, demo)")
     a.set_ylabel("mean FLIP against float64 phong")
     a.set_title(f"GL: {data['machine']['renderer']}", fontsize=9)
-    s = (data.get("scanline") or {}).get("ns_per_pixel")
-    if s:
-        for name, ns in s.items():
-            b.scatter([ns], [acc.get(name, {}).get("flip_mean", 0.0)])
-            b.annotate(name, (ns, acc.get(name, {}).get("flip_mean", 0.0)), fontsize=8)
+    engine = data.get("scanline") or {}
+    s, s_acc = engine.get("ns_per_pixel"), engine.get("accuracy", {})
+    if s and s_acc:
+        for name in s.keys() & s_acc.keys():
+            b.scatter([s[name]], [s_acc[name]["flip_mean"]])
+            b.annotate(name, (s[name], s_acc[name]["flip_mean"]), fontsize=8)
         b.set_xlabel("ns per pixel (scan-line engine)")
+        b.set_ylabel("mean FLIP against float64 phong")
     else:
         b.text(0.5, 0.5, "scan-line engine:\nnot yet measured", ha="center", va="center", transform=b.transAxes)
         b.set_xticks([])

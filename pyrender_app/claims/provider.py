@@ -15,6 +15,8 @@ reports its scan-line part as "not yet measured", it never guesses them):
                     round, rounds interleaved (as bench does)
     "ns_per_pixel": {method: median ns per shaded pixel}
     "span_ns":      {"duff" | "reflection": {"setup": ns per span, "pixel": ns per pixel}}
+    "accuracy":     {method: {"flip_mean", "max_abs_error"}} of the engine's own images
+                    against the float64 evaluation of phong (the error-vs-time plot)
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ PAIRS = {
     "eq34/eq33": ("Duff + Eq. 34", "Duff + Eq. 33"),
     "fp/p-then-subtract": ("F - P interpolated", "P interpolated, then F - P"),
 }
-KEYS = ("engine", "op_counts", "ratios", "ns_per_pixel", "span_ns")
+KEYS = ("engine", "op_counts", "ratios", "ns_per_pixel", "span_ns", "accuracy")
 
 
 def check(data: dict) -> dict:
