@@ -10,15 +10,17 @@ import numpy as np
 from ..primitives import icosphere
 from ..scene import parse_scene
 
-# The built-in demo (assets/demo.toml; tests/test_claims.py holds the two equal).
-DEMO = """
+# The built-in demo (assets/demo.toml; tests/test_claims.py holds the two equal), in parts:
+# the other scenes here take its material and lights.
+DEMO_MESH = """
 [mesh]
 primitive = "torus"
 major_radius = 1.0
 minor_radius = 0.45
 major_sections = 20
 minor_sections = 10
-
+"""
+LIGHTING = """
 [material]
 color = [0.85, 0.55, 0.35]
 specular_color = [1.0, 1.0, 1.0]
@@ -37,7 +39,8 @@ type = "point"
 position = [1.6, 1.2, 1.6]
 attenuation = [1.0, 0.05, 0.02]
 color = [0.9, 0.95, 1.0]
-
+"""
+DEMO = DEMO_MESH + LIGHTING + """
 [camera]
 position = [0.0, -2.2, 2.6]
 target = [0.0, 0.0, 0.0]
@@ -48,35 +51,14 @@ height = 480
 viewer = "local"
 """
 
-_LIGHTS = """
-[material]
-color = [0.8, 0.8, 0.75]
-shininess = 40.0
 
-[[lights]]
-type = "directional"
-direction = [-0.4, -0.6, -1.0]
-intensity = 0.8
+def _camera(distance: float, w: int, h: int) -> str:
+    """On the +z axis looking at the origin, a local viewer."""
+    return f'\n[camera]\nposition = [0.0, 0.0, {distance}]\nwidth = {w}\nheight = {h}\nviewer = "local"\n'
 
-[[lights]]
-type = "point"
-position = [1.5, 1.5, 2.0]
-attenuation = [1.0, 0.1, 0.02]
 
-[camera]
-position = [0.0, 0.0, 3.2]
-width = {w}
-height = {h}
-viewer = "local"
-"""
-
-# The fragment-bound timing scene: a coarse sphere from close by, covering the frame
-# (as assets/bench_fullscreen.toml), at a size that keeps a frame near 5 ms on llvmpipe.
-FULLSCREEN = """
-[mesh]
-primitive = "icosphere"
-subdivisions = 1
-""" + _LIGHTS.replace("position = [0.0, 0.0, 3.2]", "position = [0.0, 0.0, 1.35]")
+def _icosphere(subdivisions: int) -> str:
+    return f'[mesh]\nprimitive = "icosphere"\nsubdivisions = {subdivisions}\n'
 
 
 def demo():
@@ -84,13 +66,15 @@ def demo():
 
 
 def fullscreen(w=960, h=540):
-    return parse_scene(FULLSCREEN.format(w=w, h=h), "<claims: fullscreen sphere>")
+    """The fragment-bound timing scene: a coarse sphere from close by, covering the frame (as
+    assets/bench_fullscreen.toml), at a size that keeps a frame near 5 ms on llvmpipe."""
+    return parse_scene(_icosphere(1) + LIGHTING + _camera(1.35, w, h), "<claims: fullscreen sphere>")
 
 
 def refined(subdivisions: int, w=240, h=180):
-    """The icosphere at a subdivision level: 20 * 4^k triangles, the demo's two lights."""
-    text = f'[mesh]\nprimitive = "icosphere"\nsubdivisions = {subdivisions}\n' + _LIGHTS.format(w=w, h=h)
-    return parse_scene(text, f"<claims: icosphere({subdivisions})>")
+    """The icosphere at a subdivision level: 20 * 4^k triangles."""
+    return parse_scene(_icosphere(subdivisions) + LIGHTING + _camera(3.2, w, h),
+                       f"<claims: icosphere({subdivisions})>")
 
 
 def blob_obj(subdivisions: int = 3) -> str:
@@ -109,5 +93,5 @@ def blob(folder: Path, w=480, h=480):
     from ..atomic import write_text
 
     write_text(Path(folder) / "blob.obj", blob_obj())
-    text = '[mesh]\npath = "blob.obj"\n' + _LIGHTS.format(w=w, h=h)
-    return parse_scene(text, "<claims: blob>", base=Path(folder))
+    return parse_scene('[mesh]\npath = "blob.obj"\n' + LIGHTING + _camera(3.2, w, h), "<claims: blob>",
+                       base=Path(folder))
