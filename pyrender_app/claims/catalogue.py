@@ -218,7 +218,7 @@ def interpolate_f_minus_p(data):
                   "Interpolating F - P directly is faster than interpolating P and then subtracting it from F.",
                   V.cheaper(ops_a, ops_b, t), m,
                   "operations counted per pixel while each recurrence runs; time: the two span loops "
-                  "(1e6 pixels, writing the vector out) per interleaved round, ratio median and spread.")
+                  "(2e5 pixels, writing the vector out) per interleaved round, ratio median and spread.")
 
 
 def break_even_span(data):

@@ -1,7 +1,10 @@
 """Small numba-compiled loops timed on this CPU: what one float32 operation costs, and the
 two ways of having F - P along a span (Section 5). None where numba is not installed.
 
-Timing: each loop compiled first, then rounds interleaved, time.perf_counter(), medians.
+Timing: each loop compiled first, then rounds interleaved, time.perf_counter(). Samples are
+short (about a millisecond), so few are hit by another process on a shared machine. A
+latency is the fastest round (the work is fixed, so load only adds time); the F - P ratio
+is per round, with its spread.
 """
 
 from __future__ import annotations
@@ -21,9 +24,9 @@ def _numba():
     return numba
 
 
-def op_latencies_ns(chain: int = 2_000_000, rounds: int = 5) -> dict | None:
-    """ns per float32 add, mul, div, sqrt in a dependent chain (numba-compiled loop), median
-    of `rounds` interleaved rounds. A latency model of a scan-line loop's critical path."""
+def op_latencies_ns(chain: int = 500_000, rounds: int = 15) -> dict | None:
+    """ns per float32 add, mul, div, sqrt in a dependent chain (numba-compiled loop), the
+    fastest of `rounds` interleaved rounds. A latency model of a scan-line loop's critical path."""
     numba = _numba()
     if numba is None:
         return None
@@ -72,7 +75,7 @@ def op_latencies_ns(chain: int = 2_000_000, rounds: int = 5) -> dict | None:
             t = time.perf_counter()
             f(chain, x0)
             samples[k].append(1e9 * (time.perf_counter() - t) / chain)
-    med = {k: float(np.median(v)) for k, v in samples.items()}
+    med = {k: float(np.min(v)) for k, v in samples.items()}
     med["sqrts"] = max(med["sqrts"] - med.pop("_add2"), 0.0)
     med["subs"] = med["adds"]
     return med
@@ -80,7 +83,7 @@ def op_latencies_ns(chain: int = 2_000_000, rounds: int = 5) -> dict | None:
 
 
 
-def f_minus_p_ratio(pixels: int = 1_000_000, rounds: int = 15) -> dict | None:
+def f_minus_p_ratio(pixels: int = 200_000, rounds: int = 41) -> dict | None:
     """Per-round time of a span loop that advances F - P (3 operations a pixel) over one that
     advances P and forms F - P (6), both writing the vector out; ratio_summary of the two."""
     numba = _numba()
