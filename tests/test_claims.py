@@ -39,7 +39,8 @@ def base():
         "prop21": maths.prop21(samples=2000),
         "spot": maths.spot(samples=4001),
         "blinn": maths.blinn_fit(pairs=4000),
-        "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], samples_per_triangle=4),
+        "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
+                                samples_per_triangle=4),
         "fp": {"counts": counts.f_minus_p_counts(), "timing": {"ratio": ratios(0.7)}},
         "scanline": None,
         "counts": {"inner": counts.inner_counts(None), "setup": counts.setup_counts(),
@@ -152,6 +153,7 @@ def test_blinn_verdict_follows_the_fit_and_the_angles(base):
 def test_wrap_axis_verdict_follows_the_errors(base):
     assert verdict(C.wrap_axis_fails, base) == "holds"
     assert verdict(C.wrap_axis_fails, changed(base, ["wrap", "light", "max_error_deg"], 0.5)) == "fails"
+    assert verdict(C.wrap_axis_fails, changed(base, ["wrap", "view", "max_error_deg"], 0.5)) == "fails"
     assert verdict(C.wrap_axis_fails, changed(base, ["wrap", "face_normal", "max_error_deg"], 5.0)) == "fails"
 
 
@@ -227,9 +229,12 @@ def test_wrap_error_matches_the_closed_form_and_the_hard_case():
         np.testing.assert_allclose(maths.wrap_error_deg(psi, rho), want, atol=1e-6)
     assert maths.wrap_error_deg(psi, 1.0).max() < 1e-6          # a unit N: H is exactly halfway
     demo = scenes.demo()
-    w = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], samples_per_triangle=4)
-    assert w["face_normal"]["max_error_deg"] < 1.0 < 90.0 < w["light"]["max_error_deg"]
-    assert w["light"]["worst"]["H_length"] < 0.2 and w["light"]["leaking_samples"] > 0
+    w = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
+                        samples_per_triangle=4)
+    assert w["face_normal"]["max_error_deg"] < 1.0 < min(w["light"]["max_error_deg"], w["view"]["max_error_deg"])
+    assert w["light"]["leaking_samples"] > 0 == w["face_normal"]["leaking_samples"]
+    # the hard case: N nearly opposite the axis, so H = u + N nears 0 and N' flips toward u
+    assert maths.wrap_error_deg(np.radians([179.0]), 0.95)[0] > 90.0
 
 
 def test_counts_of_f_minus_p_and_of_span_setup_by_hand():

@@ -194,10 +194,12 @@ def wrap_axis_fails(data):
     return record("wrap-axis-fails", "4.1",
                   "Choosing L or V instead of the polygon's normal n as the vector wrapped about "
                   "H = n + N gives bad results when n + N comes close to 0.",
-                  V.wrap_axis(w["face_normal"]["max_error_deg"], w["light"]["max_error_deg"], WRAP_LIMIT_DEG),
+                  V.wrap_axis(w["face_normal"]["max_error_deg"],
+                              min(w["light"]["max_error_deg"], w["view"]["max_error_deg"]), WRAP_LIMIT_DEG),
                   dict(m, limit_deg=WRAP_LIMIT_DEG),
                   "numpy float64 on the demo's torus: N interpolated at random barycentrics of every "
-                  "triangle, N' by Eq. 27 about the face normal and about the key light's L; the error is "
+                  "triangle, N' by Eq. 27 about the face normal, about the key light's L and about the "
+                  "local viewer's V = normalize(E - P); the error is "
                   "the angle from N' to N/|N|; leaking samples face away from the light yet come out lit.")
 
 
@@ -314,10 +316,10 @@ def _s_blinn(m):
 
 
 def _s_wrap(m):
-    f, l = m["face_normal"], m["light"]
-    return (f"max error of N': face normal {f['max_error_deg']:.2f} deg, L {l['max_error_deg']:.0f} deg "
-            f"(|H| = {l['worst']['H_length']:.3f} there), {l['leaking_samples']} of {m['samples']} samples lit "
-            f"from behind")
+    f, l, v = m["face_normal"], m["light"], m["view"]
+    return (f"max error of N' with axis n {f['max_error_deg']:.2f} deg, L {l['max_error_deg']:.0f} deg "
+            f"(|H| = {l['worst']['H_length']:.3f} there; {l['leaking_samples']} of {m['samples']} samples lit "
+            f"from behind), V {v['max_error_deg']:.0f} deg (|H| = {v['worst']['H_length']:.3f})")
 
 
 def _s_fp(m):

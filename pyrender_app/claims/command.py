@@ -53,7 +53,7 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     data["blinn"] = maths.blinn_fit()
     step("wrap axis on the demo mesh, F - P counts")
     demo = scenes.demo()
-    data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction])
+    data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position)
     data["fp"] = {"counts": f_minus_p_counts()}
     step("operation costs and F - P loops (numba)")
     data["fp"]["timing"] = cpu.f_minus_p_ratio()

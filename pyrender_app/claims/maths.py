@@ -138,20 +138,26 @@ def wrap_error_deg(psi: np.ndarray, length: float) -> np.ndarray:
     return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
 
 
-def wrap_axis(mesh, L, samples_per_triangle: int = 16, seed: int = 3) -> dict:
+def wrap_axis(mesh, L, eye, samples_per_triangle: int = 16, seed: int = 3) -> dict:
     """On a mesh: N interpolated inside each triangle (random barycentrics), wrapped by Eq. 27
-    about the face normal n (the paper's choice) and about the light vector L (the choice
-    Section 4.1 warns against). Errors are angles to N/|N|; 'leaks' counts samples that face
-    away from the light (N.L < 0) yet come out lit (N'.L > 0)."""
+    about the face normal n (the paper's choice), about the light vector L and about the view
+    vector V = normalize(eye - P) (the choices Section 4.1 warns against), on the triangles that
+    face the eye. Errors are angles to N/|N|; 'leaking' counts samples that face away from the light (N.L < 0) yet come out lit
+    (N'.L > 0)."""
     rng = np.random.default_rng(seed)
     b = rng.dirichlet((1.0, 1.0, 1.0), size=(len(mesh.faces), samples_per_triangle))
     Nc = mesh.normals[mesh.faces]                              # (F, 3, 3)
     N = np.einsum("fsi,fij->fsj", b, Nc).reshape(-1, 3)
     n = np.repeat(mesh.face_normals(), samples_per_triangle, axis=0)
     L = np.broadcast_to(np.asarray(L, float) / np.linalg.norm(L), N.shape)
+    P = np.einsum("fsi,fij->fsj", b, mesh.positions[mesh.faces]).reshape(-1, 3)
+    V = np.asarray(eye, float) - P
+    V /= np.linalg.norm(V, axis=1, keepdims=True)
+    front = dot(n, V) > 0                                     # only what the viewer can see
+    N, n, L, V = N[front], n[front], L[front], V[front]
     Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
     out = {"samples": len(N), "min_normal_length": float(np.linalg.norm(N, axis=1).min())}
-    for name, axis in (("face_normal", n), ("light", L)):
+    for name, axis in (("face_normal", n), ("light", L), ("view", V)):
         Nw = eq27_wrap(axis + N, axis)
         err = np.degrees(np.arccos(np.clip(dot(Nw, Nu), -1.0, 1.0)))
         leaks = (dot(Nu, L) < 0) & (dot(Nw, L) > 0)

@@ -97,20 +97,23 @@ def wrap_plot(wrap: dict) -> str:
         a.plot(np.degrees(psi), maths.wrap_error_deg(psi, length), label=f"|N| = {length:g}")
     widest = wrap["face_normal"]["max_angle_N_axis_deg"]
     a.axvspan(0, widest, color="C2", alpha=0.2, label=f"face normal as axis, demo mesh (<= {widest:.0f} deg)")
+    for k, style in (("light", "C3:"), ("view", "C1:")):
+        a.axvline(wrap[k]["max_angle_N_axis_deg"], color=style[:2], ls=":",
+                  label=f"{k} as axis: widest angle on the demo ({wrap[k]['max_angle_N_axis_deg']:.0f} deg)")
     a.set_xlabel("angle between N and the wrap axis (degrees)")
     a.set_ylabel("error of N' (degrees)")
     a.legend(fontsize=8)
     a.set_title("Eq. 27: error against the axis' angle")
-    labels = ["face normal n", "light vector L"]
-    vals = [wrap["face_normal"]["max_error_deg"], wrap["light"]["max_error_deg"]]
-    b.bar(labels, vals, color=["C2", "C3"])
-    for i, k in enumerate(("face_normal", "light")):
+    keys = ("face_normal", "light", "view")
+    vals = [wrap[k]["max_error_deg"] for k in keys]
+    b.bar(["face normal n", "light vector L", "view vector V"], vals, color=["C2", "C3", "C1"])
+    for i, k in enumerate(keys):
         b.annotate(f"max {vals[i]:.2g} deg\n{wrap[k]['leaking_samples']} leaking", (i, vals[i]), ha="center",
                    va="bottom", fontsize=8)
     b.set_yscale("log")
     b.set_ylim(top=max(vals) * 20)
     b.set_ylabel("max error of N' on the demo (degrees)")
-    b.set_title("the demo's torus, key light")
+    b.set_title("the demo's torus: key light, local viewer")
     return _png(fig)
 
 

@@ -109,9 +109,10 @@ def higher_exponent(factor: float, max_angle_excess_deg: float) -> tuple:
     return "fails", None
 
 
-def wrap_axis(face_axis_error_deg: float, light_axis_error_deg: float, limit_deg: float) -> tuple:
-    """holds when the face normal axis stays within limit and L as the axis exceeds it."""
-    if face_axis_error_deg <= limit_deg < light_axis_error_deg:
+def wrap_axis(face_axis_error_deg: float, other_axis_error_deg: float, limit_deg: float) -> tuple:
+    """holds when the face normal axis stays within limit and L or V as the axis (the smaller
+    of their errors: both must fail) exceeds it."""
+    if face_axis_error_deg <= limit_deg < other_axis_error_deg:
         return "holds", None
     return "fails", None
 
