@@ -23,7 +23,8 @@ def ratios(median, lo=None, hi=None):
     """A ratio summary with quartiles lo..hi around the median."""
     lo = median - 0.01 if lo is None else lo
     hi = median + 0.01 if hi is None else hi
-    return {"median": median, "q25": lo, "q75": hi, "min": lo - 0.01, "max": hi + 0.01, "rounds": 9}
+    return {"median": median, "q25": lo, "q75": hi, "min": lo - 0.01, "max": hi + 0.01, "ci95": [lo, hi],
+            "rounds": 9}
 
 
 def accuracy_case(triangles, flip, max_err):
@@ -248,6 +249,15 @@ def test_counts_of_f_minus_p_and_of_span_setup_by_hand():
     # A - GD etc.: 3 mul 3 sub; dp0, d2p, dq0, d2q: 2 add 2 mul
     assert s["reflection-diffuse"] == {"adds": 8 + 1 + 6 + 2, "subs": 6, "muls": 3 + 12 + 7 + 10 + 3 + 2,
                                        "divs": 1, "sqrts": 0}
+
+
+def test_ratio_summary_confidence_interval_of_the_median():
+    r = V.ratio_summary(np.linspace(0.80, 1.10, 31))          # sorted ranks 10 and 22 of 31
+    assert r["ci95"] == pytest.approx([0.89, 1.01]) and r["median"] == pytest.approx(0.95)
+    assert V.faster(r) == "tie"
+    assert V.faster(V.ratio_summary(np.linspace(0.80, 1.02, 31))) == "holds"
+    assert V.faster(V.ratio_summary(np.linspace(0.99, 1.30, 31))) == "fails"
+    assert V.ratio_summary([0.5])["ci95"] == [0.5, 0.5]
 
 
 def test_break_even_rule():

@@ -87,8 +87,9 @@ def _faster(claim, data, pair, statement, section):
                                   "within the spread") for e, v in per.items()}
     return record(claim, section, statement, V.across_engines(per), m,
                   f"time({pair.replace('/', ') / time(')}) per interleaved round (bench's harness: "
-                  "warm-up, order rotated each round, ctx.finish() + perf_counter); median with "
-                  "quartiles and range. Faster means the ratio's upper quartile is below 1.")
+                  "warm-up, order rotated each round, ctx.finish() + perf_counter); median with its "
+                  "95% confidence interval, quartiles and range. Faster means the whole confidence "
+                  "interval of the median is below 1.")
 
 
 def reflection_faster_than_duff(data):
@@ -271,7 +272,8 @@ def _fmt_counts(c):
 
 
 def _ratio(r):
-    return f"{r['median']:.3f} (IQR {r['q25']:.3f}-{r['q75']:.3f}, n={r['rounds']})"
+    return (f"{r['median']:.3f} (95% CI {r['ci95'][0]:.3f}-{r['ci95'][1]:.3f}, IQR {r['q25']:.3f}-{r['q75']:.3f}, "
+            f"n={r['rounds']})")
 
 
 def _s_counts(m):

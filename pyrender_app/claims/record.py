@@ -8,6 +8,7 @@ only, so a crafted measurement flips it (tests/test_claims.py).
 
 from __future__ import annotations
 
+import math
 import statistics
 
 VERDICTS = ("holds", "fails", "conditional")
@@ -30,21 +31,27 @@ def record(id: str, section: str, statement: str, verdict: tuple, measured: dict
 
 
 def ratio_summary(ratios) -> dict:
-    """Per-round ratios -> median, quartiles, min, max, rounds (the spread quoted with a ratio)."""
+    """Per-round ratios -> median, quartiles, min, max, rounds (the spread quoted with a ratio),
+    and ci95: a distribution-free 95% confidence interval of the median (order statistics
+    j, k = n/2 -+ 1.96 sqrt(n)/2, the normal approximation of the sign test)."""
     r = sorted(float(x) for x in ratios)
     if not r:
         raise ValueError("no ratios")
-    q = statistics.quantiles(r, n=4, method="inclusive") if len(r) > 1 else [r[0]] * 3
+    n = len(r)
+    q = statistics.quantiles(r, n=4, method="inclusive") if n > 1 else [r[0]] * 3
+    half = 1.96 * math.sqrt(n) / 2
+    j, k = max(1, math.floor(n / 2 - half)), min(n, math.ceil(1 + n / 2 + half))
     return {"median": statistics.median(r), "q25": q[0], "q75": q[2], "min": r[0], "max": r[-1],
-            "rounds": len(r)}
+            "ci95": [r[j - 1], r[k - 1]], "rounds": n}
 
 
 def faster(summary: dict) -> str:
-    """'holds' when the first variant is faster in at least 3 of 4 rounds (ratio's q75 < 1),
-    'fails' when it is slower in at least 3 of 4 (q25 > 1), else 'tie' (within the spread)."""
-    if summary["q75"] < 1.0:
+    """'holds' when the median ratio is below 1 with 95% confidence (ci95 wholly below 1),
+    'fails' when it is above 1 with that confidence, else 'tie' (within the spread)."""
+    lo, hi = summary["ci95"]
+    if hi < 1.0:
         return "holds"
-    if summary["q25"] > 1.0:
+    if lo > 1.0:
         return "fails"
     return "tie"
 
