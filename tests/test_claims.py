@@ -192,6 +192,21 @@ def test_prop21_holds_for_normals_of_any_length():
     assert m["max_abs_difference"] < 1e-12 and m["normal_lengths"][0] < 0.01 < 100 < m["normal_lengths"][1]
 
 
+def test_eq10_reflects_l_about_n_of_any_length():
+    """Independently of the claim's code: R from Eq. 10 is unit, makes the same angle with N as
+    L does, and R + L lies along N."""
+    rng = np.random.default_rng(5)
+    for _ in range(100):
+        N = rng.normal(size=3) * 10 ** rng.uniform(-3, 3)
+        L = rng.normal(size=3)
+        L /= np.linalg.norm(L)
+        R = 2 * N * (N @ L) / (N @ N) - L
+        n = N / np.linalg.norm(N)
+        assert np.linalg.norm(R) == pytest.approx(1.0, abs=1e-12)
+        assert R @ n == pytest.approx(L @ n, abs=1e-12)
+        assert np.linalg.norm(np.cross(R + L, n)) < 1e-12
+
+
 def test_spot_half_width_matches_the_closed_form():
     """Eq. 37 wraps S about H = S + d l: the wrapped angle is 2 atan2(d sin t, 1 + d cos t), so
     the half-width t solves sin(t - p/2) = sin(p/2) / d, p the exact half-width."""
@@ -239,6 +254,7 @@ def test_wrap_error_matches_the_closed_form_and_the_hard_case():
 
 
 def test_counts_of_f_minus_p_and_of_span_setup_by_hand():
+    assert counts.our_recurrences()["hybrid-diffuse"] == {"adds": 1, "subs": 0, "muls": 0, "divs": 0, "sqrts": 0}
     c = counts.f_minus_p_counts()
     assert sum(c["interpolate_F_minus_P"].values()) == 3 and sum(c["interpolate_P_then_subtract"].values()) == 6
     s = counts.setup_counts()

@@ -3,7 +3,7 @@ recurrences measure of them, the per-span setup counts, and this CPU's cost
 of each operation (for the break-even span).
 
 The counted recurrences are pyrender_app/scanline.py's (four of the ten
-loops); the scan-line engine supplies the other loops through
+loops) and the Gouraud intensity here; the scan-line engine supplies the other loops through
 provider.measure_scanline, and until then they are reported as not measured.
 This is the one module of the package that imports the scan-line code.
 """
@@ -19,7 +19,8 @@ def _c(adds=0, subs=0, muls=0, divs=0, sqrts=0) -> dict:
     return {"adds": adds, "subs": subs, "muls": muls, "divs": divs, "sqrts": sqrts}
 
 
-# The paper's per-pixel inner-loop counts, in its own words (section, what it computes).
+# The paper's per-pixel inner-loop counts (section, what it computes, counts): its ten
+# shading loops, and the Gouraud intensity that hybrid shading adds.
 PAPER_LOOPS = {
     "duff-diffuse": ("1.2", "Duff's N.L/|N| (Eq. 3-8)", _c(adds=3, divs=1, sqrts=1)),
     "duff-blinn": ("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", _c(adds=4, muls=2, divs=1, sqrts=1)),
@@ -27,6 +28,7 @@ PAPER_LOOPS = {
     "duff-eq33": ("4.2", "Duff + R.V by Eq. 33", _c(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
     "duff-eq34": ("4.2", "Duff + R.V by Eq. 34", _c(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
     "hybrid-specular": ("3", "hybrid's R.V without a square root (Eq. 23-26)", _c(adds=4, divs=1)),
+    "hybrid-diffuse": ("3", "hybrid's Gouraud diffuse: an interpolated intensity", _c(adds=1)),
     "reflection-diffuse": ("4", "reflection's N'.L (Eq. 30-32)", _c(adds=4, divs=1)),
     "reflection-blinn": ("4.3", "reflection + N.H by Eq. 29", _c(adds=6, muls=2, divs=1)),
     "reflection-eq17": ("4.3", "reflection + the hybrid's fast R.V", _c(adds=8, divs=2)),
@@ -34,7 +36,7 @@ PAPER_LOOPS = {
 }
 CLAIM_LOOPS = {
     "duff-op-count": ("duff-diffuse", "duff-blinn", "duff-eq17", "duff-eq33", "duff-eq34"),
-    "hybrid-op-count": ("hybrid-specular",),
+    "hybrid-op-count": ("hybrid-specular", "hybrid-diffuse"),
     "reflection-op-count": ("reflection-diffuse", "reflection-blinn", "reflection-eq17", "reflection-eq34"),
 }
 
@@ -49,8 +51,21 @@ def our_recurrences() -> dict:
     runs = {"duff-diffuse": lambda: S.duff_diffuse(N1, N2, L, n),
             "duff-eq34": lambda: S.duff_with_highlight(N1, N2, L, n),
             "hybrid-specular": lambda: S.hybrid_highlight(N1, N2, L, n),
-            "reflection-diffuse": lambda: S.reflection_diffuse(N1, N2, face, L, n)}
+            "reflection-diffuse": lambda: S.reflection_diffuse(N1, N2, face, L, n),
+            "hybrid-diffuse": lambda: _gouraud_intensity(0.2, 0.9, n)}
     return {k: {op: int(round(v)) for op, v in run()[1].items()} for k, run in runs.items()}
+
+
+def _gouraud_intensity(i1: float, i2: float, n: int):
+    """Gouraud's diffuse intensity along a span: I += dI (Section 3)."""
+    from ..scanline import Counted, Ops
+
+    ops, di = Ops(), (i2 - i1) / n
+    value, out = Counted(i1, ops), []
+    for _ in range(n + 1):
+        out.append(value.v)
+        value = value + di
+    return np.array(out), ops.per_pixel(n + 1)
 
 
 def inner_counts(provider: dict | None) -> dict:

@@ -70,7 +70,8 @@ def across_engines(per_engine: dict) -> tuple:
         return "holds", None
     if not good:
         return "fails", None
-    bad = [f"{e} ({done[e]})" for e in done if e not in good]
+    word = {"fails": "slower", "tie": "within the spread"}
+    bad = [f"{e} ({word.get(done[e], done[e])})" for e in done if e not in good]
     return "conditional", f"holds on {', '.join(good)}; not on {', '.join(bad)}"
 
 
