@@ -42,8 +42,9 @@ def _op_count(claim, data, statement, section):
     measured = {k: inner.get(k) for k in loops}
     m = {"paper": {k: PAPER_LOOPS[k][2] for k in loops},
          "measured": {k: v if v is not None else NOT_MEASURED for k, v in measured.items()},
-         "counted_by": {k: (("scan-line engine" if k in _scanline(data, "op_counts") else "scanline.py recurrence")
-                            if measured[k] is not None else NOT_MEASURED) for k in loops}}
+         "counted_by": {k: NOT_MEASURED if measured[k] is None else "scan-line engine"
+                        if k in _scanline(data, "op_counts") else "counted recurrence (scanline.py, claims/counts.py)"
+                        for k in loops}}
     return record(claim, section, statement, V.counts_match(measured, {k: PAPER_LOOPS[k][2] for k in loops}), m,
                   "operations counted per pixel while each inner loop runs (each +, -, *, /, sqrt on a "
                   "counting number), over an 8-pixel span; loops not yet run by a counting engine "

@@ -57,10 +57,10 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     data["fp"] = {"counts": f_minus_p_counts()}
     step("operation costs and F - P loops (numba)")
     data["fp"]["timing"] = cpu.f_minus_p_ratio()
+    latency = cpu.op_latencies_ns()
     step("scan-line engine (provider)")
     data["scanline"] = measure_scanline(repeats)
-    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(),
-                      "latency_ns": cpu.op_latencies_ns()}
+    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(), "latency_ns": latency}
 
     ctx = create_context()
     data["machine"] = {"cpu": cpu_name(), "cores": _cores(), "renderer": renderer_string(ctx),
