@@ -38,7 +38,8 @@ def _progress():
 
     return Progress(TextColumn("{task.description:<42}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                     TimeElapsedColumn(), console=Console(stderr=True), transient=True,
-                    disable=not sys.stderr.isatty())
+                    disable=not sys.stderr.isatty(),
+                    auto_refresh=False)  # refreshed at each step: no thread competing with the timed frames
 
 
 def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
