@@ -367,3 +367,49 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     claims_table.write_between_markers(readme, t)
     text = readme.read_text()
     assert "STALE ROW" not in text and text.startswith("a\n") and text.endswith("b\n") and "`prop-2.1`" in text
+
+
+def _shared_mesh(name):
+    for base in (REPO.parent / "shared", REPO.parent.parent / "shared"):
+        if (base / "meshes" / name).is_file():
+            return base / "meshes" / name
+    pytest.skip(f"shared/meshes/{name} not beside this checkout")
+
+
+def _cluster(v, f, cells):
+    """Vertex-clustering decimation: vertices snapped to a grid of `cells` per side, merged to
+    their mean; triangles that collapse are dropped, duplicates kept once."""
+    lo = v.min(axis=0)
+    q = np.floor((v - lo) / np.ptp(v, axis=0).max() * cells).astype(np.int64)
+    _, inv = np.unique(q, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    nv = np.zeros((inv.max() + 1, 3))
+    np.add.at(nv, inv, v)
+    nv /= np.bincount(inv)[:, None]
+    nf = inv[f]
+    nf = nf[(nf[:, 0] != nf[:, 1]) & (nf[:, 1] != nf[:, 2]) & (nf[:, 0] != nf[:, 2])]
+    _, first = np.unique(np.sort(nf, axis=1), axis=0, return_index=True)
+    return nv, nf[np.sort(first)]
+
+
+def test_reflection_on_a_real_model_of_the_papers_size(ctx):
+    """spot.obj (5856 triangles) decimated to ~1.4k, as the paper's 1416-triangle statue: mean
+    FLIP of reflection against float64 phong is under the claim's limit. (Its worst pixels are
+    not: clustering leaves slivers whose vertex normals stray far from the face normal.)"""
+    import dataclasses
+
+    import trimesh
+
+    from pyrender_app.claims import gl
+    from pyrender_app.mesh import mesh_from_arrays
+
+    m = trimesh.load(_shared_mesh("spot.obj"), force="mesh")
+    v, f = _cluster(np.asarray(m.vertices), np.asarray(m.faces), 18)
+    v = (v - v.mean(axis=0)) / np.abs(v - v.mean(axis=0)).max()
+    assert 1200 <= len(f) <= 1700
+    scene = dataclasses.replace(scenes.refined(1, 320, 320), mesh=mesh_from_arrays(v, f), path="spot, decimated")
+    r = gl.accuracy(ctx, scene)["methods"]["reflection"]
+    print(f"\nspot.obj decimated to {len(f)} triangles: reflection FLIP {r['flip_mean']:.4f}, "
+          f"max error {r['max_abs_error']:.3f}")
+    assert r["flip_mean"] <= C.FLIP_LIMIT
+    assert r["max_abs_error"] < 0.5
