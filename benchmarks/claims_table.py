@@ -1,22 +1,28 @@
 """The README table "What the paper claims, and what we measured", from a claims.json.
 
     python benchmarks/claims_table.py OUT/claims.json              # print the table
-    python benchmarks/claims_table.py OUT/claims.json --write README.md
+    python benchmarks/claims_table.py OUT/claims.json [--gpu GPU/claims.json] --write README.md
 
 --write replaces what lies between the two marker lines in that file. The GPU
-column says "not measured" unless claims.json came from a GPU run: llvmpipe's
-timings are never a GPU's.
+column says "not measured" unless --gpu names the claims.json of a run on a GPU
+(one whose GL renderer is not a software rasterizer: llvmpipe's timings are
+never a GPU's; such a file is refused).
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 from pathlib import Path
 
 BEGIN = "<!-- claims table: benchmarks/claims_table.py -->"
 END = "<!-- end of claims table -->"
 NOT_MEASURED = "not yet measured"
+SOFTWARE = ("llvmpipe", "softpipe", "swrast", "software")
+
+
+def is_gpu(renderer: str) -> bool:
+    return not any(w in renderer.lower() for w in SOFTWARE)
 
 
 def _cell(text: str) -> str:
@@ -38,19 +44,30 @@ def scanline_cell(c: dict) -> str:
     return str(s)
 
 
-def gpu_cell(c: dict, doc: dict) -> str:
-    gpu = doc.get("engines", {}).get("gpu", "not measured")
-    timing = any(k in c["measured"] for k in ("gpu", "scanline", "timed"))
-    return "-" if not timing else (gpu if gpu != "not measured" else "not measured")
+def gpu_cell(c: dict, gpu_doc: dict | None) -> str:
+    """The GPU run's GL ratios for a timing claim; '-' for a claim that times nothing."""
+    if not any(k in c["measured"] for k in ("gpu", "scanline", "timed")):
+        return "-"
+    if gpu_doc is None:
+        return "not measured"
+    g = next((x for x in gpu_doc["claims"] if x["id"] == c["id"]), None)
+    ratios = [f"{k[3:]}: {v['ratio']['median']:.3f}" for k, v in (g or {}).get("measured", {}).items()
+              if k.startswith("gl_")]
+    return f"{g['verdict']}; " + "; ".join(ratios) if ratios else "not measured"
 
 
-def table(doc: dict) -> str:
+def table(doc: dict, gpu_doc: dict | None = None) -> str:
     m = doc["machine"]
+    if gpu_doc is not None and not is_gpu(gpu_doc["machine"]["renderer"]):
+        raise SystemExit(f"--gpu: renderer {gpu_doc['machine']['renderer']!r} is a software rasterizer, not a GPU")
     head = (f"Measured {doc['date']} by `pyrender-app claims` ({doc['seconds']:.0f} s) on {m['cpu']}, "
             f"{m['cores']} cores, {m['system']}, Python {m['python']}; GL engine: `{m['renderer']}` "
-            f"(Mesa's software rasterizer on the CPU, not a GPU); scan-line engine: {doc['engines']['scanline']}. "
+            f"{'' if is_gpu(m['renderer']) else '(a software rasterizer on the CPU, not a GPU)'}; "
+            f"scan-line engine: {doc['engines']['scanline']}. "
             f"Regenerate: `pyrender-app claims --out out/claims && python benchmarks/claims_table.py "
-            f"out/claims/claims.json --write README.md`.")
+            f"out/claims/claims.json --write README.md`."
+            + (f" GPU column: `{gpu_doc['machine']['renderer']}`, {gpu_doc['date']}." if gpu_doc else
+               " GPU: not measured."))
     rows = ["| claim | section | verdict | measured here | scan-line engine | GPU |", "|---|---|---|---|---|---|"]
     for c in doc["claims"]:
         verdict = c["verdict"]
@@ -59,7 +76,7 @@ def table(doc: dict) -> str:
             verdict += f": {cond}"
         rows.append("| " + " | ".join(_cell(x) for x in (
             f"`{c['id']}`: {c['statement']}", c["section"], f"**{verdict}**", c["measured"].get("summary", ""),
-            scanline_cell(c), gpu_cell(c, doc))) + " |")
+            scanline_cell(c), gpu_cell(c, gpu_doc))) + " |")
     return "\n".join([head, ""] + rows)
 
 
@@ -74,11 +91,13 @@ def write_between_markers(path: Path, text: str) -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (2, 4) or (len(sys.argv) == 4 and sys.argv[2] != "--write"):
-        raise SystemExit(__doc__)
-    doc = json.loads(Path(sys.argv[1]).read_text())
-    t = table(doc)
-    if len(sys.argv) == 4:
-        write_between_markers(Path(sys.argv[3]), t)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("claims")
+    ap.add_argument("--gpu", help="claims.json of a run on a GPU")
+    ap.add_argument("--write", help="a file with the table's marker lines (README.md)")
+    a = ap.parse_args()
+    t = table(json.loads(Path(a.claims).read_text()), json.loads(Path(a.gpu).read_text()) if a.gpu else None)
+    if a.write:
+        write_between_markers(Path(a.write), t)
     else:
         print(t)

@@ -362,6 +362,14 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     assert len(rows) == len(IDS)
     timed = [r for r in rows if "faster" in r.split("|")[1]]
     assert timed and all(r.rstrip(" |").endswith("not measured") for r in timed)
+    gpu = copy.deepcopy(doc)
+    with pytest.raises(SystemExit, match="software rasterizer"):
+        claims_table.table(doc, dict(gpu, machine=dict(base["machine"], renderer="llvmpipe (LLVM 15)")))
+    gpu["machine"] = dict(base["machine"], renderer="NVIDIA H100/PCIe/SSE2")
+    with_gpu = claims_table.table(doc, gpu)
+    assert "NVIDIA H100" in with_gpu
+    row = next(r for r in with_gpu.splitlines() if r.startswith("| `hybrid-faster-than-phong`"))
+    assert row.rstrip(" |").endswith("holds; demo: 0.900")
     readme = tmp_path / "README.md"
     readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n")
     claims_table.write_between_markers(readme, t)
