@@ -13,16 +13,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from pyrender_app.claims.command import is_gpu  # noqa: E402
 
 BEGIN = "<!-- claims table: benchmarks/claims_table.py -->"
 END = "<!-- end of claims table -->"
 NOT_MEASURED = "not yet measured"
-SOFTWARE = ("llvmpipe", "softpipe", "swrast", "software")
-
-
-def is_gpu(renderer: str) -> bool:
-    return not any(w in renderer.lower() for w in SOFTWARE)
 
 
 def _cell(text: str) -> str:

@@ -13,7 +13,7 @@ from .record import NOT_MEASURED, record
 PROP21_TOLERANCE = 1e-12          # float64: |Eq. 10 - Eq. 9| is rounding only
 FLIP_LIMIT = 0.02                 # mean FLIP at or under this: hard to tell apart on a display
 MAX_ERROR_LIMIT = 8 / 255         # and no pixel off by more than 8 of 255 levels
-GPU_NOT_MEASURED = "not measured (no GPU was lent to this run)"
+GPU_NOT_MEASURED = "not measured (the GL renderer here is a software rasterizer)"
 WRAP_LIMIT_DEG = 1.0              # a wrapped normal within 1 degree of N/|N| is good
 
 

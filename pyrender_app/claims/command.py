@@ -18,8 +18,14 @@ from . import catalogue, cpu, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
 from .provider import measure_scanline
 
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
 REPEATS = 31                     # timed rounds per GL timing (a shared machine: many short rounds)
 REFINEMENT_LEVELS = (1, 2, 3, 4)
+
+
+def is_gpu(renderer: str) -> bool:
+    """False for a software rasterizer (Mesa's llvmpipe...): its timings are never a GPU's."""
+    return not any(w in renderer.lower() for w in SOFTWARE_RENDERERS)
 
 
 def cpu_name() -> str:
@@ -77,7 +83,8 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     for k in REFINEMENT_LEVELS:
         step(f"GL accuracy: icosphere({k})")
         data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))
-    data["gpu"] = None
+    r = data["machine"]["renderer"]
+    data["gpu"] = f"the GL timings here are this GPU's: {r}" if is_gpu(r) else None
     return data
 
 
@@ -123,7 +130,7 @@ def run_claims(args) -> int:
            "seconds": round(seconds, 1),
            "engines": {"gl": data["machine"]["renderer"],
                        "scanline": (data["scanline"] or {}).get("engine", "not yet measured"),
-                       "gpu": "not measured"}}
+                       "gpu": data["machine"]["renderer"] if data["gpu"] else "not measured"}}
     from .page import html
 
     write_text(out / "claims.html", html(doc, data))
