@@ -421,3 +421,29 @@ def test_reflection_on_a_real_model_of_the_papers_size(ctx):
           f"max error {r['max_abs_error']:.3f}")
     assert r["flip_mean"] <= C.FLIP_LIMIT
     assert r["max_abs_error"] < 0.5
+
+
+def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
+    """What the scan-line engine returns (provider.py's contract) reaches every claim."""
+    import pyrender_app.scanline as S
+
+    rounds = [0.8, 0.82, 0.79, 0.81, 0.8]
+    full = {"engine": "scanline float32 (fake)",
+            "op_counts": {k: dict(v[2]) for k, v in counts.PAPER_LOOPS.items()},
+            "ratios": {p: rounds for p in provider.PAIRS},
+            "ns_per_pixel": {"phong": 10.0, "reflection": 8.0},
+            "span_ns": {"duff": {"setup": 40.0, "pixel": 10.0}, "reflection": {"setup": 60.0, "pixel": 8.0}},
+            "accuracy": {"phong": {"flip_mean": 0.0, "max_abs_error": 0.0},
+                         "reflection": {"flip_mean": 0.01, "max_abs_error": 0.01}}}
+    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: full, raising=False)
+    data = copy.deepcopy(base)
+    data["scanline"] = provider.measure_scanline(5)
+    data["counts"]["inner"] = counts.inner_counts(data["scanline"])
+    records = {r["id"]: r for r in C.evaluate(data)}
+    assert V.NOT_MEASURED not in json.dumps({k: r["measured"] for k, r in records.items()})
+    for claim in ("reflection-faster-than-duff", "hybrid-faster-than-phong", "eq34-faster-than-eq33",
+                  "interpolate-f-minus-p"):
+        assert records[claim]["measured"]["scanline"]["engine"] == "scanline float32 (fake)"
+    assert records["eq34-faster-than-eq33"]["verdict"] == "holds"
+    assert records["break-even-span"]["measured"]["timed"]["break_even_px"] == pytest.approx(10.0)
+    assert records["duff-op-count"]["measured"]["counted_by"]["duff-eq33"] == "scan-line engine"
