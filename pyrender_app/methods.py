@@ -160,6 +160,8 @@ NAMES = tuple(m.name for m in METHODS)
 VECTOR_MODES = ("exact", "reflect", "reflect-literal")
 # The exact method: the baseline of every error and of bench's relative_to_phong.
 REFERENCE = METHODS[0].name
+# The records the paper's claims compare, by name once (pyrender_app/claims/ asks for these).
+PHONG, GOURAUD, DUFF, HYBRID, REFLECTION = (BY_NAME[n] for n in ("phong", "gouraud", "duff", "hybrid", "reflection"))
 HIGHLIGHTS = ("phong", "blinn")   # --highlight: (R.V)^n or (N'.H_b)^n
 DEFAULT_HIGHLIGHT = HIGHLIGHTS[0]
 

@@ -1,0 +1,103 @@
+"""The README table "What the paper claims, and what we measured", from a claims.json.
+
+    python benchmarks/claims_table.py OUT/claims.json              # print the table
+    python benchmarks/claims_table.py OUT/claims.json [--gpu GPU/claims.json] --write README.md
+
+--write replaces what lies between the two marker lines in that file. The GPU
+column says "not measured" unless --gpu names the claims.json of a run on a GPU
+(one whose GL renderer is not a software rasterizer: llvmpipe's timings are
+never a GPU's; such a file is refused).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from pyrender_app.claims.command import is_gpu  # noqa: E402
+
+BEGIN = "<!-- claims table: benchmarks/claims_table.py -->"
+END = "<!-- end of claims table -->"
+NOT_MEASURED = "not yet measured"
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def scanline_cell(c: dict) -> str:
+    m = c["measured"]
+    s = m.get("scanline", m.get("timed"))
+    if "counted_by" in m:
+        by = m["counted_by"]
+        todo = [k for k, v in by.items() if v == NOT_MEASURED]
+        return f"counts: {len(by) - len(todo)} of {len(by)} loops counted" + ("" if not todo else "; rest not yet measured")
+    if s is None:
+        return "-"
+    if isinstance(s, dict):
+        r = s.get("ratio")
+        return f"{r['median']:.3f} ({s['engine']})" if r else f"{s.get('break_even_px', '?')} px ({s['engine']})"
+    return str(s)
+
+
+def gpu_cell(c: dict, gpu_doc: dict | None) -> str:
+    """The GPU run's GL ratios for a timing claim; '-' for a claim that times nothing."""
+    if not any(k in c["measured"] for k in ("gpu", "scanline", "timed")):
+        return "-"
+    if gpu_doc is None:
+        return "not measured"
+    g = next((x for x in gpu_doc["claims"] if x["id"] == c["id"]), None)
+    ratios = [f"{k[3:]}: {v['ratio']['median']:.3f}" for k, v in (g or {}).get("measured", {}).items()
+              if k.startswith("gl_")]
+    return f"{g['verdict']}; " + "; ".join(ratios) if ratios else "not measured"
+
+
+def table(doc: dict, gpu_doc: dict | None = None) -> str:
+    m = doc["machine"]
+    if gpu_doc is not None and not is_gpu(gpu_doc["machine"]["renderer"]):
+        raise SystemExit(f"--gpu: renderer {gpu_doc['machine']['renderer']!r} is a software rasterizer, not a GPU")
+    head = (f"Measured {doc['date']} by `pyrender-app claims` ({doc['seconds']:.0f} s) on {m['cpu']}, "
+            f"{m['cores']} cores, {m['system']}, Python {m['python']}; GL engine: `{m['renderer']}` "
+            f"{'' if is_gpu(m['renderer']) else '(a software rasterizer on the CPU, not a GPU)'}; "
+            f"scan-line engine: {doc['engines']['scanline']}. "
+            f"Regenerate: `pyrender-app claims --out out/claims && python benchmarks/claims_table.py "
+            f"out/claims/claims.json --write README.md`."
+            + (f" GPU column: `{gpu_doc['machine']['renderer']}`, {gpu_doc['date']}." if gpu_doc else
+               " GPU: not measured."))
+    rows = ["| claim | section | verdict | measured here | scan-line engine | GPU |", "|---|---|---|---|---|---|"]
+    for c in doc["claims"]:
+        verdict = c["verdict"]
+        cond = c["measured"].get("condition")
+        if cond:
+            verdict += f": {cond}"
+        rows.append("| " + " | ".join(_cell(x) for x in (
+            f"`{c['id']}`: {c['statement']}", c["section"], f"**{verdict}**", c["measured"].get("summary", ""),
+            scanline_cell(c), gpu_cell(c, gpu_doc))) + " |")
+    return "\n".join([head, ""] + rows)
+
+
+def write_between_markers(path: Path, text: str) -> None:
+    old = path.read_text()
+    if BEGIN not in old or END not in old:
+        raise SystemExit(f"{path}: no {BEGIN} ... {END} markers")
+    start, end = old.index(BEGIN) + len(BEGIN), old.index(END)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(old[:start] + "\n" + text + "\n" + old[end:])
+    tmp.replace(path)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("claims")
+    ap.add_argument("--gpu", help="claims.json of a run on a GPU")
+    ap.add_argument("--write", help="a file with the table's marker lines (README.md)")
+    a = ap.parse_args()
+    t = table(json.loads(Path(a.claims).read_text()), json.loads(Path(a.gpu).read_text()) if a.gpu else None)
+    if a.write:
+        write_between_markers(Path(a.write), t)
+    else:
+        print(t)

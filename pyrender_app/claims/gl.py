@@ -1,0 +1,61 @@
+"""The claims measured on the GL engine: paired timings (bench's harness) and accuracy
+against the float64 evaluation of Phong (compare's)."""
+
+from __future__ import annotations
+
+from .. import methods as M
+
+import numpy as np
+
+from ..bench import frames_for, paired_ratio, summary, time_variants
+from ..options import Options
+from .record import ratio_summary
+
+TIMED = (M.PHONG.name, M.DUFF.name, M.HYBRID.name, M.REFLECTION.name, M.GOURAUD.name)
+PAIRS = {"hybrid/phong": (M.HYBRID.name, M.PHONG.name), "reflection/duff": (M.REFLECTION.name, M.DUFF.name)}
+
+
+def timing(ctx, scene, repeats: int, advance=None) -> dict:
+    """Per-round ms of each TIMED method, interleaved; paired ratios with their spread."""
+    from ..renderer import Renderer
+
+    r = Renderer(ctx)
+    try:
+        variants = {n: (r, r.prepare(scene, Options(n))[1]) for n in TIMED}
+        frames = frames_for(r, variants[M.PHONG.name][1])
+        samples = time_variants(variants, repeats, frames, advance)
+        tri, _ = r.gbuffer(scene)
+    finally:
+        r.release()
+    w, h = r.size
+    return {"scene": scene.path, "size": [w, h], "triangles": len(scene.mesh.faces),
+            "covered_fraction": float((tri >= 0).mean()), "frames_per_sample": frames,
+            "methods": {n: summary(samples[n]) for n in TIMED},
+            "relative_to_phong": {n: paired_ratio(samples[n], samples[M.PHONG.name]) for n in TIMED},
+            "ratios": {p: ratio_summary([x / y for x, y in zip(samples[a], samples[b])])
+                       for p, (a, b) in PAIRS.items()}}
+
+
+def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:
+    """{method: {max_abs_error, flip_mean, rmse}} against float64 phong, and span lengths."""
+    from ..compare import accuracy as compare_accuracy
+    from ..renderer import Renderer
+
+    r = Renderer(ctx)
+    try:
+        results, _ = compare_accuracy(r, scene, methods, None, M.DEFAULT_HIGHLIGHT)
+        tri, _ = r.gbuffer(scene)
+    finally:
+        r.release()
+    out = {n: {k: results[n][1][k] for k in ("max_abs_error", "rmse", "flip_mean")} for n in methods}
+    return {"scene": scene.path, "size": list(r.size), "triangles": len(scene.mesh.faces),
+            "methods": out, "mean_span_px": mean_span(tri)}
+
+
+def mean_span(tri: np.ndarray) -> float:
+    """Mean length in pixels of a run of one triangle along a row (what a scan line sets up once)."""
+    t = np.asarray(tri)
+    starts = np.ones(t.shape, bool)
+    starts[:, 1:] = t[:, 1:] != t[:, :-1]
+    runs = int((starts & (t >= 0)).sum())
+    return float((t >= 0).sum() / runs) if runs else 0.0
