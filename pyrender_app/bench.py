@@ -41,7 +41,7 @@ import moderngl
 import numpy as np
 
 from . import methods as M
-from .atomic import write_bytes, write_text
+from .atomic import staged_folder, write_bytes, write_text
 from .features import Options
 
 WARMUP_ROUNDS = 2
@@ -229,8 +229,9 @@ def run_bench(args) -> int:
         }
 
     from .plots import error_vs_time
-    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
-    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    with staged_folder(s.out, ["error_vs_time.png", "bench.json"]) as stage:
+        write_bytes(stage / "error_vs_time.png", error_vs_time(result))
+        write_text(stage / "bench.json", json.dumps(result, indent=2) + "\n")
     print(table(result))
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0

@@ -114,6 +114,8 @@ def _render(args) -> int:
     import numpy as np
 
     from .atomic import check_writable
+    from .budget import check_frame
+    from .constants import RENDER_BYTES_PER_PIXEL
     from .features import Options
     from .images import save_png, save_raw_strips, to_rgba8
     from .scene import load_scene
@@ -125,12 +127,13 @@ def _render(args) -> int:
     if output is not None:
         if not str(output).lower().endswith(".png"):
             raise InputError(output, "--output must name a .png file")
-        check_writable(output, "--output")
+        check_writable(output, "--output", inputs=[args.scene])
     if args.raw is not None:
         if not str(args.raw).lower().endswith(".npy"):
             raise InputError(args.raw, "--raw must name a .npy file")
-        check_writable(args.raw, "--raw")
+        check_writable(args.raw, "--raw", inputs=[args.scene])
     scene = load_scene(args.scene).with_size(args.width, args.height)
+    check_frame(scene.camera.width, scene.camera.height, RENDER_BYTES_PER_PIXEL, "render")
 
     from .platforms import create_context
     from .renderer import Renderer
@@ -190,17 +193,30 @@ COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _
 
 
 def main(argv=None) -> int:
+    from .atomic import install_signal_handlers, interrupt_status, os_error_line, flush_stdout
+
+    install_signal_handlers()   # SIGTERM/SIGHUP clean up as Ctrl-C does
     try:
         args = build_parser().parse_args(argv)
-        return COMMANDS[args.command](args)
+        status = COMMANDS[args.command](args)
+        flush_stdout()
+        return status
+    except OSError as e:   # full disk, name too long, no permission: one line naming the path
+        if e.filename is None:   # outputs name their files: this came from a print
+            try:
+                flush_stdout()
+            except OSError as out:
+                e = out
+        print(f"{PROG}: error: {os_error_line(e)}", file=sys.stderr)
+        return 2
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status
     except NoOpenGLError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return e.exit_status
-    except KeyboardInterrupt:
-        return 130
+    except KeyboardInterrupt as e:
+        return interrupt_status(e)
 
 
 if __name__ == "__main__":

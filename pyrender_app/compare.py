@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import methods as M
-from .atomic import check_out_dir, write_text
+from .atomic import check_out_dir, staged_folder, write_text
 from .features import Options
 
 
@@ -31,12 +31,15 @@ class Setup:
 
 def setup(args) -> Setup:
     """Validate everything the command takes before any GL work (bad input -> InputError)."""
+    from .budget import check_frame
+    from .constants import COMPARE_BYTES_PER_PIXEL
     from .scene import load_scene
 
     names = M.parse_list(args.methods)
     for n in names:
         Options(n, args.vectors, args.highlight).validate()
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
+    check_frame(scene.camera.width, scene.camera.height, COMPARE_BYTES_PER_PIXEL, "compare")
     out = check_out_dir(args.out)
     return Setup(scene, names, args.vectors, args.highlight, out)
 
@@ -77,22 +80,25 @@ def run_compare(args) -> int:
     report = {"scene": str(args.scene), "width": w, "height": h, "reference": "phong",
               "methods": {n: results[n][1] for n in s.names}}
     files = {"reference": "reference.png", "grid": "grid.png"}
-    save_png(s.out / "reference.png", ref.astype(np.float32))
-    rows = [[("reference: float64 phong", R.rgb8(ref))]]
-    for name in s.names:
-        img, entry, diff, emap = results[name]
-        top = nice_scale(entry["max_abs_error"])
-        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top}
-        files[name] = f
-        dpic, fpic = R.diff_picture(diff, top), R.flip_picture(emap)
-        save_png(s.out / f["image"], img)
-        write_bytes(s.out / f["diff"], png_bytes(dpic))
-        write_bytes(s.out / f["flip"], png_bytes(fpic))
-        rows.append([(name, R.rgb8(img)), (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", dpic),
-                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", fpic)])
-    write_bytes(s.out / "grid.png", png_bytes(R.grid(rows)))
-    write_text(s.out / "index.html", R.index_html(report, files, s.vectors, s.highlight))
-    write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")
+    names = ["reference.png", "grid.png", "index.html", "report.json"]   # the report last: a complete set
+    names[1:1] = [f"{n}{suffix}.png" for n in s.names for suffix in ("", "-diff", "-flip")]
+    with staged_folder(s.out, names) as stage:   # the folder swaps to the new set at the end
+        save_png(stage / "reference.png", ref.astype(np.float32))
+        rows = [[("reference: float64 phong", R.rgb8(ref))]]
+        for name in s.names:
+            img, entry, diff, emap = results[name]
+            top = nice_scale(entry["max_abs_error"])
+            f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top}
+            files[name] = f
+            dpic, fpic = R.diff_picture(diff, top), R.flip_picture(emap)
+            save_png(stage / f["image"], img)
+            write_bytes(stage / f["diff"], png_bytes(dpic))
+            write_bytes(stage / f["flip"], png_bytes(fpic))
+            rows.append([(name, R.rgb8(img)), (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", dpic),
+                         (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", fpic)])
+        write_bytes(stage / "grid.png", png_bytes(R.grid(rows)))
+        write_text(stage / "index.html", R.index_html(report, files, s.vectors, s.highlight))
+        write_text(stage / "report.json", json.dumps(report, indent=2) + "\n")
 
     print(f"{'method':<13}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, vs float64 phong)")
     for name in s.names:

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .budget import check_triangles
+from .constants import MAX_MESH_FILE_BYTES
 from .errors import InputError
 
 # parameters each primitive takes: "int", "float", "count" (int or [int, int]), "vec2", "vec3"
@@ -45,15 +47,16 @@ class Mesh:
     def triangles(self) -> np.ndarray:
         return self.positions[self.faces]
 
-    def face_normals(self) -> np.ndarray:
+    def face_normals(self, faces: np.ndarray | None = None) -> np.ndarray:
         """Unit geometric normal n of each triangle, turned to the side of N0+N1+N2 (SPEC 2).
 
         A zero-area triangle has no geometric normal: it takes normalize(N0+N1+N2)
         (it covers no pixel, but its corners still go through the vertex shader).
         """
-        tri = self.triangles
+        faces = self.faces if faces is None else faces   # a subset: the renderer works in pieces
+        tri = self.positions[faces]
         n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        s = self.normals[self.faces].sum(axis=1)
+        s = self.normals[faces].sum(axis=1)
         n_len = np.linalg.norm(n, axis=1)
         s_len = np.linalg.norm(s, axis=1)
         fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
@@ -63,15 +66,15 @@ class Mesh:
         unit[flip] *= -1.0
         return unit
 
-    def centroids(self) -> np.ndarray:
-        return self.triangles.mean(axis=1)
+    def centroids(self, faces: np.ndarray | None = None) -> np.ndarray:
+        return self.positions[self.faces if faces is None else faces].mean(axis=1)
 
 
 def _unit_rows(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
-def _primitive(name: str, p: dict):
+def _primitive(name: str, p: dict, where: str = "<scene>"):
     """(vertices, faces, analytic normals or None); numpy only (see primitives.py: no trimesh import)."""
     from . import primitives as prim
 
@@ -79,6 +82,8 @@ def _primitive(name: str, p: dict):
         if alias in p:
             value = p.pop(alias)
             p.update(zip(keys, value if len(keys) > 1 else (value,)))
+    count, keys = prim.triangle_count(name, p)   # before any array is allocated
+    check_triangles(count, f"{where}: [mesh].{keys}")
     if name == "plane":
         v, f = prim.plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
         return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))
@@ -108,10 +113,15 @@ def _raw_file_arrays(path: Path):
     trimesh.Trimesh silently drops or re-derives file normals, so the normals
     are taken from trimesh's format loader output before a Trimesh is built.
     """
-    import trimesh
-    from trimesh.exchange.load import mesh_loaders
+    from .atomic import deferred_interrupts
+
+    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
+        import trimesh
+        from trimesh.exchange.load import mesh_loaders
 
     ext = path.suffix.lower().lstrip(".")
+    if ext == "stl":
+        _check_binary_stl(path)
     if ext in mesh_loaders:
         with open(path, "rb") as f:
             kw = mesh_loaders[ext](f, file_type=ext)
@@ -128,13 +138,36 @@ def _raw_file_arrays(path: Path):
                 vn = g.get("vertex_normals")
                 vn = np.asarray(vn, dtype=np.float64) if vn is not None else None
                 vs.append(v)
-                fs.append(np.asarray(g["faces"], dtype=np.int64) + offset)
+                fs.append(_triangles(g["faces"]) + offset)
                 ns.append(vn if vn is not None and vn.shape == v.shape else None)
                 offset += len(v)
             normals = None if any(n is None for n in ns) else np.concatenate(ns)
             return np.concatenate(vs), np.concatenate(fs), normals
     loaded = trimesh.load(str(path), force="mesh", process=False)
     return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None
+
+
+def _triangles(faces) -> np.ndarray:
+    """(F, 3) int64: polygons (quads, pentagons, mixed) split into fans, as trimesh.Trimesh does."""
+    f = faces if isinstance(faces, np.ndarray) and faces.ndim == 2 and faces.shape[1] == 3 else None
+    if f is None:
+        from trimesh.geometry import triangulate_quads
+        f = triangulate_quads(faces, use_fan=True)
+    return np.asarray(f, dtype=np.int64).reshape(-1, 3)
+
+
+def _check_binary_stl(path: Path) -> None:
+    """A binary STL (80-byte header, uint32 count, 50 bytes a triangle) cut short says so;
+    trimesh would fall back to reading it as ASCII and find nothing."""
+    size = path.stat().st_size
+    with open(path, "rb") as f:
+        head = f.read(84)
+    if len(head) < 84 or head[:5].lower() == b"solid" and size != 84 + 50 * int.from_bytes(head[80:84], "little"):
+        return   # ASCII STL (or too short to be binary): trimesh reports its own errors
+    count = int.from_bytes(head[80:84], "little")
+    if size < 84 + 50 * count:
+        raise InputError(str(path), f"truncated binary STL: its header says {count} triangles "
+                                    f"({84 + 50 * count} bytes), the file has {size} bytes")
 
 
 def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = False) -> np.ndarray:
@@ -168,14 +201,24 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
     return acc / length[:, None]
 
 
-def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
+def load_mesh(**kw) -> Mesh:
+    """A validated Mesh; numpy's overflow warnings stay silent (a 1e300 vertex is one error line)."""
+    import warnings
+
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return _load_mesh(**kw)
+
+
+def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
               normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
               scene_file: str = "<scene>") -> Mesh:
     where = f"{scene_file}: [mesh]"
     if path is not None:
         where = str(path)
-        if not path.is_file():
-            raise InputError(scene_file, f"[mesh].path: mesh file {path} not found")
+        from .safe_read import check_regular
+
+        check_regular(path, "[mesh].path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
         try:
             v, f, file_n = _raw_file_arrays(path)
         except InputError:
@@ -184,7 +227,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
             msg = str(e).splitlines()[0] if str(e) else type(e).__name__
             raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
     else:
-        v, f, file_n = _primitive(primitive, params or {})
+        v, f, file_n = _primitive(primitive, params or {}, scene_file)
         v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
         where = f"{scene_file}: [mesh].primitive"
 
@@ -195,6 +238,7 @@ def load_mesh(*, path: Path | None = None, primitive: str | None = None, params=
         raise InputError(where, f"vertex {bad} has a NaN or infinite coordinate")
     if f.min() < 0 or f.max() >= len(v):
         raise InputError(where, "a face refers to a vertex that does not exist")
+    check_triangles(len(f), where)
 
     mode = normals or ("file" if file_n is not None else "smooth")
     if mode == "file":

@@ -128,3 +128,20 @@ def plane(size=(2.0, 2.0), count=(1, 1)):
     idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
     a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
     return v, np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+
+
+def triangle_count(name: str, p: dict) -> tuple[int, str]:
+    """(triangles the primitive will have, the keys that set it), from its parameters alone."""
+    if name == "plane":
+        nx, ny = p.get("count", (1, 1))
+        return 2 * nx * ny, "count"
+    if name == "uv_sphere":
+        rows, around = (int(x) + int(x) % 2 for x in p.get("count", (32, 32)))
+        return 4 * around * max(rows - 2, 0), "count"
+    if name == "torus":
+        return 2 * p.get("major_sections", 32) * p.get("minor_sections", 32), "major_sections/minor_sections"
+    if name == "cylinder":
+        return 4 * p.get("sections", 32), "sections"
+    if name == "icosphere":
+        return 20 * 4 ** p.get("subdivisions", 3), "subdivisions"
+    return 12, "primitive"

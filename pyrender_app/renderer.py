@@ -11,6 +11,7 @@ import moderngl
 import numpy as np
 
 from . import camera as cam_math
+from .depth import fitted_camera
 from .errors import InputError
 from .features import UBER_LIGHTS, Options, features
 from .shaders import ProgramCache
@@ -18,18 +19,42 @@ from .shaders import ProgramCache
 ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid", "a_bary")
 
 
-def corner_arrays(scene) -> dict:
-    """Per-corner float32 attributes of the de-indexed mesh, camera-relative."""
+CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
+
+
+def corner_pieces(scene, start: int = 0, stop: int | None = None) -> dict:
+    """Per-corner float32 attributes of triangles [start, stop), camera-relative.
+
+    Rounded to float32 per triangle before np.repeat (the same values as
+    repeating in float64 first, at a sixth of the memory); a_bary is built in float32.
+    """
     mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
-    f = mesh.faces
+    f = mesh.faces[start:stop]
     corners = f.ravel()
     return {
         "a_position": (mesh.positions[corners] - eye).astype("f4"),
         "a_normal": mesh.normals[corners].astype("f4"),
-        "a_face_normal": np.repeat(mesh.face_normals(), 3, axis=0).astype("f4"),
-        "a_centroid": np.repeat(mesh.centroids() - eye, 3, axis=0).astype("f4"),
-        "a_bary": np.tile(np.eye(3), (len(f), 1)).astype("f4"),
+        "a_face_normal": np.repeat(mesh.face_normals(f).astype("f4"), 3, axis=0),
+        "a_centroid": np.repeat((mesh.centroids(f) - eye).astype("f4"), 3, axis=0),
+        "a_bary": np.tile(np.eye(3, dtype="f4"), (len(f), 1)),
     }
+
+
+def corner_arrays(scene) -> dict:
+    """Per-corner float32 attributes of the de-indexed mesh, camera-relative."""
+    return corner_pieces(scene)
+
+
+def upload_corners(ctx, scene, buffers: dict | None = None) -> dict:
+    """GL buffers of the corner attributes, written CORNER_CHUNK triangles at a time:
+    no whole-mesh float32 or float64 copy is ever held beside the GL's own."""
+    n = len(scene.mesh.faces)
+    if buffers is None:
+        buffers = {a: ctx.buffer(reserve=max(n * 3 * 3 * 4, 4)) for a in ATTRIBUTES}
+    for start in range(0, n, CORNER_CHUNK):
+        for a, piece in corner_pieces(scene, start, start + CORNER_CHUNK).items():
+            buffers[a].write(piece, offset=start * 3 * 3 * 4)
+    return buffers
 
 
 def light_uniforms(scene, uber: bool = False) -> dict:
@@ -71,7 +96,7 @@ def light_uniforms(scene, uber: bool = False) -> dict:
 def scene_uniforms(scene, uber: bool = False) -> dict:
     m, c = scene.material, scene.camera
     u = {
-        "u_view_proj": cam_math.view_projection(c).T.astype("f4"),  # column-major
+        "u_view_proj": cam_math.view_projection(fitted_camera(scene)).T.astype("f4"),  # column-major
         "u_view_dir": cam_math.view_direction(c).astype("f4"),
         "u_color": np.asarray(m.color, "f4"),
         "u_specular_color": np.asarray(m.specular_color, "f4"),
@@ -122,11 +147,15 @@ class Renderer:
         if w > limit or h > limit:
             raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
         self.size = (w, h)
-        self.buffers = {k: ctx.buffer(v.tobytes()) for k, v in corner_arrays(scene).items()}
+        self.buffers = upload_corners(ctx, scene)
         self.vertex_count = len(scene.mesh.faces) * 3
-        self.color = ctx.renderbuffer((w, h), components=4, dtype="f4")
-        self.depth = ctx.depth_renderbuffer((w, h))
-        self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        try:
+            self.color = ctx.renderbuffer((w, h), components=4, dtype="f4")
+            self.depth = ctx.depth_renderbuffer((w, h))
+            self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        except moderngl.Error as e:   # the GL's own limit (memory), below its advertised size
+            raise InputError("--width/--height", f"{w}x{h}: this GL cannot make the framebuffer "
+                                                 f"({str(e).splitlines()[0]})") from None
         self._vaos = {}
         self._uniforms = {}
 

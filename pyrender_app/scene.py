@@ -381,6 +381,9 @@ def _in_range(file, mesh: Mesh) -> Mesh:
 
 
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
+    from .safe_read import check_toml_shape
+
+    check_toml_shape(text, file)   # before tomllib: its cost is quadratic in a dotted key's parts
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -391,27 +394,18 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
         if key not in ("mesh", "material", "lights", "camera"):
             raise InputError(file, f"{_key(key)}: unknown key (expected mesh, material, lights, camera)")
     base = Path(file).parent if base is None else base
-    return Scene(
+    from .scale import unit_scaled   # far from unit size: rescaled by 2^k, exactly
+
+    return unit_scaled(Scene(
         path=file,
         material=_read_material(file, doc),
         lights=_read_lights(file, doc),
         camera=_read_camera(file, doc),
         mesh=_read_mesh(file, doc, base),
-    )
+    ))
 
 
 def load_scene(path) -> Scene:
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(str(path), "scene file not found") from None
-    except IsADirectoryError:
-        raise InputError(str(path), "is a folder, not a scene file") from None
-    except OSError as e:
-        raise InputError(str(path), f"cannot read scene file ({e.strerror})") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError(str(path), "scene file is not UTF-8 text") from None
-    return parse_scene(text, str(path), path.parent)
+    from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
+
+    return parse_scene(read_scene_text(path), str(path), Path(path).parent)

@@ -33,7 +33,7 @@ import numpy as np
 from . import hardcases as HC
 from . import methods as M
 from . import reference as R
-from .atomic import check_out_dir, write_bytes, write_text
+from .atomic import check_out_dir, staged_folder, write_bytes, write_text
 from .features import Options
 from .metrics import clamped_rgb, nan_pixels
 
@@ -445,13 +445,14 @@ def run_stress(args) -> int:
     results = _with_progress(ctx, methods)
     report = build_report(results, methods, renderer_string(ctx))
     report["seconds"] = round(time.perf_counter() - t0, 2)
-    img_dir = out / "img"
-    img_dir.mkdir(exist_ok=True)
-    for res in results:
-        for name, pic in res.images.items():
-            write_bytes(img_dir / name, png_bytes(pic))
-    write_text(out / "stress.json", json.dumps(report, indent=1, default=_json_default) + "\n")
-    write_text(out / "stress.html", stress_html(report))
+    with staged_folder(out, ["img", "stress.json", "stress.html"]) as stage:   # old set or new, never a mix
+        img_dir = stage / "img"
+        img_dir.mkdir()
+        for res in results:
+            for name, pic in res.images.items():
+                write_bytes(img_dir / name, png_bytes(pic))
+        write_text(stage / "stress.json", json.dumps(report, indent=1, default=_json_default) + "\n")
+        write_text(stage / "stress.html", stress_html(report))
     _print_summary(report, out)
     return report["exit_status"]
 

@@ -1,0 +1,23 @@
+"""Memory budgets checked before anything large is allocated (constants.py, "input budgets")."""
+
+from __future__ import annotations
+
+from .constants import FRAME_MEMORY_BUDGET, MAX_TRIANGLES, MESH_BYTES_PER_TRIANGLE
+from .errors import InputError
+
+
+def check_triangles(count: int, where: str) -> None:
+    if count > MAX_TRIANGLES:
+        raise InputError(where, f"{count} triangles exceed the budget of {MAX_TRIANGLES} "
+                                f"(~{MAX_TRIANGLES * MESH_BYTES_PER_TRIANGLE / 1e9:.1f} GB at "
+                                f"{MESH_BYTES_PER_TRIANGLE} bytes a triangle)")
+
+
+def check_frame(width: int, height: int, bytes_per_pixel: int, command: str) -> None:
+    """Refuse a frame whose buffers would pass FRAME_MEMORY_BUDGET."""
+    need = width * height * bytes_per_pixel
+    if need > FRAME_MEMORY_BUDGET:
+        most = int((FRAME_MEMORY_BUDGET / bytes_per_pixel) ** 0.5)
+        raise InputError("--width/--height", f"{command} at {width}x{height} needs ~{need / 2**30:.1f} GiB "
+                                             f"({bytes_per_pixel} bytes a pixel), over the budget of "
+                                             f"{FRAME_MEMORY_BUDGET / 2**30:.0f} GiB (at most ~{most}x{most})")

@@ -1,0 +1,42 @@
+"""Near and far fitted to the mesh, so a 24-bit depth buffer resolves the surface.
+
+A depth d = f/(f-n) (1 - n/z) keeps 1 - d ~ n/z: with near = 1e-8 (or a scene
+1e6 away with near = 0.01) every depth rounds to 1.0 and the depth test
+rejects every fragment. The mesh's view depths bound where a surface can be,
+so near is raised to DEPTH_FIT_NEAR of the closest vertex depth (when no vertex
+lies nearer than near, no triangle crosses it) and far lowered to just past the
+farthest. Nothing visible is clipped: x, y and w in clip space do not depend on
+near and far, so coverage is unchanged; only depth precision improves. What
+still cannot be resolved, or lies wholly outside [near, far], is refused.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from .constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
+from .errors import InputError
+
+
+def fitted_camera(scene):
+    """The scene's camera with near/far narrowed to its mesh (a dataclass copy)."""
+    cam = scene.camera
+    eye = np.asarray(cam.position, np.float64)
+    forward = np.subtract(cam.target, eye).astype(np.float64)
+    forward /= np.linalg.norm(forward)
+    z = (scene.mesh.positions - eye) @ forward
+    zmin, zmax = float(z.min()), float(z.max())
+    if zmax <= cam.near or zmin >= cam.far:
+        raise InputError(scene.path, f"[camera]: the mesh lies at view depths [{zmin:.3g}, {zmax:.3g}], "
+                                     f"outside near = {cam.near:g} .. far = {cam.far:g}: nothing would be drawn")
+    near = max(cam.near, DEPTH_FIT_NEAR * zmin) if zmin > cam.near else cam.near
+    far = min(cam.far, zmax * (1.0 + DEPTH_FIT_MARGIN))
+    # the farthest surface point must keep a few of the buffer's bits: 1 - d ~ near / z
+    if near / min(zmax, far) < 2.0 ** -(DEPTH_BITS - 4):
+        raise InputError(scene.path, f"[camera].near: {cam.near:g} is too small for a {DEPTH_BITS}-bit depth "
+                                     f"buffer to resolve a mesh reaching depth {min(zmax, far):.3g} "
+                                     f"(the mesh crosses near, so near cannot be fitted); raise near to at "
+                                     f"least {min(zmax, far) * 2.0 ** -(DEPTH_BITS - 4):.3g}")
+    return replace(cam, near=near, far=far)

@@ -1,0 +1,50 @@
+"""Scale invariance: a scene far from unit size is rescaled by a power of two.
+
+Shading depends on directions only (attenuation aside), but the shaders'
+guard floors (against a zero-length vector) are absolute: at a scene size of
+1e-7 they are no longer small against the vectors they guard. Multiplying every
+length (mesh, camera, light positions, near, far) by 2^k is exact in floating
+point, and c1, c2 of the attenuation take 2^-k and 2^-2k so c0 + c1 d + c2 d^2
+is unchanged; the picture is then the one of the same scene at unit size.
+Scenes within 2^+-SCALE_FREE_OCTAVES of unit size are left exactly as they are.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from .constants import SCALE_FREE_OCTAVES
+
+
+def scene_extent(mesh) -> float:
+    lo, hi = mesh.positions.min(axis=0), mesh.positions.max(axis=0)
+    return float(np.linalg.norm(hi - lo))
+
+
+def unit_scaled(scene):
+    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
+    extent = scene_extent(scene.mesh)
+    if extent <= 0 or not math.isfinite(extent):
+        return scene
+    k = -round(math.log2(extent))
+    if abs(k) <= SCALE_FREE_OCTAVES:
+        return scene
+    s = math.ldexp(1.0, k)
+    vec = lambda v: tuple(float(x) * s for x in v)  # noqa: E731
+    cam = scene.camera
+    camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s, far=cam.far * s)
+
+    def light(l):
+        changes = {}
+        if getattr(l, "position", None) is not None:
+            changes["position"] = vec(l.position)
+        if getattr(l, "attenuation", None) is not None:
+            c0, c1, c2 = l.attenuation
+            changes["attenuation"] = (c0, c1 / s, c2 / (s * s))
+        return replace(l, **changes)
+
+    mesh = replace(scene.mesh, positions=scene.mesh.positions * s)
+    return replace(scene, mesh=mesh, camera=camera, lights=tuple(light(l) for l in scene.lights))
