@@ -154,11 +154,12 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 @contextmanager
-def staged_folder(out, names):
+def staged_folder(out, names, previous=()):
     """Yield a staging folder beside `out` for the files `names`; on success they
     replace `out`'s, so `out` holds the old complete set or the new one, never a mix.
 
-    Where `out` holds nothing but files of this set, the two folders are swapped
+    Where `out` holds nothing but files of this set or of the `previous` one
+    (what an earlier run wrote there), the two folders are swapped
     in one rename (RENAME_EXCHANGE). Otherwise (other files live there, or the
     swap is unsupported) each file is renamed in, the last of `names` (the
     report) last. On any failure or signal the staging folder is removed.
@@ -171,7 +172,7 @@ def staged_folder(out, names):
     try:
         yield stage
         os.chmod(stage, os.stat(out).st_mode & 0o7777)
-        ours = set(names)
+        ours = set(names) | set(previous)
         if not all(p.name in ours for p in out.iterdir()) or not _exchange(stage, out):
             for n in names:
                 if (stage / n).is_dir() and (out / n).is_dir():

@@ -44,6 +44,21 @@ def setup(args) -> Setup:
     return Setup(scene, names, args.vectors, args.highlight, out)
 
 
+def picture_names(methods) -> list:
+    """Every file compare writes, the report last (it marks a complete set)."""
+    return (["reference.png"] + [f"{n}{suffix}.png" for n in methods for suffix in ("", "-diff", "-flip")]
+            + ["grid.png", "index.html", "report.json"])
+
+
+def previous_set(out: Path) -> list:
+    """The files an earlier compare wrote into `out`, from its report.json ([] if none)."""
+    try:
+        methods = json.loads((out / "report.json").read_text())["methods"]
+        return picture_names(list(methods))
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+
+
 def reference_options(highlight: str) -> Options:
     return Options("phong", "exact", highlight)
 
@@ -80,9 +95,8 @@ def run_compare(args) -> int:
     report = {"scene": str(args.scene), "width": w, "height": h, "reference": "phong",
               "methods": {n: results[n][1] for n in s.names}}
     files = {"reference": "reference.png", "grid": "grid.png"}
-    names = ["reference.png", "grid.png", "index.html", "report.json"]   # the report last: a complete set
-    names[1:1] = [f"{n}{suffix}.png" for n in s.names for suffix in ("", "-diff", "-flip")]
-    with staged_folder(s.out, names) as stage:   # the folder swaps to the new set at the end
+    names = picture_names(s.names)
+    with staged_folder(s.out, names, previous_set(s.out)) as stage:   # the folder swaps to the new set at the end
         save_png(stage / "reference.png", ref.astype(np.float32))
         rows = [[("reference: float64 phong", R.rgb8(ref))]]
         for name in s.names:
