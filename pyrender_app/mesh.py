@@ -54,20 +54,38 @@ class Mesh:
         (it covers no pixel, but its corners still go through the vertex shader).
         """
         faces = self.faces if faces is None else faces   # a subset: the renderer works in pieces
-        tri = self.positions[faces]
-        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        s = self.normals[faces].sum(axis=1)
-        n_len = np.linalg.norm(n, axis=1)
-        s_len = np.linalg.norm(s, axis=1)
-        fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
+        p, vn = self.positions, self.normals
+        a = p[faces[:, 0]]
+        n = _cross_rows(p[faces[:, 1]] - a, p[faces[:, 2]] - a)
+        s = vn[faces[:, 0]] + vn[faces[:, 1]] + vn[faces[:, 2]]
+        n_len = _row_norms(n)
+        unit = n / np.maximum(n_len, 1e-300)[:, None]
+        bad = ~(n_len > 0)
+        if bad.any():
+            s_bad = s[bad]
+            s_len = _row_norms(s_bad)
+            unit[bad] = np.where(s_len[:, None] > 0, s_bad / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
         flip = np.einsum("ij,ij->i", unit, s) < 0
         unit[flip] *= -1.0
         return unit
 
     def centroids(self, faces: np.ndarray | None = None) -> np.ndarray:
-        return self.positions[self.faces if faces is None else faces].mean(axis=1)
+        f, p = self.faces if faces is None else faces, self.positions
+        return (p[f[:, 0]] + p[f[:, 1]] + p[f[:, 2]]) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
+
+
+def _cross_rows(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """np.cross of (n, 3) rows, the same products and differences, at half its time."""
+    out = np.empty_like(u)
+    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        np.multiply(u[:, j], v[:, k], out=out[:, i])
+        out[:, i] -= u[:, k] * v[:, j]
+    return out
+
+
+def _row_norms(x: np.ndarray) -> np.ndarray:
+    """np.linalg.norm(x, axis=1) for (n, 3) rows, summed in the same order."""
+    return np.sqrt(x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1] + x[:, 2] * x[:, 2])
 
 
 def _unit_rows(v: np.ndarray) -> np.ndarray:

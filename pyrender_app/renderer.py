@@ -1,8 +1,8 @@
 """Scene + options -> program -> GL draw -> float32 readback (SPEC 5 raw layout).
 
 Meshes are de-indexed: three corners per triangle, each carrying its
-triangle's face normal n and centroid c, and a barycentric corner id for the
-G-buffer. Positions are camera-relative (P - E, in float64 then float32).
+triangle's face normal n and centroid c; the G-buffer takes the corner from
+gl_VertexID % 3. Positions are camera-relative (P - E, in float64 then float32).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from .errors import InputError
 from .features import UBER_LIGHTS, Options, features
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid", "a_bary")
+ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid")  # corner id: gl_VertexID % 3
 
 
 CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
@@ -26,7 +26,7 @@ def corner_pieces(scene, start: int = 0, stop: int | None = None) -> dict:
     """Per-corner float32 attributes of triangles [start, stop), camera-relative.
 
     Rounded to float32 per triangle before np.repeat (the same values as
-    repeating in float64 first, at a sixth of the memory); a_bary is built in float32.
+    repeating in float64 first, at a sixth of the memory).
     """
     mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
     f = mesh.faces[start:stop]
@@ -36,7 +36,6 @@ def corner_pieces(scene, start: int = 0, stop: int | None = None) -> dict:
         "a_normal": mesh.normals[corners].astype("f4"),
         "a_face_normal": np.repeat(mesh.face_normals(f).astype("f4"), 3, axis=0),
         "a_centroid": np.repeat((mesh.centroids(f) - eye).astype("f4"), 3, axis=0),
-        "a_bary": np.tile(np.eye(3, dtype="f4"), (len(f), 1)),
     }
 
 

@@ -450,3 +450,37 @@ def test_row14_ctrl_c_during_the_deferred_trimesh_import_exits_130(tmp_path):
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path, script=script)
     assert p.returncode == 130, p.stderr
     assert not (tmp_path / "o.png").exists()
+
+
+# --- scale: the corner arrays, built in pieces, are the plain formula's --------
+
+def test_corner_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
+    """Per-corner attributes built CORNER_CHUNK triangles at a time, rounded to float32
+    per triangle, equal bit for bit the straightforward whole-mesh float64 evaluation
+    (np.cross, norm, mean, then np.repeat and one rounding), degenerate triangles included."""
+    from pyrender_app import renderer as R
+    from pyrender_app.mesh import mesh_from_arrays
+
+    rng = np.random.default_rng(7)
+    v = rng.normal(size=(300, 3))
+    f = rng.integers(0, 300, size=(1000, 3))
+    f[:20, 2] = f[:20, 1]                    # zero-area triangles: they take normalize(N0 + N1 + N2)
+    scene = _scene(tmp_path, GOOD)
+    mesh = mesh_from_arrays(v, f, normals=rng.normal(size=(300, 3)))
+    from dataclasses import replace
+    scene = replace(scene, mesh=mesh)
+    eye = np.asarray(scene.camera.position)
+
+    tri = v[f]
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    s = mesh.normals[f].sum(axis=1)
+    n_len, s_len = np.linalg.norm(n, axis=1), np.linalg.norm(s, axis=1)
+    fallback = np.where(s_len[:, None] > 0, s / np.maximum(s_len, 1e-300)[:, None], [0.0, 0.0, 1.0])
+    unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
+    unit[np.einsum("ij,ij->i", unit, s) < 0] *= -1.0
+    want = {"a_position": (v[f.ravel()] - eye).astype("f4"), "a_normal": mesh.normals[f.ravel()].astype("f4"),
+            "a_face_normal": np.repeat(unit, 3, axis=0).astype("f4"),
+            "a_centroid": np.repeat(tri.mean(axis=1) - eye, 3, axis=0).astype("f4")}
+    got = {k: np.concatenate([R.corner_pieces(scene, i, i + 128)[k] for i in range(0, 1000, 128)]) for k in want}
+    for k in want:
+        assert np.array_equal(got[k].view(np.uint32), want[k].view(np.uint32)), k
