@@ -10,8 +10,7 @@ trimesh.load + Mesh.from_trimesh + OffscreenRenderer.render), the variants
 interleaved run by run. Reported per variant: wall time of the whole command,
 the part inside trimesh's parse (its import included: the floor while trimesh
 reads the file), everything after it (validation, normals, de-indexing,
-corner arrays, upload, draw, readback, PNG), and peak RSS (ru_maxrss of the
-child, from os.wait4). Medians with min-max.
+corner arrays, upload, draw, readback, PNG), and peak RSS (the child's VmHWM). Medians with min-max.
 """
 
 from __future__ import annotations
@@ -42,9 +41,20 @@ def timed(path):
     stamp["parse_end"] = time.perf_counter()
     return out
 mesh._raw_file_arrays = timed
+if len(sys.argv) > 3:   # after-parse mode: trimesh's arrays, parsed once beforehand
+    import numpy as np
+    def cached(path):
+        stamp["parse"] = 0.0
+        z = np.load(sys.argv[3])
+        out = z["v"], z["f"], z["n"]
+        stamp["parse_end"] = time.perf_counter()
+        return out
+    mesh._raw_file_arrays = cached
 rc = cli.main(["render", sys.argv[1], "--output", sys.argv[2]])
 end = time.perf_counter()
-print(json.dumps({"rc": rc, "total": end - t0, "parse": stamp["parse"], "after": end - stamp["parse_end"]}))
+hwm = [int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM")][0]
+print(json.dumps({"rc": rc, "total": end - t0, "parse": stamp["parse"], "after": end - stamp["parse_end"],
+                  "hwm_kib": hwm}))
 """
 
 PYRENDER = r"""
@@ -53,7 +63,12 @@ t0 = time.perf_counter()
 import numpy as np
 tp = time.perf_counter()
 import trimesh
-m = trimesh.load(sys.argv[1], force="mesh")
+if len(sys.argv) > 3:   # after-parse mode: the same arrays, parsed once beforehand
+    z = np.load(sys.argv[3])
+    tp = time.perf_counter()
+    m = trimesh.Trimesh(z["v"], z["f"], vertex_normals=z["n"], process=False)
+else:
+    m = trimesh.load(sys.argv[1], force="mesh")
 tq = time.perf_counter()
 import pyrender
 from PIL import Image
@@ -66,7 +81,8 @@ r = pyrender.OffscreenRenderer(%d, %d)
 color, depth = r.render(scene)
 Image.fromarray(color).save(sys.argv[2])
 end = time.perf_counter()
-print(json.dumps({"rc": 0, "total": end - t0, "parse": tq - tp, "after": end - tq,
+hwm = [int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM")][0]
+print(json.dumps({"rc": 0, "total": end - t0, "parse": tq - tp, "after": end - tq, "hwm_kib": hwm,
                   "covered": int((depth > 0).sum()), "version": pyrender.__version__}))
 """ % (W, H, W, H)
 
@@ -93,18 +109,21 @@ def write_obj(path: Path, triangles: int) -> int:
     return len(f)
 
 
-def child(argv, env) -> dict:
-    """Run one measurement; its JSON line plus peak RSS (ru_maxrss via os.wait4, MiB)."""
+def child(argv, env, cwd) -> dict:
+    """Run one measurement: its JSON line, with peak RSS from the child's own VmHWM
+    (per address space, so reset at exec: ru_maxrss would count the parent's pages
+    the child had before exec)."""
     with tempfile.TemporaryFile("w+") as err:
-        p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=err, text=True, env=env)
+        # cwd: not the checkout, whose folder `python -c` would put first on sys.path
+        p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=err, text=True, env=env, cwd=cwd)
         out = p.stdout.read()
-        _, status, usage = os.wait4(p.pid, 0)
+        _, status, _ = os.wait4(p.pid, 0)
         p.returncode = os.waitstatus_to_exitcode(status)
         if p.returncode != 0:
             err.seek(0)
             raise RuntimeError(f"{argv[0]} failed: {err.read()[-2000:]}")
     res = json.loads(out.strip().splitlines()[-1])
-    res["rss_mib"] = usage.ru_maxrss / 1024.0
+    res["rss_mib"] = res.pop("hwm_kib") / 1024.0
     return res
 
 
@@ -118,6 +137,9 @@ def main():
     ap.add_argument("--triangles", type=int, nargs="+", default=[1_000_000, 3_000_000])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--pyrender-python")
+    ap.add_argument("--after-parse", action="store_true",
+                    help="feed every child trimesh's arrays parsed once beforehand: times and peak RSS "
+                         "of everything after the parse alone (steadier on a loaded machine)")
     ap.add_argument("--baseline-repo", help="another checkout (e.g. `git archive` of an older commit), run as 'before'")
     args = ap.parse_args()
     env = dict(os.environ, PYTHONPATH=str(REPO))
@@ -131,18 +153,27 @@ def main():
             scene.write_text(f'[mesh]\npath = "{obj}"\n[[lights]]\ntype = "directional"\n'
                              f'direction = [0.0, 0.0, -1.0]\n[camera]\nposition = [0.0, 0.0, 3.0]\n'
                              f'width = {W}\nheight = {H}\n')
-            variants = {"ours": [sys.executable, "-c", OURS, str(scene), str(d / "ours.png")]}
+            cache = []
+            if args.after_parse:
+                sys.path.insert(0, str(REPO))
+                from pyrender_app.mesh import _raw_file_arrays
+                v, f, n = _raw_file_arrays(obj)
+                np_save = __import__("numpy").savez
+                np_save(d / "arrays.npz", v=v, f=f, n=n)
+                cache = [str(d / "arrays.npz")]
+                del v, f, n
+            variants = {"ours": [sys.executable, "-c", OURS, str(scene), str(d / "ours.png"), *cache]}
             if args.baseline_repo:
-                variants["before"] = variants["ours"][:-1] + [str(d / "before.png")]
+                variants["before"] = [sys.executable, "-c", OURS, str(scene), str(d / "before.png"), *cache]
             if args.pyrender_python:
-                variants["pyrender"] = [args.pyrender_python, "-c", PYRENDER, str(obj), str(d / "pr.png")]
+                variants["pyrender"] = [args.pyrender_python, "-c", PYRENDER, str(obj), str(d / "pr.png"), *cache]
             rows = {k: [] for k in variants}
             for i in range(args.runs):
                 order = list(variants) if i % 2 == 0 else list(variants)[::-1]
                 for k in order:
                     extra = dict(env, PYOPENGL_PLATFORM="egl") if k == "pyrender" else \
                         dict(env, PYTHONPATH=args.baseline_repo) if k == "before" else env
-                    rows[k].append(child(variants[k], extra))
+                    rows[k].append(child(variants[k], extra, d))
             results[count] = rows
             mib = obj.stat().st_size / 2**20
             for k, rs in rows.items():

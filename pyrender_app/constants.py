@@ -7,8 +7,10 @@ MAX_SCENE_BYTES = 1 << 20
 # tomllib's time and memory grow with the square of a dotted key's parts
 # (30000 parts: 5 GB); the deepest key a scene needs has 3.
 MAX_KEY_PARTS = 16
-# A mesh file is read whole by trimesh: an OBJ of 3M triangles with normals is ~250 MB.
-MAX_MESH_FILE_BYTES = 1 << 30
+# A mesh file is read whole by trimesh before its triangles can be counted, at
+# ~630 bytes of peak memory a triangle (an OBJ with normals: ~77 bytes of text
+# a triangle): 384 MiB is an OBJ of ~5M triangles, the triangle budget below.
+MAX_MESH_FILE_BYTES = 384 << 20
 # Triangles in one mesh, checked before a primitive is built and after a file is
 # parsed: at ~MESH_BYTES_PER_TRIANGLE bytes each, 5M triangles stay within ~1.3 GB.
 MAX_TRIANGLES = 5_000_000

@@ -20,8 +20,11 @@ from .constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
 from .errors import InputError
 
 
-def fitted_camera(scene):
-    """The scene's camera with near/far narrowed to its mesh (a dataclass copy)."""
+def fitted_camera(scene, strict: bool = True):
+    """The scene's camera with near/far narrowed to its mesh (a dataclass copy).
+
+    strict=False (each frame of the viewer, whose camera moves): what cannot be
+    fitted keeps the camera's own near and far instead of raising."""
     cam = scene.camera
     eye = np.asarray(cam.position, np.float64)
     forward = np.subtract(cam.target, eye).astype(np.float64)
@@ -29,12 +32,14 @@ def fitted_camera(scene):
     z = (scene.mesh.positions - eye) @ forward
     zmin, zmax = float(z.min()), float(z.max())
     if zmax <= cam.near or zmin >= cam.far:
+        if not strict:
+            return cam
         raise InputError(scene.path, f"[camera]: the mesh lies at view depths [{zmin:.3g}, {zmax:.3g}], "
                                      f"outside near = {cam.near:g} .. far = {cam.far:g}: nothing would be drawn")
     near = max(cam.near, DEPTH_FIT_NEAR * zmin) if zmin > cam.near else cam.near
     far = min(cam.far, zmax * (1.0 + DEPTH_FIT_MARGIN))
     # the farthest surface point must keep a few of the buffer's bits: 1 - d ~ near / z
-    if near / min(zmax, far) < 2.0 ** -(DEPTH_BITS - 4):
+    if near / min(zmax, far) < 2.0 ** -(DEPTH_BITS - 4) and strict:
         raise InputError(scene.path, f"[camera].near: {cam.near:g} is too small for a {DEPTH_BITS}-bit depth "
                                      f"buffer to resolve a mesh reaching depth {min(zmax, far):.3g} "
                                      f"(the mesh crosses near, so near cannot be fitted); raise near to at "

@@ -95,7 +95,7 @@ def light_uniforms(scene, uber: bool = False) -> dict:
 def scene_uniforms(scene, uber: bool = False) -> dict:
     m, c = scene.material, scene.camera
     u = {
-        "u_view_proj": cam_math.view_projection(fitted_camera(scene)).T.astype("f4"),  # column-major
+        "u_view_proj": cam_math.view_projection(fitted_camera(scene, strict=False)).T.astype("f4"),  # column-major
         "u_view_dir": cam_math.view_direction(c).astype("f4"),
         "u_color": np.asarray(m.color, "f4"),
         "u_specular_color": np.asarray(m.specular_color, "f4"),
@@ -146,6 +146,7 @@ class Renderer:
         if w > limit or h > limit:
             raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
         self.size = (w, h)
+        fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
         self.buffers = upload_corners(ctx, scene)
         self.vertex_count = len(scene.mesh.faces) * 3
         try:

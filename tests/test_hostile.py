@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 from conftest import APP, PYTHON, REPO, run_env
+from test_viewer_window import display  # noqa: F401  (the Xvfb fixture)
 
 LIGHT = '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n'
 CAMERA = "[camera]\nwidth = 32\nheight = 24\n"
@@ -36,10 +37,10 @@ def _limits(mem: int | None, fsize: int | None):
     return apply
 
 
-def run(args, cwd, *, mem=3 * GIB, fsize=None, timeout=60, stdout=subprocess.PIPE, script=None, **kw):
+def run(args, cwd, *, mem=3 * GIB, fsize=None, timeout=60, stdout=subprocess.PIPE, script=None, env=None, **kw):
     """The CLI (or a python script calling it) as a subprocess under limits."""
     cmd = [PYTHON, "-c", script, *args] if script else [*APP, *args]
-    return subprocess.run(cmd, cwd=cwd, env=run_env(), stdout=stdout, stderr=subprocess.PIPE, text=True,
+    return subprocess.run(cmd, cwd=cwd, env=run_env(**(env or {})), stdout=stdout, stderr=subprocess.PIPE, text=True,
                           timeout=timeout, preexec_fn=_limits(mem, fsize), **kw)
 
 
@@ -160,6 +161,15 @@ def test_row5_full_disk_is_one_line_and_leaves_nothing(tmp_path, args, path):
     assert "Traceback" not in line
     assert listing(tmp_path) == before   # nothing new, nothing half-written, no staging folder
     assert sorted(os.listdir(tmp_path)) == sorted(["s.toml", "out"])
+
+
+def test_row5_view_screenshot_on_a_full_disk(display, tmp_path):
+    write(tmp_path, "s.toml", GOOD)
+    p = run(["view", "s.toml", "--frames", "2", "--screenshot", "shot.png", "--width", "256", "--height", "256"],
+            tmp_path, fsize=4096,
+            env={"DISPLAY": display}, mem=None)
+    one_line_error(p, "shot.png", "File too large")
+    assert os.listdir(tmp_path) == ["s.toml"]
 
 
 def test_row5_stress_full_disk_leaves_no_pictures(tmp_path):
