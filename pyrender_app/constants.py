@@ -12,9 +12,10 @@ MAX_KEY_PARTS = 16
 # a triangle): 384 MiB is an OBJ of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
 # Triangles in one mesh, checked before a primitive is built and after a file is
-# parsed: at ~MESH_BYTES_PER_TRIANGLE bytes each, 5M triangles stay within ~1.3 GB.
+# parsed. Past trimesh's parse a triangle costs ~190 bytes at peak (1M -> 3M
+# triangles at 1280x720: 392 -> 758 MiB, docs/benchmarks.md), so 5M stay near 1 GB.
 MAX_TRIANGLES = 5_000_000
-MESH_BYTES_PER_TRIANGLE = 260
+MESH_BYTES_PER_TRIANGLE = 200
 # Pixels of one frame, from the memory each command holds per pixel (measured,
 # docs/benchmarks.md): render keeps a float32 RGBA colour buffer, a depth
 # buffer and the 8-bit picture; compare also keeps the float64 reference and
