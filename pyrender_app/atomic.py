@@ -170,7 +170,12 @@ def staged_folder(out, names, previous=()):
     stage = Path(tempfile.mkdtemp(prefix="." + out.name + ".", suffix=".staging",
                                   dir=out.resolve().parent))
     try:
-        yield stage
+        try:
+            yield stage
+        except OSError as e:   # name the output, not the staging folder the user never sees
+            if isinstance(e.filename, str) and e.filename.startswith(str(stage)):
+                e.filename = str(out) + e.filename[len(str(stage)):]
+            raise
         os.chmod(stage, os.stat(out).st_mode & 0o7777)
         ours = set(names) | set(previous)
         if not all(p.name in ours for p in out.iterdir()) or not _exchange(stage, out):
@@ -203,9 +208,8 @@ def flush_stdout() -> None:
 
 
 def os_error_line(e: OSError) -> str:
-    """`PATH: OS error text` for an OSError that reached the top (full disk, long name...).
-    One without a file name came from a write to stdout (outputs name their files)."""
-    where = e.filename if e.filename is not None else "<stdout>"
+    """`PATH: OS error text` for an OSError that reached the top (full disk, long name...)."""
+    where = e.filename if e.filename is not None else "<output>"
     if getattr(e, "filename2", None):
         where = f"{where} -> {e.filename2}"
     what = e.strerror or str(e) or type(e).__name__

@@ -19,6 +19,7 @@ from typing import Callable
 import numpy as np
 
 from . import primitives
+from .atomic import write_text
 from .mesh import mesh_from_arrays
 from .scene import Camera, Light, Material, Scene, load_scene
 
@@ -218,7 +219,7 @@ def _write_obj(path: Path, v, f, n):
     lines = ["v " + " ".join(repr(float(x)) for x in row) for row in v]
     lines += ["vn " + " ".join(repr(float(x)) for x in row) for row in n]
     lines += [f"f {a + 1}//{a + 1} {b + 1}//{b + 1} {c + 1}//{c + 1}" for a, b, c in f]
-    path.write_text("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")   # a full disk names the file
 
 
 _FILE_SCENE = """
@@ -259,7 +260,7 @@ def _degenerate_triangles(folder: Path):
     path = folder / "degenerate.obj"
     _write_obj(path, np.vstack([v, extra_v]), np.vstack([f, extra_f]), np.vstack([n, extra_n]))
     scene_path = folder / "degenerate.toml"
-    scene_path.write_text(_FILE_SCENE.format(mesh=path.name))
+    write_text(scene_path, _FILE_SCENE.format(mesh=path.name))
     return load_scene(scene_path)
 
 
@@ -269,7 +270,7 @@ def _non_unit_file_normals(folder: Path):
     path = folder / "nonunit.obj"
     _write_obj(path, v, f, n * lengths[:, None])
     scene_path = folder / "nonunit.toml"
-    scene_path.write_text(_FILE_SCENE.format(mesh=path.name))
+    write_text(scene_path, _FILE_SCENE.format(mesh=path.name))
     return load_scene(scene_path)
 
 

@@ -173,10 +173,15 @@ def test_row5_view_screenshot_on_a_full_disk(display, tmp_path):
 
 
 def test_row5_stress_full_disk_leaves_no_pictures(tmp_path):
-    p = run(["stress", "--out", "st", "--methods", "phong"], tmp_path, fsize=4096, timeout=180)
-    one_line_error(p, "st", "File too large")
+    """40 kB a file: the hard cases' scratch meshes (26 kB) and the pictures fit,
+    stress.json (~60 kB) does not; the pictures already written must not stay."""
+    (tmp_path / "scratch").mkdir()
+    p = run(["stress", "--out", "st", "--methods", "phong"], tmp_path, fsize=40_000, timeout=180,
+            env={"TMPDIR": str(tmp_path / "scratch")})
+    one_line_error(p, "st/stress.json", "File too large")
     assert list((tmp_path / "st").iterdir()) == []
-    assert sorted(os.listdir(tmp_path)) == ["st"]
+    assert list((tmp_path / "scratch").iterdir()) == []
+    assert sorted(os.listdir(tmp_path)) == ["scratch", "st"]
 
 
 def test_row5_name_too_long_and_proc_are_one_line(tmp_path):
