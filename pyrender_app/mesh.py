@@ -47,16 +47,21 @@ class Mesh:
     def triangles(self) -> np.ndarray:
         return self.positions[self.faces]
 
-    def face_normals(self, faces: np.ndarray | None = None) -> np.ndarray:
+    def corners(self, faces: np.ndarray | None = None) -> tuple:
+        """(P0, P1, P2): each triangle's corner positions, (F, 3) float64 each."""
+        f = self.faces if faces is None else faces
+        return self.positions[f[:, 0]], self.positions[f[:, 1]], self.positions[f[:, 2]]
+
+    def face_normals(self, faces: np.ndarray | None = None, corners: tuple | None = None) -> np.ndarray:
         """Unit geometric normal n of each triangle, turned to the side of N0+N1+N2 (SPEC 2).
 
         A zero-area triangle has no geometric normal: it takes normalize(N0+N1+N2)
         (it covers no pixel, but its corners still go through the vertex shader).
         """
         faces = self.faces if faces is None else faces   # a subset: the renderer works in pieces
-        p, vn = self.positions, self.normals
-        a = p[faces[:, 0]]
-        n = _cross_rows(p[faces[:, 1]] - a, p[faces[:, 2]] - a)
+        a, b, c = self.corners(faces) if corners is None else corners
+        vn = self.normals
+        n = _cross_rows(b - a, c - a)
         s = vn[faces[:, 0]] + vn[faces[:, 1]] + vn[faces[:, 2]]
         n_len = _row_norms(n)
         unit = n / np.maximum(n_len, 1e-300)[:, None]
@@ -69,9 +74,9 @@ class Mesh:
         unit[flip] *= -1.0
         return unit
 
-    def centroids(self, faces: np.ndarray | None = None) -> np.ndarray:
-        f, p = self.faces if faces is None else faces, self.positions
-        return (p[f[:, 0]] + p[f[:, 1]] + p[f[:, 2]]) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
+    def centroids(self, faces: np.ndarray | None = None, corners: tuple | None = None) -> np.ndarray:
+        a, b, c = self.corners(faces) if corners is None else corners
+        return (a + b + c) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
 
 
 def _cross_rows(u: np.ndarray, v: np.ndarray) -> np.ndarray:

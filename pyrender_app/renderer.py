@@ -22,21 +22,30 @@ ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid")  # corner
 CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
 
 
-def corner_pieces(scene, start: int = 0, stop: int | None = None) -> dict:
+def corner_pieces(scene, start: int = 0, stop: int | None = None, vertices_f4: tuple | None = None) -> dict:
     """Per-corner float32 attributes of triangles [start, stop), camera-relative.
 
-    Rounded to float32 per triangle before np.repeat (the same values as
-    repeating in float64 first, at a sixth of the memory).
+    Per-vertex and per-triangle values are rounded to float32 before they are
+    gathered or repeated (the same values as rounding the per-corner float64
+    arrays, at a fraction of the memory and time). vertices_f4: the float32
+    (P - E, N) of every vertex, when the caller builds many pieces.
     """
     mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
     f = mesh.faces[start:stop]
+    rel, nrm = vertices_f4 if vertices_f4 is not None else _vertices_f4(scene)
     corners = f.ravel()
+    tri = mesh.corners(f)
     return {
-        "a_position": (mesh.positions[corners] - eye).astype("f4"),
-        "a_normal": mesh.normals[corners].astype("f4"),
-        "a_face_normal": np.repeat(mesh.face_normals(f).astype("f4"), 3, axis=0),
-        "a_centroid": np.repeat((mesh.centroids(f) - eye).astype("f4"), 3, axis=0),
+        "a_position": rel[corners],
+        "a_normal": nrm[corners],
+        "a_face_normal": np.repeat(mesh.face_normals(f, tri).astype("f4"), 3, axis=0),
+        "a_centroid": np.repeat((mesh.centroids(f, tri) - eye).astype("f4"), 3, axis=0),
     }
+
+
+def _vertices_f4(scene) -> tuple:
+    eye = np.asarray(scene.camera.position, np.float64)
+    return (scene.mesh.positions - eye).astype("f4"), scene.mesh.normals.astype("f4")
 
 
 def corner_arrays(scene) -> dict:
@@ -50,8 +59,9 @@ def upload_corners(ctx, scene, buffers: dict | None = None) -> dict:
     n = len(scene.mesh.faces)
     if buffers is None:
         buffers = {a: ctx.buffer(reserve=max(n * 3 * 3 * 4, 4)) for a in ATTRIBUTES}
+    vertices = _vertices_f4(scene)
     for start in range(0, n, CORNER_CHUNK):
-        for a, piece in corner_pieces(scene, start, start + CORNER_CHUNK).items():
+        for a, piece in corner_pieces(scene, start, start + CORNER_CHUNK, vertices).items():
             buffers[a].write(piece, offset=start * 3 * 3 * 4)
     return buffers
 
