@@ -101,7 +101,10 @@ def _raise_terminated(signum, frame):
 def install_signal_handlers() -> None:
     """SIGTERM and SIGHUP raise Terminated (a KeyboardInterrupt) in the main thread."""
     import signal
+    import threading
 
+    if threading.current_thread() is not threading.main_thread():
+        return   # signal.signal works only there; main() called from a thread keeps the defaults
     for name in TERMINATING_SIGNALS:
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), _raise_terminated)
@@ -135,6 +138,7 @@ def deferred_interrupts():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
+    caught = [s for s in caught if old[s] is not signal.SIG_IGN]   # an ignored signal stays ignored
     if caught:
         raise KeyboardInterrupt() if caught[0] == signal.SIGINT else Terminated(caught[0])
 
