@@ -193,27 +193,40 @@ def staged_folder(out, names, previous=()):
 
 # --- OS faults -> one line ----------------------------------------------------
 
+def silence_stdout() -> None:
+    """Send stdout to /dev/null (after it failed), so the exit's own flush cannot fail again."""
+    import sys
+
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        pass
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):
+        pass
+
+
 def flush_stdout() -> None:
-    """Flush stdout; if that fails (stdout on a full disk, /dev/full), send it to
-    /dev/null so the exit cannot fail again, and raise the OSError naming <stdout>."""
+    """Flush stdout; if that fails (stdout on a full disk, /dev/full), raise the
+    OSError naming <stdout>, with stdout silenced."""
     import sys
 
     try:
         sys.stdout.flush()
     except OSError as e:
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-            os.close(devnull)
-        except (OSError, ValueError):
-            pass
+        silence_stdout()
         e.filename = "<stdout>"
         raise
 
 
 def os_error_line(e: OSError) -> str:
-    """`PATH: OS error text` for an OSError that reached the top (full disk, long name...)."""
-    where = e.filename if e.filename is not None else "<output>"
+    """`PATH: OS error text` for an OSError that reached the top (full disk, long name...).
+    Every output names its file (atomic_path, staged_folder): one without a name came
+    from a print to stdout."""
+    where = e.filename if e.filename is not None else "<stdout>"
     if getattr(e, "filename2", None):
         where = f"{where} -> {e.filename2}"
     what = e.strerror or str(e) or type(e).__name__

@@ -193,7 +193,7 @@ COMMANDS = {"render": _render, "compare": _compare, "bench": _bench, "stress": _
 
 
 def main(argv=None) -> int:
-    from .atomic import install_signal_handlers, interrupt_status, os_error_line, flush_stdout
+    from .atomic import flush_stdout, install_signal_handlers, interrupt_status, os_error_line, silence_stdout
 
     install_signal_handlers()   # SIGTERM/SIGHUP clean up as Ctrl-C does
     try:
@@ -203,10 +203,7 @@ def main(argv=None) -> int:
         return status
     except OSError as e:   # full disk, name too long, no permission: one line naming the path
         if e.filename is None:   # outputs name their files: this came from a print
-            try:
-                flush_stdout()
-            except OSError as out:
-                e = out
+            silence_stdout()
         print(f"{PROG}: error: {os_error_line(e)}", file=sys.stderr)
         return 2
     except InputError as e:
