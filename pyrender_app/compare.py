@@ -9,6 +9,7 @@ method's error is what its own approximations (normals, vectors) cost.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,14 +29,32 @@ class Setup:
 
 def setup(args) -> Setup:
     """Validate everything the command takes before any GL work (bad input -> InputError)."""
+    from .budget import check_frame
+    from .constants import COMPARE_BYTES_PER_PIXEL
     from .scene import load_scene
 
     names = M.parse_list(args.methods)
     for n in names:
         Options(n, args.vectors, args.highlight).validate()
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
+    check_frame(scene.camera.width, scene.camera.height, COMPARE_BYTES_PER_PIXEL, "compare")
     out = check_out_dir(args.out)
     return Setup(scene, names, args.vectors, args.highlight, out)
+
+
+def picture_names(methods) -> list:
+    """Every file compare writes, the report last (it marks a complete set)."""
+    return (["reference.png"] + [f"{n}{suffix}.png" for n in methods for suffix in ("", "-diff", "-flip")]
+            + ["grid.png", "index.html", "report.json"])
+
+
+def previous_set(out: Path) -> list:
+    """The files an earlier compare wrote into `out`, from its report.json ([] if none)."""
+    try:
+        methods = json.loads((out / "report.json").read_text())["methods"]
+        return picture_names(list(methods))
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
 
 
 def reference_options(highlight: str) -> Options:

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import camera as cam_math
 from .constants import UBER_DIRECTIONAL_LIGHTS, UBER_POINT_LIGHTS, UBER_SPOT_LIGHTS
+from .depth import fitted_camera
 from .options import Options
 from .scene import DirectionalLight, PointLight, SpotLight
 from .shaders import program_key, sources
@@ -158,7 +159,8 @@ def light_uniforms(scene, uber: bool = False) -> dict:
 
 def camera_uniforms(scene) -> dict:
     c = scene.camera
-    return {"u_view_proj": cam_math.view_projection(c).T.astype("f4"),  # column-major
+    # near/far fitted to the mesh (pyrender_app/depth.py): the depth buffer resolves what is drawn
+    return {"u_view_proj": cam_math.view_projection(fitted_camera(scene, strict=False)).T.astype("f4"),
             "u_view_dir": cam_math.view_direction(c).astype("f4")}
 
 

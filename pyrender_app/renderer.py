@@ -6,8 +6,8 @@ renderer.render(scene, flags): buffers are uploaded again only when the mesh
 or the eye changes, the target only when the size does.
 
 Meshes are de-indexed: three corners per triangle, each carrying its
-triangle's face normal n and centroid c, and a barycentric corner id for the
-G-buffer. Positions are camera-relative (P - E, in float64 then float32).
+triangle's face normal n and centroid c; the G-buffer takes the corner from
+gl_VertexID % 3. Positions are camera-relative (P - E, in float64 then float32).
 """
 
 from __future__ import annotations
@@ -16,26 +16,60 @@ import moderngl
 import numpy as np
 
 from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS
+from .depth import fitted_camera
 from .errors import InputError
 from .options import Options
 from .program import describe, gbuffer_program
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid", "a_bary")
+ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid")  # corner id: gl_VertexID % 3
+
+
+CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
+
+
+def corner_pieces(scene, start: int = 0, stop: int | None = None, vertices_f4: tuple | None = None) -> dict:
+    """Per-corner float32 attributes of triangles [start, stop), camera-relative.
+
+    Per-vertex and per-triangle values are rounded to float32 before they are
+    gathered or repeated (the same values as rounding the per-corner float64
+    arrays, at a fraction of the memory and time). vertices_f4: the float32
+    (P - E, N) of every vertex, when the caller builds many pieces.
+    """
+    mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
+    f = mesh.faces[start:stop]
+    rel, nrm = vertices_f4 if vertices_f4 is not None else _vertices_f4(scene)
+    corners = f.ravel()
+    tri = mesh.corners(f)
+    return {
+        "a_position": rel[corners],
+        "a_normal": nrm[corners],
+        "a_face_normal": np.repeat(mesh.face_normals(f, tri).astype("f4"), 3, axis=0),
+        "a_centroid": np.repeat((mesh.centroids(f, tri) - eye).astype("f4"), 3, axis=0),
+    }
+
+
+def _vertices_f4(scene) -> tuple:
+    eye = np.asarray(scene.camera.position, np.float64)
+    return (scene.mesh.positions - eye).astype("f4"), scene.mesh.normals.astype("f4")
 
 
 def corner_arrays(scene) -> dict:
     """Per-corner float32 attributes of the de-indexed mesh, camera-relative."""
-    mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
-    f = mesh.faces
-    corners = f.ravel()
-    return {
-        "a_position": (mesh.positions[corners] - eye).astype("f4"),
-        "a_normal": mesh.normals[corners].astype("f4"),
-        "a_face_normal": np.repeat(mesh.face_normals(), 3, axis=0).astype("f4"),
-        "a_centroid": np.repeat(mesh.centroids() - eye, 3, axis=0).astype("f4"),
-        "a_bary": np.tile(np.eye(3), (len(f), 1)).astype("f4"),
-    }
+    return corner_pieces(scene)
+
+
+def upload_corners(ctx, scene, buffers: dict | None = None) -> dict:
+    """GL buffers of the corner attributes, written CORNER_CHUNK triangles at a time:
+    no whole-mesh float32 or float64 copy is ever held beside the GL's own."""
+    n = len(scene.mesh.faces)
+    if buffers is None:
+        buffers = {a: ctx.buffer(reserve=max(n * 3 * 3 * 4, 4)) for a in ATTRIBUTES}
+    vertices = _vertices_f4(scene)
+    for start in range(0, n, CORNER_CHUNK):
+        for a, piece in corner_pieces(scene, start, start + CORNER_CHUNK, vertices).items():
+            buffers[a].write(piece, offset=start * 3 * 3 * 4)
+    return buffers
 
 
 def set_uniforms(prog, values: dict) -> None:
@@ -111,21 +145,26 @@ class Renderer:
         if self.size != (w, h):
             _check_size(self.ctx, w, h)
             self._release_target()
-            self._color = self.ctx.renderbuffer((w, h), components=4, dtype="f4")
-            self._depth = self.ctx.depth_renderbuffer((w, h))
-            self.fbo = self.ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
+            try:
+                self._color = self.ctx.renderbuffer((w, h), components=4, dtype="f4")
+                self._depth = self.ctx.depth_renderbuffer((w, h))
+                self.fbo = self.ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
+            except moderngl.Error as e:   # the GL's own limit (memory), below its advertised size
+                self._release_target()
+                raise InputError("--width/--height", f"{w}x{h}: this GL cannot make the framebuffer "
+                                                     f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
         geometry = (scene.mesh, scene.camera.position)
         if self._geometry is not None and self._geometry[0] is scene.mesh and self._geometry[1] == geometry[1]:
             return
-        arrays = corner_arrays(scene)
         if self._geometry is not None and self._geometry[0] is scene.mesh:
-            # same mesh, new eye: positions are stored camera-relative (P - E)
-            for name, data in arrays.items():
-                self._buffers[name].write(data.tobytes())
+            # same mesh, new eye: positions are stored camera-relative (P - E); a
+            # moving camera (the viewer) keeps its own near/far where the fit fails
+            self._buffers = upload_corners(self.ctx, scene, self._buffers)
         else:
+            fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
             self._release_geometry()
-            self._buffers = {k: self.ctx.buffer(v.tobytes()) for k, v in arrays.items()}
+            self._buffers = upload_corners(self.ctx, scene)
             self.vertex_count = len(scene.mesh.faces) * 3
         self._geometry = geometry
 

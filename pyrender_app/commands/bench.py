@@ -13,7 +13,7 @@ import statistics
 import numpy as np
 
 from .. import methods as M
-from ..atomic import write_bytes, write_text
+from ..atomic import staged_folder, write_bytes, write_text
 from ..bench import (WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio,
                      summary, table, time_variants)
 from ..compare import accuracy, setup
@@ -90,8 +90,9 @@ def run(args) -> int:
             "max_abs_image_difference": same,
         }
 
-    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
-    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    with staged_folder(s.out, ["error_vs_time.png", "bench.json"]) as stage:
+        write_bytes(stage / "error_vs_time.png", error_vs_time(result))
+        write_text(stage / "bench.json", json.dumps(result, indent=2) + "\n")
     print(table(result))
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0

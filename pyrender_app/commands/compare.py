@@ -13,8 +13,8 @@ import numpy as np
 
 from .. import methods as M
 from .. import report as R
-from ..atomic import write_bytes, write_text
-from ..compare import accuracy, setup
+from ..atomic import staged_folder, write_bytes, write_text
+from ..compare import accuracy, picture_names, previous_set, setup
 from ..images import png_bytes, save_png
 from ..metrics import coverage, nice_scale
 from ..pages import index_html
@@ -32,28 +32,29 @@ def run(args) -> int:
     report = {"scene": str(args.scene), "width": w, "height": h, "reference": M.REFERENCE,
               "methods": {n: results[n][1] for n in s.names}}
     files = {"reference": "reference.png", "grid": "grid.png"}
-    save_png(s.out / "reference.png", ref.astype(np.float32))
-    rows = [[(f"reference: float64 {M.REFERENCE}", R.rgb8(ref))]]
-    for name in s.names:
-        img, entry, diff, emap = results[name]
-        top = nice_scale(entry["max_abs_error"])
-        caption = R.diff_caption(top, M.get(name).exact, entry["max_abs_error"])
-        f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top,
-             "diff_caption": caption}
-        files[name] = f
-        covered = coverage(ref) | coverage(img)
-        dpic, fpic = R.diff_picture(diff, top, covered, caption), R.flip_picture(emap, covered)
-        save_png(s.out / f["image"], img)
-        write_bytes(s.out / f["diff"], png_bytes(dpic))
-        write_bytes(s.out / f["flip"], png_bytes(fpic))
-        rows.append([(name, R.rgb8(img)),
-                     (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", R.heat(diff, top, "inferno", covered),
-                      (top, "inferno", caption)),
-                     (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", R.heat(emap, 1.0, "magma", covered),
-                      (1.0, "magma", "FLIP"))])
-    write_bytes(s.out / "grid.png", png_bytes(R.grid(rows)))
-    write_text(s.out / "index.html", index_html(report, files, s.vectors, s.highlight))
-    write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")
+    with staged_folder(s.out, picture_names(s.names), previous_set(s.out)) as stage:   # swaps in whole at the end
+        save_png(stage / "reference.png", ref.astype(np.float32))
+        rows = [[(f"reference: float64 {M.REFERENCE}", R.rgb8(ref))]]
+        for name in s.names:
+            img, entry, diff, emap = results[name]
+            top = nice_scale(entry["max_abs_error"])
+            caption = R.diff_caption(top, M.get(name).exact, entry["max_abs_error"])
+            f = {"image": f"{name}.png", "diff": f"{name}-diff.png", "flip": f"{name}-flip.png", "diff_top": top,
+                 "diff_caption": caption}
+            files[name] = f
+            covered = coverage(ref) | coverage(img)
+            dpic, fpic = R.diff_picture(diff, top, covered, caption), R.flip_picture(emap, covered)
+            save_png(stage / f["image"], img)
+            write_bytes(stage / f["diff"], png_bytes(dpic))
+            write_bytes(stage / f["flip"], png_bytes(fpic))
+            rows.append([(name, R.rgb8(img)),
+                         (f"{name}: |diff|, max {entry['max_abs_error']:.2g}", R.heat(diff, top, "inferno", covered),
+                          (top, "inferno", caption)),
+                         (f"{name}: FLIP, mean {entry['flip_mean']:.3f}", R.heat(emap, 1.0, "magma", covered),
+                          (1.0, "magma", "FLIP"))])
+        write_bytes(stage / "grid.png", png_bytes(R.grid(rows)))
+        write_text(stage / "index.html", index_html(report, files, s.vectors, s.highlight))
+        write_text(stage / "report.json", json.dumps(report, indent=2) + "\n")
 
     print(f"{'method':<13}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, vs float64 phong)")
     for name in s.names:
