@@ -15,19 +15,24 @@
 #if NEEDS_N || VERTEX_LIGHTING || NEEDS_H
 in vec3 a_normal;            // N_i, unit length (docs/scene-format.md)
 #endif
+#if (NEEDS_H && FRAGMENT_LIGHTING) || VECTORS_REFLECT
+#include "common/triangle_data.glsl"
+#endif
 #if NEEDS_H && FRAGMENT_LIGHTING
-in vec3 a_face_normal;       // n of the corner's triangle (meshes are de-indexed)
+uniform sampler2D u_face_normals;   // n of each triangle
+vec3 face_normal;                   // n of this corner's triangle
 #include "equations/reflection_shading.glsl"
 #endif
 #if VECTORS_REFLECT
-in vec3 a_centroid;          // c of the corner's triangle, camera-relative
+uniform sampler2D u_centroids;      // c of each triangle, camera-relative
+vec3 face_centroid;                 // c of this corner's triangle
 // k = 1/|X - c|: one scale per triangle, so k(X - P) still interpolates
 // linearly and its length stays near 1 over the triangle.
 float triangle_scale(vec3 X) {
 #if VECTORS_LITERAL
     return 1.0;              // the paper's literal L = F - P, V = E - P
 #else
-    vec3 d = X - a_centroid;
+    vec3 d = X - face_centroid;
     return dist_rsqrt(dot(d, d));
 #endif
 }
@@ -41,13 +46,19 @@ float triangle_scale(vec3 X) {
 #endif
 
 void main() {
+#if NEEDS_H && FRAGMENT_LIGHTING
+    face_normal = triangle_value(u_face_normals);
+#endif
+#if VECTORS_REFLECT
+    face_centroid = triangle_value(u_centroids);
+#endif
     gl_Position = clip_position(a_position);
 #if NEEDS_N
     v_N = a_normal;                       // interpolated, never normalized here
 #endif
 #if NEEDS_H && FRAGMENT_LIGHTING
-    v_H = eq28_halfway(a_face_normal, a_normal);
-    v_n = a_face_normal;
+    v_H = eq28_halfway(face_normal, a_normal);
+    v_n = face_normal;
 #endif
 #if FRAGMENT_LOCAL_VIEWER
 #if VECTORS_REFLECT
@@ -60,7 +71,7 @@ void main() {
     for (int i = 0; i < POINT_COUNT; ++i) {
 #if VECTORS_REFLECT
         float k = triangle_scale(u_point_pos[i]);
-        vec3 Fc = u_point_pos[i] - a_centroid;
+        vec3 Fc = u_point_pos[i] - face_centroid;
         v_point_FP[i] = k * (u_point_pos[i] - a_position);
         v_point_frame[i] = vec4(Fc * dist_rsqrt(dot(Fc, Fc)), k);
 #else

@@ -5,9 +5,13 @@ render target) and is given the scene at each call, as pyrender's
 renderer.render(scene, flags): buffers are uploaded again only when the mesh
 or the eye changes, the target only when the size does.
 
-Meshes are de-indexed: three corners per triangle, each carrying its
-triangle's face normal n and centroid c; the G-buffer takes the corner from
-gl_VertexID % 3. Positions are camera-relative (P - E, in float64 then float32).
+Two layouts of the same triangles, each built when a program first needs it:
+indexed (per-vertex P - E and N and an index buffer) for programs that read
+only per-vertex attributes, and de-indexed (three corners per triangle) for
+those that need the corner (the G-buffer's gl_VertexID % 3) or the
+triangle's face normal n and centroid c, which come per triangle from float32
+textures at texel gl_VertexID / 3, never repeated onto the corners. Positions
+are camera-relative (P - E, in float64 then float32).
 """
 
 from __future__ import annotations
@@ -22,54 +26,122 @@ from .options import Options
 from .program import describe, gbuffer_program
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal", "a_face_normal", "a_centroid")  # corner id: gl_VertexID % 3
-
+ATTRIBUTES = ("a_position", "a_normal")                  # per vertex, or per corner when de-indexed
+TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl_VertexID / 3
+CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
+FIRST_TEXTURE_UNIT = 8   # above the units the viewer's own programs bind
 
 CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
+TRIANGLE_TEXTURE_WIDTH = 1 << 12   # texels a row; divides CORNER_CHUNK, so a piece is whole rows
 
 
-def corner_pieces(scene, start: int = 0, stop: int | None = None, vertices_f4: tuple | None = None) -> dict:
-    """Per-corner float32 attributes of triangles [start, stop), camera-relative.
+def vertex_values(scene, name: str) -> np.ndarray:
+    """float32 (V, 3) of one attribute: P - E (rounded once from float64) or N."""
+    mesh = scene.mesh
+    if name == "a_position":
+        return (mesh.positions - np.asarray(scene.camera.position, np.float64)).astype("f4")
+    return mesh.normals.astype("f4")
 
-    Per-vertex and per-triangle values are rounded to float32 before they are
-    gathered or repeated (the same values as rounding the per-corner float64
-    arrays, at a fraction of the memory and time). vertices_f4: the float32
-    (P - E, N) of every vertex, when the caller builds many pieces.
-    """
+
+def triangle_pieces(scene, start: int = 0, stop: int | None = None, names=TRIANGLE_TEXTURES) -> dict:
+    """float32 (k, 3) per-triangle values of triangles [start, stop): the unit face
+    normal n and the camera-relative centroid c - E, from float64, rounded once."""
     mesh, eye = scene.mesh, np.asarray(scene.camera.position, np.float64)
     f = mesh.faces[start:stop]
-    rel, nrm = vertices_f4 if vertices_f4 is not None else _vertices_f4(scene)
-    corners = f.ravel()
     tri = mesh.corners(f)
-    return {
-        "a_position": rel[corners],
-        "a_normal": nrm[corners],
-        "a_face_normal": np.repeat(mesh.face_normals(f, tri).astype("f4"), 3, axis=0),
-        "a_centroid": np.repeat((mesh.centroids(f, tri) - eye).astype("f4"), 3, axis=0),
-    }
-
-
-def _vertices_f4(scene) -> tuple:
-    eye = np.asarray(scene.camera.position, np.float64)
-    return (scene.mesh.positions - eye).astype("f4"), scene.mesh.normals.astype("f4")
+    out = {}
+    if "u_face_normals" in names:
+        out["u_face_normals"] = mesh.face_normals(f, tri).astype("f4")
+    if "u_centroids" in names:
+        out["u_centroids"] = (mesh.centroids(f, tri) - eye).astype("f4")
+    return out
 
 
 def corner_arrays(scene) -> dict:
-    """Per-corner float32 attributes of the de-indexed mesh, camera-relative."""
-    return corner_pieces(scene)
+    """The de-indexed layout whole, as numpy: per-corner float32 (3F, 3) attributes
+    and per-triangle float32 (F, 3) values (tests; the renderer builds it in pieces)."""
+    corners = scene.mesh.faces.ravel()
+    return {**{a: vertex_values(scene, a)[corners] for a in ATTRIBUTES}, **triangle_pieces(scene)}
 
 
-def upload_corners(ctx, scene, buffers: dict | None = None) -> dict:
-    """GL buffers of the corner attributes, written CORNER_CHUNK triangles at a time:
-    no whole-mesh float32 or float64 copy is ever held beside the GL's own."""
-    n = len(scene.mesh.faces)
-    if buffers is None:
-        buffers = {a: ctx.buffer(reserve=max(n * 3 * 3 * 4, 4)) for a in ATTRIBUTES}
-    vertices = _vertices_f4(scene)
-    for start in range(0, n, CORNER_CHUNK):
-        for a, piece in corner_pieces(scene, start, start + CORNER_CHUNK, vertices).items():
-            buffers[a].write(piece, offset=start * 3 * 3 * 4)
-    return buffers
+class Geometry:
+    """The GL objects of one mesh seen from one eye, each made on first use and
+    written CORNER_CHUNK triangles at a time: no whole-mesh per-corner array is
+    ever held beside the GL's own copy."""
+
+    def __init__(self, ctx, scene):
+        self.ctx, self.scene = ctx, scene
+        self.count = len(scene.mesh.faces)
+        self._vertex = {}     # name -> buffer (V, 3) float32
+        self._corner = {}     # name -> buffer (3F, 3) float32
+        self._texture = {}    # name -> texture of F float32 RGB texels
+        self._index = None
+
+    def release(self):
+        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index]:
+            if o is not None:
+                o.release()
+        self._vertex, self._corner, self._texture, self._index = {}, {}, {}, None
+
+    def move(self, scene) -> None:
+        """Same mesh, new eye: write the eye-relative objects again, in place."""
+        self.scene = scene
+        if "a_position" in self._vertex:
+            self._vertex["a_position"].write(vertex_values(scene, "a_position"))
+        if "a_position" in self._corner:
+            self._write_corners("a_position", self._corner["a_position"])
+        if "u_centroids" in self._texture:
+            self._write_triangles(["u_centroids"])
+
+    def vertex_buffer(self, name):
+        if name not in self._vertex:
+            self._vertex[name] = self.ctx.buffer(vertex_values(self.scene, name))
+        return self._vertex[name]
+
+    def index_buffer(self):
+        if self._index is None:
+            faces = self.scene.mesh.faces
+            self._index = self.ctx.buffer(reserve=max(faces.size * 4, 4))
+            for s in range(0, self.count, CORNER_CHUNK):
+                self._index.write(np.ascontiguousarray(faces[s:s + CORNER_CHUNK], np.uint32), offset=s * 3 * 4)
+        return self._index
+
+    def corner_buffer(self, name):
+        buf = self._corner.get(name)
+        if buf is None:
+            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * 3 * 4, 4))
+            self._write_corners(name, buf)
+        return buf
+
+    def _write_corners(self, name, buf):
+        values, faces = vertex_values(self.scene, name), self.scene.mesh.faces
+        for s in range(0, self.count, CORNER_CHUNK):
+            buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * 3 * 4)
+
+    def texture(self, name):
+        tex = self._texture.get(name)
+        if tex is None:
+            limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384)
+            width = min(TRIANGLE_TEXTURE_WIDTH, limit)
+            rows = max(-(-self.count // width), 1)
+            if rows > limit:
+                raise InputError(self.scene.path, f"[mesh]: {self.count} triangles exceed this GL's "
+                                                  f"{width} x {limit} per-triangle texture")
+            tex = self._texture[name] = self.ctx.texture((width, rows), 3, dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex.repeat_x = tex.repeat_y = False
+            self._write_triangles([name])
+        return tex
+
+    def _write_triangles(self, names):
+        width = self._texture[names[0]].width
+        for s in range(0, self.count, CORNER_CHUNK):
+            pieces = triangle_pieces(self.scene, s, s + CORNER_CHUNK, names)
+            for name, piece in pieces.items():
+                rows = -(-len(piece) // width)
+                if rows * width != len(piece):   # the last row, padded
+                    piece = np.concatenate([piece, np.zeros((rows * width - len(piece), 3), "f4")])
+                self._texture[name].write(piece, viewport=(0, s // width, width, rows))
 
 
 def set_uniforms(prog, values: dict) -> None:
@@ -116,9 +188,8 @@ class Renderer:
         self.programs = programs if programs is not None else ProgramCache(ctx)
         self.size = None
         self.vertex_count = 0
-        self._buffers = {}
-        self._geometry = None       # (mesh, eye) the buffers hold
-        self._vaos = {}
+        self._geometry = None       # Geometry of the current mesh and eye
+        self._vaos = {}             # program glo -> (vao, [(texture, unit)])
         self.fbo = self._color = self._depth = None
 
     def release(self):
@@ -126,11 +197,11 @@ class Renderer:
         self._release_target()
 
     def _release_geometry(self):
-        for v in self._vaos.values():
-            v.release()
-        for b in self._buffers.values():
-            b.release()
-        self._vaos, self._buffers, self._geometry = {}, {}, None
+        for vao, _ in self._vaos.values():
+            vao.release()
+        if self._geometry is not None:
+            self._geometry.release()
+        self._vaos, self._geometry = {}, None
 
     def _release_target(self):
         for o in (self.fbo, self._color, self._depth):
@@ -154,19 +225,18 @@ class Renderer:
                 raise InputError("--width/--height", f"{w}x{h}: this GL cannot make the framebuffer "
                                                      f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
-        geometry = (scene.mesh, scene.camera.position)
-        if self._geometry is not None and self._geometry[0] is scene.mesh and self._geometry[1] == geometry[1]:
+        g = self._geometry
+        if g is not None and g.scene.mesh is scene.mesh and g.scene.camera.position == scene.camera.position:
             return
-        if self._geometry is not None and self._geometry[0] is scene.mesh:
+        if g is not None and g.scene.mesh is scene.mesh:
             # same mesh, new eye: positions are stored camera-relative (P - E); a
             # moving camera (the viewer) keeps its own near/far where the fit fails
-            self._buffers = upload_corners(self.ctx, scene, self._buffers)
+            g.move(scene)
         else:
             fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
             self._release_geometry()
-            self._buffers = upload_corners(self.ctx, scene)
+            self._geometry = Geometry(self.ctx, scene)
             self.vertex_count = len(scene.mesh.faces) * 3
-        self._geometry = geometry
 
     # -- programs -----------------------------------------------------------
     def _compile(self, scene, description):
@@ -187,19 +257,31 @@ class Renderer:
     def program(self, scene, options: Options = Options()):
         return self._compile(scene, describe(scene, options))
 
-    def _vao(self, prog):
-        vao = self._vaos.get(prog.glo)
-        if vao is None:
-            content = [(self._buffers[a], "3f", a) for a in ATTRIBUTES if a in prog]
-            vao = self.ctx.vertex_array(prog, content)
-            self._vaos[prog.glo] = vao
-        return vao
+    def _vao(self, prog, corner_ids: bool = False):
+        """The program's VAO: indexed, unless it takes the corner (corner_ids) or
+        per-triangle texels from gl_VertexID, which count corners only de-indexed."""
+        entry = self._vaos.get(prog.glo)
+        if entry is None:
+            g = self._geometry
+            textures = [t for t in TRIANGLE_TEXTURES if t in prog]
+            names = [a for a in ATTRIBUTES if a in prog]
+            if corner_ids or textures:
+                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), "3f", a) for a in names])
+            else:
+                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), "3f", a) for a in names],
+                                            index_buffer=g.index_buffer(), index_element_size=4)
+            units = []
+            for unit, t in enumerate(textures, FIRST_TEXTURE_UNIT):
+                prog[t].value = unit
+                units.append((g.texture(t), unit))
+            entry = self._vaos[prog.glo] = (vao, units)
+        return entry[0]
 
     def _prepare(self, scene, description):
         self.use(scene)
         prog = self._compile(scene, description)
         set_uniforms(prog, description.uniforms)
-        return prog, self._vao(prog)
+        return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
 
     def prepare(self, scene, options: Options = Options()):
         """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
@@ -219,6 +301,8 @@ class Renderer:
     def draw(self, vao):
         """Clear the target and draw a prepared VAO into it."""
         self._begin(self.fbo)
+        for texture, unit in self._vaos[vao.program.glo][1]:
+            texture.use(unit)
         vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
 
     def read_strips(self, rows: int = 64):

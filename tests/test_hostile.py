@@ -470,10 +470,10 @@ def test_row14_ctrl_c_during_the_deferred_trimesh_import_exits_130(tmp_path):
 
 # --- scale: the corner arrays, built in pieces, are the plain formula's --------
 
-def test_corner_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
-    """Per-corner attributes built CORNER_CHUNK triangles at a time, rounded to float32
-    per triangle, equal bit for bit the straightforward whole-mesh float64 evaluation
-    (np.cross, norm, mean, then np.repeat and one rounding), degenerate triangles included."""
+def test_triangle_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
+    """Per-triangle values (the face-normal and centroid textures) built in pieces, and the
+    per-corner attributes, equal bit for bit the straightforward whole-mesh float64
+    evaluation (np.cross, norm, mean, one rounding), degenerate triangles included."""
     from pyrender_app import renderer as R
     from pyrender_app.mesh import mesh_from_arrays
 
@@ -495,8 +495,9 @@ def test_corner_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
     unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
     unit[np.einsum("ij,ij->i", unit, s) < 0] *= -1.0
     want = {"a_position": (v[f.ravel()] - eye).astype("f4"), "a_normal": mesh.normals[f.ravel()].astype("f4"),
-            "a_face_normal": np.repeat(unit, 3, axis=0).astype("f4"),
-            "a_centroid": np.repeat(tri.mean(axis=1) - eye, 3, axis=0).astype("f4")}
-    got = {k: np.concatenate([R.corner_pieces(scene, i, i + 128)[k] for i in range(0, 1000, 128)]) for k in want}
+            "u_face_normals": unit.astype("f4"), "u_centroids": (tri.mean(axis=1) - eye).astype("f4")}
+    got = {k: np.concatenate([R.triangle_pieces(scene, i, i + 128)[k] for i in range(0, 1000, 128)])
+           for k in R.TRIANGLE_TEXTURES}
+    got.update({k: v for k, v in R.corner_arrays(scene).items() if k in R.ATTRIBUTES})
     for k in want:
         assert np.array_equal(got[k].view(np.uint32), want[k].view(np.uint32)), k

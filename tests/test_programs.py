@@ -80,7 +80,7 @@ def assert_uniform(prog, name):
 def test_directional_only_has_no_positional_light_code(ctx, scene, method):
     s = scene(DIR + DIR2, camera='viewer = "infinite"')
     assert_absent(ctx, s, method, SPOT_NAMES + POINT_NAMES + ATTEN_NAMES
-                  + ("v_EP", "a_centroid", "point_sample", "spot_sample", "eq35_light_vector") + UBER_NAMES)
+                  + ("v_EP", "u_centroids", "point_sample", "spot_sample", "eq35_light_vector") + UBER_NAMES)
     prog = program(ctx, s, method)
     assert_uniform(prog, "u_dir_L")
     assert_uniform(prog, "u_dir_radiance")
