@@ -65,6 +65,7 @@ MAX_KEY_PARTS = 16
 # ~630 bytes of peak memory a triangle (an OBJ with normals: ~77 bytes of text
 # a triangle): 384 MiB is an OBJ of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
+OBJ_CHUNK_BYTES = 4 << 20    # the plain-OBJ reader's piece of the file: its text never held whole
 # Triangles in one mesh, checked before a primitive is built and after a file is
 # parsed. Past trimesh's parse a triangle costs ~190 bytes at peak (1M -> 3M
 # triangles at 1280x720: 392 -> 758 MiB, docs/benchmarks.md), so 5M stay near 1 GB.

@@ -129,13 +129,20 @@ def _primitive(name: str, p: dict, where: str = "<scene>"):
 
 
 def _raw_file_arrays(path: Path):
-    """vertices, faces and the file's own vertex normals (or None), read with trimesh.
+    """vertices, faces and the file's own vertex normals (or None): a plain OBJ by
+    obj_reader (trimesh's arrays at a fraction of its memory), anything else by trimesh.
 
     trimesh.Trimesh silently drops or re-derives file normals, so the normals
     are taken from trimesh's format loader output before a Trimesh is built.
     """
     from .atomic import deferred_interrupts
 
+    if path.suffix.lower() == ".obj":
+        from .obj_reader import read_plain_obj
+
+        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
+        if arrays is not None:
+            return arrays
     with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
         import trimesh
         from trimesh.exchange.load import mesh_loaders

@@ -1,0 +1,181 @@
+"""A streaming reader for plain Wavefront OBJ files: the same arrays as trimesh's, in a fraction of its memory.
+
+trimesh reads an OBJ as one string and splits it into a Python string per
+line (~630 bytes a triangle: 1.9 GB for 3M triangles). This reader goes
+through the file OBJ_CHUNK_BYTES at a time, hands each chunk's v / vn / f
+numbers to numpy's own parser (np.fromstring, as trimesh does, so every value
+is the same double) and keeps only the arrays. It reads only what it can read
+exactly as trimesh would: triangles in one corner format (`a`, `a/t`, `a//n`,
+`a/t/n`), v / vn lines of three numbers, vt lines (counted by the faces only), comments,
+`s`, `mtllib` and at most one `usemtl` before the first face. Anything else
+(quads, groups, objects, several materials, line continuations, CR line ends,
+tabs or leading spaces) returns None and trimesh reads the file. Split
+indices are unmerged by trimesh's own unmerge_faces.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from .constants import OBJ_CHUNK_BYTES
+
+# a line the reader takes: the keyword, one space, the rest; or a comment, or an empty line
+_KNOWN = re.compile(rb"^(?:(?:v|vn|vt|f|s|mtllib|usemtl) [^\n]*|#[^\n]*|)$", re.M)
+_LINES = {k: re.compile(rb"^" + k + rb" ([^\n]*)$", re.M) for k in (b"v", b"vn", b"vt", b"f", b"usemtl")}
+_CORNER_SLASHES = {0: "a", 3: "a/t", 6: "a//n"}   # slashes a line; a/t/n has 6 too, told by "//"
+
+
+class _Plain(Exception):
+    """The file is not plain: trimesh reads it."""
+
+
+def read_plain_obj(path):
+    """(vertices (V, 3) float64, faces (F, 3) int64, vertex normals (V, 3) float64 or None)
+    as trimesh's OBJ loader gives them, or None where the file is not plain."""
+    try:
+        return _read(path)
+    except _Plain:
+        return None
+
+
+def _floats(text: bytes, lines: int) -> np.ndarray:
+    """(lines, 3) float64 of `lines` lines' numbers, joined by whitespace in `text`."""
+    if not lines:
+        return np.empty((0, 3))
+    if b"+e" in text or b"-e" in text:
+        raise _Plain   # trimesh rewrites these before parsing
+    a = np.fromstring(text, sep=" ", dtype=np.float64)
+    if a.size != 3 * lines:
+        raise _Plain   # colours after v, a malformed number: trimesh's slow path
+    return a.reshape(-1, 3)
+
+
+def _faces(text: bytes, lines: int, state: dict) -> np.ndarray:
+    """(lines, 3 * per corner) int64, positive 1-based indices made 0-based as trimesh does."""
+    slashes, doubles = text.count(b"/"), text.count(b"//")
+    per_line = slashes / lines
+    if per_line not in _CORNER_SLASHES or doubles not in (0, 3 * lines):
+        raise _Plain
+    kind = "a//n" if doubles else ("a/t/n" if per_line == 6 else _CORNER_SLASHES[per_line])
+    if state.setdefault("kind", kind) != kind:
+        raise _Plain
+    per_corner = {"a": 1, "a/t": 2, "a//n": 2, "a/t/n": 3}[kind]
+    a = np.fromstring(text.replace(b"/", b" "), sep=" ", dtype=np.int64)
+    if a.size != 3 * per_corner * lines:
+        raise _Plain   # quads, pentagons, or a malformed index
+    a[a > 0] -= 1
+    return a.reshape(-1, 3 * per_corner)
+
+
+def _only(chunk: bytes, key: bytes) -> int:
+    """The chunk's line count when every line is `key ...` (a section of the file), else 0."""
+    lines = chunk.count(b"\n") + (not chunk.endswith(b"\n"))
+    starts = chunk.count(b"\n" + key + b" ") + chunk.startswith(key + b" ")
+    return lines if starts == lines else 0
+
+
+def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
+    """Append the chunk's v, vn and face arrays to parts; a chunk inside one section
+    of the file is parsed whole, a mixed one line type by line type."""
+    for key in (b"v", b"vn", b"f", b"vt"):
+        lines = _only(chunk, key)
+        if lines:
+            if key != b"vt":   # vt values are not kept: only the faces' vt indices count
+                # the keyword at each line start becomes a separator
+                text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
+                parts[key].append(_faces(text, lines, state) if key == b"f" else _floats(text, lines))
+            return
+    if len(_KNOWN.findall(chunk)) != chunk.count(b"\n") + 1:
+        raise _Plain   # some line the reader does not take
+    if chunk.startswith(b"usemtl ") or b"\nusemtl " in chunk:
+        uses = len(_LINES[b"usemtl"].findall(chunk))
+        face = _LINES[b"f"].search(chunk)
+        first = _LINES[b"usemtl"].search(chunk).start()
+        if state.get("materials", 0) + uses > 1 or parts[b"f"] or face and face.start() < first:
+            raise _Plain   # faces in two material groups
+        state["materials"] = state.get("materials", 0) + uses
+    for key in (b"v", b"vn", b"f"):
+        found = _LINES[key].findall(chunk)
+        if found:
+            text = b" ".join(found)
+            parts[key].append(_faces(text, len(found), state) if key == b"f" else _floats(text, len(found)))
+
+
+def _read(path):
+    parts, state, carry = {b"v": [], b"vn": [], b"f": []}, {}, b""
+    with open(path, "rb") as f:
+        while True:
+            block = f.read(OBJ_CHUNK_BYTES)
+            chunk = carry + block
+            if block:
+                cut = chunk.rfind(b"\n") + 1
+                chunk, carry = chunk[:cut], chunk[cut:]
+            if b"\r" in chunk or b"\\" in chunk or b"\t" in chunk:
+                raise _Plain
+            if chunk:
+                _pieces(chunk, parts, state)
+            if not block:
+                break
+    if not parts[b"f"] or not parts[b"v"]:
+        raise _Plain       # trimesh says what is missing
+    v = np.concatenate(parts[b"v"])
+    vn = np.concatenate(parts[b"vn"]) if parts[b"vn"] else None
+    faces = np.concatenate(parts[b"f"])
+    del parts
+    return _assemble(v, vn, faces, state["kind"])
+
+
+def _assemble(v, vn, array, kind):
+    """trimesh's load_obj from here on, for one material group and no colours."""
+    from .atomic import deferred_interrupts
+
+    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
+        from trimesh.visual.texture import unmerge_faces
+
+    per_corner = array.shape[1] // 3
+    corners = array.reshape(-1, 3, per_corner)
+    faces = np.ascontiguousarray(corners[:, :, 0])
+    tex = np.ascontiguousarray(corners[:, :, 1]) if kind in ("a/t", "a/t/n") else None
+    norm = np.ascontiguousarray(corners[:, :, -1]) if kind in ("a//n", "a/t/n") else None
+    del array, corners
+    mask_vn = None
+    if tex is not None:
+        if norm is not None:
+            faces, mask_v, _, mask_vn = unmerge_faces(faces, tex, norm)
+        else:
+            faces, mask_v, _ = unmerge_faces(faces, tex)
+    elif vn is not None and norm is not None:
+        if faces.min() >= 0 and np.array_equal(faces, norm):
+            # unmerge_faces of identical index pairs is the referenced vertices in order
+            mask_v = _referenced(faces, len(v))
+            faces = _renumber(faces, mask_v, len(v))
+            mask_vn = mask_v
+        else:
+            faces, mask_v, mask_vn = unmerge_faces(faces, norm)
+    else:
+        mask_v = _referenced(faces, len(v))
+        faces = _renumber(faces, mask_v, len(v))
+    vertices = v[mask_v]
+    normals = None
+    if mask_vn is not None and vn is not None:
+        try:
+            normals = vn[mask_vn]
+        except IndexError:
+            normals = None     # trimesh drops normals it cannot index
+        if normals is not None and normals.shape != vertices.shape:
+            normals = None
+    return vertices, faces.astype(np.int64, copy=False), normals
+
+
+def _referenced(faces: np.ndarray, count: int) -> np.ndarray:
+    mask = np.zeros(count, dtype=bool)
+    mask[faces] = True
+    return np.flatnonzero(mask)
+
+
+def _renumber(faces: np.ndarray, used: np.ndarray, count: int) -> np.ndarray:
+    inverse = np.zeros(count, dtype=np.int64)
+    inverse[used] = np.arange(len(used))
+    return inverse[faces]
