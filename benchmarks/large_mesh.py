@@ -8,9 +8,10 @@ normals) is generated into a temporary folder and deleted afterwards. Each run
 is a fresh child process (ours: `pyrender-app render` through cli.main; pyrender:
 trimesh.load + Mesh.from_trimesh + OffscreenRenderer.render), the variants
 interleaved run by run. Reported per variant: wall time of the whole command,
-the part inside trimesh's parse (its import included: the floor while trimesh
-reads the file), everything after it (validation, normals, de-indexing,
-corner arrays, upload, draw, readback, PNG), and peak RSS (the child's VmHWM). Medians with min-max.
+the part inside the parse (ours: mesh._raw_file_arrays, the plain-OBJ reader for
+this file; pyrender: trimesh.load, its import included), everything after it
+(validation, normals, vertex, index and corner buffers, per-triangle textures,
+upload, draw, readback, PNG), and peak RSS (the child's VmHWM). Medians with min-max.
 """
 
 from __future__ import annotations
@@ -179,7 +180,7 @@ def main():
             for k, rs in rows.items():
                 t, p, a, m = (median(rs, key) for key in ("total", "parse", "after", "rss_mib"))
                 print(f"{count} triangles ({mib:.0f} MiB OBJ), {k}: total {t[0]:.2f} s ({t[1]:.2f}-{t[2]:.2f}), "
-                      f"trimesh parse {p[0]:.2f} s, after parse {a[0]:.2f} s ({a[1]:.2f}-{a[2]:.2f}), "
+                      f"parse {p[0]:.2f} s, after parse {a[0]:.2f} s ({a[1]:.2f}-{a[2]:.2f}), "
                       f"peak RSS {m[0]:.0f} MiB ({m[1]:.0f}-{m[2]:.0f}), n={len(rs)}", flush=True)
     return results
 

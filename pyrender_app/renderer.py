@@ -118,26 +118,27 @@ class Geometry:
         for s in range(0, self.count, CORNER_CHUNK):
             buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * 3 * 4)
 
-    def texture(self, name):
-        tex = self._texture.get(name)
-        if tex is None:
+    def textures(self, names) -> list:
+        """The per-triangle textures of `names`, the missing ones built in one pass."""
+        missing = [n for n in names if n not in self._texture]
+        if missing:
             limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384)
             width = min(TRIANGLE_TEXTURE_WIDTH, limit)
             rows = max(-(-self.count // width), 1)
             if rows > limit:
                 raise InputError(self.scene.path, f"[mesh]: {self.count} triangles exceed this GL's "
                                                   f"{width} x {limit} per-triangle texture")
-            tex = self._texture[name] = self.ctx.texture((width, rows), 3, dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            tex.repeat_x = tex.repeat_y = False
-            self._write_triangles([name])
-        return tex
+            for name in missing:
+                tex = self._texture[name] = self.ctx.texture((width, rows), 3, dtype="f4")
+                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+                tex.repeat_x = tex.repeat_y = False
+            self._write_triangles(missing)
+        return [self._texture[n] for n in names]
 
     def _write_triangles(self, names):
         width = self._texture[names[0]].width
         for s in range(0, self.count, CORNER_CHUNK):
-            pieces = triangle_pieces(self.scene, s, s + CORNER_CHUNK, names)
-            for name, piece in pieces.items():
+            for name, piece in triangle_pieces(self.scene, s, s + CORNER_CHUNK, names).items():
                 rows = -(-len(piece) // width)
                 if rows * width != len(piece):   # the last row, padded
                     piece = np.concatenate([piece, np.zeros((rows * width - len(piece), 3), "f4")])
@@ -270,10 +271,9 @@ class Renderer:
             else:
                 vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), "3f", a) for a in names],
                                             index_buffer=g.index_buffer(), index_element_size=4)
-            units = []
-            for unit, t in enumerate(textures, FIRST_TEXTURE_UNIT):
+            units = list(zip(g.textures(textures), range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
+            for t, (_, unit) in zip(textures, units):
                 prog[t].value = unit
-                units.append((g.texture(t), unit))
             entry = self._vaos[prog.glo] = (vao, units)
         return entry[0]
 
