@@ -69,24 +69,26 @@ def _faces(text: bytes, lines: int, state: dict) -> np.ndarray:
     return a.reshape(-1, 3 * per_corner)
 
 
-def _only(chunk: bytes, key: bytes) -> int:
-    """The chunk's line count when every line is `key ...` (a section of the file), else 0."""
+def _section(chunk: bytes) -> tuple:
+    """(key, line count) when every line of the chunk is `key ...` with the first
+    line's key (the chunk lies inside one section of the file), else (None, 0)."""
+    key = chunk[:chunk.find(b" ")]
+    if key not in (b"v", b"vn", b"vt", b"f"):
+        return None, 0
     lines = chunk.count(b"\n") + (not chunk.endswith(b"\n"))
-    starts = chunk.count(b"\n" + key + b" ") + chunk.startswith(key + b" ")
-    return lines if starts == lines else 0
+    return (key, lines) if chunk.count(b"\n" + key + b" ") + 1 == lines else (None, 0)
 
 
 def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
     """Append the chunk's v, vn and face arrays to parts; a chunk inside one section
     of the file is parsed whole, a mixed one line type by line type."""
-    for key in (b"v", b"vn", b"f", b"vt"):
-        lines = _only(chunk, key)
-        if lines:
-            if key != b"vt":   # vt values are not kept: only the faces' vt indices count
-                # the keyword at each line start becomes a separator
-                text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
-                parts[key].append(_faces(text, lines, state) if key == b"f" else _floats(text, lines))
-            return
+    key, lines = _section(chunk)
+    if key is not None:
+        if key != b"vt":   # vt values are not kept: only the faces' vt indices count
+            # the keyword at each line start becomes a separator
+            text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
+            parts[key].append(_faces(text, lines, state) if key == b"f" else _floats(text, lines))
+        return
     if len(_KNOWN.findall(chunk)) != chunk.count(b"\n") + 1:
         raise _Plain   # some line the reader does not take
     if chunk.startswith(b"usemtl ") or b"\nusemtl " in chunk:
