@@ -62,13 +62,14 @@ MAX_SCENE_BYTES = 1 << 20
 # (30000 parts: 5 GB); the deepest key a scene needs has 3.
 MAX_KEY_PARTS = 16
 # A mesh file is read whole by trimesh before its triangles can be counted, at
-# ~630 bytes of peak memory a triangle (an OBJ with normals: ~77 bytes of text
-# a triangle): 384 MiB is an OBJ of ~5M triangles, the triangle budget below.
+# ~630 bytes of peak memory a triangle (a plain OBJ streamed by obj_reader.py:
+# ~110); an OBJ with normals is ~77 bytes of text a triangle: 384 MiB is an OBJ
+# of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
 OBJ_CHUNK_BYTES = 4 << 20    # the plain-OBJ reader's piece of the file: its text never held whole
 # Triangles in one mesh, checked before a primitive is built and after a file is
-# parsed. Past trimesh's parse a triangle costs ~190 bytes at peak (1M -> 3M
-# triangles at 1280x720: 392 -> 758 MiB, docs/benchmarks.md), so 5M stay near 1 GB.
+# parsed. Past the parse a triangle costs ~90 bytes at peak (1M -> 3M triangles
+# at 1280x720: 281 -> 454 MiB, docs/benchmarks.md), so 5M stay well under 1 GB.
 MAX_TRIANGLES = 5_000_000
 MESH_BYTES_PER_TRIANGLE = 200
 # Pixels of one frame, from the memory each command holds per pixel (measured,
