@@ -501,3 +501,30 @@ def test_triangle_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
     got.update({k: v for k, v in R.corner_arrays(scene).items() if k in R.ATTRIBUTES})
     for k in want:
         assert np.array_equal(got[k].view(np.uint32), want[k].view(np.uint32)), k
+
+
+def test_indexed_and_de_indexed_layouts_draw_the_same_bits(ctx):
+    """A program that reads only per-vertex attributes draws indexed; drawn from the
+    de-indexed corner buffers instead (the layout reflection and the G-buffer use), the
+    float32 picture is bit for bit the same, for fragment and vertex lighting."""
+    from pyrender_app import methods as M
+    from pyrender_app.options import Options
+    from pyrender_app.renderer import ATTRIBUTES, Renderer
+    from pyrender_app.scene import load_scene
+
+    scene = load_scene(Path(__file__).resolve().parent.parent / "assets" / "demo.toml").with_size(96, 72)
+    r = Renderer(ctx)
+    try:
+        for method in (M.PHONG, M.GOURAUD):
+            prog, indexed = r.prepare(scene, Options(method.name))
+            assert r._geometry._index is not None, "drawn indexed"
+            r.draw(indexed)
+            want = r.read()
+            corners = ctx.vertex_array(prog, [(r._geometry.corner_buffer(a), "3f", a) for a in ATTRIBUTES if a in prog])
+            r.draw(corners)
+            got = r.read()
+            corners.release()
+            assert want[..., 3].sum() > 100, "the mesh covers the picture"
+            assert np.array_equal(want.view(np.uint32), got.view(np.uint32)), method.name
+    finally:
+        r.release()
