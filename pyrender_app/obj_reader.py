@@ -24,7 +24,10 @@ from .constants import OBJ_CHUNK_BYTES
 # a line the reader takes: the keyword, one space, the rest; or a comment, or an empty line
 _KNOWN = re.compile(rb"^(?:(?:v|vn|vt|f|s|mtllib|usemtl) [^\n]*|#[^\n]*|)$", re.M)
 _LINES = {k: re.compile(rb"^" + k + rb" ([^\n]*)$", re.M) for k in (b"v", b"vn", b"vt", b"f", b"usemtl")}
-_CORNER_SLASHES = {0: "a", 3: "a/t", 6: "a//n"}   # slashes a line; a/t/n has 6 too, told by "//"
+# a face line of each corner format, all three corners alike: every line is checked,
+# as trimesh reads a file whose lines differ (quads, mixed formats) another way
+_CORNERS = {"a": rb"-?\d+", "a/t": rb"-?\d+/-?\d+", "a//n": rb"-?\d+//-?\d+", "a/t/n": rb"-?\d+/-?\d+/-?\d+"}
+_TRIANGLE = {k: re.compile(rb"^f +" + rb" +".join([c] * 3) + rb" *$", re.M) for k, c in _CORNERS.items()}
 
 
 class _Plain(Exception):
@@ -52,19 +55,24 @@ def _floats(text: bytes, lines: int) -> np.ndarray:
     return a.reshape(-1, 3)
 
 
-def _faces(text: bytes, lines: int, state: dict) -> np.ndarray:
-    """(lines, 3 * per corner) int64, positive 1-based indices made 0-based as trimesh does."""
-    slashes, doubles = text.count(b"/"), text.count(b"//")
-    per_line = slashes / lines
-    if per_line not in _CORNER_SLASHES or doubles not in (0, 3 * lines):
-        raise _Plain
-    kind = "a//n" if doubles else ("a/t/n" if per_line == 6 else _CORNER_SLASHES[per_line])
-    if state.setdefault("kind", kind) != kind:
-        raise _Plain
+def _kind(corner: bytes):
+    """The corner format of a face's first corner, or None."""
+    if b"//" in corner:
+        return "a//n"
+    return {0: "a", 1: "a/t", 2: "a/t/n"}.get(corner.count(b"/"))
+
+
+def _faces(chunk: bytes, text: bytes, lines: int, state: dict) -> np.ndarray:
+    """(lines, 3 * per corner) int64 of the chunk's `lines` face lines, their corners
+    in `text`; positive 1-based indices made 0-based as trimesh does."""
+    first = _LINES[b"f"].search(chunk).group(1).split()
+    kind = state.setdefault("kind", _kind(first[0]) if first else None)
+    if kind is None or len(_TRIANGLE[kind].findall(chunk)) != lines:
+        raise _Plain   # quads, pentagons, corners in another format, a malformed index
     per_corner = {"a": 1, "a/t": 2, "a//n": 2, "a/t/n": 3}[kind]
     a = np.fromstring(text.replace(b"/", b" "), sep=" ", dtype=np.int64)
     if a.size != 3 * per_corner * lines:
-        raise _Plain   # quads, pentagons, or a malformed index
+        raise _Plain
     a[a > 0] -= 1
     return a.reshape(-1, 3 * per_corner)
 
@@ -87,7 +95,7 @@ def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
         if key != b"vt":   # vt values are not kept: only the faces' vt indices count
             # the keyword at each line start becomes a separator
             text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
-            parts[key].append(_faces(text, lines, state) if key == b"f" else _floats(text, lines))
+            parts[key].append(_faces(chunk, text, lines, state) if key == b"f" else _floats(text, lines))
         return
     if len(_KNOWN.findall(chunk)) != chunk.count(b"\n") + 1:
         raise _Plain   # some line the reader does not take
@@ -102,7 +110,8 @@ def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
         found = _LINES[key].findall(chunk)
         if found:
             text = b" ".join(found)
-            parts[key].append(_faces(text, len(found), state) if key == b"f" else _floats(text, len(found)))
+            parts[key].append(_faces(chunk, text, len(found), state) if key == b"f"
+                              else _floats(text, len(found)))
 
 
 def _read(path):

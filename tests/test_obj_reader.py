@@ -56,6 +56,9 @@ NOT_PLAIN = {
     "tabs": V.replace("v 1 0 0", "v\t1 0 0") + "f 1 2 3\n",
     "line continuation": V + "f 1 2 \\\n3\n",
     "mixed corner formats": V + VN + "f 1//1 2//2 3//3\nf 1 3 4\n",
+    # totals that look like triangles: slashes and numbers add up, lines do not
+    "a 2-gon and a quad": V + "vt 0 0\nvt 1 0\nf 1/1 2/2\nf 1/1 2/2 3/1 4/2\n",
+    "a/t/n after a": V + "vt 0 0\n" + VN + "f 1 2 3\nf 1/1/1 2/1/2 3/1/3\n",
 }
 
 
