@@ -63,7 +63,7 @@ def _kind(corner: bytes):
 
 
 def _faces(chunk: bytes, text: bytes, lines: int, state: dict) -> np.ndarray:
-    """(lines, 3 * per corner) int64 of the chunk's `lines` face lines, their corners
+    """(lines, 3, per corner) int64 of the chunk's `lines` face lines, their corners
     in `text`; positive 1-based indices made 0-based as trimesh does."""
     first = _LINES[b"f"].search(chunk).group(1).split()
     kind = state.setdefault("kind", _kind(first[0]) if first else None)
@@ -74,7 +74,7 @@ def _faces(chunk: bytes, text: bytes, lines: int, state: dict) -> np.ndarray:
     if a.size != 3 * per_corner * lines:
         raise _Plain
     a[a > 0] -= 1
-    return a.reshape(-1, 3 * per_corner)
+    return a.reshape(-1, 3, per_corner)
 
 
 def _section(chunk: bytes) -> tuple:
@@ -95,7 +95,10 @@ def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
         if key != b"vt":   # vt values are not kept: only the faces' vt indices count
             # the keyword at each line start becomes a separator
             text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
-            parts[key].append(_faces(chunk, text, lines, state) if key == b"f" else _floats(text, lines))
+            if key == b"f":
+                _face_columns(_faces(chunk, text, lines, state), parts, state)
+            else:
+                parts[key].append(_floats(text, lines))
         return
     if len(_KNOWN.findall(chunk)) != chunk.count(b"\n") + 1:
         raise _Plain   # some line the reader does not take
@@ -103,19 +106,34 @@ def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
         uses = len(_LINES[b"usemtl"].findall(chunk))
         face = _LINES[b"f"].search(chunk)
         first = _LINES[b"usemtl"].search(chunk).start()
-        if state.get("materials", 0) + uses > 1 or parts[b"f"] or face and face.start() < first:
+        if state.get("materials", 0) + uses > 1 or parts["fv"] or face and face.start() < first:
             raise _Plain   # faces in two material groups
         state["materials"] = state.get("materials", 0) + uses
     for key in (b"v", b"vn", b"f"):
         found = _LINES[key].findall(chunk)
         if found:
             text = b" ".join(found)
-            parts[key].append(_faces(chunk, text, len(found), state) if key == b"f"
-                              else _floats(text, len(found)))
+            if key == b"f":
+                _face_columns(_faces(chunk, text, len(found), state), parts, state)
+            else:
+                parts[key].append(_floats(text, len(found)))
+
+
+def _face_columns(corners: np.ndarray, parts: dict, state: dict) -> None:
+    """Keep a piece's v, vt and vn indices as (k, 3) arrays; vn indices equal to the v
+    indices (the usual `a//a`) are kept once, as None, so 3M faces hold 72 MB, not 144."""
+    kind = state["kind"]
+    parts["fv"].append(np.ascontiguousarray(corners[:, :, 0]))
+    if kind in ("a/t", "a/t/n"):
+        parts["ft"].append(np.ascontiguousarray(corners[:, :, 1]))
+    if kind in ("a//n", "a/t/n"):
+        vn = corners[:, :, -1]
+        parts["fn"].append(None if np.array_equal(vn, parts["fv"][-1]) else np.ascontiguousarray(vn))
 
 
 def _read(path):
-    parts, state, carry = {b"v": [], b"vn": [], b"f": []}, {}, b""
+    parts = {b"v": [], b"vn": [], "fv": [], "ft": [], "fn": []}
+    state, carry = {}, b""
     with open(path, "rb") as f:
         while True:
             block = f.read(OBJ_CHUNK_BYTES)
@@ -129,42 +147,40 @@ def _read(path):
                 _pieces(chunk, parts, state)
             if not block:
                 break
-    if not parts[b"f"] or not parts[b"v"]:
+    if not parts["fv"] or not parts[b"v"]:
         raise _Plain       # trimesh says what is missing
-    v = np.concatenate(parts[b"v"])
-    vn = np.concatenate(parts[b"vn"]) if parts[b"vn"] else None
-    faces = np.concatenate(parts[b"f"])
-    del parts
-    return _assemble(v, vn, faces, state["kind"])
+    v = np.concatenate(parts.pop(b"v"))
+    vn_pieces = parts.pop(b"vn")
+    vn = np.concatenate(vn_pieces) if vn_pieces else None
+    fn = parts.pop("fn")
+    faces = np.concatenate(parts["fv"])
+    if fn and all(n is None for n in fn):
+        norm = faces   # every vn index is its v index
+    else:
+        norm = np.concatenate([f if n is None else n for f, n in zip(parts["fv"], fn)]) if fn else None
+    del parts["fv"]
+    tex = np.concatenate(parts.pop("ft")) if parts["ft"] else None
+    return _assemble(v, vn, faces, tex, norm)
 
 
-def _assemble(v, vn, array, kind):
+def _assemble(v, vn, faces, tex, norm):
     """trimesh's load_obj from here on, for one material group and no colours."""
-    from .atomic import deferred_interrupts
-
-    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
-        from trimesh.visual.texture import unmerge_faces
-
-    per_corner = array.shape[1] // 3
-    corners = array.reshape(-1, 3, per_corner)
-    faces = np.ascontiguousarray(corners[:, :, 0])
-    tex = np.ascontiguousarray(corners[:, :, 1]) if kind in ("a/t", "a/t/n") else None
-    norm = np.ascontiguousarray(corners[:, :, -1]) if kind in ("a//n", "a/t/n") else None
-    del array, corners
     mask_vn = None
     if tex is not None:
+        unmerge_faces = _unmerge_faces()
         if norm is not None:
             faces, mask_v, _, mask_vn = unmerge_faces(faces, tex, norm)
         else:
             faces, mask_v, _ = unmerge_faces(faces, tex)
     elif vn is not None and norm is not None:
-        if faces.min() >= 0 and np.array_equal(faces, norm):
+        if norm is faces and faces.min() >= 0:
             # unmerge_faces of identical index pairs is the referenced vertices in order
+            norm = None   # the old faces go as soon as they are renumbered
             mask_v = _referenced(faces, len(v))
             faces = _renumber(faces, mask_v, len(v))
             mask_vn = mask_v
         else:
-            faces, mask_v, mask_vn = unmerge_faces(faces, norm)
+            faces, mask_v, mask_vn = _unmerge_faces()(faces, norm)
     else:
         mask_v = _referenced(faces, len(v))
         faces = _renumber(faces, mask_v, len(v))
@@ -178,6 +194,14 @@ def _assemble(v, vn, array, kind):
         if normals is not None and normals.shape != vertices.shape:
             normals = None
     return vertices, faces.astype(np.int64, copy=False), normals
+
+
+def _unmerge_faces():
+    from .atomic import deferred_interrupts
+
+    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
+        from trimesh.visual.texture import unmerge_faces
+    return unmerge_faces
 
 
 def _referenced(faces: np.ndarray, count: int) -> np.ndarray:
