@@ -63,7 +63,7 @@ MAX_SCENE_BYTES = 1 << 20
 MAX_KEY_PARTS = 16
 # A mesh file is read whole by trimesh before its triangles can be counted, at
 # ~630 bytes of peak memory a triangle (a plain OBJ streamed by obj_reader.py:
-# ~110); an OBJ with normals is ~77 bytes of text a triangle: 384 MiB is an OBJ
+# ~70); an OBJ with normals is ~77 bytes of text a triangle: 384 MiB is an OBJ
 # of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
 OBJ_CHUNK_BYTES = 4 << 20    # the plain-OBJ reader's piece of the file: its text never held whole
