@@ -213,3 +213,31 @@ def edge_mask(tri) -> np.ndarray:
         for dx in (0, 1, 2):
             same &= pad[dy:dy + h, dx:dx + w] == tri
     return ~same
+
+
+def screen_barycentrics(scene, tri) -> np.ndarray:
+    """(H, W, 3) barycentrics linear in SCREEN space at each pixel centre of triangle tri
+    (the scan-line engine's interpolation), 0 where tri < 0. The perspective-correct
+    ones come from the G-buffer (Renderer.gbuffer)."""
+    cam = scene.camera
+    h, w = tri.shape
+    mesh = scene.mesh
+    eye = np.asarray(cam.position, np.float64)
+    covered = tri >= 0
+    Pc = mesh.positions[mesh.faces[tri[covered]]] - eye                       # (K, 3, 3)
+    clip = np.einsum("ij,kcj->kci", cam_math.view_projection(cam)[:, :3], Pc) \
+        + cam_math.view_projection(cam)[:, 3]
+    ndc = clip[..., :2] / clip[..., 3:4]
+    sx = (ndc[..., 0] + 1.0) * 0.5 * w
+    sy = (1.0 - ndc[..., 1]) * 0.5 * h
+    rows, cols = np.nonzero(covered)
+    px, py = cols + 0.5, rows + 0.5
+    x0, y0 = sx[:, 0], sy[:, 0]
+    d1x, d1y = sx[:, 1] - x0, sy[:, 1] - y0
+    d2x, d2y = sx[:, 2] - x0, sy[:, 2] - y0
+    det = d1x * d2y - d2x * d1y
+    b1 = ((px - x0) * d2y - d2x * (py - y0)) / det
+    b2 = (d1x * (py - y0) - (px - x0) * d1y) / det
+    out = np.zeros((h, w, 3))
+    out[covered] = np.stack([1.0 - b1 - b2, b1, b2], -1)
+    return out

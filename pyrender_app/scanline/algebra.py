@@ -15,63 +15,9 @@ counts, shown beside ours by `pyrender-app methods`.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
-
 import numpy as np
 
-
-@dataclass
-class Ops:
-    adds: int = 0
-    subs: int = 0
-    muls: int = 0
-    divs: int = 0
-    sqrts: int = 0
-
-    def per_pixel(self, pixels: int) -> dict:
-        return {k: v / pixels for k, v in self.__dict__.items()}
-
-
-@dataclass
-class Counted:
-    """A float that records the arithmetic done with it in `ops`."""
-    v: float
-    ops: Ops = field(repr=False, compare=False, default_factory=Ops)
-
-    def _wrap(self, v, kind):
-        setattr(self.ops, kind, getattr(self.ops, kind) + 1)
-        return Counted(v, self.ops)
-
-    @staticmethod
-    def _val(o):
-        return o.v if isinstance(o, Counted) else o
-
-    def __add__(self, o):
-        return self._wrap(self.v + self._val(o), "adds")
-
-    __radd__ = __add__
-
-    def __sub__(self, o):
-        return self._wrap(self.v - self._val(o), "subs")
-
-    def __rsub__(self, o):
-        return self._wrap(self._val(o) - self.v, "subs")
-
-    def __mul__(self, o):
-        return self._wrap(self.v * self._val(o), "muls")
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, o):
-        return self._wrap(self.v / self._val(o), "divs")
-
-    def __rtruediv__(self, o):
-        return self._wrap(self._val(o) / self.v, "divs")
-
-
-def csqrt(x: Counted) -> Counted:
-    return x._wrap(math.sqrt(x.v), "sqrts")
+from .counted import Counted, Ops, csqrt  # noqa: F401  (re-exported)
 
 
 def _span(N1, N2, n):

@@ -1,0 +1,82 @@
+"""Scene -> plain numpy arrays: the engine's one point of contact with scene objects.
+
+Everything the scan-line engine needs from a Scene (mesh, material, camera,
+lights) is read here and nowhere else, so a change to the scene classes
+(typed lights, say) touches only this function.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import camera as cam_math
+
+
+@dataclass(frozen=True)
+class Lights:
+    dir_L: np.ndarray       # (nd, 3) unit, toward the light
+    dir_rad: np.ndarray     # (nd, 3) intensity * color
+    F: np.ndarray           # (np, 3) point then spot positions, camera-relative (F - E)
+    rad: np.ndarray         # (np, 3)
+    spot: np.ndarray        # (np,) bool
+    S: np.ndarray           # (np, 3) spot axis toward the light (0 for points)
+    exponent: np.ndarray    # (np,)
+    atten: np.ndarray       # (np, 3) c0, c1, c2 (1, 0, 0 where absent)
+    atten_on: bool
+
+
+@dataclass(frozen=True)
+class SceneArrays:
+    positions: np.ndarray     # (V, 3) P - E, float64
+    normals: np.ndarray       # (V, 3) unit
+    faces: np.ndarray         # (F, 3)
+    face_normals: np.ndarray  # (F, 3) n of each triangle
+    view_proj: np.ndarray     # (4, 4) of camera-relative positions
+    view_dir: np.ndarray      # v = normalize(E - T)
+    width: int
+    height: int
+    local_viewer: bool
+    color: np.ndarray
+    specular_color: np.ndarray
+    ka: float
+    kd: float
+    ks: float
+    shininess: float
+    lights: Lights
+
+
+def scene_arrays(scene) -> SceneArrays:
+    mesh, cam, m = scene.mesh, scene.camera, scene.material
+    eye = np.asarray(cam.position, np.float64)
+    dirs = [l for l in scene.lights if l.type == "directional"]
+    pos = [l for l in scene.lights if l.type == "point"] + [l for l in scene.lights if l.type == "spot"]
+
+    def rows(values, width=3):
+        return np.asarray(values, np.float64).reshape(len(values), width)
+
+    lights = Lights(
+        dir_L=rows([l.toward_light for l in dirs]),
+        dir_rad=rows([l.radiance for l in dirs]),
+        F=rows([np.subtract(l.position, eye) for l in pos]),
+        rad=rows([l.radiance for l in pos]),
+        spot=np.array([l.type == "spot" for l in pos], bool),
+        S=rows([l.toward_light if l.type == "spot" else (0.0, 0.0, 0.0) for l in pos]),
+        exponent=np.array([l.exponent if l.type == "spot" else 0.0 for l in pos], np.float64),
+        atten=rows([l.attenuation or (1.0, 0.0, 0.0) for l in pos]),
+        atten_on=any(l.attenuation is not None for l in pos),
+    )
+    return SceneArrays(
+        positions=np.asarray(mesh.positions, np.float64) - eye,
+        normals=np.asarray(mesh.normals, np.float64),
+        faces=np.asarray(mesh.faces, np.int64),
+        face_normals=np.asarray(mesh.face_normals(), np.float64),
+        view_proj=cam_math.view_projection(cam),
+        view_dir=cam_math.view_direction(cam),
+        width=int(cam.width), height=int(cam.height),
+        local_viewer=cam.viewer == "local",
+        color=np.asarray(m.color, np.float64), specular_color=np.asarray(m.specular_color, np.float64),
+        ka=float(m.ka), kd=float(m.kd), ks=float(m.ks), shininess=float(m.shininess),
+        lights=lights,
+    )

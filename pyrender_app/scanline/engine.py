@@ -1,0 +1,339 @@
+"""Scene + method -> triangles in screen space -> numba raster -> float32/64 (H, W, 4).
+
+Per triangle (numpy, float64): clip coordinates through the GL engine's
+view_projection, back faces culled (counter-clockwise front), screen
+positions with row 0 at the top, and for every attribute its screen-space
+plane a(x, y) = a0 + ax (x - x0) + ay (y - y0): attributes are linear in
+screen space along edges and spans, as a scan-line renderer of the paper's
+time interpolates them (not perspective-correct as GL). Attributes: N (or
+H = n + N, Eq. 28), E - P, each k (F - P) (Sections 5-6), hybrid's vertex
+diffuse intensities, Gouraud's vertex colours. Vertex lighting uses exact
+vectors, as the GL engine's vertex stage.
+
+Triangles are clipped against the near plane (z_clip >= -w) as GL clips
+them: a corner beyond it is replaced by points on the edges, each a blend of
+the original corners whose attributes it takes; a fragment beyond the far
+plane (NDC z > 1) is discarded.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from . import kernels as K
+from . import raster as R
+from .adapter import scene_arrays
+from .variants import BY_NAME
+
+PRECISIONS = {"float32": np.float32, "float64": np.float64}
+ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
+TINY_DIST2 = 1e-12          # reference.py's floor of |X - c|^2 for k = 1/|X - c|
+POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
+
+
+
+
+def method_record(method: str):
+    try:
+        return BY_NAME[method]
+    except KeyError:
+        raise InputError("--method", f"unknown method {method!r} for the scanline engine "
+                         f"(expected one of {', '.join(BY_NAME)})") from None
+
+
+def clip_near(d):
+    """Sutherland-Hodgman against d = z + w >= 0 for each triangle (d: (T, 3)):
+    (source triangle index (T',), corner weights (T', 3, 3) over its corners)."""
+    inside = d >= 0
+    full = np.all(inside, axis=1)
+    src = [np.nonzero(full)[0]]
+    weights = [np.broadcast_to(np.eye(3), (len(src[0]), 3, 3))]
+    part = np.nonzero(~full & np.any(inside, axis=1))[0]
+    eye = np.eye(3)
+    for t in part:
+        poly = []
+        for i in range(3):
+            j = (i + 1) % 3
+            if inside[t, i]:
+                poly.append(eye[i])
+            if inside[t, i] != inside[t, j]:
+                a = d[t, i] / (d[t, i] - d[t, j])
+                poly.append((1.0 - a) * eye[i] + a * eye[j])
+        for k in range(1, len(poly) - 1):                      # a fan keeps the winding
+            src.append(np.array([t]))
+            weights.append(np.stack([poly[0], poly[k], poly[k + 1]])[None])
+    src = np.concatenate(src).astype(np.int64)
+    order = np.argsort(src, kind="stable")                     # index order: GL's order for depth ties
+    return src[order], np.concatenate(weights, axis=0)[order]
+
+
+def _unit_rows(v):
+    return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), 1e-300))[..., None]
+
+
+def _vertex_lights(sa, P, N, blinn):
+    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors."""
+    L_all, f_all = [], []
+    for L in sa.lights.dir_L:
+        L_all.append(np.broadcast_to(L, P.shape))
+        f_all.append(np.ones(P.shape[:-1]))
+    lt = sa.lights
+    for j in range(len(lt.F)):
+        FP = lt.F[j] - P
+        d2 = np.maximum(np.einsum("...i,...i->...", FP, FP), 1e-30)
+        L = FP / np.sqrt(d2)[..., None]
+        f = np.ones(P.shape[:-1])
+        if lt.spot[j]:
+            f = np.clip(L @ lt.S[j], 1e-30, 1.0) ** lt.exponent[j]
+        if lt.atten_on:
+            d = np.einsum("...i,...i->...", FP, L)
+            c0, c1, c2 = lt.atten[j]
+            f = f / np.maximum(c0 + d * (c1 + d * c2), 1e-6)
+        L_all.append(L)
+        f_all.append(f)
+    V = _unit_rows(-P) if sa.local_viewer else np.broadcast_to(sa.view_dir, P.shape)
+    diff, spec = [], []
+    for L, f in zip(L_all, f_all):
+        NL = np.einsum("...i,...i->...", N, L)
+        if blinn:
+            base = np.einsum("...i,...i->...", N, _unit_rows(L + V))
+        else:
+            base = 2.0 * np.einsum("...i,...i->...", N, V) * NL - np.einsum("...i,...i->...", L, V)
+        diff.append(np.maximum(NL, 0.0) * f)
+        s = np.where(NL > 0.0, np.clip(base, 1e-30, 1.0) ** sa.shininess, 0.0) if sa.ks > 0 else 0.0 * NL
+        spec.append(s * f)
+    rad = np.concatenate([sa.lights.dir_rad, lt.rad]).reshape(-1, 3)
+    return np.stack(diff, -1) if diff else np.zeros(P.shape[:-1] + (0,)), \
+        np.stack(spec, -1) if spec else np.zeros(P.shape[:-1] + (0,)), rad
+
+
+@dataclass
+class Frame:
+    """Everything raster() takes, built once per (scene, method, options)."""
+    args: tuple
+    shape: tuple
+    dtype: type
+    faces: np.ndarray     # mesh face index of each rasterized triangle
+
+
+def prepare(scene, method="phong", vectors=None, highlight="phong", precision="float32",
+            restart=0) -> Frame:
+    rec = method_record(method)
+    if precision not in PRECISIONS:
+        raise InputError("--precision", f"unknown precision {precision!r} (expected float32, float64)")
+    if highlight not in ("phong", "blinn"):
+        raise InputError("--highlight", f"unknown highlight {highlight!r} (expected phong, blinn)")
+    if rec.name == "taylor":
+        highlight = "blinn"          # Bishop and Weimer expand N'.H_b
+    dt = PRECISIONS[precision]
+    vectors = vectors or rec.default_vectors
+    if vectors not in ("exact", "reflect", "reflect-literal"):
+        raise InputError("--vectors", f"unknown mode {vectors!r} (expected exact, reflect, reflect-literal)")
+    sa = scene_arrays(scene)
+    lt = sa.lights
+    W, H = sa.width, sa.height
+    ndir, npos = len(lt.dir_L), len(lt.F)
+    nl = ndir + npos
+    spec = sa.ks > 0
+    blinn = highlight == "blinn" and spec
+    local = sa.local_viewer and spec
+    gouraud = rec.kind == K.GOURAUD_LOOP
+    use_rec = rec.kind is not None and (gouraud or (npos == 0 and not local))
+    if not use_rec and rec.surface is None:
+        raise InputError("--method", f"{method} runs the paper's constant-L recurrences only: it needs "
+                         "directional lights and an infinite viewer (or ks = 0)")
+    kind = rec.kind if use_rec else K.VECTOR_LOOP
+    surface = rec.surface if rec.surface is not None else -1
+    reflect_slot = kind == K.REFLECTION_LOOP or kind == K.FASTRV_LOOP or \
+        (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
+    wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
+    literal = vectors == "reflect-literal"
+
+    # --- triangles in screen space -------------------------------------------
+    f = sa.faces
+    clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.positions[f]) + sa.view_proj[:, 3]
+    src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])         # against z >= -w, as GL clips
+    clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
+    ndc = clip[..., :3] / clip[..., 3:4]
+    area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
+        - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
+    front = area > 0                                           # counter-clockwise front faces
+    keep, Wc, ndc = src[front], Wc[front], ndc[front]
+    T = len(keep)
+    sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
+    sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
+    xy = np.ascontiguousarray(np.stack([sx, sy], -1))
+    # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
+    # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
+    P = sa.positions[f[keep]]
+    N = sa.normals[f[keep]]
+    n = sa.face_normals[keep]
+    cen = P.mean(axis=1)
+
+    # --- per-corner attributes -------------------------------------------------
+    cols, offs = [], {}
+
+    def add(name, a):
+        offs[name] = sum(c.shape[-1] for c in cols)
+        cols.append(a if a.ndim == 3 else a[..., None])
+
+    add("N", (N + n[:, None, :]) if reflect_slot else N)
+    fragment_lit = not gouraud
+    if fragment_lit and local and kind == K.VECTOR_LOOP:
+        kE = np.ones(T) if (not wrapv or literal) else \
+            1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
+        add("EP", -P * kE[:, None, None])
+    tconst = [n]
+    if kind == K.VECTOR_LOOP and npos:
+        FPs = []
+        for j in range(npos):
+            Fc = lt.F[j] - cen
+            d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
+            kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
+            FPs.append(kj[:, None, None] * (lt.F[j] - P))
+            tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
+        add("FP", np.concatenate(FPs, axis=-1))
+    if rec.surface == K.HYBRID or rec.kind == K.HYBRID_LOOP:
+        diff, _, _ = _vertex_lights(sa, P, N, blinn)
+        add("IDF", diff)
+    if gouraud:
+        diff, specv, rad = _vertex_lights(sa, P, N, blinn)
+        colr = sa.ka * sa.color + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd * sa.color) \
+            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks * sa.specular_color)
+        add("RGB", colr)
+    corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
+    corner = np.einsum("tij,tjk->tik", Wc, corner)
+    # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
+    d1 = xy[:, 1] - xy[:, 0]
+    d2 = xy[:, 2] - xy[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    det = np.where(det != 0, det, 1.0)
+
+    def planes(a):                                             # a: (T, 3, A)
+        a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
+        ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
+        ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
+        return np.stack([a[:, 0], ax, ay], -1)
+
+    ap = np.ascontiguousarray(planes(corner))
+    zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
+    org = np.ascontiguousarray(xy[:, 0])
+    tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
+
+    # --- row bins, triangles in index order (GL's draw order for depth ties) ----
+    nblocks = (H + ROWS_PER_BLOCK - 1) // ROWS_PER_BLOCK
+    y0 = np.clip(np.floor(sy.min(axis=1) - 0.5), 0, H - 1).astype(np.int64) // ROWS_PER_BLOCK
+    y1 = np.clip(np.ceil(sy.max(axis=1) - 0.5), 0, H - 1).astype(np.int64) // ROWS_PER_BLOCK
+    reps = y1 - y0 + 1
+    tri = np.repeat(np.arange(T), reps)
+    blk = np.repeat(y0, reps) + (np.arange(len(tri)) - np.repeat(np.cumsum(reps) - reps, reps))
+    order = np.lexsort((tri, blk))
+    bin_items = tri[order].astype(np.int64)
+    bin_start = np.zeros(nblocks + 1, np.int64)
+    np.add.at(bin_start, blk + 1, 1)
+    bin_start = np.cumsum(bin_start)
+
+    # --- lights and material in the state's dtype -------------------------------
+    v = sa.view_dir
+    Ldir = lt.dir_L
+    Hb = _unit_rows(Ldir + v) if ndir else np.zeros((0, 3))
+    LV = Ldir @ v if ndir else np.zeros(0)
+    rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
+    pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
+    cfg = np.zeros(18, np.int64)
+    cfg[R.C_PREVL] = rec.prev_light and wrapv
+    cfg[R.C_RESTART] = int(restart)
+    cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
+    cfg[R.C_WRAPV], cfg[R.C_LOCAL], cfg[R.C_NDIR], cfg[R.C_NPOS] = wrapv, local, ndir, npos
+    cfg[R.C_ATT] = lt.atten_on
+    cfg[R.C_OFF_N] = offs["N"]
+    cfg[R.C_OFF_EP] = offs.get("EP", 0)
+    cfg[R.C_OFF_FP] = offs.get("FP", 0)
+    cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
+    cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
+    cfg[R.C_MODIFY] = rec.modify
+    cfg[R.C_SURFACE] = surface
+    shin = sa.shininess * (0.5 if (blinn and rec.name.startswith("hybrid")) else 1.0)
+    cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
+    pow_cut = POW_FLOOR ** (1.0 / shin) if shin > 0 else 0.0
+    args = (W, H, ROWS_PER_BLOCK, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
+            cast(K.CONSTANTS + (pow_cut,)), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
+            cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
+            cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
+            cast(sa.ka * sa.color), cast(sa.kd * sa.color), cast(sa.ks * sa.specular_color), dt(shin))
+    return Frame(args, (H, W), dt, keep)
+
+
+def run(frame: Frame, mode: int = 0):
+    """raster() on a prepared frame: (rgba (H, W, 4) of the frame's dtype, ids, counts)."""
+    H, W = frame.shape
+    out = np.zeros((H, W, 4), frame.dtype)
+    ids = np.full((H, W), -1, np.int32)
+    nblocks = len(frame.args[8]) - 1
+    counts = np.zeros((nblocks, 2), np.int64)
+    args = list(frame.args)
+    cfg = args[10].copy()
+    cfg[R.C_MODE] = mode
+    args[10] = cfg
+    R.raster(*args, out, ids, counts)
+    return out, ids, counts
+
+
+def render(scene, method="phong", vectors=None, highlight="phong", precision="float32",
+           restart=0) -> np.ndarray:
+    """float32 (H, W, 4): linear RGB before clamping, coverage in alpha, row 0 at the top.
+    restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
+    out, _, _ = run(prepare(scene, method, vectors, highlight, precision, restart))
+    return out.astype(np.float32, copy=False)
+
+
+def render_ids(scene, method="phong", vectors=None, highlight="phong", precision="float32"):
+    """(rgba in the precision's dtype, visible triangle per pixel: mesh face index, -1 for none)."""
+    frame = prepare(scene, method, vectors, highlight, precision)
+    out, ids, _ = run(frame)
+    ids = np.where(ids >= 0, frame.faces[np.maximum(ids, 0)], -1)
+    return out, ids
+
+
+def timings(scene, methods, precision="float32", highlight="phong", repeats=5, restart=0) -> dict:
+    """Per method: ns_per_pixel of the inner loop alone and setup ns per span.
+
+    Each frame runs in four modes, interleaved round by round: all, no combine
+    (pow and material), no inner loop, visibility only. Inner loop = median(no
+    combine) - median(no inner loop) over the shaded pixels; setup = median(no
+    inner loop) - median(visibility) over the spans; frame = median(all)."""
+    frames = {m: prepare(scene, m, None, highlight, precision, restart) for m in methods}
+    for fr in frames.values():
+        run(fr)                                                # compile / load the cache
+    times = {m: {mode: [] for mode in range(4)} for m in methods}
+    counts = {}
+    for _ in range(repeats):
+        for m, fr in frames.items():
+            for mode in range(4):
+                t0 = time.perf_counter()
+                _, _, c = run(fr, mode)
+                times[m][mode].append(time.perf_counter() - t0)
+                if mode == 0:
+                    counts[m] = c.sum(axis=0)
+    out = {}
+    for m in methods:
+        med = {mode: float(np.median(v)) for mode, v in times[m].items()}
+        spans, pixels = (int(x) for x in counts[m])   # of mode 0
+        out[m] = {
+            "frame_ms": med[0] * 1e3,
+            "ns_per_pixel": max(med[1] - med[2], 0.0) / max(pixels, 1) * 1e9,
+            "combine_ns_per_pixel": max(med[0] - med[1], 0.0) / max(pixels, 1) * 1e9,
+            "setup_ns_per_span": max(med[2] - med[3], 0.0) / max(spans, 1) * 1e9,
+            "spans": spans, "pixels": pixels,
+        }
+    return out
+
+
+def numba_threads() -> int:
+    import numba
+    return numba.get_num_threads()
+
