@@ -14,6 +14,7 @@ import sys
 from . import methods as M
 from .errors import InputError, NoOpenGLError
 from .constants import MAX_SIZE
+from .options import PRECISIONS
 from .pipes import quiet_when_closed
 
 PROG = "pyrender-app"
@@ -53,9 +54,19 @@ def _positive(text: str) -> int:
     return v
 
 
+def _engine_options(p):
+    p.add_argument("--engine", choices=M.ENGINES, default="gl",
+                   help=f"gl: the GLSL renderer (default); {M.SCANLINE}: the paper's CPU scan-line "
+                        "inner loops (numba), attributes linear in screen space")
+    p.add_argument("--precision", choices=PRECISIONS, default=PRECISIONS[0],
+                   help=f"the scan-line engine's recurrence state: float32 (default) or float64; "
+                        f"only with --engine {M.SCANLINE} (GL shades in float32)")
+
+
 def _shading_options(p, method_default=M.REFERENCE):
-    p.add_argument("--method", default=method_default, choices=M.NAMES, metavar="M",
-                   help=f"one of {', '.join(M.NAMES)} (default {method_default})")
+    p.add_argument("--method", default=method_default, choices=M.ALL_NAMES, metavar="M",
+                   help=f"one of {', '.join(M.NAMES)}; with --engine {M.SCANLINE} also "
+                        f"{', '.join(M.engine_names(M.SCANLINE)[len(M.NAMES):])} (default {method_default})")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
                    help="light/view vectors: exact (default; reflection: reflect), reflect "
                         "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
@@ -66,12 +77,13 @@ def _shading_options(p, method_default=M.REFERENCE):
 def _many_methods_options(p):
     """What compare and bench share: the scene, the methods and how they shade."""
     p.add_argument("scene")
-    p.add_argument("--methods", help="comma-separated (default: all)")
+    p.add_argument("--methods", help="comma-separated (default: all the engine runs)")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
     p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT)
     p.add_argument("--width", type=_size)
     p.add_argument("--height", type=_size)
     p.add_argument("--out", required=True)
+    _engine_options(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -82,6 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("render", help="render one method to PNG and/or raw float32")
     r.add_argument("scene")
     _shading_options(r)
+    _engine_options(r)
     r.add_argument("--width", type=_size)
     r.add_argument("--height", type=_size)
     r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")

@@ -9,6 +9,7 @@ method's error is what its own approximations (normals, vectors) cost.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,33 +25,50 @@ class Setup:
     vectors: str | None
     highlight: str
     out: Path
+    engine: str = "gl"
+    precision: str = "float32"
+
+    def options(self, name: str) -> Options:
+        return Options(name, self.vectors, self.highlight, engine=self.engine, precision=self.precision)
 
 
 def setup(args) -> Setup:
     """Validate everything the command takes before any GL work (bad input -> InputError)."""
     from .scene import load_scene
 
-    names = M.parse_list(args.methods)
+    engine, precision = getattr(args, "engine", "gl"), getattr(args, "precision", "float32")
+    names = M.parse_list(args.methods, engine=engine)
     for n in names:
-        Options(n, args.vectors, args.highlight).validate()
+        Options(n, args.vectors, args.highlight, engine=engine, precision=precision).validate()
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
+    if engine == M.SCANLINE and args.methods is None:
+        # the default list: what the engine can run here (constant-L loops need directional lights)
+        from . import scanline
+        left = tuple(n for n in names if not scanline.runs(scene, n))
+        if left:
+            print(f"skipped {', '.join(left)}: they need directional lights and an infinite viewer",
+                  file=sys.stderr)
+        names = tuple(n for n in names if n not in left)
     out = check_out_dir(args.out)
-    return Setup(scene, names, args.vectors, args.highlight, out)
+    return Setup(scene, names, args.vectors, args.highlight, out, engine, precision)
 
 
 def reference_options(highlight: str) -> Options:
     return Options(M.REFERENCE, "exact", highlight)
 
 
-def accuracy(renderer, scene, names, vectors, highlight, progress=None):
-    """{name: (GPU image, report entry, |diff| map, FLIP map)} and the float64 reference image."""
+def accuracy(renderer, scene, names, vectors, highlight, progress=None, setup: Setup | None = None):
+    """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference
+    image: perspective-correct (the GL G-buffer's barycentrics) for either engine."""
     from . import metrics
+    from .engines import draw
     from .reference import reference_image
 
     ref = reference_image(renderer, scene, reference_options(highlight))
     out = {}
     for name in names:
-        img = renderer.render(scene, Options(name, vectors, highlight))
+        options = setup.options(name) if setup else Options(name, vectors, highlight)
+        img = draw(renderer, scene, options)
         entry, diff, emap = metrics.evaluate(ref, img)
         out[name] = (img, entry, diff, emap)
         if progress:

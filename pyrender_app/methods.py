@@ -56,6 +56,28 @@ class Recurrence:
 
 
 @dataclass(frozen=True)
+class ScanlineLoop:
+    """How the scan-line engine (pyrender_app/scanline/) runs a method, by the names
+    of pyrender_app/scanline/kernels.py (so this module imports none of it).
+
+    `kind`: the paper's scalar recurrence, used when L and V are constant
+    (directional lights, infinite viewer or ks = 0); `surface`: the vector
+    loop's N', used otherwise (F - P and E - P interpolated, Sections 5-6).
+    A method with only one of them refuses the other case."""
+    loop: str                       # the kernels function that runs its pixels (counted and timed)
+    kind: str | None                # recurrence loop id, e.g. "DUFF_LOOP"
+    surface: str | None             # vector loop's N' id, e.g. "DUFF"
+    modify: str = "MODIFY_NONE"     # span ends: as interpolated, normalized (F = 1) or wrapped (Fig. 3)
+    prev_light: bool = False        # reflect vectors wrap the previous pixel's L' (Section 5.1)
+    half_blinn_exponent: bool = False   # --highlight blinn halves n, as the GL hybrid does
+    highlight: str | None = None    # a loop that computes one highlight only, whatever --highlight says
+
+
+SCANLINE = "scanline"   # the engine name records key their `extra` by
+ENGINES = ("gl", SCANLINE)
+
+
+@dataclass(frozen=True)
 class Method:
     name: str
     summary: str
@@ -70,7 +92,7 @@ class Method:
     glsl: str | None = None         # the fragment chunk (glsl/methods/) defining surface_at_fragment()
     surface: Callable | None = None  # float64 twin: (N, H, n, blinn, probe) -> surface (surfaces.py)
     recurrences: tuple = ()         # the paper's scan-line inner loops (Recurrence)
-    engines: tuple = ("gl",)        # engines that can run it
+    engines: tuple = ENGINES        # engines that can run it
     extra: Mapping = field(default_factory=dict)   # an engine's own fields, by engine name
 
     def __post_init__(self):
@@ -80,9 +102,15 @@ class Method:
               and ("vertex_lighting" in self.needs) == bool(self.vertex_terms)
               and bool(self.fragment_terms) == (self.surface is not None)
               # a GL method with a fragment stage names its chunk; a scan-line-only one need not
-              and ("gl" not in self.engines or bool(self.fragment_terms) == (self.glsl is not None)))
+              and ("gl" not in self.engines or bool(self.fragment_terms) == (self.glsl is not None))
+              and set(self.engines) <= set(ENGINES)
+              and ((SCANLINE in self.engines) == isinstance(self.extra.get(SCANLINE), ScanlineLoop)))
         if not ok:
             raise ValueError(f"method record {self.name!r} is inconsistent")
+
+    @property
+    def scanline(self) -> ScanlineLoop:
+        return self.extra[SCANLINE]
 
     @property
     def stage(self) -> str:
@@ -93,8 +121,8 @@ class Method:
 def _scanline(fn: str, *fixed):
     """A recurrence of pyrender_app/scanline.py, imported when run: (N1, N2, L, n, *fixed after N2)."""
     def run(N1, N2, L, n):
-        from . import scanline
-        return getattr(scanline, fn)(N1, N2, *fixed, L, n)
+        from .scanline import algebra
+        return getattr(algebra, fn)(N1, N2, *fixed, L, n)
     return run
 
 
@@ -102,12 +130,14 @@ METHODS = (
     Method("phong", "N' = N/|N|, exact L and V: the reference",
            ("Eq. 2 N' = N/sqrt(N.N)", "Eq. 9 R = 2N'(N'.L) - L"), True,
            {"adds": 11, "muls": 21, "divs": 1, "sqrts": 1}, None,
-           glsl="methods/phong.glsl", surface=S.phong_surface),
+           glsl="methods/phong.glsl", surface=S.phong_surface,
+           extra={SCANLINE: ScanlineLoop("vector_span", None, "PHONG")}),
     Method("gouraud", "Eq. 1 at each vertex with N_i, L_i, V_i; colours interpolated",
            ("Eq. 1 I = Kd N.L + Ks (R.V)^n at each vertex", "Eq. 9 R at each vertex"), False,
            {"adds": 0, "muls": 0, "divs": 0, "sqrts": 0},
            "1 add per pixel (an interpolated intensity, Section 3)",
-           vertex_terms=TERMS, fragment_terms=(), needs=frozenset({"vertex_lighting"})),
+           vertex_terms=TERMS, fragment_terms=(), needs=frozenset({"vertex_lighting"}),
+           extra={SCANLINE: ScanlineLoop("gouraud_span", "GOURAUD_LOOP", None)}),
     Method("duff", "diff = (N.L)/sqrt(N.N); R.V by Eq. 34, one 1/sqrt shared",
            ("Eq. 5 diff = p/sqrt(q), p = N.L, q = N.N",
             "Eq. 34 R.V = (2 N.V s)(p s) - L.V, s = 1/sqrt(q) shared with Eq. 5"), True,
@@ -115,6 +145,7 @@ METHODS = (
            "diffuse (Eq. 5-8): 3 adds, 1 div, 1 sqrt; with the Eq. 34 highlight (Section 4.2): "
            "4 adds, 1 sub, 3 muls, 1 div, 1 sqrt",
            glsl="methods/duff.glsl", surface=S.duff_surface,
+           extra={SCANLINE: ScanlineLoop("duff_span", "DUFF_LOOP", "DUFF")},
            recurrences=(Recurrence("Eq. 3-8 (diffuse)", _scanline("duff_diffuse")),
                         Recurrence("+ Eq. 34 (highlight)", _scanline("duff_with_highlight")))),
     Method("hybrid", "Gouraud ambient+diffuse; highlight per fragment from the unnormalized N, no sqrt",
@@ -125,6 +156,7 @@ METHODS = (
            "specular (Eq. 23-26): 4 adds, 1 div; diffuse: 1 add (an interpolated intensity)",
            vertex_terms=("diffuse",), fragment_terms=("specular",), needs=frozenset({"N", "vertex_lighting"}),
            glsl="methods/hybrid.glsl", surface=S.hybrid_surface,
+           extra={SCANLINE: ScanlineLoop("hybrid_span", "HYBRID_LOOP", "HYBRID", half_blinn_exponent=True)},
            recurrences=(Recurrence("Eq. 18-26 (highlight)", _scanline("hybrid_highlight")),)),
     Method("reflection", "N' = 2H(H.n)/(H.H) - n, H = n + N interpolated; diff by Eq. 29",
            ("Eq. 28 H = n + N, interpolated as a varying", "Eq. 27 N' = 2H(H.n)/(H.H) - n",
@@ -135,15 +167,77 @@ METHODS = (
            "6 adds, 1 sub, 3 muls, 1 div",
            default_vectors="reflect", needs=frozenset({"H", "face_normal"}),
            glsl="methods/reflection.glsl", surface=S.reflection_surface,
+           extra={SCANLINE: ScanlineLoop("reflection_span", "REFLECTION_LOOP", "REFLECTION")},
            recurrences=(Recurrence("Eq. 28-32 (diffuse)", _scanline("reflection_diffuse", (0.0, 0.0, 1.0))),)),
     Method("newton", "N' = N(3 - N.N)/2, one Newton step for 1/sqrt from 1",
            ("not in the paper: N' = N(3 - N.N)/2, one Newton step", "Eq. 9 R = 2N'(N'.L) - L"), False,
            {"adds": 12, "muls": 22, "divs": 0, "sqrts": 0}, None,
-           glsl="methods/newton.glsl", surface=S.newton_surface),
+           glsl="methods/newton.glsl", surface=S.newton_surface,
+           extra={SCANLINE: ScanlineLoop("vector_span", None, "NEWTON")}),
     Method("unnormalized", "N used as it is: the error floor of doing nothing",
            ("not in the paper: N' = N, no normalization", "Eq. 9 R = 2N'(N'.L) - L"), False,
            {"adds": 9, "muls": 15, "divs": 0, "sqrts": 0}, None,
-           glsl="methods/unnormalized.glsl", surface=S.unnormalized_surface),
+           glsl="methods/unnormalized.glsl", surface=S.unnormalized_surface,
+           extra={SCANLINE: ScanlineLoop("vector_span", None, "UNNORMALIZED")}),
+)
+
+
+def _scanline_only(name, summary, equations, loop, surface, paper_ops=None, exact=False, default_vectors="exact",
+                   vertex_diffuse=False):
+    """A method only a scan-line loop can run (the GL engine refuses it): its error is
+    measured against phong, `surface` is the float64 formula it equals or approximates."""
+    return Method(name, summary, equations, exact, {}, paper_ops, default_vectors=default_vectors,
+                  vertex_terms=("diffuse",) if vertex_diffuse else (),
+                  fragment_terms=("specular",) if vertex_diffuse else TERMS,
+                  needs=frozenset({"N", "vertex_lighting"}) if vertex_diffuse else frozenset({"N"}),
+                  surface=surface, engines=(SCANLINE,), extra={SCANLINE: loop})
+
+
+SCANLINE_ONLY = (
+    _scanline_only("reflection-prev",
+                   "reflection shading wrapping the previous pixel's N' instead of the face normal: "
+                   "H = N'(previous pixel) + N, no face normal needed (first pixel: N/|N|)",
+                   ("Section 4.1 H = N'_{n-1} + N_n", "Eq. 27 N' = 2H(H.N'_{n-1})/(H.H) - N'_{n-1}"),
+                   ScanlineLoop("vector_span", None, "REFLECTION_PREV"), S.phong_surface,
+                   default_vectors="reflect"),
+    _scanline_only("reflection-prevl",
+                   "reflection shading whose point and spot L' wrap the previous pixel's L' instead "
+                   "of S: H = L'(previous pixel) + L (first pixel: (F - P)/|F - P|); spot base S.L'",
+                   ("Section 5.1 H = L'_{n-1} + L_n", "Eq. 36 with L'_{n-1} for S"),
+                   ScanlineLoop("vector_span", None, "REFLECTION", prev_light=True), S.reflection_surface,
+                   default_vectors="reflect"),
+    _scanline_only("reflection-edges",
+                   "reflection shading with the edge normals wrapped too: each span runs between "
+                   "unit normals 2H(H.n)/(H.H) - n at its ends (Fig. 3)",
+                   ("Fig. 3", "Eq. 27 at the span ends", "Eq. 28-32 along the span"),
+                   ScanlineLoop("reflection_span", "REFLECTION_LOOP", "REFLECTION", modify="MODIFY_WRAP"),
+                   S.reflection_surface, default_vectors="reflect"),
+    _scanline_only("hybrid-f1", "hybrid with normalized edge normals, so q0 = F = 1 (Section 3)",
+                   ("Section 3 'we could set F = 1'", "Eq. 18-26"),
+                   ScanlineLoop("hybrid_span", "HYBRID_LOOP", "HYBRID", modify="MODIFY_NORMALIZE",
+                                half_blinn_exponent=True), S.hybrid_surface, vertex_diffuse=True),
+    _scanline_only("duff-eq33", "Duff's diffuse with R.V = r p/q - L.V: a second division instead of "
+                   "Eq. 34's multiplications", ("Eq. 3-8", "Eq. 33"),
+                   ScanlineLoop("duff_eq33_span", "EQ33_LOOP", None), S.duff_surface,
+                   "4 adds, 1 sub, 1 mul, 2 divs, 1 sqrt (Section 4.2)", exact=True),
+    _scanline_only("duff-eq17", "Duff's diffuse with R.V by Eq. 17's fast form u/q "
+                   "(Section 4.2: 5 adds, 2 divs, 1 sqrt)", ("Eq. 3-8", "Eq. 17 via Eq. 22-26"),
+                   ScanlineLoop("duff_eq17_span", "EQ17_LOOP", None), S.duff_surface,
+                   "5 adds, 2 divs, 1 sqrt (Section 4.2)", exact=True),
+    _scanline_only("reflection-fastrv", "reflection diffuse with R.V by Eq. 18-26 on N = H - n "
+                   "(Section 4.3: 8 adds, 2 divs)", ("Eq. 30-32", "Eq. 18-26"),
+                   ScanlineLoop("reflection_fastrv_span", "FASTRV_LOOP", None), S.reflection_surface,
+                   "8 adds, 2 divs (Section 4.3)"),
+    _scanline_only("equal-angle",
+                   "Barrera, Hast, Bengtsson 2004: unit normals at equal angles between the span's "
+                   "normalized ends, dot products by the Chebyshev recurrence x' = 2cos(t) x - x_prev",
+                   ("N(i+1) = 2 cos(t) N(i) - N(i-1)",),
+                   ScanlineLoop("equal_angle_span", "EQUAL_ANGLE_LOOP", None), S.phong_surface),
+    _scanline_only("taylor",
+                   "Bishop and Weimer 1986: N'.L and N'.H_b by their second-order Taylor series "
+                   "(about the span's centre), 2 adds each; highlight Blinn's",
+                   ("N'.L ~ f(c) + f'(c) t + f''(c) t^2/2",),
+                   ScanlineLoop("taylor_span", "TAYLOR_LOOP", None, highlight="blinn"), S.phong_surface),
 )
 
 # Light and view vectors (--vectors), shared by every method that interpolates them.
@@ -155,13 +249,18 @@ VECTOR_EQUATIONS = (
 )
 HIGHLIGHT_EQUATIONS = "--highlight blinn: N'.H_b, H_b = normalize(L + V) (Section 4.2; Eq. 29 for reflection, 4.3)"
 
-BY_NAME = {m.name: m for m in METHODS}
+# METHODS and NAMES: the methods both engines run (the GL commands' default list);
+# ALL and ALL_NAMES add the scan-line-only ones.
+ALL = METHODS + SCANLINE_ONLY
+BY_NAME = {m.name: m for m in ALL}
 NAMES = tuple(m.name for m in METHODS)
+ALL_NAMES = tuple(m.name for m in ALL)
 VECTOR_MODES = ("exact", "reflect", "reflect-literal")
 # The exact method: the baseline of every error and of bench's relative_to_phong.
 REFERENCE = METHODS[0].name
 # The records the paper's claims compare, by name once (pyrender_app/claims/ asks for these).
 PHONG, GOURAUD, DUFF, HYBRID, REFLECTION = (BY_NAME[n] for n in ("phong", "gouraud", "duff", "hybrid", "reflection"))
+DUFF_EQ33, DUFF_EQ17, REFLECTION_FASTRV = (BY_NAME[n] for n in ("duff-eq33", "duff-eq17", "reflection-fastrv"))
 HIGHLIGHTS = ("phong", "blinn")   # --highlight: (R.V)^n or (N'.H_b)^n
 DEFAULT_HIGHLIGHT = HIGHLIGHTS[0]
 
@@ -170,12 +269,26 @@ def get(name: str, where: str = "--method") -> Method:
     try:
         return BY_NAME[name]
     except KeyError:
-        raise InputError(where, f"unknown method {name!r} (expected one of {', '.join(NAMES)})") from None
+        raise InputError(where, f"unknown method {name!r} (expected one of {', '.join(ALL_NAMES)})") from None
 
 
-def parse_list(text: str | None, where: str = "--methods") -> tuple:
+def engine_names(engine: str) -> tuple:
+    """The methods an engine runs, in registry order."""
+    return tuple(m.name for m in ALL if engine in m.engines)
+
+
+def require_engine(name: str, engine: str) -> Method:
+    """The record, or a one-line error naming --method and the engine it needs."""
+    m = get(name)
+    if engine not in m.engines:
+        raise InputError("--method", f"{name} runs on the {' or '.join(m.engines)} engine only "
+                         f"(--engine {m.engines[0]}), not on {engine}")
+    return m
+
+
+def parse_list(text: str | None, where: str = "--methods", engine: str = "gl") -> tuple:
     if text is None:
-        return NAMES
+        return NAMES if engine == "gl" else engine_names(engine)
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     if not names:
         raise InputError(where, "empty method list")
@@ -194,12 +307,14 @@ def describe() -> str:
     """What `pyrender-app methods` prints: each method in registry order, then the vector equations."""
     lines = ["per-fragment counts: one directional light, infinite viewer, phong highlight, "
              "as our GLSL is written (rule: pyrender_app/methods.py)"]
-    for i, m in enumerate(METHODS, 1):
+    for i, m in enumerate(ALL, 1):
         o = m.ops
         lines.append(f"{i}. {m.name}{'  (exact)' if m.exact else ''}: {m.summary}")
+        lines.append(f"     engines: {', '.join(m.engines)}; scan-line loop: {m.scanline.loop}")
         lines.append(f"     equations: {'; '.join(m.equations)}")
-        lines.append(f"     per fragment (our GLSL): {o['adds']} adds, {o['muls']} muls, "
-                     f"{o['divs']} divs, {o['sqrts']} sqrts")
+        if o:
+            lines.append(f"     per fragment (our GLSL): {o['adds']} adds, {o['muls']} muls, "
+                         f"{o['divs']} divs, {o['sqrts']} sqrts")
         lines.append(f"     paper's count: {m.paper_ops or 'not given'}")
         for rec in m.recurrences:
             lines.append(f"     paper's recurrence {rec.label}, run in float64 (scanline.py): "

@@ -8,6 +8,9 @@ from . import methods as M
 from .errors import InputError
 
 
+PRECISIONS = ("float32", "float64")
+
+
 @dataclass(frozen=True)
 class Options:
     method: str = M.REFERENCE
@@ -15,6 +18,8 @@ class Options:
     highlight: str = M.DEFAULT_HIGHLIGHT
     guards: bool = True             # False: UNGUARDED formulas (stress demonstration only)
     uber: bool = False              # True: every feature compiled in, switched by uniforms
+    engine: str = "gl"              # "gl" or the CPU scan-line engine (methods.SCANLINE)
+    precision: str = "float32"      # the scan-line engine's state; GL is float32
 
     @property
     def record(self) -> M.Method:
@@ -25,6 +30,14 @@ class Options:
 
     def validate(self) -> "Options":
         M.get(self.method)
+        if self.engine not in M.ENGINES:
+            raise InputError("--engine", f"unknown engine {self.engine!r} (expected {', '.join(M.ENGINES)})")
+        M.require_engine(self.method, self.engine)
+        if self.precision not in PRECISIONS:
+            raise InputError("--precision", f"unknown precision {self.precision!r} (expected float32, float64)")
+        if self.precision != PRECISIONS[0] and self.engine != M.SCANLINE:
+            raise InputError("--precision", f"{self.precision} needs --engine {M.SCANLINE} "
+                             "(the GL engine shades in float32)")
         if self.vectors is not None and self.vectors not in M.VECTOR_MODES:
             raise InputError("--vectors", f"unknown mode {self.vectors!r} (expected {', '.join(M.VECTOR_MODES)})")
         if self.highlight not in M.HIGHLIGHTS:

@@ -39,7 +39,7 @@ def test_counted_and_compiled_loops_compute_the_same_values():
     from pyrender_app.scanline import drift as D
     from pyrender_app.scanline import raster as R
     n = 32
-    st = D._state("reflection", D.N1 + D.N1, (D.N2 - D.N1) / (n - 1), D.N1, np.float64)
+    st = D._state("reflection_span", D.N1 + D.N1, (D.N2 - D.N1) / (n - 1), D.N1, np.float64)
     args = [a.copy() if isinstance(a, np.ndarray) else a for a in st]   # the loops advance arrays in place
     outs = [np.zeros((n, 1)) for _ in range(3)]
     R.reflection_span(n, 1, True, False, *st, *outs)
@@ -52,14 +52,14 @@ def _ir(kind, blinn):
     import numba
 
     from pyrender_app.scanline import drift as D
-    f = {"duff": K.duff_span, "hybrid": K.hybrid_span, "reflection": K.reflection_span}[kind]
+    f = getattr(K, kind)
     fresh = numba.njit(f)               # not cached: a cached function has no IR to inspect
     st = D._state(kind, D.N1, (D.N2 - D.N1) / 63, D.N1, np.float32)
     fresh(64, 1, True, blinn, *st, *[np.zeros((64, 1), np.float32) for _ in range(3)])
     return fresh.inspect_llvm(fresh.signatures[0])
 
 
-@pytest.mark.parametrize("kind", ["duff", "hybrid", "reflection"])
+@pytest.mark.parametrize("kind", ["duff_span", "hybrid_span", "reflection_span"])
 def test_float32_state_compiles_to_float32_arithmetic(kind):
     # numba promotes float32 with a Python float literal to float64; the loops take
     # their constants from an array of the state's dtype, so none may appear
@@ -72,7 +72,7 @@ def test_float32_state_compiles_to_float32_arithmetic(kind):
 # docs/benchmarks.md (float32 drift): on a 4096-px span through a highlight peak,
 # max |f32 - f64| of N'.L and R.V stays below 2e-4 without restarts; restarting
 # every 256 px keeps spans of any length below 2e-5.
-@pytest.mark.parametrize("kind", ["duff", "hybrid", "reflection"])
+@pytest.mark.parametrize("kind", ["duff_span", "hybrid_span", "reflection_span"])
 def test_float32_drift_within_the_documented_bound(kind):
     from pyrender_app.scanline import drift as D
     long = D.drift(kind, 4096, shininess=())

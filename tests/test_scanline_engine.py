@@ -19,9 +19,9 @@ from test_render_reference import torus_scene
 from pyrender_app import reference as ref
 from pyrender_app import scanline as S
 from pyrender_app.errors import InputError
-from pyrender_app.features import Options
+from pyrender_app.options import Options
 from pyrender_app.mesh import mesh_from_arrays
-from pyrender_app.scene import Camera, Light, Material, Scene
+from pyrender_app.scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight
 
 # float64 engine vs float64 reference: the engine advances its state by forward
 # differences over spans of <= 96 px; the rounding that accumulates is ~n^2 * 1e-16
@@ -36,6 +36,11 @@ SPOT = ('[[lights]]\ntype = "spot"\nposition = [0.0, -1.5, 2.0]\ndirection = [0.
         'exponent = 8.0\nattenuation = [1.0, 0.1, 0.05]\n')
 LIGHTS = {"directional": DIR + DIR2, "point": POINT, "spot": SPOT, "several": DIR + POINT + SPOT}
 GL_METHODS = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
+
+
+def sl(method, precision="float32", **kw):
+    """The scan-line engine's options for a method."""
+    return Options(method, engine="scanline", precision=precision, **kw)
 
 
 def torus(tmp_path, lights, viewer):
@@ -55,7 +60,7 @@ def test_float64_engine_equals_the_screen_space_reference(tmp_path, lights, view
     worst = {}
     for method in GL_METHODS:
         for highlight in ("phong", "blinn"):
-            img, ids = S.render_ids(scene, method, highlight=highlight, precision="float64")
+            img, ids = S.render_ids(scene, sl(method, highlight=highlight, precision="float64"))
             inner = (ids >= 0) & ~ref.edge_mask(ids)
             assert inner.sum() > 800
             np.testing.assert_array_equal(img[..., 3], (ids >= 0).astype(float))
@@ -74,7 +79,7 @@ def test_float64_engine_equals_the_screen_space_reference(tmp_path, lights, view
 def test_float64_engine_equals_the_reference_for_each_vector_mode(tmp_path, vectors):
     scene = torus(tmp_path, LIGHTS["several"], "local")
     for method in ("phong", "duff", "hybrid", "reflection"):
-        img, ids = S.render_ids(scene, method, vectors=vectors, precision="float64")
+        img, ids = S.render_ids(scene, sl(method, vectors=vectors, precision="float64"))
         inner = (ids >= 0) & ~ref.edge_mask(ids)
         err = np.abs(img[..., :3] - screen_reference(scene, method, ids, vectors=vectors))[inner].max()
         assert err <= TOL64, f"{method}/{vectors}: {err:.3g}"
@@ -85,8 +90,8 @@ def test_float32_engine_is_within_float32_rounding_of_float64(tmp_path):
     # amplification of the base's error (drift.py measures it span by span); 2e-4 bounds it.
     scene = torus(tmp_path, LIGHTS["several"], "local")
     for method in GL_METHODS:
-        img64, ids = S.render_ids(scene, method, precision="float64")
-        img32 = S.render(scene, method)
+        img64, ids = S.render_ids(scene, sl(method, precision="float64"))
+        img32 = S.render(scene, sl(method))
         assert img32.dtype == np.float32
         inner = (ids >= 0) & ~ref.edge_mask(ids)
         assert np.abs(img32[..., :3] - img64[..., :3])[inner].max() <= 2e-4, method
@@ -96,15 +101,15 @@ def test_paper_variants_that_are_exact_equal_phong(tmp_path):
     # Eq. 33 and Eq. 17 + Duff compute R.V and N'.L exactly (no approximation), so
     # they equal phong's formula; the approximations differ from it, but not wildly.
     scene = torus(tmp_path, LIGHTS["directional"], "infinite")
-    img, ids = S.render_ids(scene, "phong", precision="float64")
+    img, ids = S.render_ids(scene, sl("phong", precision="float64"))
     inner = (ids >= 0) & ~ref.edge_mask(ids)
     ph = screen_reference(scene, "phong", ids)
     for m in ("duff-eq33", "duff-eq17"):
-        out, _ = S.render_ids(scene, m, precision="float64")
+        out, _ = S.render_ids(scene, sl(m, precision="float64"))
         assert np.abs(out[..., :3] - ph)[inner].max() <= TOL64, m
     for m, lo, hi in (("reflection-edges", 1e-4, 0.1), ("reflection-fastrv", 1e-5, 0.1),
                       ("equal-angle", 1e-4, 0.1), ("hybrid-f1", 1e-4, 0.3)):
-        out, _ = S.render_ids(scene, m, precision="float64")
+        out, _ = S.render_ids(scene, sl(m, precision="float64"))
         err = np.abs(out[..., :3] - ph)[inner].max()
         assert lo < err < hi, (m, err)
 
@@ -113,10 +118,10 @@ def test_reflection_prev_wraps_the_previous_normal(tmp_path):
     # Section 4.1: H = N'(previous pixel) + N keeps N' unit, so it is far closer to
     # phong than the unnormalized N is; it needs no face normal.
     scene = torus(tmp_path, LIGHTS["several"], "local")
-    ph, ids = S.render_ids(scene, "phong", precision="float64")
+    ph, ids = S.render_ids(scene, sl("phong", precision="float64"))
     inner = (ids >= 0) & ~ref.edge_mask(ids)
-    prev, _ = S.render_ids(scene, "reflection-prev", vectors="exact", precision="float64")
-    raw, _ = S.render_ids(scene, "unnormalized", precision="float64")
+    prev, _ = S.render_ids(scene, sl("reflection-prev", vectors="exact", precision="float64"))
+    raw, _ = S.render_ids(scene, sl("unnormalized", precision="float64"))
     e_prev = np.abs(prev - ph)[inner].max()
     assert e_prev < 0.02 < np.abs(raw - ph)[inner].max()
 
@@ -124,9 +129,9 @@ def test_reflection_prev_wraps_the_previous_normal(tmp_path):
 def test_constant_L_variants_refuse_point_lights(tmp_path):
     scene = torus(tmp_path, POINT, "infinite")
     with pytest.raises(InputError, match="directional lights"):
-        S.render(scene, "duff-eq33")
+        S.render(scene, sl("duff-eq33"))
     with pytest.raises(InputError, match="unknown method"):
-        S.render(scene, "no-such-method")
+        S.render(scene, sl("no-such-method"))
 
 
 def tilted_square(viewer, lights):
@@ -145,15 +150,15 @@ def tilted_square(viewer, lights):
 @pytest.mark.parametrize("viewer", ["infinite", "local"])
 def test_engine_agrees_with_gl_on_a_triangle_parallel_to_the_image_plane(ctx, viewer):
     from pyrender_app.renderer import Renderer
-    lights = [Light("directional", direction=(-0.3, -0.4, -1.0)),
-              Light("point", position=(0.5, 0.4, 1.0), attenuation=(1.0, 0.2, 0.1)),
-              Light("spot", position=(-0.3, 0.2, 1.5), direction=(0.2, -0.1, -1.0), exponent=5.0)]
+    lights = [DirectionalLight(direction=(-0.3, -0.4, -1.0)),
+              PointLight(position=(0.5, 0.4, 1.0), attenuation=(1.0, 0.2, 0.1)),
+              SpotLight(position=(-0.3, 0.2, 1.5), direction=(0.2, -0.1, -1.0), exponent=5.0)]
     scene = tilted_square(viewer, lights)
-    r = Renderer(ctx, scene)
-    tri, _ = r.gbuffer()
+    r = Renderer(ctx)
+    tri, _ = r.gbuffer(scene)
     for method in GL_METHODS:
-        gl = r.render(Options(method))
-        img, ids = S.render_ids(scene, method, precision="float64")
+        gl = r.render(scene, Options(method))
+        img, ids = S.render_ids(scene, sl(method, precision="float64"))
         inner = (ids >= 0) & ~ref.edge_mask(ids) & ~ref.edge_mask(tri)
         assert inner.sum() > 2000
         # float32 GL vs float64 engine: the GL engine's own tolerance (test_render_reference)
@@ -167,7 +172,7 @@ def test_geometry_culling_depth_and_coverage(tmp_path):
     # a sphere covers a disc; back faces never win (the front hemisphere is nearer);
     # an unlit scene outside the frustum covers nothing
     scene = load_toml(tmp_path, MINIMAL_SCENE).with_size(80, 80)   # unit icosphere from (0, 0, 3)
-    img, ids = S.render_ids(scene, "phong", precision="float64")
+    img, ids = S.render_ids(scene, sl("phong", precision="float64"))
     faces_n = scene.mesh.face_normals()
     seen = ids[ids >= 0]
     assert np.all(faces_n[seen, 2] > -0.2)          # only faces turned toward the eye at (0, 0, 3)
@@ -177,12 +182,12 @@ def test_geometry_culling_depth_and_coverage(tmp_path):
     R = 40 * np.tan(np.arcsin(1 / 3)) / np.tan(np.radians(22.5))
     assert np.all(img[r_px < R - 1.5, 3] == 1) and np.all(img[r_px > R + 0.5, 3] == 0)
     away = scene.with_camera(target=(0.0, 0.0, 10.0))
-    assert S.render(away, "phong")[..., 3].sum() == 0
+    assert S.render(away, sl("phong"))[..., 3].sum() == 0
 
 
 def test_importing_the_gl_path_does_not_import_numba():
     code = ("import sys; import pyrender_app.cli, pyrender_app.renderer, pyrender_app.methods, "
-            "pyrender_app.scanline, pyrender_app.scanline.variants, pyrender_app.scanline.counts; "
+            "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.options; "
             "pyrender_app.methods.describe(); print('numba' in sys.modules)")
     out = subprocess.run([PYTHON, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -203,15 +208,24 @@ def test_read_only_package_gets_a_user_cache_folder(monkeypatch, tmp_path):
     assert "NUMBA_CACHE_DIR" not in os.environ
 
 
-def test_variant_table_lists_scanline_only_methods():
+def test_registry_records_the_scanline_only_methods_and_their_loops():
+    from pyrender_app import methods as M
+    from pyrender_app.scanline import engine as E
     from pyrender_app.scanline import kernels as K
-    from pyrender_app.scanline.variants import SCANLINE_ONLY
-    names = {m.name for m in SCANLINE_ONLY}
+    names = {m.name for m in M.SCANLINE_ONLY}
     assert {"reflection-prev", "reflection-prevl", "reflection-edges", "hybrid-f1", "duff-eq33", "duff-eq17",
-            "reflection-fastrv", "equal-angle", "taylor"} <= names
-    for m in SCANLINE_ONLY:
+            "reflection-fastrv", "equal-angle", "taylor"} == names
+    for m in M.SCANLINE_ONLY:
         assert m.engines == ("scanline",) and m.summary and m.equations
-        assert callable(getattr(K, m.loop))
+    for m in M.ALL:
+        assert callable(getattr(K, m.scanline.loop))
+        lp = E.loop_of(m)                     # every id the record names exists in kernels.py
+        assert lp.kind is not None or lp.surface is not None, m.name
+    # the GL engine refuses a scan-line-only method with the engine it needs
+    with pytest.raises(InputError, match="--engine scanline"):
+        Options("duff-eq33").validate()
+    with pytest.raises(InputError, match="--engine scanline"):
+        Options("phong", precision="float64").validate()
 
 
 if __name__ == "__main__":
@@ -223,10 +237,10 @@ def test_previous_light_vector_wrap_is_closer_to_exact_than_wrapping_s(tmp_path)
     # so H is nearly halfway) recovers the unit L far better than wrapping S does
     # away from the spot's axis; Eq. 37's base also narrows the cone.
     scene = torus(tmp_path, SPOT, "infinite")
-    exact, ids = S.render_ids(scene, "reflection", vectors="exact", precision="float64")
+    exact, ids = S.render_ids(scene, sl("reflection", vectors="exact", precision="float64"))
     inner = (ids >= 0) & ~ref.edge_mask(ids)
-    wrap_s, _ = S.render_ids(scene, "reflection", vectors="reflect", precision="float64")
-    wrap_prev, _ = S.render_ids(scene, "reflection-prevl", precision="float64")
+    wrap_s, _ = S.render_ids(scene, sl("reflection", vectors="reflect", precision="float64"))
+    wrap_prev, _ = S.render_ids(scene, sl("reflection-prevl", precision="float64"))
     e_s = np.abs(wrap_s - exact)[inner].max()
     e_prev = np.abs(wrap_prev - exact)[inner].max()
     assert e_prev < 0.1 * e_s, (e_prev, e_s)
@@ -238,8 +252,8 @@ def test_restarting_spans_changes_only_rounding(tmp_path):
     from pyrender_app.scanline import engine as E
     scene = torus(tmp_path, LIGHTS["directional"], "infinite")
     for method in ("duff", "reflection"):
-        whole = E.run(E.prepare(scene, method, precision="float64"))
-        cut = E.run(E.prepare(scene, method, precision="float64", restart=4))
+        whole = E.run(E.prepare(scene, sl(method, "float64")))
+        cut = E.run(E.prepare(scene, sl(method, "float64"), restart=4))
         np.testing.assert_allclose(cut[0], whole[0], rtol=0, atol=1e-12)
         assert cut[2][:, 0].sum() > 1.3 * whole[2][:, 0].sum()
         assert cut[2][:, 1].sum() == whole[2][:, 1].sum() == (whole[1] >= 0).sum()
@@ -256,13 +270,13 @@ def test_hard_cases_render_finite_with_gl_coverage(ctx, tmp_path):
     for case in CASES:
         (tmp_path / case.name).mkdir()
         scene = case.scene(tmp_path / case.name).with_size(64, 48)
-        gl = Renderer(ctx, scene).render(Options("phong"))[..., 3] > 0
+        gl = Renderer(ctx).render(scene, Options("phong"))[..., 3] > 0
         for method in GL_METHODS:
             for vectors in case.vectors:
                 for highlight in case.highlights:
                     for precision in ("float32", "float64"):
-                        img = S.render(scene, method, vectors=vectors, highlight=highlight,
-                                       precision=precision)
+                        img = S.render(scene, sl(method, vectors=vectors, highlight=highlight,
+                                       precision=precision))
                         assert np.all(np.isfinite(img)), (case.name, method, vectors, precision)
         # a symmetric fan puts pixel centres exactly on its edges: GL's tie rule and
         # the engine's half-open spans may give those to different sides

@@ -73,7 +73,7 @@ def test_only_the_command_line_imports_the_commands():
 
 
 def test_no_module_outside_the_registry_names_a_method():
-    names = set(M.NAMES)
+    names = set(M.ALL_NAMES)
     for name, tree in _modules().items():
         if name == "methods":
             continue

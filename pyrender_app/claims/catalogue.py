@@ -115,7 +115,7 @@ def eq34_faster_than_eq33(data):
            "CPU's float32 latencies of a division and a multiplication (numba dependent chains) "
            "decide only the condition.")
     ratios = _scanline(data, "ratios")
-    m = {"paper": {k: PAPER_LOOPS[k][2] for k in ("duff-eq33", "duff-eq34")}}
+    m = {"paper": {k: PAPER_LOOPS[k][2] for k in (M.DUFF_EQ33.name, "duff-eq34")}}
     if "eq34/eq33" in ratios:
         r = V.ratio_summary(ratios["eq34/eq33"])
         m["scanline"] = {"engine": _engine(data), "ratio": r}

@@ -18,6 +18,7 @@ from pathlib import Path
 from ..atomic import check_out_dir, write_text
 from . import catalogue, cpu, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
+from ..machine import cpu_name  # noqa: F401  (re-exported: the claims name their machine)
 from .provider import measure_scanline
 
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
@@ -28,16 +29,6 @@ REFINEMENT_LEVELS = (1, 2, 3, 4)
 def is_gpu(renderer: str) -> bool:
     """False for a software rasterizer (Mesa's llvmpipe...): its timings are never a GPU's."""
     return not any(w in renderer.lower() for w in SOFTWARE_RENDERERS)
-
-
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def _progress():

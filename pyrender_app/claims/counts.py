@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import methods as M
+
 OPS = ("adds", "subs", "muls", "divs", "sqrts")
 
 
@@ -24,8 +26,8 @@ def _c(adds=0, subs=0, muls=0, divs=0, sqrts=0) -> dict:
 PAPER_LOOPS = {
     "duff-diffuse": ("1.2", "Duff's N.L/|N| (Eq. 3-8)", _c(adds=3, divs=1, sqrts=1)),
     "duff-blinn": ("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", _c(adds=4, muls=2, divs=1, sqrts=1)),
-    "duff-eq17": ("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", _c(adds=5, divs=2, sqrts=1)),
-    "duff-eq33": ("4.2", "Duff + R.V by Eq. 33", _c(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
+    M.DUFF_EQ17.name: ("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", _c(adds=5, divs=2, sqrts=1)),
+    M.DUFF_EQ33.name: ("4.2", "Duff + R.V by Eq. 33", _c(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
     "duff-eq34": ("4.2", "Duff + R.V by Eq. 34", _c(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
     "hybrid-specular": ("3", "hybrid's R.V without a square root (Eq. 23-26)", _c(adds=4, divs=1)),
     "hybrid-diffuse": ("3", "hybrid's Gouraud diffuse: an interpolated intensity", _c(adds=1)),
@@ -35,7 +37,7 @@ PAPER_LOOPS = {
     "reflection-eq34": ("4.3", "reflection + R.V by Eq. 34", _c(adds=6, subs=1, muls=3, divs=1)),
 }
 CLAIM_LOOPS = {
-    "duff-op-count": ("duff-diffuse", "duff-blinn", "duff-eq17", "duff-eq33", "duff-eq34"),
+    "duff-op-count": ("duff-diffuse", "duff-blinn", M.DUFF_EQ17.name, M.DUFF_EQ33.name, "duff-eq34"),
     "hybrid-op-count": ("hybrid-specular", "hybrid-diffuse"),
     "reflection-op-count": ("reflection-diffuse", "reflection-blinn", "reflection-eq17", "reflection-eq34"),
 }

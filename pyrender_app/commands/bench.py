@@ -25,6 +25,8 @@ from ..renderer import Renderer
 
 def run(args) -> int:
     s = setup(args)
+    if s.engine == M.SCANLINE:
+        return run_scanline(args, s)
 
     ctx = create_context()
     renderer = Renderer(ctx)
@@ -93,5 +95,62 @@ def run(args) -> int:
     write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
     write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
     print(table(result))
+    print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
+    return 0
+
+
+def run_scanline(args, s) -> int:
+    """The scan-line engine's bench: whole frames timed round by round as GL's are,
+    plus each method's inner loop alone (ns per shaded pixel) and span setup
+    (pyrender_app/scanline/engine.py: timings)."""
+    from .. import scanline
+    from ..engines import describe
+
+    ctx = create_context()
+    renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
+    base = M.REFERENCE
+    timed = s.names if base in s.names else (base,) + s.names
+    with _progress(len(s.names) + 1, "bench") as bar:
+        task = bar.add_task(f"bench {s.scene.camera.width}x{s.scene.camera.height} ({M.SCANLINE})",
+                            total=len(s.names) + 1) if bar else None
+        advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
+        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance, setup=s)
+        t = scanline.timings(s.scene, timed, s.options(base), args.repeats)
+        if advance:
+            advance()
+    h, w = ref.shape[:2]
+    covered = int((ref[..., 3] > 0).sum())
+    methods = {}
+    for n in s.names:
+        entry = summary(t[n]["frame_rounds_ms"])
+        entry["relative_to_phong"] = paired_ratio(t[n]["frame_rounds_ms"], t[base]["frame_rounds_ms"])
+        entry["max_abs_error"] = acc[n][1]["max_abs_error"]
+        entry["flip_mean"] = acc[n][1]["flip_mean"]
+        entry["ns_per_pixel"] = t[n]["ns_per_pixel"]
+        entry["ns_per_pixel_min_max"] = [min(t[n]["rounds"]), max(t[n]["rounds"])]
+        entry["ns_per_pixel_relative_to_phong"] = paired_ratio(t[n]["rounds"], t[base]["rounds"])
+        entry["setup_ns_per_span"] = t[n]["setup_ns_per_span"]
+        entry["combine_ns_per_pixel"] = t[n]["combine_ns_per_pixel"]
+        entry["spans"], entry["pixels"] = t[n]["spans"], t[n]["pixels"]
+        methods[n] = entry
+    result = {
+        "renderer": describe(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
+        "gl_version": f"not used for drawing (the reference's G-buffer: {gl_version_string(ctx)})",
+        "width": w, "height": h, "repeats": args.repeats, "methods": methods,
+        "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,
+        "frames_per_sample": 1, "warmup_rounds": 1, "baseline_phong_ms": statistics.median(t[base]["frame_rounds_ms"]),
+        "samples_ms": {n: t[n]["frame_rounds_ms"] for n in timed},
+        "ns_per_pixel_samples": {n: t[n]["rounds"] for n in timed},
+        "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,
+                     "covered_fraction": covered / (w * h), "layers": 1, "fragments_per_frame": covered},
+        "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+    }
+    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
+    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    print(f"{result['renderer']} | {w}x{h}, {args.repeats} rounds, covered {covered / (w * h):.0%}")
+    print(f"{'method':<18}{'frame ms':>9}{'x phong':>9}{'ns/px':>8}{'setup ns/span':>15}{'max_abs':>10}{'flip':>8}")
+    for n, m in methods.items():
+        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}{m['ns_per_pixel']:>8.2f}"
+              f"{m['setup_ns_per_span']:>15.1f}{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0

@@ -26,7 +26,7 @@ def run(args) -> int:
     s = setup(args)
 
     renderer = Renderer(create_context())
-    results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight)
+    results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, setup=s)
     w, h = renderer.size
 
     report = {"scene": str(args.scene), "width": w, "height": h, "reference": M.REFERENCE,
@@ -55,9 +55,10 @@ def run(args) -> int:
     write_text(s.out / "index.html", index_html(report, files, s.vectors, s.highlight))
     write_text(s.out / "report.json", json.dumps(report, indent=2) + "\n")
 
-    print(f"{'method':<13}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, vs float64 phong)")
+    col = max(13, *(len(n) + 2 for n in s.names))
+    print(f"{'method':<{col}}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, {s.engine} {s.precision}, vs float64 phong)")
     for name in s.names:
         m = report["methods"][name]
-        print(f"{name:<13}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}")
+        print(f"{name:<{col}}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}")
     print(f"wrote {s.out / 'index.html'}")
     return 0

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import methods as M
 from ..atomic import check_writable
 from ..errors import InputError
 from ..images import save_png, save_raw_strips, to_rgba8
@@ -16,7 +17,8 @@ from ..scene import load_scene
 
 
 def run(args) -> int:
-    options = Options(args.method, args.vectors, args.highlight).validate()
+    options = Options(args.method, args.vectors, args.highlight, engine=getattr(args, "engine", "gl"),
+                      precision=getattr(args, "precision", "float32")).validate()
     output = args.output
     if output is None and args.raw is None:
         output = f"{Path(args.scene).stem}-{args.method}.png"
@@ -30,15 +32,22 @@ def run(args) -> int:
         check_writable(args.raw, "--raw")
     scene = load_scene(args.scene).with_size(args.width, args.height)
 
-    renderer = Renderer(create_context())
-    renderer.draw_scene(scene, options)
-    # Stream the readback: raw strips go straight to the file and PNG strips into
-    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
-    w, h = renderer.size
+    if options.engine == M.SCANLINE:
+        from .. import scanline
+        image = scanline.render(scene, options)      # the same layout as GL's readback
+        h, w = image.shape[:2]
+        pieces, renderer = [(0, image)], None
+    else:
+        renderer = Renderer(create_context())
+        renderer.draw_scene(scene, options)
+        # Stream the readback: raw strips go straight to the file and PNG strips into
+        # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
+        w, h = renderer.size
+        pieces = renderer.read_strips()
     rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
 
     def strips():
-        for top, strip in renderer.read_strips():
+        for top, strip in pieces:
             if rgba8 is not None:
                 to_rgba8(strip, out=rgba8[top:top + len(strip)])
             yield top, strip
@@ -48,7 +57,8 @@ def run(args) -> int:
     else:
         for _ in strips():
             pass
-    renderer.release()
+    if renderer is not None:
+        renderer.release()
     if output is not None:
         save_png(output, rgba8)
     for path in (args.raw, output):

@@ -11,25 +11,44 @@ from .algebra import (PAPER_COUNTS, _quadratic_ratio, _run, _span, duff_diffuse,
 from .counted import Counted, Ops, csqrt  # noqa: F401
 
 
-def render(scene, method="phong", vectors=None, highlight="phong", precision="float32", restart=0):
+def render(scene, options=None, restart=0):
     """float32 (H, W, 4) as the GL engine's raw output, attributes linear in screen space;
+    options: an options.Options (engine scanline; its precision is the state's);
     restart = K > 0 sets every span up afresh each K pixels (float32 drift remedy)."""
     from .engine import render as _render
-    return _render(scene, method, vectors, highlight, precision, restart)
+    return _render(scene, _options(options), restart)
 
 
-def render_ids(scene, method="phong", vectors=None, highlight="phong", precision="float32"):
+def render_ids(scene, options=None):
     """(rgba in the precision's dtype, mesh face index per pixel, -1 where uncovered)."""
     from .engine import render_ids as _render_ids
-    return _render_ids(scene, method, vectors, highlight, precision)
+    return _render_ids(scene, _options(options))
 
 
-def timings(scene, methods, precision="float32", highlight="phong", repeats=5, restart=0):
-    """Per method: frame_ms, ns_per_pixel (inner loop alone), setup_ns_per_span."""
+def timings(scene, methods, options=None, repeats=5, restart=0):
+    """Per method: frame_ms, ns_per_pixel (inner loop alone), setup_ns_per_span, rounds."""
     from .engine import timings as _timings
-    return _timings(scene, methods, precision, highlight, repeats, restart)
+    return _timings(scene, methods, _options(options), repeats, restart)
 
 
-def method_names():
-    from .variants import BY_NAME
-    return tuple(BY_NAME)
+def runs(scene, method: str) -> bool:
+    """Whether the engine can run the method on this scene: a method with only the
+    constant-L recurrence needs constant_vectors (adapter.py); the others always run."""
+    from .. import methods as M
+    from .adapter import constant_vectors
+    sl = M.get(method).scanline
+    return sl.surface is not None or sl.kind == "GOURAUD_LOOP" or constant_vectors(scene)
+
+
+def _options(options):
+    from dataclasses import replace
+
+    from .. import methods as M
+    from ..options import Options
+    return replace(options or Options(), engine=M.SCANLINE)
+
+
+def measure_for_claims(repeats, precision="float32"):
+    """The claims' scan-line measurements (pyrender_app/claims/provider.py's contract)."""
+    from .claims import measure
+    return measure(repeats, precision)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import camera as cam_math
+from ..scene import SpotLight
 
 
 @dataclass(frozen=True)
@@ -47,11 +48,20 @@ class SceneArrays:
     lights: Lights
 
 
+def constant_vectors(scene) -> bool:
+    """L and V the same at every pixel (directional lights; an infinite viewer or no
+    highlight): the case where the paper's dot products are polynomials in x."""
+    return not any(l.positional for l in scene.lights) and (scene.camera.viewer != "local"
+                                                             or scene.material.ks <= 0)
+
+
 def scene_arrays(scene) -> SceneArrays:
     mesh, cam, m = scene.mesh, scene.camera, scene.material
     eye = np.asarray(cam.position, np.float64)
-    dirs = [l for l in scene.lights if l.type == "directional"]
-    pos = [l for l in scene.lights if l.type == "point"] + [l for l in scene.lights if l.type == "spot"]
+    # the classes say what they are: positional or not, a spot by its axis and exponent
+    dirs = [l for l in scene.lights if not l.positional]
+    points = [l for l in scene.lights if l.positional and not isinstance(l, SpotLight)]
+    pos = points + [l for l in scene.lights if isinstance(l, SpotLight)]
 
     def rows(values, width=3):
         return np.asarray(values, np.float64).reshape(len(values), width)
@@ -61,9 +71,9 @@ def scene_arrays(scene) -> SceneArrays:
         dir_rad=rows([l.radiance for l in dirs]),
         F=rows([np.subtract(l.position, eye) for l in pos]),
         rad=rows([l.radiance for l in pos]),
-        spot=np.array([l.type == "spot" for l in pos], bool),
-        S=rows([l.toward_light if l.type == "spot" else (0.0, 0.0, 0.0) for l in pos]),
-        exponent=np.array([l.exponent if l.type == "spot" else 0.0 for l in pos], np.float64),
+        spot=np.array([isinstance(l, SpotLight) for l in pos], bool),
+        S=rows([l.toward_light if isinstance(l, SpotLight) else (0.0, 0.0, 0.0) for l in pos]),
+        exponent=np.array([l.exponent if isinstance(l, SpotLight) else 0.0 for l in pos], np.float64),
         atten=rows([l.attenuation or (1.0, 0.0, 0.0) for l in pos]),
         atten_on=any(l.attenuation is not None for l in pos),
     )

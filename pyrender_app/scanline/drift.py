@@ -36,10 +36,10 @@ def _state(kind, m, k, face, dt):
         b = 2 * (kA * mB + kB * mA) - G * 2 * km
         return np.array([2 * mA * mB - G * mm, a + b, 2 * a])
 
-    if kind == "duff":
+    if kind == "duff_span":
         return (c, np.array([m @ Ld], dt), np.array([k @ Ld], dt), dt(q[0]), dt(q[1]), dt(q[2]),
                 dt(2 * m @ vd), dt(2 * k @ vd), np.zeros(1, dt), np.zeros(1, dt), LV)
-    if kind == "hybrid":
+    if kind == "hybrid_span":
         u = quad(k @ Ld, m @ Ld, k @ vd, m @ vd, Ld @ vd)
         return (c, np.zeros(1, dt), np.zeros(1, dt), np.array([m @ Ld], dt), np.array([k @ Ld], dt),
                 np.array([u[0]], dt), np.array([u[1]], dt), np.array([u[2]], dt), dt(q[0]), dt(q[1]), dt(q[2]))
@@ -50,8 +50,8 @@ def _state(kind, m, k, face, dt):
             dt(q[2]), dt(r[0]), dt(r[1]), dt(r[2]), np.zeros(1, dt), np.zeros(1, dt), np.zeros(1, dt), LV)
 
 
-LOOPS = {"duff": (R.duff_span, (True, False)), "hybrid": (R.hybrid_span, (True, False)),
-         "reflection": (R.reflection_span, (True, False))}
+LOOPS = {"duff_span": (R.duff_span, (True, False)), "hybrid_span": (R.hybrid_span, (True, False)),
+         "reflection_span": (R.reflection_span, (True, False))}
 
 
 def run_span(kind, n, dt, restart=0):
@@ -64,7 +64,7 @@ def run_span(kind, n, dt, restart=0):
     for x0 in range(0, n, step):
         m_ = N1 + kN * x0
         cnt = min(step, n - x0)
-        if kind == "reflection":
+        if kind == "reflection_span":
             st = _state(kind, m_ + face, kN, face, dt)
         else:
             st = _state(kind, m_, kN, face, dt)
@@ -85,5 +85,5 @@ def drift(kind, n, shininess=(40.0, 10000.0), restart=0) -> dict:
     return out
 
 
-def table(lengths=(256, 1024, 4096, 16384), kinds=("duff", "hybrid", "reflection"), restart=0):
+def table(lengths=(256, 1024, 4096, 16384), kinds=("duff_span", "hybrid_span", "reflection_span"), restart=0):
     return [dict(kind=k, **drift(k, n, restart=restart)) for k in kinds for n in lengths]

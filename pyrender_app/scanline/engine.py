@@ -19,7 +19,7 @@ plane (NDC z > 1) is discarded.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -27,7 +27,8 @@ from ..errors import InputError
 from . import kernels as K
 from . import raster as R
 from .adapter import scene_arrays
-from .variants import BY_NAME
+from .. import methods as M
+from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
@@ -37,12 +38,21 @@ POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combi
 
 
 
-def method_record(method: str):
-    try:
-        return BY_NAME[method]
-    except KeyError:
-        raise InputError("--method", f"unknown method {method!r} for the scanline engine "
-                         f"(expected one of {', '.join(BY_NAME)})") from None
+@dataclass(frozen=True)
+class Loop:
+    """A record's ScanlineLoop with kernels.py's ids resolved."""
+    highlight: str | None
+    kind: int | None
+    surface: int | None
+    modify: int
+    prev_light: bool
+    half_blinn_exponent: bool
+
+
+def loop_of(record: M.Method) -> Loop:
+    sl = M.require_engine(record.name, M.SCANLINE).scanline
+    ident = lambda name: None if name is None else getattr(K, name)  # noqa: E731
+    return Loop(sl.highlight, ident(sl.kind), ident(sl.surface), getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
 
 
 def clip_near(d):
@@ -120,19 +130,14 @@ class Frame:
     faces: np.ndarray     # mesh face index of each rasterized triangle
 
 
-def prepare(scene, method="phong", vectors=None, highlight="phong", precision="float32",
-            restart=0) -> Frame:
-    rec = method_record(method)
-    if precision not in PRECISIONS:
-        raise InputError("--precision", f"unknown precision {precision!r} (expected float32, float64)")
-    if highlight not in ("phong", "blinn"):
-        raise InputError("--highlight", f"unknown highlight {highlight!r} (expected phong, blinn)")
-    if rec.name == "taylor":
-        highlight = "blinn"          # Bishop and Weimer expand N'.H_b
+def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> Frame:
+    options.validate()
+    rec = M.require_engine(options.method, M.SCANLINE)
+    lp = loop_of(rec)
+    method, precision = rec.name, options.precision
+    highlight = lp.highlight or options.highlight
     dt = PRECISIONS[precision]
-    vectors = vectors or rec.default_vectors
-    if vectors not in ("exact", "reflect", "reflect-literal"):
-        raise InputError("--vectors", f"unknown mode {vectors!r} (expected exact, reflect, reflect-literal)")
+    vectors = options.resolved_vectors()
     sa = scene_arrays(scene)
     lt = sa.lights
     W, H = sa.width, sa.height
@@ -141,13 +146,13 @@ def prepare(scene, method="phong", vectors=None, highlight="phong", precision="f
     spec = sa.ks > 0
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
-    gouraud = rec.kind == K.GOURAUD_LOOP
-    use_rec = rec.kind is not None and (gouraud or (npos == 0 and not local))
-    if not use_rec and rec.surface is None:
+    gouraud = lp.kind == K.GOURAUD_LOOP
+    use_rec = lp.kind is not None and (gouraud or (npos == 0 and not local))
+    if not use_rec and lp.surface is None:
         raise InputError("--method", f"{method} runs the paper's constant-L recurrences only: it needs "
                          "directional lights and an infinite viewer (or ks = 0)")
-    kind = rec.kind if use_rec else K.VECTOR_LOOP
-    surface = rec.surface if rec.surface is not None else -1
+    kind = lp.kind if use_rec else K.VECTOR_LOOP
+    surface = lp.surface if lp.surface is not None else -1
     reflect_slot = kind == K.REFLECTION_LOOP or kind == K.FASTRV_LOOP or \
         (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
@@ -197,7 +202,7 @@ def prepare(scene, method="phong", vectors=None, highlight="phong", precision="f
             FPs.append(kj[:, None, None] * (lt.F[j] - P))
             tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
         add("FP", np.concatenate(FPs, axis=-1))
-    if rec.surface == K.HYBRID or rec.kind == K.HYBRID_LOOP:
+    if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
         diff, _, _ = _vertex_lights(sa, P, N, blinn)
         add("IDF", diff)
     if gouraud:
@@ -245,7 +250,7 @@ def prepare(scene, method="phong", vectors=None, highlight="phong", precision="f
     rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
     cfg = np.zeros(18, np.int64)
-    cfg[R.C_PREVL] = rec.prev_light and wrapv
+    cfg[R.C_PREVL] = lp.prev_light and wrapv
     cfg[R.C_RESTART] = int(restart)
     cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
     cfg[R.C_WRAPV], cfg[R.C_LOCAL], cfg[R.C_NDIR], cfg[R.C_NPOS] = wrapv, local, ndir, npos
@@ -255,9 +260,9 @@ def prepare(scene, method="phong", vectors=None, highlight="phong", precision="f
     cfg[R.C_OFF_FP] = offs.get("FP", 0)
     cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
     cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
-    cfg[R.C_MODIFY] = rec.modify
+    cfg[R.C_MODIFY] = lp.modify
     cfg[R.C_SURFACE] = surface
-    shin = sa.shininess * (0.5 if (blinn and rec.name.startswith("hybrid")) else 1.0)
+    shin = sa.shininess * (0.5 if (blinn and lp.half_blinn_exponent) else 1.0)
     cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
     pow_cut = POW_FLOOR ** (1.0 / shin) if shin > 0 else 0.0
     args = (W, H, ROWS_PER_BLOCK, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
@@ -283,30 +288,30 @@ def run(frame: Frame, mode: int = 0):
     return out, ids, counts
 
 
-def render(scene, method="phong", vectors=None, highlight="phong", precision="float32",
-           restart=0) -> np.ndarray:
+def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:
     """float32 (H, W, 4): linear RGB before clamping, coverage in alpha, row 0 at the top.
     restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
-    out, _, _ = run(prepare(scene, method, vectors, highlight, precision, restart))
+    out, _, _ = run(prepare(scene, options, restart))
     return out.astype(np.float32, copy=False)
 
 
-def render_ids(scene, method="phong", vectors=None, highlight="phong", precision="float32"):
+def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):
     """(rgba in the precision's dtype, visible triangle per pixel: mesh face index, -1 for none)."""
-    frame = prepare(scene, method, vectors, highlight, precision)
+    frame = prepare(scene, options)
     out, ids, _ = run(frame)
     ids = np.where(ids >= 0, frame.faces[np.maximum(ids, 0)], -1)
     return out, ids
 
 
-def timings(scene, methods, precision="float32", highlight="phong", repeats=5, restart=0) -> dict:
+def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repeats=5, restart=0) -> dict:
     """Per method: ns_per_pixel of the inner loop alone and setup ns per span.
 
     Each frame runs in four modes, interleaved round by round: all, no combine
     (pow and material), no inner loop, visibility only. Inner loop = median(no
     combine) - median(no inner loop) over the shaded pixels; setup = median(no
-    inner loop) - median(visibility) over the spans; frame = median(all)."""
-    frames = {m: prepare(scene, m, None, highlight, precision, restart) for m in methods}
+    inner loop) - median(visibility) over the spans; frame = median(all).
+    `rounds` keeps each round's inner-loop ns per pixel (same-round ratios)."""
+    frames = {m: prepare(scene, replace(options, method=m), restart) for m in methods}
     for fr in frames.values():
         run(fr)                                                # compile / load the cache
     times = {m: {mode: [] for mode in range(4)} for m in methods}
@@ -329,6 +334,8 @@ def timings(scene, methods, precision="float32", highlight="phong", repeats=5, r
             "combine_ns_per_pixel": max(med[0] - med[1], 0.0) / max(pixels, 1) * 1e9,
             "setup_ns_per_span": max(med[2] - med[3], 0.0) / max(spans, 1) * 1e9,
             "spans": spans, "pixels": pixels,
+            "rounds": [max(a - b, 0.0) / max(pixels, 1) * 1e9 for a, b in zip(times[m][1], times[m][2])],
+            "frame_rounds_ms": [t * 1e3 for t in times[m][0]],
         }
     return out
 
