@@ -340,6 +340,7 @@ def test_claims_json_has_the_contract_keys(claims_run):
     html = (out / "claims.html").read_text()
     assert all(f"id='{i}'" in html for i in IDS) and html.count("data:image/png;base64,") >= 5
     assert not list(out.glob(".*.tmp*"))
+    assert sorted(f.name for f in out.iterdir()) == ["claims.html", "claims.json"]   # no scratch left
 
 
 def test_claims_out_naming_a_file_exits_2(tmp_path):

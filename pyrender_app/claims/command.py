@@ -13,12 +13,13 @@ import json
 import math
 import platform
 import sys
+import tempfile
 from pathlib import Path
 
 from ..atomic import check_out_dir, write_text
+from ..machine import cpu_name
 from . import catalogue, cpu, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
-from ..machine import cpu_name  # noqa: F401  (re-exported: the claims name their machine)
 from .provider import measure_scanline
 
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
@@ -73,7 +74,8 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     step("GL accuracy: demo, 1280-triangle blob")
     data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(
         ctx, demo, (M.REFLECTION.name, M.DUFF.name, M.HYBRID.name, M.GOURAUD.name))
-    data["gl"]["accuracy"]["cases"]["blob"] = gl.accuracy(ctx, scenes.blob(out))
+    with tempfile.TemporaryDirectory() as scratch:     # the blob's OBJ is scratch, not output
+        data["gl"]["accuracy"]["cases"]["blob"] = gl.accuracy(ctx, scenes.blob(Path(scratch)))
     for k in REFINEMENT_LEVELS:
         step(f"GL accuracy: icosphere({k})")
         data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))

@@ -89,7 +89,7 @@ def blob_obj(subdivisions: int = 3) -> str:
 
 
 def blob(folder: Path, w=480, h=480):
-    """The blob scene; its OBJ is written into `folder` (the claims output, so it can be inspected)."""
+    """The blob scene; its OBJ is written into `folder` (a scratch folder: the mesh is read here)."""
     from ..atomic import write_text
 
     write_text(Path(folder) / "blob.obj", blob_obj())

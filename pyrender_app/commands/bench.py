@@ -105,6 +105,7 @@ def run_scanline(args, s) -> int:
     (pyrender_app/scanline/engine.py: timings)."""
     from .. import scanline
     from ..engines import describe
+    from ..scanline.engine import round_ratios
 
     ctx = create_context()
     renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
@@ -128,7 +129,8 @@ def run_scanline(args, s) -> int:
         entry["flip_mean"] = acc[n][1]["flip_mean"]
         entry["ns_per_pixel"] = t[n]["ns_per_pixel"]
         entry["ns_per_pixel_min_max"] = [min(t[n]["rounds"]), max(t[n]["rounds"])]
-        entry["ns_per_pixel_relative_to_phong"] = paired_ratio(t[n]["rounds"], t[base]["rounds"])
+        ratios = round_ratios(t[n]["rounds"], t[base]["rounds"])
+        entry["ns_per_pixel_relative_to_phong"] = statistics.median(ratios) if ratios else None
         entry["setup_ns_per_span"] = t[n]["setup_ns_per_span"]
         entry["combine_ns_per_pixel"] = t[n]["combine_ns_per_pixel"]
         entry["spans"], entry["pixels"] = t[n]["spans"], t[n]["pixels"]

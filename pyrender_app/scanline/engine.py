@@ -340,6 +340,12 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
     return out
 
 
+def round_ratios(a: list, b: list) -> list:
+    """a[r] / b[r] per round, rounds whose b is not positive left out (an inner loop
+    timed as a difference of two frame times can come out <= 0 on a tiny frame)."""
+    return [x / y for x, y in zip(a, b) if y > 0]
+
+
 def numba_threads() -> int:
     import numba
     return numba.get_num_threads()
