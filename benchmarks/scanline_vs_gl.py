@@ -38,11 +38,12 @@ engine = {engine!r}
 if engine == "gl":
     from pyrender_app.platforms import create_context
     from pyrender_app.renderer import Renderer
-    from pyrender_app.features import Options
-    img = Renderer(create_context(), scene).render(Options({method!r}))
+    from pyrender_app.options import Options
+    img = Renderer(create_context()).render(scene, Options({method!r}))
 else:
     from pyrender_app import scanline
-    img = scanline.render(scene, {method!r})
+    from pyrender_app.options import Options
+    img = scanline.render(scene, Options({method!r}, engine="scanline"))
 t1 = time.perf_counter()
 print(t1 - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "numba" in sys.modules)
 """
@@ -81,7 +82,7 @@ def main(argv=None):
         memory = {"scanline": rss_s, "gl": rss_g, "gl_imports_numba": numba_in_gl}
         print(f"peak RSS: scanline {rss_s:.0f} MiB, GL {rss_g:.0f} MiB (GL process imported numba: {numba_in_gl})")
 
-    from pyrender_app.features import Options
+    from pyrender_app.options import Options
     from pyrender_app.platforms import create_context
     from pyrender_app.renderer import Renderer
     from pyrender_app.scanline import engine as E
@@ -89,14 +90,14 @@ def main(argv=None):
 
     scene = load_scene(SCENE).with_size(a.width, a.height)
     ctx = create_context()
-    r = Renderer(ctx, scene)
+    r = Renderer(ctx)
     report = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores",
               "renderer": ctx.info["GL_RENDERER"], "numba_threads": E.numba_threads(),
               "size": [a.width, a.height], "precision": a.precision, "methods": {},
               "peak_rss_mib": memory}
     for method in a.methods.split(","):
-        _, vao = r.prepare(Options(method))
-        frame = E.prepare(scene, method, precision=a.precision)
+        _, vao = r.prepare(scene, Options(method))
+        frame = E.prepare(scene, Options(method, engine="scanline", precision=a.precision))
         E.run(frame)
         r.draw(vao)
         ctx.finish()
@@ -138,7 +139,8 @@ def main(argv=None):
               f"{m['gl_draw_readback_ms']['median']:.1f}), scanline {m['scanline_ms']['median']:.1f} ms "
               f"(min {m['scanline_ms']['min']:.1f}); scanline/GL per round {m['scanline_over_gl']['median']:.2f}x "
               f"(min {m['scanline_over_gl']['min']:.2f}, max {m['scanline_over_gl']['max']:.2f})")
-    t = E.timings(scene, a.methods.split(","), precision=a.precision, repeats=max(3, a.rounds // 2))
+    t = E.timings(scene, a.methods.split(","), Options(engine="scanline", precision=a.precision),
+                  repeats=max(3, a.rounds // 2))
     report["inner_loop"] = t
     for mth, v in t.items():
         print(f"  {mth}: inner loop {v['ns_per_pixel']:.1f} ns/pixel, combine {v['combine_ns_per_pixel']:.1f} "

@@ -17,12 +17,3 @@ def draw(renderer, scene, options):
         from . import scanline
         return scanline.render(scene, options)
     return renderer.render(scene, options)
-
-
-def describe(options) -> str:
-    """What bench.json's `renderer` says of the scan-line engine: engine, precision, CPU, threads."""
-    import numba
-
-    from .machine import cpu_name
-    return (f"{M.SCANLINE} {options.precision} (numba {numba.__version__}, {numba.get_num_threads()} threads), "
-            f"{cpu_name()}")

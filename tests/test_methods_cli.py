@@ -59,9 +59,10 @@ def run_methods(cmd):
 
 def test_methods_command_lists_every_method_in_spec_order_with_equations_and_counts():
     out = run_methods(APP)
-    heads = re.findall(r"^(\d+)\. (\w+)", out, re.M)
-    assert [name for _, name in heads] == list(METHOD_ORDER)
-    assert [int(i) for i, _ in heads] == list(range(1, 8))
+    heads = re.findall(r"^(\d+)\. ([\w-]+)", out, re.M)
+    # the spec's order, then the methods only the scan-line engine runs
+    assert [name for _, name in heads] == list(METHOD_ORDER) + [m.name for m in M.SCANLINE_ONLY]
+    assert [int(i) for i, _ in heads] == list(range(1, 8 + len(M.SCANLINE_ONLY)))
     blocks = re.split(r"^\d+\. ", out, flags=re.M)[1:]
     for name, block in zip(METHOD_ORDER, blocks):
         m = M.get(name)

@@ -104,8 +104,7 @@ def run_scanline(args, s) -> int:
     plus each method's inner loop alone (ns per shaded pixel) and span setup
     (pyrender_app/scanline/engine.py: timings)."""
     from .. import scanline
-    from ..engines import describe
-    from ..scanline.engine import round_ratios
+    from ..scanline.engine import describe, round_ratios
 
     ctx = create_context()
     renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only

@@ -60,6 +60,7 @@ LOOPS = {
     "reflection-eq17": (K.reflection_fastrv_span, True, False),
     "reflection-eq34": (K.reflection_span, True, False),
 }
+HYBRID_GATE_ADDS = 1      # p += dp of N.L, only to switch the highlight off where N.L <= 0
 # the timed methods, and the ratio pairs (a / b) provider.PAIRS names
 TIMED = (M.PHONG.name, M.DUFF.name, M.DUFF_EQ33.name, M.HYBRID.name, M.REFLECTION.name)
 PAIRS = {"reflection/duff": (M.REFLECTION.name, M.DUFF.name), "hybrid/phong": (M.HYBRID.name, M.PHONG.name),
@@ -72,12 +73,13 @@ def scene(size=SIZE):
 
 def op_counts() -> dict:
     """{loop id: ops per pixel} of the engine's loops. hybrid_span runs the Gouraud diffuse
-    (1 add) beside the highlight: its specular count is the loop's with the highlight on,
-    less the loop's with it off."""
+    (1 add) beside the highlight, and with the highlight the gate N.L > 0 (one more
+    recurrence, 1 add, that the paper's Gouraud diffuse does without): R.V's own count is
+    the loop's with the highlight on, less the loop's with it off, less the gate."""
     out = {k: C.full(C.ops_per_pixel(loop, spec, blinn)) for k, (loop, spec, blinn) in LOOPS.items()}
     both, diffuse = C.full(C.ops_per_pixel(K.hybrid_span, True, False)), C.full(C.ops_per_pixel(K.hybrid_span, False))
     out["hybrid-diffuse"] = diffuse
-    out["hybrid-specular"] = {k: both[k] - diffuse[k] for k in both}
+    out["hybrid-specular"] = {k: both[k] - diffuse[k] - (HYBRID_GATE_ADDS if k == "adds" else 0) for k in both}
     return {k: {op: int(round(v)) for op, v in d.items()} for k, d in out.items()}
 
 
@@ -127,8 +129,7 @@ def span_setup_ns(sc, options: Options, names, rounds: int, restart: int = 2) ->
 
 
 def measure(repeats: int, precision: str = "float32", size=SIZE) -> dict:
-    from ..engines import describe
-    from .engine import round_ratios
+    from .engine import describe, round_ratios
     from .looptime import time_loops
 
     sc = scene(size)

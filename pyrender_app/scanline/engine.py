@@ -346,6 +346,15 @@ def round_ratios(a: list, b: list) -> list:
     return [x / y for x, y in zip(a, b) if y > 0]
 
 
+def describe(options: Options) -> str:
+    """What bench.json's `renderer` says of this engine: engine, precision, numba, threads, CPU."""
+    import numba
+
+    from ..machine import cpu_name
+    return (f"{M.SCANLINE} {options.precision} (numba {numba.__version__}, {numba.get_num_threads()} threads), "
+            f"{cpu_name()}")
+
+
 def numba_threads() -> int:
     import numba
     return numba.get_num_threads()

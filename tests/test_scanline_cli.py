@@ -1,0 +1,101 @@
+"""--engine scanline on the command line: the same files as the GL engine, the registry's
+engines honoured (exit 2 with one line), bench's and claims' scan-line numbers present."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from conftest import MINIMAL_SCENE, PYTHON
+from pyrender_app import methods as M
+from pyrender_app.cli import main
+
+
+@pytest.fixture()
+def scene(tmp_path):
+    p = tmp_path / "s.toml"
+    p.write_text(MINIMAL_SCENE)          # 64x48 icosphere, one directional light
+    return p
+
+
+def test_render_scanline_writes_gl_s_layout(scene, tmp_path, capsys):
+    files = {}
+    for engine in ("gl", "scanline"):
+        raw, png = tmp_path / f"{engine}.npy", tmp_path / f"{engine}.png"
+        assert main(["render", str(scene), "--engine", engine, "--raw", str(raw), "--output", str(png)]) == 0
+        files[engine] = (np.load(raw), np.asarray(Image.open(png)))
+    (g, gp), (s, sp) = files["gl"], files["scanline"]
+    assert g.shape == s.shape == (48, 64, 4) and g.dtype == s.dtype == np.float32
+    assert gp.shape == sp.shape and gp.dtype == sp.dtype == np.uint8
+    # same pixels covered (pixel centres, culling), but for centres on an edge;
+    # rows in the same order (row 0 at the top): the sphere's top and bottom rows agree
+    assert np.mean((g[..., 3] > 0) != (s[..., 3] > 0)) < 0.01
+    np.testing.assert_array_equal(sp[..., 3], np.where(s[..., 3] > 0, 255, 0))
+    inner = (g[..., 3] > 0) & (s[..., 3] > 0)
+    # screen-space against perspective-correct interpolation: close, not equal
+    assert np.abs(g[..., :3] - s[..., :3])[inner].mean() < 0.02
+
+
+def test_gl_refuses_scanline_only_methods_and_float64(scene, tmp_path, capsys):
+    for extra in (["--method", "duff-eq33"], ["--method", "reflection-prev"], ["--precision", "float64"]):
+        out = tmp_path / "x.png"
+        assert main(["render", str(scene), "--output", str(out), *extra]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and "--engine scanline" in err and err.split(": ")[2].startswith("--")
+        assert not out.exists()
+
+
+def test_methods_lists_every_method_with_its_engines(capsys):
+    assert main(["methods"]) == 0
+    text = capsys.readouterr().out
+    for m in M.ALL:
+        block = text.split(f". {m.name}", 1)[1].split("\n", 2)[1]
+        assert block.strip() == f"engines: {', '.join(m.engines)}; scan-line loop: {m.scanline.loop}", m.name
+    assert set(M.engine_names("gl")) == set(M.NAMES)
+    assert set(M.engine_names("scanline")) == set(M.ALL_NAMES)
+
+
+def test_compare_and_bench_on_the_scanline_engine(scene, tmp_path, capsys):
+    cmp, b = tmp_path / "cmp", tmp_path / "bench"
+    assert main(["compare", str(scene), "--engine", "scanline", "--methods", "phong,duff-eq33",
+                 "--out", str(cmp)]) == 0
+    gl = tmp_path / "gl"
+    assert main(["compare", str(scene), "--methods", "phong", "--out", str(gl)]) == 0
+    r, rg = json.loads((cmp / "report.json").read_text()), json.loads((gl / "report.json").read_text())
+    assert r.keys() == rg.keys() and r["methods"]["phong"].keys() == rg["methods"]["phong"].keys()
+    assert r["methods"]["duff-eq33"]["max_abs_error"] > 0
+    assert main(["bench", str(scene), "--engine", "scanline", "--precision", "float64", "--methods",
+                 "phong,reflection", "--repeats", "2", "--out", str(b)]) == 0
+    j = json.loads((b / "bench.json").read_text())
+    assert {"renderer", "gl_version", "width", "height", "repeats", "methods"} <= set(j)
+    assert j["renderer"].startswith("scanline float64 (numba") and j["precision"] == "float64"
+    for m in ("phong", "reflection"):
+        e = j["methods"][m]
+        assert {"median_ms", "min_ms", "max_ms", "relative_to_phong", "max_abs_error", "flip_mean",
+                "ns_per_pixel", "setup_ns_per_span"} <= set(e)
+        assert e["pixels"] == j["workload"]["covered_pixels"] > 0
+
+
+def test_render_gl_does_not_import_numba(scene, tmp_path):
+    code = ("import sys; from pyrender_app.cli import main; "
+            f"rc = main(['render', {str(scene)!r}, '--output', {str(tmp_path / 'g.png')!r}]); "
+            "print(rc, 'numba' in sys.modules)")
+    out = subprocess.run([PYTHON, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split()[-2:] == ["0", "False"]
+
+
+def test_measure_for_claims_counts_and_times_the_engine_s_loops():
+    from pyrender_app.claims import counts, provider
+    from pyrender_app.scanline import claims as SC
+    got = provider.check(SC.measure(repeats=3, size=(64, 48)))
+    # every paper loop counted on the engine's code equals the paper's count
+    assert set(got["op_counts"]) == set(counts.PAPER_LOOPS)
+    for k, (_, _, stated) in counts.PAPER_LOOPS.items():
+        assert got["op_counts"][k] == counts._c(**stated), k
+    assert set(got["ratios"]) == set(SC.PAIRS) and all(len(v) >= 3 and min(v) > 0 for v in got["ratios"].values())
+    assert all(v > 0 for v in got["ns_per_pixel"].values())
+    assert got["accuracy"][M.PHONG.name]["max_abs_error"] < 1e-4 < got["accuracy"][M.HYBRID.name]["max_abs_error"]
