@@ -143,18 +143,28 @@ def _command(name: str):
 
 
 def main(argv=None) -> int:
+    from .atomic import flush_stdout, install_signal_handlers, interrupt_status, os_error_line, silence_stdout
+
+    install_signal_handlers()   # SIGTERM/SIGHUP clean up as Ctrl-C does
     try:
         args = build_parser().parse_args(argv)
         with quiet_when_closed():  # `| head`: the command still finishes, with its own status
-            return _command(args.command)(args)
+            status = _command(args.command)(args)
+        flush_stdout()
+        return status
+    except OSError as e:   # full disk, name too long, no permission: one line naming the path
+        if e.filename is None:   # outputs name their files: this came from a print
+            silence_stdout()
+        print(f"{PROG}: error: {os_error_line(e)}", file=sys.stderr)
+        return 2
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return e.exit_status
     except NoOpenGLError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return e.exit_status
-    except KeyboardInterrupt:
-        return 130
+    except KeyboardInterrupt as e:
+        return interrupt_status(e)
 
 
 if __name__ == "__main__":

@@ -170,7 +170,7 @@ def test_engine_agrees_with_gl_on_a_triangle_parallel_to_the_image_plane(ctx, vi
 
 def test_geometry_culling_depth_and_coverage(tmp_path):
     # a sphere covers a disc; back faces never win (the front hemisphere is nearer);
-    # an unlit scene outside the frustum covers nothing
+    # a scene outside the frustum is refused
     scene = load_toml(tmp_path, MINIMAL_SCENE).with_size(80, 80)   # unit icosphere from (0, 0, 3)
     img, ids = S.render_ids(scene, sl("phong", precision="float64"))
     faces_n = scene.mesh.face_normals()
@@ -181,8 +181,10 @@ def test_geometry_culling_depth_and_coverage(tmp_path):
     # radius of the unit sphere's silhouette from distance 3, fov 45: tan(asin(1/3)) / tan(22.5 deg)
     R = 40 * np.tan(np.arcsin(1 / 3)) / np.tan(np.radians(22.5))
     assert np.all(img[r_px < R - 1.5, 3] == 1) and np.all(img[r_px > R + 0.5, 3] == 0)
+    # a mesh wholly behind the camera: refused as the GL engine refuses it (the same fitted camera)
     away = scene.with_camera(target=(0.0, 0.0, 10.0))
-    assert S.render(away, sl("phong"))[..., 3].sum() == 0
+    with pytest.raises(InputError, match="nothing would be drawn"):
+        S.render(away, sl("phong"))
 
 
 def test_importing_the_gl_path_does_not_import_numba():

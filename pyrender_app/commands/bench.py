@@ -13,7 +13,7 @@ import statistics
 import numpy as np
 
 from .. import methods as M
-from ..atomic import write_bytes, write_text
+from ..atomic import staged_folder, write_bytes, write_text
 from ..bench import (WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio,
                      summary, table, time_variants)
 from ..compare import accuracy, setup
@@ -92,8 +92,9 @@ def run(args) -> int:
             "max_abs_image_difference": same,
         }
 
-    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
-    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    with staged_folder(s.out, ["error_vs_time.png", "bench.json"]) as stage:
+        write_bytes(stage / "error_vs_time.png", error_vs_time(result))
+        write_text(stage / "bench.json", json.dumps(result, indent=2) + "\n")
     print(table(result))
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0
@@ -146,8 +147,9 @@ def run_scanline(args, s) -> int:
                      "covered_fraction": covered / (w * h), "layers": 1, "fragments_per_frame": covered},
         "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
     }
-    write_bytes(s.out / "error_vs_time.png", error_vs_time(result))
-    write_text(s.out / "bench.json", json.dumps(result, indent=2) + "\n")
+    with staged_folder(s.out, ["error_vs_time.png", "bench.json"]) as stage:
+        write_bytes(stage / "error_vs_time.png", error_vs_time(result))
+        write_text(stage / "bench.json", json.dumps(result, indent=2) + "\n")
     print(f"{result['renderer']} | {w}x{h}, {args.repeats} rounds, covered {covered / (w * h):.0%}")
     print(f"{'method':<18}{'frame ms':>9}{'x phong':>9}{'ns/px':>8}{'setup ns/span':>15}{'max_abs':>10}{'flip':>8}")
     for n, m in methods.items():

@@ -8,6 +8,8 @@ import numpy as np
 
 from .. import methods as M
 from ..atomic import check_writable
+from ..budget import check_frame
+from ..constants import RENDER_BYTES_PER_PIXEL, SCANLINE_RENDER_BYTES_PER_PIXEL
 from ..errors import InputError
 from ..images import save_png, save_raw_strips, to_rgba8
 from ..options import Options
@@ -25,12 +27,14 @@ def run(args) -> int:
     if output is not None:
         if not str(output).lower().endswith(".png"):
             raise InputError(output, "--output must name a .png file")
-        check_writable(output, "--output")
+        check_writable(output, "--output", inputs=[args.scene])
     if args.raw is not None:
         if not str(args.raw).lower().endswith(".npy"):
             raise InputError(args.raw, "--raw must name a .npy file")
-        check_writable(args.raw, "--raw")
+        check_writable(args.raw, "--raw", inputs=[args.scene])
     scene = load_scene(args.scene).with_size(args.width, args.height)
+    check_frame(scene.camera.width, scene.camera.height,
+                SCANLINE_RENDER_BYTES_PER_PIXEL if options.engine == M.SCANLINE else RENDER_BYTES_PER_PIXEL, "render")
 
     if options.engine == M.SCANLINE:
         from .. import scanline

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from .. import methods as M
-from ..atomic import check_out_dir, write_bytes, write_text
+from ..atomic import check_out_dir, staged_folder, write_bytes, write_text
 from .. import hardcases as HC
 from ..images import png_bytes
 from ..pages import _fmt, stress_html
@@ -28,13 +28,14 @@ def run(args) -> int:
     results = _with_progress(ctx, methods)
     report = build_report(results, methods, renderer_string(ctx))
     report["seconds"] = round(time.perf_counter() - t0, 2)
-    img_dir = out / "img"
-    img_dir.mkdir(exist_ok=True)
-    for res in results:
-        for name, pic in res.images.items():
-            write_bytes(img_dir / name, png_bytes(pic))
-    write_text(out / "stress.json", json.dumps(report, indent=1, default=_json_default) + "\n")
-    write_text(out / "stress.html", stress_html(report))
+    with staged_folder(out, ["img", "stress.json", "stress.html"]) as stage:   # old set or new, never a mix
+        img_dir = stage / "img"
+        img_dir.mkdir()
+        for res in results:
+            for name, pic in res.images.items():
+                write_bytes(img_dir / name, png_bytes(pic))
+        write_text(stage / "stress.json", json.dumps(report, indent=1, default=_json_default) + "\n")
+        write_text(stage / "stress.html", stress_html(report))
     _print_summary(report, out)
     return report["exit_status"]
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import camera as cam_math
+from ..depth import fitted_camera
 from ..scene import SpotLight
 
 
@@ -82,7 +83,8 @@ def scene_arrays(scene) -> SceneArrays:
         normals=np.asarray(mesh.normals, np.float64),
         faces=np.asarray(mesh.faces, np.int64),
         face_normals=np.asarray(mesh.face_normals(), np.float64),
-        view_proj=cam_math.view_projection(cam),
+        # the GL engine's camera: near/far fitted to the mesh (a mesh outside them: exit 2)
+        view_proj=cam_math.view_projection(fitted_camera(scene)),
         view_dir=cam_math.view_direction(cam),
         width=int(cam.width), height=int(cam.height),
         local_viewer=cam.viewer == "local",
