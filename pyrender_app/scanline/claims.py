@@ -139,9 +139,7 @@ def measure(repeats: int, precision: str = "float32", size=SIZE) -> dict:
     ns = {n: float(np.median(per_round[loop[n]])) for n in TIMED}
     setup = span_setup_ns(sc, options, (M.DUFF.name, M.REFLECTION.name), max(5, min(repeats, 15)))
     return {
-        "engine": f"{describe(options)}; inner loops single-threaded over a {1 << 17}-px span "
-                  "(one directional light, infinite viewer); setup from a "
-                  f"{size[0]}x{size[1]} sphere filling the frame",
+        "engine": f"{describe(options)}, each inner loop alone on 1 thread",
         "op_counts": op_counts(),
         "ratios": {pair: round_ratios(per_round[loop[a]], per_round[loop[b]]) for pair, (a, b) in PAIRS.items()},
         "ns_per_pixel": ns,
