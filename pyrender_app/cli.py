@@ -66,7 +66,7 @@ def _engine_options(p):
 def _shading_options(p, method_default=M.REFERENCE):
     p.add_argument("--method", default=method_default, choices=M.ALL_NAMES, metavar="M",
                    help=f"one of {', '.join(M.NAMES)}; with --engine {M.SCANLINE} also "
-                        f"{', '.join(M.engine_names(M.SCANLINE)[len(M.NAMES):])} (default {method_default})")
+                        f"{', '.join(m.name for m in M.SCANLINE_ONLY)} (default {method_default})")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
                    help="light/view vectors: exact (default; reflection: reflect), reflect "
                         "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")

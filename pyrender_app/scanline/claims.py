@@ -32,12 +32,8 @@ SCENE = """
 primitive = "icosphere"
 subdivisions = 2
 
-[material]
+[material]          # the default ka, kd, ks and shininess 40
 color = [0.85, 0.55, 0.35]
-ka = 0.05
-kd = 0.7
-ks = 0.5
-shininess = 40.0
 
 [[lights]]
 type = "directional"
