@@ -84,7 +84,8 @@ def accuracy(sc, options: Options) -> dict:
     from .. import reference as ref
     from .engine import render_ids
 
-    _, ids = render_ids(sc, replace(options, method=M.PHONG.name, precision="float64"))
+    # visibility does not depend on the precision (depth is float64 in both): no second compile
+    _, ids = render_ids(sc, replace(options, method=M.PHONG.name))
     b = ref.screen_barycentrics(sc, ids)
     phong = ref.shade(sc, Options(M.PHONG.name, "exact", options.highlight), ids, b)
     reference = np.concatenate([phong, (ids >= 0)[..., None].astype(np.float64)], axis=-1)
