@@ -96,6 +96,20 @@ def test_measure_for_claims_counts_and_times_the_engine_s_loops():
     assert set(got["op_counts"]) == set(counts.PAPER_LOOPS)
     for k, (_, _, stated) in counts.PAPER_LOOPS.items():
         assert got["op_counts"][k] == counts._c(**stated), k
-    assert set(got["ratios"]) == set(SC.PAIRS) and all(len(v) >= 3 and min(v) > 0 for v in got["ratios"].values())
+    assert set(got["ratios"]) == set(provider.PAIRS) and all(len(v) >= 3 and min(v) > 0 for v in got["ratios"].values())
     assert all(v > 0 for v in got["ns_per_pixel"].values())
     assert got["accuracy"][M.PHONG.name]["max_abs_error"] < 1e-4 < got["accuracy"][M.HYBRID.name]["max_abs_error"]
+
+
+def test_p_then_subtract_mode_of_the_vector_loop_gives_the_same_light_vectors():
+    # Section 5's alternative the claims time: F - P formed from the interpolated P
+    # instead of advancing F - P; the same values (to float64 rounding), 3 more adds a pixel
+    from pyrender_app.scanline import looptime as T
+    out = {}
+    for lp in (T.FP_LOOP, T.PSUB_LOOP):
+        fn, head, st, k = T._args(lp, 512, np.float64)
+        out[lp] = [np.zeros((512, 1)) for _ in range(k)]
+        fn(*head, *T._fresh(st), *out[lp])
+    for a, b in zip(out[T.FP_LOOP], out[T.PSUB_LOOP]):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+    assert np.ptp(out[T.FP_LOOP][0]) > 1e-4            # N'.L varies along the span: not a vacuous match

@@ -107,7 +107,7 @@ def test_float32_vector_loop_compiles_to_float32_arithmetic():
             f32(0, 0, 1.0), f32(0.1, 0.1, 1), f32(0.01, 0, 0), 1, f32(0.3, 0.4, 0.866, shape=(1, 3)), 1,
             f32(1, 1, 1, shape=(1, 3)), z13, np.ones(1, np.int64), f32(0, 0, 1, shape=(1, 3)),
             f32(0, 0, 1, shape=(1, 3)), f32(1.0), f32(8.0), f32(1, 0.1, 0.1, shape=(1, 3)), True, False,
-            f32(0.5, 0.5), f32(0, 0))
+            True, f32(1, 1, 1, shape=(1, 3)), f32(0.5, 0.5), f32(0, 0))      # psub on: its adds too
     fresh = numba.njit(K.vector_span)
     fresh(16, *args, *[np.zeros((16, 2), np.float32) for _ in range(4)])
     ir = fresh.inspect_llvm(fresh.signatures[0])

@@ -127,18 +127,19 @@ def span_setup_ns(sc, options: Options, names, rounds: int, restart: int = 2) ->
 
 def measure(repeats: int, precision: str = "float32", size=SIZE) -> dict:
     from .engine import describe, round_ratios
-    from .looptime import time_loops
+    from .looptime import FP_LOOP, PSUB_LOOP, time_loops
 
     sc = scene(size)
     options = Options(engine=M.SCANLINE, precision=precision)
     loop = {n: M.get(n).scanline.loop for n in TIMED}
-    per_round = time_loops(tuple(dict.fromkeys(loop.values())), max(repeats, 5), precision)
+    per_round = time_loops(tuple(dict.fromkeys(loop.values())) + (FP_LOOP, PSUB_LOOP), max(repeats, 5), precision)
     ns = {n: float(np.median(per_round[loop[n]])) for n in TIMED}
     setup = span_setup_ns(sc, options, (M.DUFF.name, M.REFLECTION.name), max(5, min(repeats, 15)))
     return {
         "engine": f"{describe(options)}, each inner loop alone on 1 thread",
         "op_counts": op_counts(),
-        "ratios": {pair: round_ratios(per_round[loop[a]], per_round[loop[b]]) for pair, (a, b) in PAIRS.items()},
+        "ratios": {**{pair: round_ratios(per_round[loop[a]], per_round[loop[b]]) for pair, (a, b) in PAIRS.items()},
+                   "fp/p-then-subtract": round_ratios(per_round[FP_LOOP], per_round[PSUB_LOOP])},
         "ns_per_pixel": ns,
         "span_ns": {n: {"setup": setup[n], "pixel": ns[n]} for n in (M.DUFF.name, M.REFLECTION.name)},
         "accuracy": accuracy(sc, options),

@@ -77,6 +77,6 @@ def vector_ops_per_pixel(surface, spec=True, blinn=False, n=16) -> dict:
     nf = _a(0.0, 0.0, 1.0)
     args = (surface, spec, blinn, False, False, c, N, dN, nf, _a(0.0, 0.0, 1.0), _a(0, 0, 0.0),
             _a(0, 0, 0.0), 1, np.array([[0.3, 0.4, 0.866]]), 0, z13, z13, np.zeros(1, np.int64), z13,
-            z13, z3, z3, z13, False, False, _a(0.5), _a(0.01))
+            z13, z3, z3, z13, False, False, False, z13, _a(0.5), _a(0.01))
     ops, _ = K.count_ops(K.vector_span, n, args, outputs=4, pass_nl=False)
     return ops

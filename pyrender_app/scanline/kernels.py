@@ -267,13 +267,15 @@ def taylor_span(n, nl, spec, a, da, d2a, b, db, d2b, dv, gv, sb):
 
 def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
                 ndir, Ldir, npos, FP, dFP, spot, S, axis, kpos, sexp, att, useatt, prevl,
-                idf, didf, dv, gv, sb, fac):
+                psub, Fp, idf, didf, dv, gv, sb, fac):
     """N (or H = n + N), E - P and each F - P advanced by forward differences
     (Sections 5, 6: F - P interpolates exactly); L and V normalized (Eq. 35) or
     wrapped (Eq. 36-38) per pixel; the method's N' per pixel as the GL engine's.
     prevl (Section 5.1): every positional light's L' wraps the previous pixel's
     L' (axis[k], set up as normalize(F - P) at the span's start), not S, and
-    the spot base is S.L'."""
+    the spot base is S.L'. psub (Section 5's alternative, timed by looptime.py): F - P
+    formed per pixel and light from the interpolated E - P = -P and F (camera-relative,
+    in Fp) instead of advancing each F - P."""
     one = c[0]
     two = c[1]
     half = c[2]
@@ -372,9 +374,14 @@ def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
                 lz = Ldir[j, 2]
             else:
                 k = j - ndir
-                qx = FP[k, 0]
-                qy = FP[k, 1]
-                qz = FP[k, 2]
+                if psub:
+                    qx = Fp[k, 0] + ex                         # F - P = F + (E - P), E = 0
+                    qy = Fp[k, 1] + ey
+                    qz = Fp[k, 2] + ez
+                else:
+                    qx = FP[k, 0]
+                    qy = FP[k, 1]
+                    qz = FP[k, 2]
                 base = one
                 kk = one
                 if wrapv:
@@ -460,14 +467,15 @@ def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
         nx = nx + dN[0]
         ny = ny + dN[1]
         nz = nz + dN[2]
-        if local:
+        if local or psub:
             ex = ex + dEP[0]
             ey = ey + dEP[1]
             ez = ez + dEP[2]
-        for k in range(npos):
-            FP[k, 0] = FP[k, 0] + dFP[k, 0]
-            FP[k, 1] = FP[k, 1] + dFP[k, 1]
-            FP[k, 2] = FP[k, 2] + dFP[k, 2]
+        if not psub:
+            for k in range(npos):
+                FP[k, 0] = FP[k, 0] + dFP[k, 0]
+                FP[k, 1] = FP[k, 1] + dFP[k, 1]
+                FP[k, 2] = FP[k, 2] + dFP[k, 2]
         if meth == HYBRID:
             for j in range(ndir + npos):
                 idf[j] = idf[j] + didf[j]

@@ -17,7 +17,8 @@ from . import counts as C
 from . import drift as D
 from . import kernels as K
 
-SPAN_PX = 1 << 17          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%
+SPAN_PX = 1 << 17
+FP_LOOP, PSUB_LOOP = "vector_span: F - P interpolated", "vector_span: P interpolated, then F - P"          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%
 
 
 def _vector_args(surface, n, dt):
@@ -28,7 +29,26 @@ def _vector_args(surface, n, dt):
     z13, z3 = np.zeros((1, 3), dt), np.zeros(1, dt)
     return (surface, True, False, False, False, c, a(*D.N1), a(*((D.N2 - D.N1) / (n - 1))), a(0.0, 0.0, 1.0),
             a(*D.V), a(0, 0, 0), a(0, 0, 0), 1, np.array([D.L], dt), 0, z13, z13, np.zeros(1, np.int64), z13,
-            z13, z3, z3, z13, False, False, a(0.5), a(0.0))
+            z13, z3, z3, z13, False, False, False, z13, a(0.5), a(0.0))
+
+
+# Section 5's two ways of having F - P, in the engine's vector loop: one point light
+# (F camera-relative), an infinite viewer, the span's P running from P0 by dP
+F_POINT, P0, DP = np.array([0.8, 0.9, 1.2]), np.array([-0.3, 0.1, -1.5]), np.array([4e-6, 1e-6, -2e-6])
+
+
+def _point_args(psub, n, dt):
+    """vector_span's arguments for one point light: F - P advanced (psub False) or formed
+    per pixel from the advanced E - P = -P (psub True)."""
+    args = list(_vector_args(K.PHONG, n, dt))
+    a = lambda *v: np.array(v, dt)  # noqa: E731
+    args[10], args[11] = a(*-P0), a(*-DP)                      # E - P and its step
+    args[12], args[13], args[14] = 0, np.zeros((1, 3), dt), 1  # no directional light, one point light
+    args[15], args[16] = np.array([F_POINT - P0], dt), np.array([-DP], dt)
+    args[17] = np.zeros(1, np.int64)
+    args[20] = np.ones(1, dt)                                  # kpos
+    args[25], args[26] = psub, np.array([F_POINT], dt)
+    return tuple(args)
 
 
 def _args(loop, n, dt):
@@ -45,6 +65,8 @@ def _args(loop, n, dt):
         return R.duff_eq33_span, (n, 1), st[:8] + st[10:], 3
     if loop == "vector_span":
         return R.vector_span, (n,), _vector_args(K.PHONG, n, dt), 4
+    if loop in (FP_LOOP, PSUB_LOOP):
+        return R.vector_span, (n,), _point_args(loop == PSUB_LOOP, n, dt), 4
     raise ValueError(loop)
 
 

@@ -183,7 +183,7 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         if cfg[C_MODE] < 2:
             vector_span(n, cfg[C_SURFACE], spec, blinn, cfg[C_WRAPV] != 0, cfg[C_LOCAL] != 0, c,
                         st[0], st[1], st[2], vdir, st[3], st[4], ndir, Ldir, npos, FPs, dFPs,
-                        spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, st[5], st[6],
+                        spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, False, FPs, st[5], st[6],
                         dv, gv, sb, fac)
         return
     # the paper's recurrences: directional lights, an infinite viewer (V = vdir)
