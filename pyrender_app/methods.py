@@ -3,8 +3,8 @@
 One record per method: its summary and equations, which stage lights which
 terms, what the fragment stage needs interpolated, its GLSL chunk, its
 float64 surface (pyrender_app/surfaces.py), its operation counts, the
-paper's scan-line recurrences (pyrender_app/scanline.py), the engines that
-run it and its default --vectors. No other module switches on a method's
+paper's scan-line recurrences (pyrender_app/scanline/algebra.py), the engines that
+run it (`extra["scanline"]`: the scan-line engine's inner loop) and its default --vectors. No other module switches on a method's
 name: features are derived from the record (pyrender_app/program.py), the
 float64 twin lights the record's surface (pyrender_app/reference.py).
 Adding a method: its record here, its GLSL chunk (glsl/methods/), its
@@ -119,7 +119,7 @@ class Method:
 
 
 def _scanline(fn: str, *fixed):
-    """A recurrence of pyrender_app/scanline.py, imported when run: (N1, N2, L, n, *fixed after N2)."""
+    """A recurrence of pyrender_app/scanline/algebra.py, imported when run: (N1, N2, L, n, *fixed after N2)."""
     def run(N1, N2, L, n):
         from .scanline import algebra
         return getattr(algebra, fn)(N1, N2, *fixed, L, n)
@@ -317,7 +317,7 @@ def describe() -> str:
                          f"{o['divs']} divs, {o['sqrts']} sqrts")
         lines.append(f"     paper's count: {m.paper_ops or 'not given'}")
         for rec in m.recurrences:
-            lines.append(f"     paper's recurrence {rec.label}, run in float64 (scanline.py): "
+            lines.append(f"     paper's recurrence {rec.label}, run in float64 (scanline/algebra.py): "
                          f"{_measured(rec.run)} per pixel")
         lines.append(f"     default --vectors: {m.default_vectors}")
     lines.append("light and view vectors (--vectors exact|reflect|reflect-literal): " + "; ".join(VECTOR_EQUATIONS))

@@ -45,7 +45,7 @@ def _op_count(claim, data, statement, section):
     m = {"paper": {k: PAPER_LOOPS[k][2] for k in loops},
          "measured": {k: v if v is not None else NOT_MEASURED for k, v in measured.items()},
          "counted_by": {k: NOT_MEASURED if measured[k] is None else "scan-line engine"
-                        if k in _scanline(data, "op_counts") else "counted recurrence (scanline.py, claims/counts.py)"
+                        if k in _scanline(data, "op_counts") else "counted recurrence (scanline/algebra.py, claims/counts.py)"
                         for k in loops}}
     return record(claim, section, statement, V.counts_match(measured, {k: PAPER_LOOPS[k][2] for k in loops}), m,
                   "operations counted per pixel while each inner loop runs (each +, -, *, /, sqrt on a "

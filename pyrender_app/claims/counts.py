@@ -2,9 +2,10 @@
 recurrences measure of them, the per-span setup counts, and this CPU's cost
 of each operation (for the break-even span).
 
-The counted recurrences are pyrender_app/scanline.py's (four of the ten
-loops) and the Gouraud intensity here; the scan-line engine supplies the other loops through
-provider.measure_scanline, and until then they are reported as not measured.
+The counted recurrences are pyrender_app/scanline/algebra.py's (four of the ten
+loops) and the Gouraud intensity here; the scan-line engine counts all of them on its own
+loops (provider.measure_scanline) and its counts take precedence; a loop neither counts is
+reported as not measured.
 This is the one module of the package that imports the scan-line code.
 """
 
@@ -44,7 +45,7 @@ CLAIM_LOOPS = {
 
 
 def our_recurrences() -> dict:
-    """{loop id: per-pixel counts} of the loops pyrender_app/scanline.py runs, counted
+    """{loop id: per-pixel counts} of the loops pyrender_app/scanline/algebra.py runs, counted
     along an 8-pixel span (counts do not depend on the span's data)."""
     from .. import scanline as S
 
@@ -121,7 +122,7 @@ def _vec(ops, v):
 
 def setup_counts() -> dict:
     """Operations one span's setup takes before its first pixel, for Duff (Eq. 3-8) and
-    reflection (Eq. 30-32), written as scanline.py sets them up. Span ends N1, N2
+    reflection (Eq. 30-32), written as scanline/algebra.py sets them up. Span ends N1, N2
     (reflection: H1 = n + N1, H2 = n + N2, interpolated along the edges by Eq. 28, so
     they cost nothing here) and the span length come from the edge walk; 1/length is
     one division; n.L (G, Eq. 32) is per triangle, not per span, and not counted."""
