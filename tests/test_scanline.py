@@ -91,7 +91,7 @@ def test_counted_numbers_count_each_operation():
 def test_methods_command_shows_the_measured_recurrence_counts():
     from pyrender_app.methods import describe
     out = describe()
-    assert "Eq. 3-8 (diffuse), run in float64 (scanline.py): 3 adds, 1 divs, 1 sqrts per pixel" in out
-    assert "Eq. 34 (highlight), run in float64 (scanline.py): 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts" in out
-    assert "Eq. 18-26 (highlight), run in float64 (scanline.py): 4 adds, 1 divs per pixel" in out
-    assert "Eq. 28-32 (diffuse), run in float64 (scanline.py): 4 adds, 1 divs per pixel" in out
+    assert "Eq. 3-8 (diffuse), run in float64 (scanline/algebra.py): 3 adds, 1 divs, 1 sqrts per pixel" in out
+    assert "Eq. 34 (highlight), run in float64 (scanline/algebra.py): 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts" in out
+    assert "Eq. 18-26 (highlight), run in float64 (scanline/algebra.py): 4 adds, 1 divs per pixel" in out
+    assert "Eq. 28-32 (diffuse), run in float64 (scanline/algebra.py): 4 adds, 1 divs per pixel" in out
