@@ -42,6 +42,7 @@ def setup(args) -> Setup:
     engine, precision = getattr(args, "engine", "gl"), getattr(args, "precision", "float32")
     names = M.parse_list(args.methods, engine=engine)
     for n in names:
+        M.require_engine(n, engine, "--methods")
         Options(n, args.vectors, args.highlight, engine=engine, precision=precision).validate()
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
     if engine == M.SCANLINE and args.methods is None:

@@ -277,11 +277,11 @@ def engine_names(engine: str) -> tuple:
     return tuple(m.name for m in ALL if engine in m.engines)
 
 
-def require_engine(name: str, engine: str) -> Method:
-    """The record, or a one-line error naming --method and the engine it needs."""
-    m = get(name)
+def require_engine(name: str, engine: str, where: str = "--method") -> Method:
+    """The record, or a one-line error naming the option and the engine it needs."""
+    m = get(name, where)
     if engine not in m.engines:
-        raise InputError("--method", f"{name} runs on the {' or '.join(m.engines)} engine only "
+        raise InputError(where, f"{name} runs on the {' or '.join(m.engines)} engine only "
                          f"(--engine {m.engines[0]}), not on {engine}")
     return m
 

@@ -47,6 +47,11 @@ def test_gl_refuses_scanline_only_methods_and_float64(scene, tmp_path, capsys):
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "--engine scanline" in err and err.split(": ")[2].startswith("--")
         assert not out.exists()
+    for command in ("compare", "bench"):
+        assert main([command, str(scene), "--methods", "phong,taylor", "--out", str(tmp_path / command)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("pyrender-app: error: --methods: taylor") and "--engine scanline" in err
+        assert not (tmp_path / command).exists()
 
 
 def test_methods_lists_every_method_with_its_engines(capsys):
