@@ -1,4 +1,52 @@
 """pyrender_app: the shading methods of Hast, Barrera and Bengtsson (WSCG 2001)
-as GLSL programs, rendered headless and measured against float64 references."""
+as GLSL programs, rendered headless and measured against float64 references.
+
+The Python API (README: Python) has the scene file's names, each TOML table a
+class and each key a keyword with the same default and the same checks:
+
+    import pyrender_app as pa
+    scene = pa.load_scene("scene.toml")
+    with pa.OffscreenRenderer() as r:
+        rgba = r.render(scene, method="reflection")   # float32 (H, W, 4), as `render --raw`
+    report = pa.compare(scene, methods=["phong", "reflection"])   # report.json's dict
+
+Names are imported on first use, so `import pyrender_app` (and the command
+line's start) stays cheap.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
+
+# public name -> the module that defines it (one concept per module)
+_API = {
+    "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "Material": "scene",
+    "DirectionalLight": "scene", "PointLight": "scene", "SpotLight": "scene", "Camera": "scene",
+    "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
+    "InputError": "errors", "NoOpenGLError": "errors",
+}
+__all__ = sorted(_API)
+
+if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imports lazily
+    from .comparison import compare
+    from .errors import InputError, NoOpenGLError
+    from .mesh import Mesh
+    from .offscreen import OffscreenRenderer
+    from .scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight, load_scene, parse_scene
+
+
+def __getattr__(name: str):
+    module = _API.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pyrender_app' has no attribute {name!r}")
+    from importlib import import_module
+
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list:
+    return sorted(set(globals()) | set(_API))

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from .constants import FRAME_MARGIN
+
 
 def look_at_rotation(position, target, up) -> np.ndarray:
     """3x3 rotation of gluLookAt: rows are right, up, -forward."""
@@ -44,3 +46,24 @@ def view_direction(cam) -> np.ndarray:
     """v = normalize(E - T): V of an infinite viewer, and the wrap axis of Eq. 38."""
     d = np.subtract(cam.position, cam.target).astype(np.float64)
     return d / np.linalg.norm(d)
+
+
+def framed(cam, centre, radius: float) -> dict:
+    """Camera keys that frame a sphere (docs/scene-format.md: [camera] frame).
+
+    The camera keeps its view direction (target - position) and up, looks at
+    the centre, and stands where the sphere fits the narrower of the vertical
+    and horizontal fields of view (a sphere of radius r seen from distance D
+    spans the half-angle asin(r / D)), FRAME_MARGIN farther; near and far
+    bracket the sphere (the renderer then fits them to the mesh).
+    """
+    forward = np.subtract(cam.target, cam.position).astype(np.float64)
+    forward /= np.linalg.norm(forward)
+    half_y = math.radians(cam.fov_y) / 2.0
+    half = min(half_y, math.atan(math.tan(half_y) * cam.width / cam.height))
+    radius = max(float(radius), 1e-300)
+    distance = FRAME_MARGIN * radius / math.sin(half)
+    centre = np.asarray(centre, np.float64)
+    return {"position": tuple(float(x) for x in centre - distance * forward),
+            "target": tuple(float(x) for x in centre),
+            "near": (distance - radius) / 2.0, "far": 2.0 * (distance + radius)}

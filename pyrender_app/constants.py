@@ -30,6 +30,10 @@ MAX_SUBDIVISIONS = 7      # icosphere: 20 * 4^7 = 327680 triangles
 MIN_SECTIONS = 3          # cylinder/torus/uv-sphere sections around a circle
 MAX_SECTIONS = 4096       # sections and plane/box counts along one side
 MIN_PARALLEL_SINE = 1e-6  # camera up closer than this to the view direction is parallel
+MAX_ROTATE_DEGREES = 360.0   # [mesh] rotate: each angle within one turn either way
+# [camera] frame = true: the camera stands back this much beyond where the mesh's
+# bounding sphere touches the narrower side of the view, so the silhouette keeps a margin
+FRAME_MARGIN = 1.05
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
 UBER_DIRECTIONAL_LIGHTS = 4

@@ -7,14 +7,15 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
 from pathlib import Path
 
 import numpy as np
 
 from .budget import check_triangles
-from .constants import FLOAT64_TINY, MAX_MESH_FILE_BYTES
+from .constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
 from .errors import InputError
+from .validate import Reader, plain, reader_for, show
 
 # parameters each primitive takes: "int", "float", "count" (int or [int, int]), "vec2", "vec3"
 PRIMITIVE_KEYS = {
@@ -34,12 +35,95 @@ PRIMITIVE_ALIASES = {
 }
 
 
-@dataclass(frozen=True, eq=False)
+NORMAL_MODES = ("file", "smooth", "flat")
+
+
+def mesh_keys(r: Reader) -> dict:
+    """normals, translate, scale and rotate of a [mesh] table, or of Mesh's keywords (one check for both)."""
+    return {
+        "normals": r.choice("normals", None, NORMAL_MODES) if r.raw("normals") is not None else None,
+        "translate": r.vector("translate", [0.0, 0.0, 0.0], bound=MAX_COORD),
+        "scale": r.number("scale", 1.0, lo=0.0, hi=MAX_COORD, lo_open=True),
+        "rotate": r.vector("rotate", [0.0, 0.0, 0.0], lo=-MAX_ROTATE_DEGREES, hi=MAX_ROTATE_DEGREES),
+    }
+
+
 class Mesh:
+    """A triangle mesh in world units with unit vertex normals (docs/scene-format.md: [mesh]).
+
+    `Mesh(vertices, faces, normals=None)` takes numpy arrays: vertices (V, 3),
+    faces (F, 3) vertex indices, counter-clockwise seen from the front, and
+    normals (V, 3) per vertex (normalized here) or None for smooth normals.
+    The keywords are the [mesh] table's keys, with its defaults and its checks:
+    `normals_mode` is the table's `normals` ("file" when normals are given,
+    else "smooth"; "flat"), then `scale`, `rotate` (degrees about x, then y,
+    then z) and `translate` are applied in that order. Bad input raises
+    InputError. The arrays are read-only: a changed mesh is a new Mesh.
+    """
+
     positions: np.ndarray  # (V, 3) float64, world units
     normals: np.ndarray    # (V, 3) float64, unit length
     faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
-    source: str = ""
+    source: str
+
+    def __init__(self, vertices, faces, normals=None, *, normals_mode: str | None = None,
+                 translate=(0.0, 0.0, 0.0), scale: float = 1.0, rotate=(0.0, 0.0, 0.0)):
+        keys = mesh_keys(reader_for(self, "[mesh]", {"normals": normals_mode, "translate": translate,
+                                                     "scale": scale, "rotate": rotate}))
+        where = type(self).__name__
+        v = _array(vertices, np.float64, where, "vertices")
+        f = _array(faces, np.int64, where, "faces")
+        n = None if normals is None else _array(normals, np.float64, where, "normals")
+        if n is not None and n.shape != v.shape:
+            raise InputError(where, f"normals: shape {n.shape} differs from the vertices' {v.shape}")
+        self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False), "<arrays>")
+
+    @classmethod
+    def from_trimesh(cls, tm, *, normals_mode: str | None = None, translate=(0.0, 0.0, 0.0),
+                     scale: float = 1.0, rotate=(0.0, 0.0, 0.0)) -> "Mesh":
+        """A Mesh of a trimesh.Trimesh's vertices and faces; its vertex normals only with normals_mode="file"
+        (otherwise the smooth normals of docs/scene-format.md, as for a mesh file without normals)."""
+        normals = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
+        return cls(np.asarray(tm.vertices), np.asarray(tm.faces), normals, normals_mode=normals_mode,
+                   translate=translate, scale=scale, rotate=rotate)
+
+    @classmethod
+    def load(cls, path, *, normals_mode: str | None = None, translate=(0.0, 0.0, 0.0),
+             scale: float = 1.0, rotate=(0.0, 0.0, 0.0)) -> "Mesh":
+        """A mesh file (any format trimesh reads), read as the scene file's [mesh] path is."""
+        where = f"{cls.__name__}.load"
+        keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (("normals", normals_mode), ("translate", translate),
+                                                                 ("scale", scale), ("rotate", rotate))}, "[mesh]"))
+        return load_mesh(path=Path(path), **keys, scene_file=where)
+
+    @classmethod
+    def _of(cls, positions, normals, faces, source) -> "Mesh":
+        """A Mesh of arrays already checked (the loader's, a rescaled copy)."""
+        m = object.__new__(cls)
+        m._set(positions, normals, faces, source)
+        return m
+
+    def _set(self, positions, normals, faces, source):
+        for name, a in (("positions", positions), ("normals", normals), ("faces", faces)):
+            a = np.ascontiguousarray(a)
+            a.flags.writeable = False   # the renderer keeps uploaded buffers by mesh identity
+            object.__setattr__(self, name, a)
+        object.__setattr__(self, "source", source)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"Mesh is immutable: make a new Mesh instead of setting {name}")
+
+    def __repr__(self) -> str:
+        return f"Mesh({len(self.positions)} vertices, {len(self.faces)} triangles, source={self.source!r})"
+
+    def scaled(self, s: float) -> "Mesh":
+        """The same mesh with every position multiplied by s (normals unchanged)."""
+        return Mesh._of(self.positions * s, self.normals, self.faces, self.source)
+
+    def bounding_sphere(self) -> tuple:
+        """(centre, radius): centred on the bounding box, through the farthest vertex."""
+        centre = (self.positions.min(axis=0) + self.positions.max(axis=0)) / 2.0
+        return centre, float(_row_norms(self.positions - centre).max())
 
     @property
     def triangles(self) -> np.ndarray:
@@ -232,9 +316,8 @@ def load_mesh(**kw) -> Mesh:
 
 
 def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
-              normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
-              scene_file: str = "<scene>") -> Mesh:
-    where = f"{scene_file}: [mesh]"
+               normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0, rotate=(0.0, 0.0, 0.0),
+               scene_file: str = "<scene>") -> Mesh:
     if path is not None:
         where = f"{scene_file}: [mesh].path {path}"
         from .safe_read import check_regular
@@ -251,7 +334,43 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
         v, f, file_n = _primitive(primitive, params or {}, scene_file)
         v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
         where = f"{scene_file}: [mesh].primitive"
+    positions, n, f = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale, rotate=rotate,
+                              where=where, scene_file=scene_file, merge=path is not None)
+    return Mesh._of(positions, n, f, str(path or primitive))
 
+
+def _array(a, dtype, where: str, name: str) -> np.ndarray:
+    """An (n, 3) array of `dtype` from what Mesh was given (indices must be integers)."""
+    try:
+        out = np.asarray(a)
+    except (ValueError, TypeError):
+        out = None
+    if out is None or out.ndim != 2 or out.shape[1] != 3 or out.dtype.kind not in ("iu" if dtype is np.int64 else "iuf"):
+        kind = "integers" if dtype is np.int64 else "numbers"
+        raise InputError(where, f"{name}: expected an (n, 3) array of {kind}, got {show(a)}")
+    return out.astype(dtype)
+
+
+def rotation(degrees) -> np.ndarray:
+    """R = Rz Ry Rx of angles (rx, ry, rz) in degrees: about x first, then y, then z (right-handed).
+    Multiples of 90 degrees are exact (cos 90 is 0, not 6e-17)."""
+    def cos_sin(d):
+        if d % 90 == 0:
+            return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[int(d // 90) % 4]
+        return math.cos(math.radians(d)), math.sin(math.radians(d))
+
+    (cx, sx), (cy, sy), (cz, sz) = (cos_sin(float(d)) for d in degrees)
+    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]], np.float64)
+    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]], np.float64)
+    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]], np.float64)
+    return rz @ ry @ rx
+
+
+def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scene_file: str, merge: bool):
+    """Checked (positions, unit normals, faces) of read arrays: the loader's and Mesh's one path.
+
+    normals: the mode ("file", "smooth", "flat"; None: "file" when there are normals).
+    """
     if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0 or f.ndim != 2 or f.shape[1] != 3 or len(f) == 0:
         raise InputError(where, "mesh has no triangles")
     if not np.all(np.isfinite(v)):
@@ -276,7 +395,7 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
             raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
         n = file_n / np.where(length > 0, length, 1.0)[:, None]  # normalized on load (docs/scene-format.md)
     elif mode == "smooth":
-        n = _smooth_normals(v, f, where, merge=path is not None)
+        n = _smooth_normals(v, f, where, merge=merge)
     else:  # flat: one corner per face, each with the face's normal
         tri = v[f]
         fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
@@ -286,17 +405,29 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
         n = np.repeat(fn, 3, axis=0)
         f = np.arange(len(v)).reshape(-1, 3)
 
-    # a uniform scale keeps normals; translate after scale
-    v = v * float(scale) + np.asarray(translate, np.float64)
+    # scale, then rotate (a uniform scale keeps normals; a rotation turns them too), then translate
+    v = v * float(scale)
+    if any(rotate):
+        r = rotation(rotate)
+        v, n = v @ r.T, n @ r.T
+    v = v + np.asarray(translate, np.float64)
     if not np.all(np.isfinite(v)):
         raise InputError(where, "vertices overflow after scale/translate")
-    return Mesh(positions=v, normals=np.ascontiguousarray(n), faces=f, source=str(path or primitive))
+    big = np.abs(v).max(axis=1) > MAX_COORD
+    if np.any(big):
+        i = int(np.flatnonzero(big)[0])
+        raise InputError(scene_file, f"[mesh]: vertex {i} lies at {show(v[i].tolist())} after scale "
+                                     f"and translate: coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
+    if not np.all(np.isfinite(n)):
+        raise InputError(scene_file, "[mesh]: vertex normals are not finite (a mesh too small to have directions?)")
+    return v, np.ascontiguousarray(n), f
 
 
 def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:
-    """Build a Mesh from arrays (used by the hard-case catalogue and tests)."""
+    """A Mesh of arrays taken as they are, normals only normalized (the hard-case catalogue's
+    deliberately degenerate meshes; the public constructor is Mesh)."""
     v = np.asarray(vertices, np.float64)
     f = np.asarray(faces, np.int64)
     n = _smooth_normals(v, f, "<arrays>") if normals is None else np.asarray(normals, np.float64)
     n = n / np.linalg.norm(n, axis=1, keepdims=True)
-    return Mesh(positions=v, normals=n, faces=f, source="<arrays>")
+    return Mesh._of(v, n, f, "<arrays>")

@@ -116,6 +116,7 @@ class Renderer:
         self.programs = programs if programs is not None else ProgramCache(ctx)
         self.size = None
         self.vertex_count = 0
+        self.uploads = 0            # times the mesh's corner buffers were written (tests count them)
         self._buffers = {}
         self._geometry = None       # (mesh, eye) the buffers hold
         self._vaos = {}
@@ -161,10 +162,12 @@ class Renderer:
             # same mesh, new eye: positions are stored camera-relative (P - E); a
             # moving camera (the viewer) keeps its own near/far where the fit fails
             self._buffers = upload_corners(self.ctx, scene, self._buffers)
+            self.uploads += 1
         else:
             fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
             self._release_geometry()
             self._buffers = upload_corners(self.ctx, scene)
+            self.uploads += 1
             self.vertex_count = len(scene.mesh.faces) * 3
         self._geometry = geometry
 

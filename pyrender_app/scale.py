@@ -46,5 +46,5 @@ def unit_scaled(scene):
             changes["attenuation"] = (c0, c1 / s, c2 / (s * s))
         return replace(l, **changes)
 
-    mesh = replace(scene.mesh, positions=scene.mesh.positions * s)
+    mesh = scene.mesh.scaled(s)
     return replace(scene, mesh=mesh, camera=camera, lights=tuple(light(l) for l in scene.lights))

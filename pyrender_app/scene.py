@@ -1,6 +1,9 @@
 """Scene file (TOML, docs/scene-format.md) -> validated, immutable Scene.
 
-Every error names the file and the key: `scene.toml: [lights][0].direction: ...`.
+Each TOML table is a class (Material, the typed lights, Camera; Mesh in
+mesh.py), each key a keyword argument with the same default, checked by the
+same code (validate.py) whether it comes from a file or from Python. Every error
+names the file (or the class) and the key: `scene.toml: [lights][0].direction: ...`.
 Every key is optional with the default docs/scene-format.md gives, except the
 mesh source, the lights, each light's type, and its direction or position.
 Ranges come from pyrender_app/constants.py.
@@ -10,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import ClassVar
+from typing import ClassVar, Optional
 from pathlib import Path
 
 try:
@@ -22,22 +25,48 @@ import numpy as np
 
 from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
                         MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
-                        MIN_DIRECTION_LENGTH, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
+                        MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .errors import InputError
-from .mesh import PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh
+from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, mesh_keys
+from .validate import Reader, key_name, labelled, reader_for, show
 
-NORMAL_MODES = ("file", "smooth", "flat")
+__all__ = ["Scene", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
+           "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene"]
+
 VIEWERS = ("infinite", "local")
+
+
+def _check(obj, where: str, check) -> None:
+    """Run a table's check over a class's keyword values and keep what it returns (tuples of floats)."""
+    r = reader_for(obj, where, {f.name: getattr(obj, f.name) for f in fields(obj)})
+    for k, v in check(r).items():
+        object.__setattr__(obj, k, v)
+
+
+def _check_material(r: Reader) -> dict:
+    return {
+        "color": r.vector("color", None, lo=0.0, hi=MAX_COEFF),
+        "specular_color": r.vector("specular_color", None, lo=0.0, hi=MAX_COEFF),
+        "ka": r.number("ka", None, lo=0.0, hi=MAX_COEFF),
+        "kd": r.number("kd", None, lo=0.0, hi=MAX_COEFF),
+        "ks": r.number("ks", None, lo=0.0, hi=MAX_COEFF),
+        "shininess": r.number("shininess", None, lo=0.0, hi=MAX_SHININESS, lo_open=True),
+    }
 
 
 @dataclass(frozen=True)
 class Material:
+    """[material]: Phong's coefficients (Eq. 1). color: diffuse and ambient albedo C (linear RGB);
+    ka ambient, kd diffuse, ks specular, shininess n. Bad values raise InputError."""
     color: tuple = (1.0, 1.0, 1.0)
     specular_color: tuple = (1.0, 1.0, 1.0)
     ka: float = 0.05
     kd: float = 0.7
     ks: float = 0.5
     shininess: float = 40.0
+
+    def __post_init__(self):
+        _check(self, "[material]", _check_material)
 
 
 def _radiance(light) -> np.ndarray:
@@ -50,18 +79,50 @@ def _toward(direction) -> np.ndarray:
     return -d / np.linalg.norm(d)
 
 
+def _attenuation(r: Reader):
+    if r.raw("attenuation") is None:
+        return None   # not computed at all
+    a = r.vector("attenuation", None, lo=0.0, hi=MAX_ATTEN)
+    if sum(a) <= 0.0:
+        r.fail("attenuation", "c0 + c1 + c2 must be positive")
+    if a[0] <= 0.0:
+        r.fail("attenuation", "c0 must be positive (1/(c0 + c1 d + c2 d^2) at d = 0)")
+    return a
+
+
+# every light key's check, in the order a [[lights]] table is read
+_LIGHT_CHECKS = {
+    "direction": lambda r: r.vector("direction", None, nonzero=True, bound=MAX_COORD),
+    "position": lambda r: r.vector("position", None, bound=MAX_COORD),
+    "exponent": lambda r: r.number("exponent", None, lo=0.0, hi=MAX_SPOT_EXPONENT),
+    "attenuation": _attenuation,
+    "color": lambda r: r.vector("color", None, lo=0.0, hi=MAX_COEFF),
+    "intensity": lambda r: r.number("intensity", None, lo=0.0, hi=MAX_INTENSITY),
+}
+
+
+def _check_light(r: Reader, keys=None) -> dict:
+    return {k: check(r) for k, check in _LIGHT_CHECKS.items() if (k in r.table if keys is None else k in keys)}
+
+
+class _Light:
+    def __post_init__(self):
+        _check(self, "[lights]", _check_light)
+
+    radiance = property(_radiance)
+
+
 # Typed lights, each with only its own fields (as pyrender's). `type` is the
 # scene file's name for the class (docs/scene-format.md: [[lights]]).
 
 @dataclass(frozen=True)
-class DirectionalLight:
-    direction: tuple                 # the way the light travels
+class DirectionalLight(_Light):
+    """[[lights]] type = "directional": parallel light travelling along `direction` (required)."""
+    direction: tuple = None          # the way the light travels; required
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     type: ClassVar[str] = "directional"
     positional: ClassVar[bool] = False
-
-    radiance = property(_radiance)
 
     @property
     def toward_light(self) -> np.ndarray:
@@ -70,29 +131,29 @@ class DirectionalLight:
 
 
 @dataclass(frozen=True)
-class PointLight:
-    position: tuple                  # F
-    attenuation: tuple | None = None  # (c0, c1, c2) or None: not computed
+class PointLight(_Light):
+    """[[lights]] type = "point": light at `position` F (required); attenuation (c0, c1, c2) gives
+    1/(c0 + c1 d + c2 d^2), None computes none."""
+    position: tuple = None           # F; required
+    attenuation: Optional[tuple] = None
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     type: ClassVar[str] = "point"
     positional: ClassVar[bool] = True
 
-    radiance = property(_radiance)
-
 
 @dataclass(frozen=True)
-class SpotLight:
-    position: tuple                  # F
-    direction: tuple                 # the way the light travels
+class SpotLight(_Light):
+    """[[lights]] type = "spot": a point light at `position` aimed along `direction` (both required),
+    with Warn's falloff (S.L)^exponent."""
+    position: tuple = None           # F; required
+    direction: tuple = None          # the way the light travels; required
     exponent: float = 20.0           # Warn's n in (S.L)^n
-    attenuation: tuple | None = None
+    attenuation: Optional[tuple] = None
     color: tuple = (1.0, 1.0, 1.0)
     intensity: float = 1.0
     type: ClassVar[str] = "spot"
     positional: ClassVar[bool] = True
-
-    radiance = property(_radiance)
 
     @property
     def toward_light(self) -> np.ndarray:
@@ -103,8 +164,37 @@ class SpotLight:
 LIGHT_CLASSES = {cls.type: cls for cls in (DirectionalLight, PointLight, SpotLight)}
 
 
+def _check_camera(r: Reader) -> dict:
+    cam = {
+        "position": r.vector("position", None, bound=MAX_COORD),
+        "target": r.vector("target", None, bound=MAX_COORD),
+        "up": r.vector("up", None, nonzero=True, bound=MAX_COORD),
+        "fov_y": r.number("fov_y", None, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
+        "width": r.integer("width", None, 1, MAX_SIZE),
+        "height": r.integer("height", None, 1, MAX_SIZE),
+        "near": r.number("near", None, lo=0.0, hi=MAX_DEPTH, lo_open=True),
+        "far": r.number("far", None, lo=0.0, hi=MAX_DEPTH, lo_open=True),
+        "viewer": r.choice("viewer", None, VIEWERS),
+        "frame": r.boolean("frame", None),
+    }
+    if 1.0 / math.tan(math.radians(cam["fov_y"]) / 2.0) > MAX_FOCAL:
+        r.fail("fov_y", f"{cam['fov_y']:g} is too small: the projection overflows float32")
+    if cam["far"] <= cam["near"]:
+        r.fail("far", f"must be greater than near ({cam['near']:g}), got {cam['far']:g}")
+    fwd = np.subtract(cam["target"], cam["position"])
+    if not np.linalg.norm(fwd) > 0:
+        r.fail("target", "must differ from position")
+    if np.linalg.norm(np.cross(fwd / np.linalg.norm(fwd), cam["up"])) < MIN_PARALLEL_SINE * np.linalg.norm(cam["up"]):
+        r.fail("up", "must not be parallel to target - position")
+    return cam
+
+
 @dataclass(frozen=True)
 class Camera:
+    """[camera]: look-at and perspective (as gluLookAt / gluPerspective). fov_y in degrees;
+    viewer "infinite" (V constant) or "local" (V = E - P). frame=True places the camera to fit
+    the mesh: it looks at the mesh's bounding-sphere centre from the direction of position
+    relative to target, at the distance where the sphere fits the view (docs/scene-format.md)."""
     position: tuple = (0.0, 0.0, 3.0)
     target: tuple = (0.0, 0.0, 0.0)
     up: tuple = (0.0, 1.0, 0.0)
@@ -114,132 +204,62 @@ class Camera:
     near: float = 0.01
     far: float = 100.0
     viewer: str = "infinite"
+    frame: bool = False
+
+    def __post_init__(self):
+        _check(self, "[camera]", _check_camera)
+
+
+def _check_lights(where: str, lights) -> tuple:
+    lights = tuple(lights)
+    if not lights:
+        raise InputError(where, "[[lights]]: at least one light is required")
+    if len(lights) > MAX_LIGHTS:
+        raise InputError(where, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
+    return lights
 
 
 @dataclass(frozen=True)
 class Scene:
-    path: str
+    """A mesh, its material, one or more lights and a camera (the scene file's four tables).
+
+    path names the scene in messages and reports (the file it was read from)."""
     mesh: Mesh
     material: Material = field(default_factory=Material)
     lights: tuple = ()
     camera: Camera = field(default_factory=Camera)
+    path: str = "<scene>"
+
+    def __post_init__(self):
+        for name, cls in (("mesh", Mesh), ("material", Material), ("camera", Camera)):
+            if not isinstance(getattr(self, name), cls):
+                raise InputError(self.path, f"[{name}]: expected a pyrender_app.{cls.__name__}, "
+                                            f"got {show(getattr(self, name))}")
+        lights = _check_lights(self.path, self.lights)
+        for i, light in enumerate(lights):
+            if not isinstance(light, tuple(LIGHT_CLASSES.values())):
+                raise InputError(self.path, f"[lights][{i}]: expected a DirectionalLight, PointLight or "
+                                            f"SpotLight, got {show(light)}")
+        object.__setattr__(self, "lights", lights)
+        if self.camera.frame:   # again after every change: the fit depends on the size and the mesh
+            from .camera import framed
+
+            centre, radius = self.mesh.bounding_sphere()
+            object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
 
     def with_size(self, width: int | None, height: int | None) -> "Scene":
+        """The scene at another image size (None keeps the camera's)."""
         cam = self.camera
         return replace(self, camera=replace(cam, width=width or cam.width,
                                             height=height or cam.height))
 
     def with_lights(self, lights) -> "Scene":
+        """The scene with other lights."""
         return replace(self, lights=tuple(lights))
 
     def with_camera(self, **changes) -> "Scene":
+        """The scene with camera keys changed."""
         return replace(self, camera=replace(self.camera, **changes))
-
-
-# --- typed readers: each names the key on failure --------------------------
-
-class _Reader:
-    def __init__(self, file: str, table: dict, where: str):
-        self.file, self.table, self.where = file, table, where
-        self.used: set[str] = set()
-
-    def fail(self, key: str, what: str):
-        raise InputError(self.file, f"{self.where}.{key}: {what}" if key else f"{self.where}: {what}")
-
-    def has(self, key: str) -> bool:
-        return key in self.table
-
-    def raw(self, key, default=None):
-        self.used.add(key)
-        return self.table.get(key, default)
-
-    def number(self, key, default, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
-        v = self.raw(key, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            self.fail(key, f"expected a number, got {_show(v)}")
-        f = _float(v)
-        if isinstance(v, int) and not math.isfinite(f):
-            self.fail(key, f"{_show(v)} is out of range")
-        v = f
-        if not math.isfinite(v):
-            self.fail(key, f"must be finite, got {v}")
-        if v < lo or v > hi or (lo_open and v == lo) or (hi_open and v == hi):
-            self.fail(key, f"{v:g} is out of range {_range(lo, hi, lo_open, hi_open)}")
-        return v
-
-    def integer(self, key, default, lo, hi):
-        v = self.raw(key, default)
-        if isinstance(v, bool) or not isinstance(v, int):
-            self.fail(key, f"expected an integer, got {_show(v)}")
-        if v < lo or v > hi:
-            self.fail(key, f"{v} is out of range [{lo}, {hi}]")
-        return v
-
-    def vector(self, key, default, n=3, lo=-math.inf, nonzero=False, hi=math.inf, bound=math.inf):
-        """n numbers, each >= lo and <= hi, |each| <= bound (bound: a coordinate)."""
-        v = self.raw(key, default)
-        if (not isinstance(v, list) or len(v) != n
-                or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in v)):
-            self.fail(key, f"expected {n} numbers, got {_show(v)}")
-        if any(isinstance(x, int) and not math.isfinite(_float(x)) for x in v):
-            self.fail(key, f"{_show(v)} is out of range")
-        v = tuple(_float(x) for x in v)
-        if not all(math.isfinite(x) for x in v):
-            self.fail(key, f"must be finite, got {_show(list(v))}")
-        if any(x < lo for x in v):
-            self.fail(key, f"every component must be >= {lo:g}, got {_show(list(v))}")
-        if any(x > hi for x in v):
-            self.fail(key, f"every component must be <= {hi:g}, got {_show(list(v))}")
-        if any(abs(x) > bound for x in v):
-            self.fail(key, f"{_show(list(v))} is out of range: coordinates must lie within "
-                           f"[-{bound:g}, {bound:g}] (float32 precision)")
-        # the norm of a vector this short underflows in float64: it has no direction
-        if nonzero and not float(np.linalg.norm(v)) >= MIN_DIRECTION_LENGTH:
-            self.fail(key, "must not be the zero vector" if not any(v) else
-                      f"{_show(list(v))} is too short to have a direction (length < {MIN_DIRECTION_LENGTH:g})")
-        return v
-
-    def choice(self, key, default, options):
-        v = self.raw(key, default)
-        if v not in options:
-            self.fail(key, f"expected one of {', '.join(options)}, got {_show(v)}")
-        return v
-
-    def string(self, key):
-        v = self.raw(key)
-        if not isinstance(v, str) or not v:
-            self.fail(key, f"expected a non-empty string, got {_show(v)}")
-        return v
-
-    def finish(self, allowed):
-        for key in self.table:
-            if key not in allowed:
-                self.fail(_key(key), "unknown key")
-
-
-def _float(x) -> float:
-    """float(x), with TOML's unbounded integers beyond float range as inf (then: must be finite)."""
-    try:
-        return float(x)
-    except OverflowError:
-        return math.inf if x > 0 else -math.inf
-
-
-def _key(k) -> str:
-    """A key as it can be printed on one line: bare if it is a TOML bare key, else quoted."""
-    k = str(k)
-    return k if k and all(c.isascii() and (c.isalnum() or c in "_-") for c in k) else repr(k)
-
-
-def _show(v) -> str:
-    if v is None:
-        return "nothing (the key is missing)"
-    s = repr(v)
-    return s if len(s) < 40 else s[:37] + "..."
-
-
-def _range(lo, hi, lo_open, hi_open) -> str:
-    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
 
 
 def _table(file, doc, key, required=False) -> dict:
@@ -249,56 +269,39 @@ def _table(file, doc, key, required=False) -> dict:
             raise InputError(file, f"[{key}]: missing table")
         return {}
     if not isinstance(v, dict):
-        raise InputError(file, f"{key}: expected a table, got {_show(v)}")
+        raise InputError(file, f"{key}: expected a table, got {show(v)}")
     return v
+
+
+def _build(cls, file: str, table: dict, where: str, keys=None):
+    """cls(**table) with its keyword check naming the file and table; unknown keys are errors."""
+    own = [f.name for f in fields(cls)]
+    Reader(file, table, where).finish(set(own) if keys is None else keys)
+    with labelled(file, where):
+        return cls(**{k: v for k, v in table.items() if k in own})
 
 
 # --- sections -------------------------------------------------------------
 
 def _read_material(file, doc) -> Material:
-    r = _Reader(file, _table(file, doc, "material"), "[material]")
-    d = Material()
-    m = Material(
-        color=r.vector("color", list(d.color), lo=0.0, hi=MAX_COEFF),
-        specular_color=r.vector("specular_color", list(d.specular_color), lo=0.0, hi=MAX_COEFF),
-        ka=r.number("ka", d.ka, lo=0.0, hi=MAX_COEFF),
-        kd=r.number("kd", d.kd, lo=0.0, hi=MAX_COEFF),
-        ks=r.number("ks", d.ks, lo=0.0, hi=MAX_COEFF),
-        shininess=r.number("shininess", d.shininess, lo=0.0, hi=MAX_SHININESS, lo_open=True),
-    )
-    r.finish(r.used)
-    return m
+    return _build(Material, file, _table(file, doc, "material"), "[material]")
 
 
-_LIGHT_KEYS = {"type", "direction", "position", "exponent", "attenuation", "color", "intensity"}
+_LIGHT_KEYS = {"type"} | set(_LIGHT_CHECKS)
 
 
 def _read_light(file, table, i):
     where = f"[lights][{i}]"
     if not isinstance(table, dict):
-        raise InputError(file, f"{where}: expected a table, got {_show(table)}")
-    r = _Reader(file, table, where)
+        raise InputError(file, f"{where}: expected a table, got {show(table)}")
+    r = Reader(file, table, where)
     r.finish(_LIGHT_KEYS)
     cls = LIGHT_CLASSES[r.choice("type", None, tuple(LIGHT_CLASSES))]
     own = {f.name for f in fields(cls)}
     # Keys that do not apply to this type (a scene may list all of them
     # under one directional light) are read for type checking and then ignored.
-    values = {}
-    if "direction" in own or r.has("direction"):
-        values["direction"] = r.vector("direction", None, nonzero=True, bound=MAX_COORD)
-    if "position" in own or r.has("position"):
-        values["position"] = r.vector("position", None, bound=MAX_COORD)
-    values["exponent"] = r.number("exponent", SpotLight.exponent, lo=0.0, hi=MAX_SPOT_EXPONENT)
-    if r.has("attenuation"):
-        attenuation = r.vector("attenuation", None, lo=0.0, hi=MAX_ATTEN)
-        if sum(attenuation) <= 0.0:
-            r.fail("attenuation", "c0 + c1 + c2 must be positive")
-        if attenuation[0] <= 0.0:
-            r.fail("attenuation", "c0 must be positive (1/(c0 + c1 d + c2 d^2) at d = 0)")
-        values["attenuation"] = attenuation
-    values["color"] = r.vector("color", [1.0, 1.0, 1.0], lo=0.0, hi=MAX_COEFF)
-    values["intensity"] = r.number("intensity", 1.0, lo=0.0, hi=MAX_INTENSITY)
-    return cls(**{k: v for k, v in values.items() if k in own})
+    _check_light(r, set(table) - own)
+    return _build(cls, file, {k: v for k, v in table.items() if k != "type"}, where, _LIGHT_KEYS)
 
 
 def _read_lights(file, doc) -> tuple:
@@ -306,63 +309,33 @@ def _read_lights(file, doc) -> tuple:
     if lights is None:
         raise InputError(file, "[[lights]]: at least one light is required")
     if not isinstance(lights, list) or not lights:
-        raise InputError(file, f"lights: expected an array of tables [[lights]], got {_show(lights)}")
-    if len(lights) > MAX_LIGHTS:
-        raise InputError(file, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
-    out = tuple(_read_light(file, t, i) for i, t in enumerate(lights))
-    return out
-
-
-_CAMERA_KEYS = {"position", "target", "up", "fov_y", "width", "height", "near", "far", "viewer"}
+        raise InputError(file, f"lights: expected an array of tables [[lights]], got {show(lights)}")
+    _check_lights(file, lights)   # the count, before any light is read
+    return tuple(_read_light(file, t, i) for i, t in enumerate(lights))
 
 
 def _read_camera(file, doc) -> Camera:
-    r = _Reader(file, _table(file, doc, "camera"), "[camera]")
-    r.finish(_CAMERA_KEYS)
-    d = Camera()
-    cam = Camera(
-        position=r.vector("position", list(d.position), bound=MAX_COORD),
-        target=r.vector("target", list(d.target), bound=MAX_COORD),
-        up=r.vector("up", list(d.up), nonzero=True, bound=MAX_COORD),
-        fov_y=r.number("fov_y", d.fov_y, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
-        width=r.integer("width", d.width, 1, MAX_SIZE),
-        height=r.integer("height", d.height, 1, MAX_SIZE),
-        near=r.number("near", d.near, lo=0.0, hi=MAX_DEPTH, lo_open=True),
-        far=r.number("far", d.far, lo=0.0, hi=MAX_DEPTH, lo_open=True),
-        viewer=r.choice("viewer", d.viewer, VIEWERS),
-    )
-    if 1.0 / math.tan(math.radians(cam.fov_y) / 2.0) > MAX_FOCAL:
-        r.fail("fov_y", f"{cam.fov_y:g} is too small: the projection overflows float32")
-    if cam.far <= cam.near:
-        r.fail("far", f"must be greater than near ({cam.near:g}), got {cam.far:g}")
-    fwd = np.subtract(cam.target, cam.position)
-    if not np.linalg.norm(fwd) > 0:
-        r.fail("target", "must differ from position")
-    if np.linalg.norm(np.cross(fwd / np.linalg.norm(fwd), cam.up)) < MIN_PARALLEL_SINE * np.linalg.norm(cam.up):
-        r.fail("up", "must not be parallel to target - position")
-    return cam
+    return _build(Camera, file, _table(file, doc, "camera"), "[camera]")
 
 
 def _read_mesh(file, doc, base: Path) -> Mesh:
     table = _table(file, doc, "mesh", required=True)
-    r = _Reader(file, table, "[mesh]")
+    r = Reader(file, table, "[mesh]")
     has_path, has_prim = r.has("path"), r.has("primitive")
     if has_path == has_prim:
         r.fail("", "give exactly one of path or primitive")
-    normals = r.choice("normals", "file", NORMAL_MODES) if r.has("normals") else None
-    translate = r.vector("translate", [0.0, 0.0, 0.0], bound=MAX_COORD)
-    scale = r.number("scale", 1.0, lo=0.0, hi=MAX_COORD, lo_open=True)
+    keys = mesh_keys(r)   # the checks of Mesh's keywords
+    placement = set(keys)
     if has_path:
         raw = r.string("path")
         if any(ord(c) < 32 for c in raw):
-            r.fail("path", f"{_show(raw)} contains a control character")
+            r.fail("path", f"{show(raw)} contains a control character")
         path = base / raw
-        r.finish({"path", "normals", "translate", "scale"})
-        return _in_range(file, load_mesh(path=path, normals=normals, translate=translate, scale=scale,
-                                         scene_file=file))
+        r.finish({"path"} | placement)
+        return load_mesh(path=path, **keys, scene_file=file)
     prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
     allowed = PRIMITIVE_KEYS[prim]
-    r.finish({"primitive", "normals", "translate", "scale"} | set(allowed))
+    r.finish({"primitive"} | placement | set(allowed))
     params = {}
     for key, kind in allowed.items():
         if not r.has(key):
@@ -376,7 +349,7 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
                 v = [v, v]
             if (not isinstance(v, list) or len(v) != 2
                     or any(isinstance(x, bool) or not isinstance(x, int) or not 1 <= x <= MAX_SECTIONS for x in v)):
-                r.fail(key, f"expected an integer or 2 integers in [1, {MAX_SECTIONS}], got {_show(v)}")
+                r.fail(key, f"expected an integer or 2 integers in [1, {MAX_SECTIONS}], got {show(v)}")
             params[key] = tuple(v)
         elif kind in ("vec2", "vec3"):
             n = int(kind[-1])
@@ -388,29 +361,17 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
                 r.fail(key, "every component must be positive")
         else:
             params[key] = r.number(key, None, lo=MIN_PRIMITIVE_SIZE, hi=MAX_COORD)   # sizes: float32 needs a scale
-    for alias, keys in PRIMITIVE_ALIASES.get(prim, {}).items():
-        both = [k for k in keys if k in params]
+    for alias, stands_for in PRIMITIVE_ALIASES.get(prim, {}).items():
+        both = [k for k in stands_for if k in params]
         if alias in params and both:
             r.fail(alias, f"give {alias} or {both[0]}, not both")
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
-    return _in_range(file, load_mesh(primitive=prim, params=params, normals=normals, translate=translate,
-                                     scale=scale, scene_file=file))
-
-
-def _in_range(file, mesh: Mesh) -> Mesh:
-    """Vertices within MAX_COORD after scale and translate; finite unit normals."""
-    big = np.abs(mesh.positions).max(axis=1) > MAX_COORD
-    if np.any(big):
-        i = int(np.flatnonzero(big)[0])
-        raise InputError(file, f"[mesh]: vertex {i} lies at {_show(mesh.positions[i].tolist())} after scale "
-                               f"and translate: coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
-    if not np.all(np.isfinite(mesh.normals)):
-        raise InputError(file, "[mesh]: vertex normals are not finite (a mesh too small to have directions?)")
-    return mesh
+    return load_mesh(primitive=prim, params=params, **keys, scene_file=file)
 
 
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
+    """The Scene a scene file's text describes; mesh paths are relative to `base`."""
     from .safe_read import check_toml_shape
 
     check_toml_shape(text, file)   # before tomllib: its cost is quadratic in a dotted key's parts
@@ -422,7 +383,7 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
         raise InputError(file, "malformed TOML: nested too deeply") from None
     for key in doc:
         if key not in ("mesh", "material", "lights", "camera"):
-            raise InputError(file, f"{_key(key)}: unknown key (expected mesh, material, lights, camera)")
+            raise InputError(file, f"{key_name(key)}: unknown key (expected mesh, material, lights, camera)")
     base = Path(file).parent if base is None else base
     from .scale import unit_scaled   # far from unit size: rescaled by 2^k, exactly
 
@@ -436,6 +397,7 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
 
 
 def load_scene(path) -> Scene:
+    """The Scene of a scene file (TOML, docs/scene-format.md); bad input raises InputError."""
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)

@@ -32,6 +32,7 @@ def test_every_material_and_camera_key_is_documented_with_its_default():
             assert f.name in rows, f"{section}.{f.name}"
             default = f.default
             shown = (f"[{', '.join(repr(float(x)) for x in default)}]" if isinstance(default, tuple)
+                     else str(default).lower() if isinstance(default, bool)
                      else f'"{default}"' if isinstance(default, str) else repr(default))
             assert f"`{shown}`" in rows[f.name], f"{section}.{f.name}: default {shown} not shown"
 
@@ -40,7 +41,7 @@ def test_every_light_and_mesh_key_is_documented():
     lights = _rows("[[lights]]")
     assert scene._LIGHT_KEYS <= set(lights), scene._LIGHT_KEYS - set(lights)
     mesh_rows = _rows("[mesh]")
-    assert {"path", "primitive", "normals", "translate", "scale"} <= set(mesh_rows)
+    assert {"path", "primitive", "normals", "translate", "scale", "rotate"} <= set(mesh_rows)
     for prim, keys in mesh.PRIMITIVE_KEYS.items():
         block = [line for line in DOC.splitlines() if line.startswith("| ") and "`" in line]
         assert any(f"`{prim}`" in line for line in block), prim

@@ -38,7 +38,7 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
 
 def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:
     """{method: {max_abs_error, flip_mean, rmse}} against float64 phong, and span lengths."""
-    from ..compare import accuracy as compare_accuracy
+    from ..comparison import accuracy as compare_accuracy
     from ..renderer import Renderer
 
     r = Renderer(ctx)

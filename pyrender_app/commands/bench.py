@@ -16,7 +16,7 @@ from .. import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
 from ..bench import (WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio,
                      summary, table, time_variants)
-from ..compare import accuracy, setup
+from ..comparison import accuracy, setup
 from ..options import Options
 from ..platforms import create_context, gl_version_string, renderer_string
 from ..plots import error_vs_time

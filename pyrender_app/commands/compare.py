@@ -14,23 +14,21 @@ import numpy as np
 from .. import methods as M
 from .. import report as R
 from ..atomic import staged_folder, write_bytes, write_text
-from ..compare import accuracy, picture_names, previous_set, setup
+from ..comparison import accuracy, picture_names, previous_set, report as make_report, setup
 from ..images import png_bytes, save_png
 from ..metrics import coverage, nice_scale
 from ..pages import index_html
-from ..platforms import create_context
-from ..renderer import Renderer
+from ..offscreen import OffscreenRenderer
 
 
 def run(args) -> int:
     s = setup(args)
 
-    renderer = Renderer(create_context())
-    results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight)
-    w, h = renderer.size
-
-    report = {"scene": str(args.scene), "width": w, "height": h, "reference": M.REFERENCE,
-              "methods": {n: results[n][1] for n in s.names}}
+    with OffscreenRenderer() as api:   # the Python API's renderer, as pa.compare uses
+        renderer = api.renderer
+        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight)
+        w, h = renderer.size
+    report = make_report(s.scene, results, s.names, (w, h))
     files = {"reference": "reference.png", "grid": "grid.png"}
     with staged_folder(s.out, picture_names(s.names), previous_set(s.out)) as stage:   # swaps in whole at the end
         save_png(stage / "reference.png", ref.astype(np.float32))

@@ -11,9 +11,8 @@ from ..budget import check_frame
 from ..constants import RENDER_BYTES_PER_PIXEL
 from ..errors import InputError
 from ..images import save_png, save_raw_strips, to_rgba8
+from ..offscreen import DEFAULT_ENGINE, DEFAULT_PRECISION, OffscreenRenderer
 from ..options import Options
-from ..platforms import create_context
-from ..renderer import Renderer
 from ..scene import load_scene
 
 
@@ -33,25 +32,26 @@ def run(args) -> int:
     scene = load_scene(args.scene).with_size(args.width, args.height)
     check_frame(scene.camera.width, scene.camera.height, RENDER_BYTES_PER_PIXEL, "render")
 
-    renderer = Renderer(create_context())
-    renderer.draw_scene(scene, options)
-    # Stream the readback: raw strips go straight to the file and PNG strips into
-    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
-    w, h = renderer.size
-    rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
+    engine = getattr(args, "engine", None) or DEFAULT_ENGINE
+    precision = getattr(args, "precision", None) or DEFAULT_PRECISION
+    with OffscreenRenderer() as renderer:   # the Python API's renderer: the same pixels as pa's render
+        drawn = renderer.strips(scene, options.method, options.vectors, options.highlight, engine, precision)
+        # Stream the readback: raw strips go straight to the file and PNG strips into
+        # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
+        w, h = scene.camera.width, scene.camera.height
+        rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
 
-    def strips():
-        for top, strip in renderer.read_strips():
-            if rgba8 is not None:
-                to_rgba8(strip, out=rgba8[top:top + len(strip)])
-            yield top, strip
+        def strips():
+            for top, strip in drawn:
+                if rgba8 is not None:
+                    to_rgba8(strip, out=rgba8[top:top + len(strip)])
+                yield top, strip
 
-    if args.raw is not None:
-        save_raw_strips(args.raw, (h, w, 4), strips())
-    else:
-        for _ in strips():
-            pass
-    renderer.release()
+        if args.raw is not None:
+            save_raw_strips(args.raw, (h, w, 4), strips())
+        else:
+            for _ in strips():
+                pass
     if output is not None:
         save_png(output, rgba8)
     for path in (args.raw, output):

@@ -1,4 +1,4 @@
-"""`pyrender-app compare`: every method against the float64 evaluation of exact Phong.
+"""Every method against the float64 evaluation of exact Phong: `pa.compare` and `pyrender-app compare`.
 
 Writes DIR/report.json (docs/scene-format.md, exactly its keys), DIR/reference.png,
 DIR/METHOD.png, DIR/METHOD-diff.png (|difference| heat map with its scale),
@@ -75,3 +75,34 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None):
         if progress:
             progress()
     return out, ref
+
+
+def report(scene, results: dict, names, size) -> dict:
+    """report.json's dict (docs/scene-format.md: report.json) of accuracy()'s results."""
+    w, h = size
+    return {"scene": str(scene.path), "width": w, "height": h, "reference": M.REFERENCE,
+            "methods": {n: results[n][1] for n in names}}
+
+
+def compare(scene, methods=None, vectors: str | None = None, highlight: str = M.DEFAULT_HIGHLIGHT,
+            renderer=None) -> dict:
+    """report.json's dict for `scene`: each of `methods` (names; None: every method) against the float64
+    evaluation of exact Phong with the same highlight, errors over covered pixels of clamped RGB.
+
+    renderer: an OffscreenRenderer to reuse (its GL context, programs and buffers); None makes one.
+    Bad names or options raise InputError, as `pyrender-app compare` exits 2.
+    """
+    from .offscreen import OffscreenRenderer
+
+    names = M.parse_list(methods if methods is None or isinstance(methods, str) else ",".join(methods))
+    for n in names:
+        Options(n, vectors, highlight).validate()
+    own = renderer is None
+    r = OffscreenRenderer() if own else renderer
+    try:
+        scene = r.unit_scene(scene)
+        results, _ = accuracy(r.renderer, scene, names, vectors, highlight)
+        return report(scene, results, names, r.renderer.size)
+    finally:
+        if own:
+            r.release()
