@@ -12,10 +12,17 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import methods as M
 from .atomic import check_out_dir
 from .options import Options
+
+if TYPE_CHECKING:
+    from typing import Sequence
+
+    from .offscreen import OffscreenRenderer
+    from .scene import Scene
 
 
 @dataclass
@@ -77,15 +84,15 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None):
     return out, ref
 
 
-def report(scene, results: dict, names, size) -> dict:
+def report(scene: "Scene", results: dict, names, size) -> dict:
     """report.json's dict (docs/scene-format.md: report.json) of accuracy()'s results."""
     w, h = size
     return {"scene": str(scene.path), "width": w, "height": h, "reference": M.REFERENCE,
             "methods": {n: results[n][1] for n in names}}
 
 
-def compare(scene, methods=None, vectors: str | None = None, highlight: str = M.DEFAULT_HIGHLIGHT,
-            renderer=None) -> dict:
+def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
+            highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None) -> dict:
     """report.json's dict for `scene`: each of `methods` (names; None: every method) against the float64
     evaluation of exact Phong with the same highlight, errors over covered pixels of clamped RGB.
 

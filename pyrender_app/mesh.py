@@ -127,6 +127,7 @@ class Mesh:
 
     @property
     def triangles(self) -> np.ndarray:
+        """(F, 3, 3) float64: each triangle's corner positions."""
         return self.positions[self.faces]
 
     def corners(self, faces: np.ndarray | None = None) -> tuple:
@@ -157,6 +158,7 @@ class Mesh:
         return unit
 
     def centroids(self, faces: np.ndarray | None = None, corners: tuple | None = None) -> np.ndarray:
+        """(F, 3) float64: each triangle's centroid c (Eq. 27's per-triangle point)."""
         a, b, c = self.corners(faces) if corners is None else corners
         return (a + b + c) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
 

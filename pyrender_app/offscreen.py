@@ -10,13 +10,17 @@ the command line's `render` is built on `strips`.
 
 from __future__ import annotations
 
-from typing import Iterator
+from typing import TYPE_CHECKING, Callable, Iterator
 
 import numpy as np
 
 from . import methods as M
 from .errors import InputError
 from .options import Options
+
+if TYPE_CHECKING:
+    from .renderer import Renderer
+    from .scene import Scene
 
 ENGINES = ("gl", "scanline")        # gl: the GLSL programs; scanline: the paper's CPU inner loops
 PRECISIONS = ("float32", "float64")  # the scan-line recurrences' state; the GL shades in float32
@@ -34,7 +38,7 @@ def check_engine(engine: str, precision: str) -> None:
                                         f"(use --engine scanline)")
 
 
-def scanline_render():
+def scanline_render() -> Callable:
     """pyrender_app.scanline.render(scene, method, vectors, highlight, precision), or an InputError
     naming the engine where this build has none."""
     from . import scanline
@@ -64,7 +68,7 @@ class OffscreenRenderer:
         self.release()
 
     @property
-    def renderer(self):
+    def renderer(self) -> "Renderer":
         """The GL Renderer (programs, buffers, target), made with the context on first use."""
         if self._gl is None:
             from .platforms import create_context
@@ -80,7 +84,7 @@ class OffscreenRenderer:
             self._gl = None
         self._last = (None, None)
 
-    def unit_scene(self, scene):
+    def unit_scene(self, scene: "Scene") -> "Scene":
         """The scene as the renderer shades it: rescaled by a power of two where it is far from unit
         size (docs/scene-format.md), as the scene loader does; the same object for the same scene."""
         if self._last[0] is not scene:
@@ -89,7 +93,7 @@ class OffscreenRenderer:
             self._last = (scene, unit_scaled(scene))
         return self._last[1]
 
-    def render(self, scene, method: str = M.REFERENCE, vectors: str | None = None,
+    def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
                precision: str = DEFAULT_PRECISION) -> np.ndarray:
         """float32 (height, width, 4): linear RGB before clamping, coverage in alpha, row 0 at the
@@ -107,7 +111,7 @@ class OffscreenRenderer:
         gl.draw_scene(scene, options)
         return gl.read()
 
-    def strips(self, scene, method: str = M.REFERENCE, vectors: str | None = None,
+    def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
                precision: str = DEFAULT_PRECISION, rows: int = 64) -> Iterator[tuple]:
         """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
