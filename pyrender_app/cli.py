@@ -53,37 +53,43 @@ def _positive(text: str) -> int:
     return v
 
 
+SCENE_HELP = "scene file (TOML; docs/scene-format.md)"
+VECTORS_HELP = ("light/view vectors: exact (default; reflection: reflect), reflect "
+                "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
+HIGHLIGHT_HELP = "phong: (R.V)^n (default); blinn: (N'.H_b)^n"
+WIDTH_HELP = "image width in pixels, overriding [camera] width"
+HEIGHT_HELP = "image height in pixels, overriding [camera] height"
+
+
 def _shading_options(p, method_default=M.REFERENCE):
     p.add_argument("--method", default=method_default, choices=M.NAMES, metavar="M",
                    help=f"one of {', '.join(M.NAMES)} (default {method_default})")
-    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None,
-                   help="light/view vectors: exact (default; reflection: reflect), reflect "
-                        "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
-    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT,
-                   help="phong: (R.V)^n (default); blinn: (N'.H_b)^n")
+    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
 
 
 def _many_methods_options(p):
     """What compare and bench share: the scene, the methods and how they shade."""
-    p.add_argument("scene")
-    p.add_argument("--methods", help="comma-separated (default: all)")
-    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None)
-    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT)
-    p.add_argument("--width", type=_size)
-    p.add_argument("--height", type=_size)
-    p.add_argument("--out", required=True)
+    p.add_argument("scene", help=SCENE_HELP)
+    p.add_argument("--methods", help="comma-separated method names (default: all; see `pyrender-app methods`)")
+    p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
+    p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
+    p.add_argument("--width", type=_size, help=WIDTH_HELP)
+    p.add_argument("--height", type=_size, help=HEIGHT_HELP)
+    p.add_argument("--out", required=True, help="output folder (created if missing)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Shading without normalization (Hast, Barrera, Bengtsson 2001), "
                                        "rendered headless and measured against float64.")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND",
+                           help="one of the commands below; `pyrender-app COMMAND --help` lists its options")
 
     r = sub.add_parser("render", help="render one method to PNG and/or raw float32")
-    r.add_argument("scene")
+    r.add_argument("scene", help=SCENE_HELP)
     _shading_options(r)
-    r.add_argument("--width", type=_size)
-    r.add_argument("--height", type=_size)
+    r.add_argument("--width", type=_size, help=WIDTH_HELP)
+    r.add_argument("--height", type=_size, help=HEIGHT_HELP)
     r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
 
@@ -102,14 +108,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
-    s.add_argument("--out", required=True)
-    s.add_argument("--methods", help="comma-separated (default: all)")
+    s.add_argument("--out", required=True, help="output folder (created if missing): stress.json and its page")
+    s.add_argument("--methods", help="comma-separated method names (default: all)")
 
     v = sub.add_parser("view", help="interactive window (keys: h)")
-    v.add_argument("scene")
+    v.add_argument("scene", help=SCENE_HELP)
     _shading_options(v)
-    v.add_argument("--width", type=_size)
-    v.add_argument("--height", type=_size)
+    v.add_argument("--width", type=_size, help="window width in pixels (default: the scene camera's)")
+    v.add_argument("--height", type=_size, help="window height in pixels (default: the scene camera's)")
     v.add_argument("--frames", type=_positive, help="draw N frames, then exit")
     v.add_argument("--screenshot", help="with --frames: save what the window shows (PNG)")
     v.add_argument("--keys", help="mode keys to press before the first frame, e.g. 5ds "
@@ -118,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
 
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
-    cl.add_argument("--out", required=True)
+    cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
     cl.add_argument("--repeats", type=_positive, default=31, help="timed rounds per timing (default 31)")
     return p
 

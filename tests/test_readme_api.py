@@ -1,0 +1,52 @@
+"""The README's Python example runs as written, and the command line documents every option:
+a help line for each in `--help`, each in the README's synopsis."""
+
+from __future__ import annotations
+
+import argparse
+import re
+
+from conftest import REPO
+
+from pyrender_app.cli import build_parser
+
+README = (REPO / "README.md").read_text()
+
+
+def _subparsers() -> dict:
+    p = build_parser()
+    sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
+    return {"": p, **sub.choices}
+
+
+def test_the_readme_python_example_runs(capsys):
+    code = re.search(r"\n## Python\n.*?```python\n(.*?)```", README, re.S).group(1)
+    exec(compile(code, "README.md (## Python)", "exec"), {"__name__": "readme"})
+    out = capsys.readouterr().out.splitlines()
+    covered = int(re.match(r"covered pixels: (\d+) ", out[0]).group(1))
+    assert covered > 1000                            # the framed pyramid fills a good part of 160x120
+    assert 0.0 < float(out[1]) < 0.05                # reflection's mean FLIP: small, not zero
+    assert out[2] == "Material: [material].ks: -1 is out of range [0, 1e+06]"   # the comment's line
+
+
+def test_every_option_of_every_command_has_a_help_line():
+    for name, parser in _subparsers().items():
+        for action in parser._actions:
+            assert action.help and action.help.strip(), f"{name or 'pyrender-app'}: {action.dest}"
+            assert action.help != argparse.SUPPRESS, f"{name}: {action.dest}"
+
+
+def test_the_readme_synopsis_lists_every_option_of_every_command():
+    block = README.split("## Command line\n", 1)[1].split("```\n", 2)[1]
+    listed, command = {}, None
+    for line in block.splitlines():
+        m = re.match(r"pyrender-app (\w+)", line)
+        if m:
+            command = m.group(1)
+            listed[command] = set()
+        listed[command] |= set(re.findall(r"--[a-z][a-z-]*", line))
+    commands = {k: v for k, v in _subparsers().items() if k}
+    assert set(listed) == set(commands)
+    for name, parser in commands.items():
+        options = {o for a in parser._actions for o in a.option_strings if o.startswith("--") and o != "--help"}
+        assert listed[name] == options, f"{name}: missing {options - listed[name]}, extra {listed[name] - options}"
