@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,6 +17,12 @@ from .budget import check_triangles
 from .constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
 from .errors import InputError
 from .validate import Reader, plain, reader_for, show
+
+if TYPE_CHECKING:
+    import os
+
+    import trimesh
+    from numpy.typing import ArrayLike
 
 # parameters each primitive takes: "int", "float", "count" (int or [int, int]), "vec2", "vec3"
 PRIMITIVE_KEYS = {
@@ -66,8 +73,9 @@ class Mesh:
     faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
     source: str
 
-    def __init__(self, vertices, faces, normals=None, *, normals_mode: str | None = None,
-                 translate=(0.0, 0.0, 0.0), scale: float = 1.0, rotate=(0.0, 0.0, 0.0)):
+    def __init__(self, vertices: "ArrayLike", faces: "ArrayLike", normals: "ArrayLike | None" = None, *,
+                 normals_mode: str | None = None, translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
+                 rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> None:
         keys = mesh_keys(reader_for(self, "[mesh]", {"normals": normals_mode, "translate": translate,
                                                      "scale": scale, "rotate": rotate}))
         where = type(self).__name__
@@ -79,8 +87,9 @@ class Mesh:
         self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False), "<arrays>")
 
     @classmethod
-    def from_trimesh(cls, tm, *, normals_mode: str | None = None, translate=(0.0, 0.0, 0.0),
-                     scale: float = 1.0, rotate=(0.0, 0.0, 0.0)) -> "Mesh":
+    def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
+                     translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
+                     rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
         """A Mesh of a trimesh.Trimesh's vertices and faces; its vertex normals only with normals_mode="file"
         (otherwise the smooth normals of docs/scene-format.md, as for a mesh file without normals)."""
         normals = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
@@ -88,8 +97,9 @@ class Mesh:
                    translate=translate, scale=scale, rotate=rotate)
 
     @classmethod
-    def load(cls, path, *, normals_mode: str | None = None, translate=(0.0, 0.0, 0.0),
-             scale: float = 1.0, rotate=(0.0, 0.0, 0.0)) -> "Mesh":
+    def load(cls, path: "str | os.PathLike", *, normals_mode: str | None = None,
+             translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
+             rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
         """A mesh file (any format trimesh reads), read as the scene file's [mesh] path is."""
         where = f"{cls.__name__}.load"
         keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (("normals", normals_mode), ("translate", translate),

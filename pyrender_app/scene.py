@@ -211,7 +211,7 @@ class Camera:
 
 
 def _check_lights(where: str, lights) -> tuple:
-    lights = tuple(lights)
+    lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
     if not lights:
         raise InputError(where, "[[lights]]: at least one light is required")
     if len(lights) > MAX_LIGHTS:

@@ -28,6 +28,8 @@ def run(args) -> int:
         if name not in logic.KEYS or name in ("p", "q", "escape"):
             raise InputError("--keys", f"{name!r} is not a mode key (use {''.join(sorted(k for k in logic.KEYS if len(k) == 1 and k not in 'pq'))})")
     scene = load_scene(args.scene).with_size(args.width, args.height)
+    # [camera] frame places the camera once, at this size; from there orbit, zoom and resize move it
+    scene = scene.with_camera(frame=False)
     try:
         wnd = open_window(scene.camera.width, scene.camera.height, vsync=args.frames is None)
     except NoOpenGLError:
