@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import APP, MINIMAL_SCENE, REPO, scene_toml
+from conftest import APP, MINIMAL_SCENE, scene_toml
 
 import pyrender_app as pa
 from pyrender_app import methods as M
