@@ -189,6 +189,7 @@ class Renderer:
         self.programs = programs if programs is not None else ProgramCache(ctx)
         self.size = None
         self.vertex_count = 0
+        self.uploads = 0            # times the mesh (or a new eye) was taken on: tests count them
         self._geometry = None       # Geometry of the current mesh and eye
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
         self.fbo = self._color = self._depth = None
@@ -238,6 +239,7 @@ class Renderer:
             self._release_geometry()
             self._geometry = Geometry(self.ctx, scene)
             self.vertex_count = len(scene.mesh.faces) * 3
+        self.uploads += 1
 
     # -- programs -----------------------------------------------------------
     def _compile(self, scene, description):

@@ -13,9 +13,11 @@ import json
 import math
 import platform
 import sys
+import tempfile
 from pathlib import Path
 
 from ..atomic import check_out_dir, write_text
+from ..machine import cpu_name
 from . import catalogue, cpu, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
 from .provider import measure_scanline
@@ -28,16 +30,6 @@ REFINEMENT_LEVELS = (1, 2, 3, 4)
 def is_gpu(renderer: str) -> bool:
     """False for a software rasterizer (Mesa's llvmpipe...): its timings are never a GPU's."""
     return not any(w in renderer.lower() for w in SOFTWARE_RENDERERS)
-
-
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def _progress():
@@ -82,7 +74,8 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     step("GL accuracy: demo, 1280-triangle blob")
     data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(
         ctx, demo, (M.REFLECTION.name, M.DUFF.name, M.HYBRID.name, M.GOURAUD.name))
-    data["gl"]["accuracy"]["cases"]["blob"] = gl.accuracy(ctx, scenes.blob(out))
+    with tempfile.TemporaryDirectory() as scratch:     # the blob's OBJ is scratch, not output
+        data["gl"]["accuracy"]["cases"]["blob"] = gl.accuracy(ctx, scenes.blob(Path(scratch)))
     for k in REFINEMENT_LEVELS:
         step(f"GL accuracy: icosphere({k})")
         data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))

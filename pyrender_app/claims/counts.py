@@ -2,15 +2,18 @@
 recurrences measure of them, the per-span setup counts, and this CPU's cost
 of each operation (for the break-even span).
 
-The counted recurrences are pyrender_app/scanline.py's (four of the ten
-loops) and the Gouraud intensity here; the scan-line engine supplies the other loops through
-provider.measure_scanline, and until then they are reported as not measured.
+The counted recurrences are pyrender_app/scanline/algebra.py's (four of the ten
+loops) and the Gouraud intensity here; the scan-line engine counts all of them on its own
+loops (provider.measure_scanline) and its counts take precedence; a loop neither counts is
+reported as not measured.
 This is the one module of the package that imports the scan-line code.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from .. import methods as M
 
 OPS = ("adds", "subs", "muls", "divs", "sqrts")
 
@@ -24,8 +27,8 @@ def _c(adds=0, subs=0, muls=0, divs=0, sqrts=0) -> dict:
 PAPER_LOOPS = {
     "duff-diffuse": ("1.2", "Duff's N.L/|N| (Eq. 3-8)", _c(adds=3, divs=1, sqrts=1)),
     "duff-blinn": ("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", _c(adds=4, muls=2, divs=1, sqrts=1)),
-    "duff-eq17": ("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", _c(adds=5, divs=2, sqrts=1)),
-    "duff-eq33": ("4.2", "Duff + R.V by Eq. 33", _c(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
+    M.DUFF_EQ17.name: ("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", _c(adds=5, divs=2, sqrts=1)),
+    M.DUFF_EQ33.name: ("4.2", "Duff + R.V by Eq. 33", _c(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
     "duff-eq34": ("4.2", "Duff + R.V by Eq. 34", _c(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
     "hybrid-specular": ("3", "hybrid's R.V without a square root (Eq. 23-26)", _c(adds=4, divs=1)),
     "hybrid-diffuse": ("3", "hybrid's Gouraud diffuse: an interpolated intensity", _c(adds=1)),
@@ -35,14 +38,14 @@ PAPER_LOOPS = {
     "reflection-eq34": ("4.3", "reflection + R.V by Eq. 34", _c(adds=6, subs=1, muls=3, divs=1)),
 }
 CLAIM_LOOPS = {
-    "duff-op-count": ("duff-diffuse", "duff-blinn", "duff-eq17", "duff-eq33", "duff-eq34"),
+    "duff-op-count": ("duff-diffuse", "duff-blinn", M.DUFF_EQ17.name, M.DUFF_EQ33.name, "duff-eq34"),
     "hybrid-op-count": ("hybrid-specular", "hybrid-diffuse"),
     "reflection-op-count": ("reflection-diffuse", "reflection-blinn", "reflection-eq17", "reflection-eq34"),
 }
 
 
 def our_recurrences() -> dict:
-    """{loop id: per-pixel counts} of the loops pyrender_app/scanline.py runs, counted
+    """{loop id: per-pixel counts} of the loops pyrender_app/scanline/algebra.py runs, counted
     along an 8-pixel span (counts do not depend on the span's data)."""
     from .. import scanline as S
 
@@ -119,7 +122,7 @@ def _vec(ops, v):
 
 def setup_counts() -> dict:
     """Operations one span's setup takes before its first pixel, for Duff (Eq. 3-8) and
-    reflection (Eq. 30-32), written as scanline.py sets them up. Span ends N1, N2
+    reflection (Eq. 30-32), written as scanline/algebra.py sets them up. Span ends N1, N2
     (reflection: H1 = n + N1, H2 = n + N2, interpolated along the edges by Eq. 28, so
     they cost nothing here) and the span length come from the edge walk; 1/length is
     one division; n.L (G, Eq. 32) is per triangle, not per span, and not counted."""

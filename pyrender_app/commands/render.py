@@ -6,19 +6,20 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import methods as M
 from ..atomic import check_writable
 from ..budget import check_frame
-from ..constants import RENDER_BYTES_PER_PIXEL
+from ..constants import RENDER_BYTES_PER_PIXEL, SCANLINE_RENDER_BYTES_PER_PIXEL
 from ..errors import InputError
 from ..images import save_png, save_raw_strips, to_rgba8
+from ..offscreen import OffscreenRenderer
 from ..options import Options
-from ..platforms import create_context
-from ..renderer import Renderer
 from ..scene import load_scene
 
 
 def run(args) -> int:
-    options = Options(args.method, args.vectors, args.highlight).validate()
+    options = Options(args.method, args.vectors, args.highlight, engine=args.engine,
+                      precision=args.precision).validate()
     output = args.output
     if output is None and args.raw is None:
         output = f"{Path(args.scene).stem}-{args.method}.png"
@@ -31,27 +32,28 @@ def run(args) -> int:
             raise InputError(args.raw, "--raw must name a .npy file")
         check_writable(args.raw, "--raw", inputs=[args.scene])
     scene = load_scene(args.scene).with_size(args.width, args.height)
-    check_frame(scene.camera.width, scene.camera.height, RENDER_BYTES_PER_PIXEL, "render")
+    check_frame(scene.camera.width, scene.camera.height,
+                SCANLINE_RENDER_BYTES_PER_PIXEL if options.engine == M.SCANLINE else RENDER_BYTES_PER_PIXEL, "render")
 
-    renderer = Renderer(create_context())
-    renderer.draw_scene(scene, options)
-    # Stream the readback: raw strips go straight to the file and PNG strips into
-    # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
-    w, h = renderer.size
-    rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
+    with OffscreenRenderer() as renderer:   # the Python API's renderer: the same pixels as pa's render
+        drawn = renderer.strips(scene, options.method, options.vectors, options.highlight,
+                                 options.engine, options.precision)
+        # Stream the readback: raw strips go straight to the file and PNG strips into
+        # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
+        w, h = scene.camera.width, scene.camera.height
+        rgba8 = np.empty((h, w, 4), np.uint8) if output is not None else None
 
-    def strips():
-        for top, strip in renderer.read_strips():
-            if rgba8 is not None:
-                to_rgba8(strip, out=rgba8[top:top + len(strip)])
-            yield top, strip
+        def strips():
+            for top, strip in drawn:
+                if rgba8 is not None:
+                    to_rgba8(strip, out=rgba8[top:top + len(strip)])
+                yield top, strip
 
-    if args.raw is not None:
-        save_raw_strips(args.raw, (h, w, 4), strips())
-    else:
-        for _ in strips():
-            pass
-    renderer.release()
+        if args.raw is not None:
+            save_raw_strips(args.raw, (h, w, 4), strips())
+        else:
+            for _ in strips():
+                pass
     if output is not None:
         save_png(output, rgba8)
     for path in (args.raw, output):

@@ -1,0 +1,112 @@
+"""OffscreenRenderer: the Python API's renderer, one GL context reused across calls.
+
+As pyrender's OffscreenRenderer, it is made once and given a scene per call.
+It keeps the compiled programs (keyed by the program description, so moving
+the camera or changing a light's value compiles nothing) and the mesh's
+buffers (uploaded again only for another mesh or eye, so another method on
+the same scene uploads nothing). `render` returns what `render --raw` writes;
+the command line's `render` is built on `strips`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Iterator
+
+import numpy as np
+
+from . import methods as M
+from .options import PRECISIONS, Options
+
+if TYPE_CHECKING:
+    from .renderer import Renderer
+    from .scene import Scene
+
+DEFAULT_ENGINE = M.ENGINES[0]       # gl: the GLSL programs; scanline: the paper's CPU inner loops
+DEFAULT_PRECISION = PRECISIONS[0]  # the scan-line recurrences' state; the GL shades in float32
+
+
+class OffscreenRenderer:
+    """Renders scenes headless into float32 images; use it as a context manager.
+
+    >>> with OffscreenRenderer() as r:
+    ...     rgba = r.render(scene, method="phong")   # doctest: +SKIP
+    """
+
+    def __init__(self) -> None:
+        self._gl = None
+        self._last = (None, None)   # (scene given, the scene rescaled to unit size)
+
+    def __enter__(self) -> "OffscreenRenderer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+    @property
+    def renderer(self) -> "Renderer":
+        """The GL Renderer (programs, buffers, target), made with the context on first use."""
+        if self._gl is None:
+            from .platforms import create_context
+            from .renderer import Renderer
+
+            self._gl = Renderer(create_context())
+        return self._gl
+
+    def release(self) -> None:
+        """Free the GL buffers and target (the process-wide context stays for the next renderer)."""
+        if self._gl is not None:
+            self._gl.release()
+            self._gl = None
+        self._last = (None, None)
+
+    def unit_scene(self, scene: "Scene") -> "Scene":
+        """The scene as the renderer shades it: rescaled by a power of two where it is far from unit
+        size (docs/scene-format.md), as the scene loader does; the same object for the same scene."""
+        if self._last[0] is not scene:
+            from .scale import unit_scaled
+
+            self._last = (scene, unit_scaled(scene))
+        return self._last[1]
+
+    def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
+               highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
+               precision: str = DEFAULT_PRECISION) -> np.ndarray:
+        """float32 (height, width, 4): linear RGB before clamping, coverage in alpha, row 0 at the
+        top; exactly what `pyrender-app render SCENE --raw` writes for the same scene and options.
+
+        method: a name of `pyrender-app methods`; vectors: "exact", "reflect", "reflect-literal" or
+        None (the method's default); highlight: "phong" or "blinn"; engine: "gl" or "scanline";
+        precision: "float32" or (scanline only) "float64". Bad values raise InputError.
+        """
+        options = self._options(method, vectors, highlight, engine, precision)
+        scene = self.unit_scene(scene)
+        if options.engine == M.SCANLINE:
+            return self._scanline(scene, options)
+        gl = self.renderer
+        gl.draw_scene(scene, options)
+        return gl.read()
+
+    def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
+               highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
+               precision: str = DEFAULT_PRECISION, rows: int = 64) -> Iterator[tuple]:
+        """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
+        never held whole beside the GL's (the command line streams these to its files)."""
+        options = self._options(method, vectors, highlight, engine, precision)
+        scene = self.unit_scene(scene)
+        if options.engine == M.SCANLINE:
+            img = self._scanline(scene, options)
+            return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
+        gl = self.renderer
+        gl.draw_scene(scene, options)
+        return gl.read_strips(rows)
+
+    @staticmethod
+    def _options(method, vectors, highlight, engine, precision) -> Options:
+        # the same checks as the command line's: engine, precision, and a method the engine runs
+        return Options(method, vectors, highlight, engine=engine, precision=precision).validate()
+
+    @staticmethod
+    def _scanline(scene, options: Options) -> np.ndarray:
+        from . import scanline   # numba is imported only here: the GL path never loads it
+
+        return np.ascontiguousarray(scanline.render(scene, options), dtype=np.float32)
