@@ -4,9 +4,9 @@
 # and the missing Python wheels (.whl/*.whl) travel with the checkout. Prepare them
 # once where there is network with benchmarks/gpu_prepare.sh. Then, on the GPU machine,
 # from the repository root:
-#     bash benchmarks/gpu.sh          # (device tool: carry [".gl", ".whl"], timeout_s 420)
+#     bash benchmarks/gpu.sh          # (device tool: carry [".gl", ".whl"], timeout_s 540)
 # It prints the renderer string first and the tables last; results go to $OUT (the
-# device tool's return folder) or out/gpu/. Budget: under 5 minutes.
+# device tool's return folder) or out/gpu/. Budget: under 7 minutes (bench ~2, claims ~4).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 RESULTS=${OUT:-out/gpu}
@@ -67,6 +67,16 @@ for r in $RUNS; do
     2160p) run 2160p assets/bench_fullscreen.toml --width 3840 --height 2160 ;;
   esac
 done
+
+# 4b. The paper's claims on this machine (GL timings on the GPU; the scan-line engine's on
+#     its CPU): claims.json feeds the README table's GPU column
+#     (python benchmarks/claims_table.py out/claims/claims.json --gpu RESULTS/gpu-claims.json --write README.md)
+if [ -z "${GPU_SH_SKIP_CLAIMS:-}" ]; then
+  echo "== claims"
+  timeout 240 "$PY" -m pyrender_app claims --out out/gpu-claims || echo "gpu.sh: claims failed ($?)"
+  cp -f out/gpu-claims/claims.json "$RESULTS/gpu-claims.json" 2>/dev/null
+  cp -f out/gpu-claims/claims.html "$RESULTS/gpu-claims.html" 2>/dev/null
+fi
 
 # 5. The tables, last
 echo

@@ -16,7 +16,10 @@ apt-get $o update -qq
 (cd .gl && apt-get $o download -qq libegl1 libglvnd0 libopengl0 libgl1 libglx0 libgles2)
 
 PY=${PYTHON:-python3}
-for spec in moderngl==5.13.0 glcontext==3.1.0 trimesh==5.2.4 flip-evaluator==1.7; do
+# charset-normalizer for trimesh's text files; numba + llvmlite (~61 MB) would not fit the 64 MiB a call
+# carries: on the GPU the claims measure the GL engine, and the scan-line parts say "not measured"
+for spec in moderngl==5.13.0 glcontext==3.1.0 trimesh==5.2.4 flip-evaluator==1.7 \
+            charset-normalizer==3.5.3; do
   "$PY" -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 --implementation cp \
     --platform manylinux_2_28_x86_64 --platform manylinux_2_27_x86_64 --platform manylinux_2_17_x86_64 \
     --platform manylinux2014_x86_64 --platform manylinux1_x86_64 --platform manylinux_2_24_x86_64 \

@@ -448,3 +448,13 @@ def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
     assert records["eq34-faster-than-eq33"]["verdict"] == "holds"
     assert records["break-even-span"]["measured"]["timed"]["break_even_px"] == pytest.approx(10.0)
     assert records["duff-op-count"]["measured"]["counted_by"]["duff-eq33"] == "scan-line engine"
+
+
+def test_without_numba_the_scanline_parts_are_not_measured(monkeypatch):
+    # a GPU image without numba still runs claims: the GL timings, and "not measured" for the engine
+    import sys
+
+    from pyrender_app.claims.provider import measure_scanline
+
+    monkeypatch.setitem(sys.modules, "numba", None)
+    assert measure_scanline(repeats=1) is None

@@ -48,6 +48,7 @@ def measure_scanline(repeats: int = 15, precision: str = "float32") -> dict | No
     """The engine's measurements, or None where the engine does not provide them yet."""
     try:
         from ..scanline import measure_for_claims
+        import numba  # noqa: F401  (the engine compiles with it; a GPU image may lack it)
     except ImportError:
         return None
     return check(measure_for_claims(repeats=repeats, precision=precision))
