@@ -40,7 +40,9 @@ def scanline_cell(c: dict) -> str:
         return "-"
     if isinstance(s, dict):
         r = s.get("ratio")
-        return f"{r['median']:.3f} ({s['engine']})" if r else f"{s.get('break_even_px', '?')} px ({s['engine']})"
+        px = s.get("break_even_px")
+        px = f"{px:.1f}" if isinstance(px, (int, float)) else "?"
+        return f"{r['median']:.3f} ({s['engine']})" if r else f"{px} px ({s['engine']})"
     return str(s)
 
 
