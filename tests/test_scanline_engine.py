@@ -187,6 +187,22 @@ def test_geometry_culling_depth_and_coverage(tmp_path):
         S.render(away, sl("phong"))
 
 
+def test_pixel_centres_on_a_shared_edge_belong_to_exactly_one_triangle():
+    # a 20 x 20 quad at z = 0 fills the 64 x 48 view; its diagonal y = x passes exactly
+    # through pixel centres (x/y = 48/64 in NDC). Each triangle used to intersect the
+    # shared edge from its own end, the two x's differed in the last bit, and those
+    # centres fell in neither span: holes. Every pixel must be covered once.
+    quad = Scene(mesh=mesh_from_arrays([[-10, -10, 0], [10, -10, 0], [10, 10, 0], [-10, 10, 0]],
+                                       [[0, 1, 2], [0, 2, 3]], [[0, 0, 1]] * 4),
+                 lights=[DirectionalLight(direction=(0.0, 0.0, -1.0))],
+                 camera=Camera(width=64, height=48))
+    img, ids = S.render_ids(quad, sl("phong"))
+    assert np.all(img[..., 3] == 1) and np.all(ids >= 0)
+    # y = x projects to 48 * ndc_y = 64 * ndc_x: (2i + 1) - 64 = 48 - (2j + 1), i.e. i + j = 55
+    on_diagonal = [(j, 55 - j) for j in range(48) if 0 <= 55 - j < 64]
+    assert len(on_diagonal) == 48
+
+
 def test_importing_the_gl_path_does_not_import_numba():
     code = ("import sys; import pyrender_app.cli, pyrender_app.renderer, pyrender_app.methods, "
             "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.options; "

@@ -397,7 +397,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     ay_ = xy[t, e, 1]
                     bx_ = xy[t, (e + 1) % 3, 0]
                     by_ = xy[t, (e + 1) % 3, 1]
-                    if (ay_ <= yc < by_) or (by_ <= yc < ay_):
+                    if (ay_, ax_) > (by_, bx_):   # one order per edge: a shared edge's two
+                        ax_, ay_, bx_, by_ = bx_, by_, ax_, ay_   # triangles get the same bits of xe
+                    if ay_ <= yc < by_:
                         xe = ax_ + (yc - ay_) * (bx_ - ax_) / (by_ - ay_)
                         xl = min(xl, xe)
                         xr = max(xr, xe)
