@@ -395,7 +395,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
     mode = normals or ("file" if file_n is not None else "smooth")
     if mode == "file":
         if file_n is None:
-            raise InputError(scene_file, f"[mesh].normals: \"file\" but {Path(where).name} has no vertex normals")
+            raise InputError(where, 'normals = "file", but there are no vertex normals (use "smooth" or "flat")')
         if not np.all(np.isfinite(file_n)):
             bad = int(np.flatnonzero(~np.isfinite(file_n).all(axis=1))[0])
             raise InputError(where, f"vertex normal {bad} is NaN or infinite")

@@ -123,6 +123,14 @@ CATALOGUE = [
         args=("compare", "{scene}", "--out", "{dir}/cmp")),
     Bad("bench_missing_lights", '[mesh]\nprimitive = "icosphere"\n' + CAMERA, ("scene.toml", "[[lights]]"),
         args=("bench", "{scene}", "--out", "{dir}/cmp")),
+    Bad("normals_file_without_normals", with_mesh("plain.obj", 'normals = "file"'),
+        ("scene.toml", "plain.obj", 'normals = "file"', "no vertex normals"), files={"plain.obj": (TRI + "f 1 2 3\n").encode()}),
+    Bad("normals_file_on_box", replace('primitive = "icosphere"', 'primitive = "box"\nnormals = "file"').replace(
+        "subdivisions = 1\n", ""), ("scene.toml", "[mesh].primitive", "no vertex normals")),
+    Bad("scanline_only_method_on_gl", GOOD, ("--method", "reflection-prev", "scanline"),
+        args=("render", "{scene}", "--method", "reflection-prev", "--output", "{out}")),
+    Bad("float64_on_gl", GOOD, ("--precision", "float64", "scanline"),
+        args=("render", "{scene}", "--precision", "float64", "--output", "{out}")),
     Bad("stress_out_is_a_file", None, ("out.png", "--out", "file"), args=("stress", "--out", "{out}")),
     Bad("stress_unknown_method", None, ("--methods", "nope"), args=("stress", "--out", "{dir}/cmp", "--methods", "nope")),
 ]
