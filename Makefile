@@ -3,7 +3,6 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 APP    := $(VENV)/bin/pyrender-app
-METHODS := phong gouraud duff hybrid reflection newton unnormalized
 
 .PHONY: setup demo test bench clean
 
@@ -17,13 +16,17 @@ $(VENV)/.installed: pyproject.toml
 	PYTHONWARNINGS='ignore:Editable installation' $(PY) -m pip install -q -e '.[test]'
 	touch $@
 
-# The main job: the demo scene rendered with every method into out/,
-# plus the comparison report against float64 Phong (out/compare/index.html).
+# The main job: the demo scene rendered with every GL method (named by the registry,
+# pyrender_app/methods.py) into out/, the comparison report against float64 Phong
+# (out/compare/index.html), and the scan-line engine's comparison of every method it
+# runs on this scene, its own methods included (out/compare-scanline/).
 demo: setup
 	mkdir -p out
-	for m in $(METHODS); do $(APP) render assets/demo.toml --method $$m --output out/demo-$$m.png || exit 1; done
+	for m in $$($(PY) -c 'from pyrender_app.methods import NAMES; print(*NAMES)'); do \
+		$(APP) render assets/demo.toml --method $$m --output out/demo-$$m.png || exit 1; done
 	$(APP) compare assets/demo.toml --out out/compare
-	@echo "wrote out/demo-*.png and out/compare/index.html"
+	$(APP) compare assets/demo.toml --engine scanline --out out/compare-scanline
+	@echo "wrote out/demo-*.png, out/compare/index.html and out/compare-scanline/index.html"
 
 test: setup
 	$(PY) -m pytest -q
