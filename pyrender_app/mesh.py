@@ -84,7 +84,8 @@ class Mesh:
         n = None if normals is None else _array(normals, np.float64, where, "normals")
         if n is not None and n.shape != v.shape:
             raise InputError(where, f"normals: shape {n.shape} differs from the vertices' {v.shape}")
-        self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False), "<arrays>")
+        self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False,
+                           name="Mesh(normals=None)"), "<arrays>")
 
     @classmethod
     def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
@@ -347,7 +348,8 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
         v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
         where = f"{scene_file}: [mesh].primitive"
     positions, n, f = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale, rotate=rotate,
-                              where=where, scene_file=scene_file, merge=path is not None)
+                              where=where, scene_file=scene_file, merge=path is not None,
+                              name=path.name if path is not None else primitive)
     return Mesh._of(positions, n, f, str(path or primitive))
 
 
@@ -378,10 +380,12 @@ def rotation(degrees) -> np.ndarray:
     return rz @ ry @ rx
 
 
-def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scene_file: str, merge: bool):
+def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scene_file: str, merge: bool,
+            name: str = "the mesh"):
     """Checked (positions, unit normals, faces) of read arrays: the loader's and Mesh's one path.
 
-    normals: the mode ("file", "smooth", "flat"; None: "file" when there are normals).
+    normals: the mode ("file", "smooth", "flat"; None: "file" when there are normals);
+    name: the mesh as an error names it (its file's name, the primitive).
     """
     if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0 or f.ndim != 2 or f.shape[1] != 3 or len(f) == 0:
         raise InputError(where, "mesh has no triangles")
@@ -395,7 +399,8 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
     mode = normals or ("file" if file_n is not None else "smooth")
     if mode == "file":
         if file_n is None:
-            raise InputError(where, 'normals = "file", but there are no vertex normals (use "smooth" or "flat")')
+            raise InputError(scene_file, f'[mesh].normals: "file", but {name} has no vertex normals '
+                                         '(use "smooth" or "flat")')
         if not np.all(np.isfinite(file_n)):
             bad = int(np.flatnonzero(~np.isfinite(file_n).all(axis=1))[0])
             raise InputError(where, f"vertex normal {bad} is NaN or infinite")

@@ -124,9 +124,9 @@ CATALOGUE = [
     Bad("bench_missing_lights", '[mesh]\nprimitive = "icosphere"\n' + CAMERA, ("scene.toml", "[[lights]]"),
         args=("bench", "{scene}", "--out", "{dir}/cmp")),
     Bad("normals_file_without_normals", with_mesh("plain.obj", 'normals = "file"'),
-        ("scene.toml", "plain.obj", 'normals = "file"', "no vertex normals"), files={"plain.obj": (TRI + "f 1 2 3\n").encode()}),
+        ("scene.toml", '[mesh].normals: "file", but plain.obj has', "no vertex normals"), files={"plain.obj": (TRI + "f 1 2 3\n").encode()}),
     Bad("normals_file_on_box", replace('primitive = "icosphere"', 'primitive = "box"\nnormals = "file"').replace(
-        "subdivisions = 1\n", ""), ("scene.toml", "[mesh].primitive", "no vertex normals")),
+        "subdivisions = 1\n", ""), ("scene.toml", '[mesh].normals: "file", but box has', "no vertex normals")),
     Bad("scanline_only_method_on_gl", GOOD, ("--method", "reflection-prev", "scanline"),
         args=("render", "{scene}", "--method", "reflection-prev", "--output", "{out}")),
     Bad("float64_on_gl", GOOD, ("--precision", "float64", "scanline"),
