@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from . import methods as M
 from .atomic import check_out_dir
+from .errors import InputError
 from .options import Options
 
 if TYPE_CHECKING:
@@ -52,10 +53,12 @@ def setup(args) -> Setup:
         M.require_engine(n, engine, "--methods")
         Options(n, args.vectors, args.highlight, engine=engine, precision=precision).validate()
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
-    if engine == M.SCANLINE and args.methods is None:
-        # the default list: what the engine can run here (constant-L loops need directional lights)
+    if engine == M.SCANLINE:
+        # constant-L loops need directional lights: the default list skips them, a named one is an error
         from . import scanline
         left = tuple(n for n in names if not scanline.runs(scene, n))
+        if left and args.methods is not None:
+            raise InputError("--methods", f"{left[0]} {scanline.CONSTANT_L_ONLY}")
         if left:
             print(f"skipped {', '.join(left)}: they need directional lights and an infinite viewer",
                   file=sys.stderr)

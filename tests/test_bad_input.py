@@ -131,6 +131,9 @@ CATALOGUE = [
         args=("render", "{scene}", "--method", "reflection-prev", "--output", "{out}")),
     Bad("float64_on_gl", GOOD, ("--precision", "float64", "scanline"),
         args=("render", "{scene}", "--precision", "float64", "--output", "{out}")),
+    Bad("compare_scanline_constant_l_method_on_a_point_light",
+        GOOD + '\n[[lights]]\ntype = "point"\nposition = [1.0, 1.0, 2.0]\n', ("--methods", "taylor", "constant-L"),
+        args=("compare", "{scene}", "--engine", "scanline", "--methods", "phong,taylor", "--out", "{dir}/cmp")),
     Bad("stress_out_is_a_file", None, ("out.png", "--out", "file"), args=("stress", "--out", "{out}")),
     Bad("stress_unknown_method", None, ("--methods", "nope"), args=("stress", "--out", "{dir}/cmp", "--methods", "nope")),
 ]

@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
+from . import CONSTANT_L_ONLY
 from . import kernels as K
 from . import raster as R
 from .adapter import scene_arrays
@@ -149,8 +150,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     gouraud = lp.kind == K.GOURAUD_LOOP
     use_rec = lp.kind is not None and (gouraud or (npos == 0 and not local))
     if not use_rec and lp.surface is None:
-        raise InputError("--method", f"{method} runs the paper's constant-L recurrences only: it needs "
-                         "directional lights and an infinite viewer (or ks = 0)")
+        raise InputError("--method", f"{method} {CONSTANT_L_ONLY}")
     kind = lp.kind if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
     reflect_slot = kind == K.REFLECTION_LOOP or kind == K.FASTRV_LOOP or \
