@@ -470,10 +470,10 @@ def test_row14_ctrl_c_during_the_deferred_trimesh_import_exits_130(tmp_path):
 
 # --- scale: the corner arrays, built in pieces, are the plain formula's --------
 
-def test_corner_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
-    """Per-corner attributes built CORNER_CHUNK triangles at a time, rounded to float32
-    per triangle, equal bit for bit the straightforward whole-mesh float64 evaluation
-    (np.cross, norm, mean, then np.repeat and one rounding), degenerate triangles included."""
+def test_triangle_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
+    """Per-triangle values (the face-normal and centroid textures) built in pieces, and the
+    per-corner attributes, equal bit for bit the straightforward whole-mesh float64
+    evaluation (np.cross, norm, mean, one rounding), degenerate triangles included."""
     from pyrender_app import renderer as R
     from pyrender_app.mesh import mesh_from_arrays
 
@@ -495,8 +495,36 @@ def test_corner_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
     unit = np.where(n_len[:, None] > 0, n / np.maximum(n_len, 1e-300)[:, None], fallback)
     unit[np.einsum("ij,ij->i", unit, s) < 0] *= -1.0
     want = {"a_position": (v[f.ravel()] - eye).astype("f4"), "a_normal": mesh.normals[f.ravel()].astype("f4"),
-            "a_face_normal": np.repeat(unit, 3, axis=0).astype("f4"),
-            "a_centroid": np.repeat(tri.mean(axis=1) - eye, 3, axis=0).astype("f4")}
-    got = {k: np.concatenate([R.corner_pieces(scene, i, i + 128)[k] for i in range(0, 1000, 128)]) for k in want}
+            "u_face_normals": unit.astype("f4"), "u_centroids": (tri.mean(axis=1) - eye).astype("f4")}
+    got = {k: np.concatenate([R.triangle_pieces(scene, i, i + 128)[k] for i in range(0, 1000, 128)])
+           for k in R.TRIANGLE_TEXTURES}
+    got.update({k: v for k, v in R.corner_arrays(scene).items() if k in R.ATTRIBUTES})
     for k in want:
         assert np.array_equal(got[k].view(np.uint32), want[k].view(np.uint32)), k
+
+
+def test_indexed_and_de_indexed_layouts_draw_the_same_bits(ctx):
+    """A program that reads only per-vertex attributes draws indexed; drawn from the
+    de-indexed corner buffers instead (the layout reflection and the G-buffer use), the
+    float32 picture is bit for bit the same, for fragment and vertex lighting."""
+    from pyrender_app import methods as M
+    from pyrender_app.options import Options
+    from pyrender_app.renderer import ATTRIBUTES, Renderer
+    from pyrender_app.scene import load_scene
+
+    scene = load_scene(Path(__file__).resolve().parent.parent / "assets" / "demo.toml").with_size(96, 72)
+    r = Renderer(ctx)
+    try:
+        for method in (M.PHONG, M.GOURAUD):
+            prog, indexed = r.prepare(scene, Options(method.name))
+            assert r._geometry._index is not None, "drawn indexed"
+            r.draw(indexed)
+            want = r.read()
+            corners = ctx.vertex_array(prog, [(r._geometry.corner_buffer(a), "3f", a) for a in ATTRIBUTES if a in prog])
+            r.draw(corners)
+            got = r.read()
+            corners.release()
+            assert want[..., 3].sum() > 100, "the mesh covers the picture"
+            assert np.array_equal(want.view(np.uint32), got.view(np.uint32)), method.name
+    finally:
+        r.release()
