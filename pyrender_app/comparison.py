@@ -56,9 +56,10 @@ def setup(args) -> Setup:
     if engine == M.SCANLINE:
         # constant-L loops need directional lights: the default list skips them, a named one is an error
         from . import scanline
+        from .scanline.adapter import CONSTANT_L_ONLY
         left = tuple(n for n in names if not scanline.runs(scene, n))
         if left and args.methods is not None:
-            raise InputError("--methods", f"{left[0]} {scanline.CONSTANT_L_ONLY}")
+            raise InputError("--methods", f"{left[0]} {CONSTANT_L_ONLY}")
         if left:
             print(f"skipped {', '.join(left)}: they need directional lights and an infinite viewer",
                   file=sys.stderr)

@@ -10,10 +10,6 @@ from .algebra import (PAPER_COUNTS, _quadratic_ratio, _run, _span, duff_diffuse,
                       duff_with_highlight, hybrid_highlight, reflection_diffuse)
 from .counted import Counted, Ops, csqrt  # noqa: F401
 
-# why a method with only the constant-L recurrence is refused on a scene (runs() is False)
-CONSTANT_L_ONLY = ("runs the paper's constant-L recurrences only: it needs directional lights "
-                   "and an infinite viewer (or ks = 0)")
-
 
 def render(scene, options=None, restart=0):
     """float32 (H, W, 4) as the GL engine's raw output, attributes linear in screen space;

@@ -15,6 +15,10 @@ from .. import camera as cam_math
 from ..depth import fitted_camera
 from ..scene import SpotLight
 
+# why a method with only the constant-L recurrence is refused on a scene (constant_vectors is False)
+CONSTANT_L_ONLY = ("runs the paper's constant-L recurrences only: it needs directional lights "
+                   "and an infinite viewer (or ks = 0)")
+
 
 @dataclass(frozen=True)
 class Lights:

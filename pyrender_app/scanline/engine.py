@@ -24,10 +24,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
-from . import CONSTANT_L_ONLY
 from . import kernels as K
 from . import raster as R
-from .adapter import scene_arrays
+from .adapter import CONSTANT_L_ONLY, scene_arrays
 from .. import methods as M
 from ..options import Options
 
