@@ -42,6 +42,7 @@ from . import methods as M
 WARMUP_ROUNDS = 2
 TARGET_SAMPLE_S = 0.1    # default K: enough frames for ~100 ms per sample
 MAX_FRAMES = 1000
+SCANLINE_SAMPLE_S = 0.02  # the scan-line bench's sample (it runs 4 modes per method and round)
 MIN_FRAME_S = 0.001      # default layers: a frame of at least ~1 ms (fragment-bound on a GPU)
 MAX_LAYERS = 500
 

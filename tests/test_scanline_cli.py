@@ -74,8 +74,9 @@ def test_compare_and_bench_on_the_scanline_engine(scene, tmp_path, capsys):
     assert r.keys() == rg.keys() and r["methods"]["phong"].keys() == rg["methods"]["phong"].keys()
     assert r["methods"]["duff-eq33"]["max_abs_error"] > 0
     assert main(["bench", str(scene), "--engine", "scanline", "--precision", "float64", "--methods",
-                 "phong,reflection", "--repeats", "2", "--out", str(b)]) == 0
+                 "phong,reflection", "--repeats", "2", "--frames", "3", "--out", str(b)]) == 0
     j = json.loads((b / "bench.json").read_text())
+    assert j["frames_per_sample"] == 3   # --frames is honoured (it was ignored: 1 frame a sample)
     assert {"renderer", "gl_version", "width", "height", "repeats", "methods"} <= set(j)
     assert j["renderer"].startswith("scanline float64 (numba") and j["precision"] == "float64"
     for m in ("phong", "reflection"):

@@ -203,6 +203,18 @@ def test_pixel_centres_on_a_shared_edge_belong_to_exactly_one_triangle():
     assert len(on_diagonal) == 48
 
 
+def test_timings_run_per_sample_frames_for_each_sample(tmp_path, monkeypatch):
+    # bench's --frames (and its default, enough for SCANLINE_SAMPLE_S) reaches the engine:
+    # a sample is per_sample frames of each mode, so a tiny frame's mode difference is not noise
+    from pyrender_app.scanline import engine as E
+    calls, real = [], E.run
+    monkeypatch.setattr(E, "run", lambda fr, mode=0: (calls.append(mode), real(fr, mode))[1])
+    scene = load_toml(tmp_path, MINIMAL_SCENE).with_size(16, 12)
+    t = E.timings(scene, ["phong"], sl("phong"), repeats=2, per_sample=3)
+    assert calls.count(0) == 1 + 2 * 3 and all(calls.count(m) == 2 * 3 for m in (1, 2, 3))
+    assert len(t["phong"]["rounds"]) == 2
+
+
 def test_importing_the_gl_path_does_not_import_numba():
     code = ("import sys; import pyrender_app.cli, pyrender_app.renderer, pyrender_app.methods, "
             "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.options; "

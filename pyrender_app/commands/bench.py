@@ -14,8 +14,8 @@ import numpy as np
 
 from .. import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
-from ..bench import (WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio,
-                     summary, table, time_variants)
+from ..bench import (MAX_FRAMES, SCANLINE_SAMPLE_S, WARMUP_ROUNDS, _progress, diffuse_directional, frames_for,
+                     layers_for, paired_ratio, summary, table, time_variants)
 from ..comparison import accuracy, setup
 from ..options import Options
 from ..platforms import create_context, gl_version_string, renderer_string
@@ -105,7 +105,7 @@ def run_scanline(args, s) -> int:
     plus each method's inner loop alone (ns per shaded pixel) and span setup
     (pyrender_app/scanline/engine.py: timings)."""
     from .. import scanline
-    from ..scanline.engine import describe, round_ratios
+    from ..scanline.engine import describe, frames_per_sample, round_ratios
 
     ctx = create_context()
     renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
@@ -116,7 +116,8 @@ def run_scanline(args, s) -> int:
                             total=len(s.names) + 1) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance, setup=s)
-        t = scanline.timings(s.scene, timed, s.options(base), args.repeats)
+        per_sample = args.frames or frames_per_sample(s.scene, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
+        t = scanline.timings(s.scene, timed, s.options(base), args.repeats, per_sample=per_sample)
         if advance:
             advance()
     h, w = ref.shape[:2]
@@ -140,7 +141,8 @@ def run_scanline(args, s) -> int:
         "gl_version": f"not used for drawing (the reference's G-buffer: {gl_version_string(ctx)})",
         "width": w, "height": h, "repeats": args.repeats, "methods": methods,
         "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,
-        "frames_per_sample": 1, "warmup_rounds": 1, "baseline_phong_ms": statistics.median(t[base]["frame_rounds_ms"]),
+        "frames_per_sample": per_sample, "warmup_rounds": 1,
+        "baseline_phong_ms": statistics.median(t[base]["frame_rounds_ms"]),
         "samples_ms": {n: t[n]["frame_rounds_ms"] for n in timed},
         "ns_per_pixel_samples": {n: t[n]["rounds"] for n in timed},
         "workload": {"triangles": len(s.scene.mesh.faces), "covered_pixels": covered,

@@ -25,10 +25,11 @@ def render_ids(scene, options=None):
     return _render_ids(scene, _options(options))
 
 
-def timings(scene, methods, options=None, repeats=5, restart=0):
-    """Per method: frame_ms, ns_per_pixel (inner loop alone), setup_ns_per_span, rounds."""
+def timings(scene, methods, options=None, repeats=5, restart=0, per_sample=1):
+    """Per method: frame_ms, ns_per_pixel (inner loop alone), setup_ns_per_span, rounds;
+    per_sample frames back to back make each timed sample."""
     from .engine import timings as _timings
-    return _timings(scene, methods, _options(options), repeats, restart)
+    return _timings(scene, methods, _options(options), repeats, restart, per_sample)
 
 
 def runs(scene, method: str) -> bool:

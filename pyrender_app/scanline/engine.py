@@ -18,6 +18,7 @@ plane (NDC z > 1) is discarded.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 
@@ -302,14 +303,17 @@ def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):
     return out, ids
 
 
-def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repeats=5, restart=0) -> dict:
+def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repeats=5, restart=0,
+            per_sample=1) -> dict:
     """Per method: ns_per_pixel of the inner loop alone and setup ns per span.
 
     Each frame runs in four modes, interleaved round by round: all, no combine
     (pow and material), no inner loop, visibility only. Inner loop = median(no
     combine) - median(no inner loop) over the shaded pixels; setup = median(no
     inner loop) - median(visibility) over the spans; frame = median(all).
-    `rounds` keeps each round's inner-loop ns per pixel (same-round ratios)."""
+    `rounds` keeps each round's inner-loop ns per pixel (same-round ratios).
+    per_sample: frames run back to back per timed sample (their mean is the sample),
+    so that a small frame's difference of two modes stands above the timer's noise."""
     frames = {m: prepare(scene, replace(options, method=m), restart) for m in methods}
     for fr in frames.values():
         run(fr)                                                # compile / load the cache
@@ -319,8 +323,9 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
         for m, fr in frames.items():
             for mode in range(4):
                 t0 = time.perf_counter()
-                _, _, c = run(fr, mode)
-                times[m][mode].append(time.perf_counter() - t0)
+                for _ in range(per_sample):
+                    _, _, c = run(fr, mode)
+                times[m][mode].append((time.perf_counter() - t0) / per_sample)
                 if mode == 0:
                     counts[m] = c.sum(axis=0)
     out = {}
@@ -337,6 +342,16 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
             "frame_rounds_ms": [t * 1e3 for t in times[m][0]],
         }
     return out
+
+
+def frames_per_sample(scene, options: Options, target_s: float, most: int) -> int:
+    """Frames per timed sample so that one sample of the whole frame lasts about target_s."""
+    fr = prepare(scene, options)
+    run(fr)                                                    # compile / load the cache
+    t0 = time.perf_counter()
+    run(fr)
+    t = time.perf_counter() - t0
+    return max(1, min(most, math.ceil(target_s / max(t, 1e-6))))
 
 
 def round_ratios(a: list, b: list) -> list:
