@@ -8,13 +8,15 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .budget import check_triangles
-from .constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
+from .constants import (FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES, OBJ_CHUNK_BYTES,
+                        PLY_HEADER_BYTES)
 from .errors import InputError
 from .validate import Reader, plain, reader_for, show
 
@@ -227,26 +229,37 @@ def _primitive(name: str, p: dict, where: str = "<scene>"):
 
 def _raw_file_arrays(path: Path):
     """vertices, faces and the file's own vertex normals (or None): a plain OBJ by
-    obj_reader (trimesh's arrays at a fraction of its memory), anything else by trimesh.
+    obj_reader (trimesh's arrays at a fraction of its memory), anything else by trimesh
+    (an OBJ first checked and cleaned by obj_reader.for_trimesh).
+    """
+    ext = path.suffix.lower().lstrip(".")
+    if ext == "obj":
+        from .obj_reader import for_trimesh, read_plain_obj
+
+        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
+        if arrays is not None:
+            return arrays
+        with for_trimesh(path) as readable:
+            return _trimesh_arrays(readable, ext)
+    if ext == "stl":
+        _check_binary_stl(path)
+    if ext == "ply":
+        _check_ply(path)
+    return _trimesh_arrays(path, ext)
+
+
+def _trimesh_arrays(path: Path, ext: str):
+    """_raw_file_arrays by trimesh.
 
     trimesh.Trimesh silently drops or re-derives file normals, so the normals
     are taken from trimesh's format loader output before a Trimesh is built.
     """
     from .atomic import deferred_interrupts
 
-    if path.suffix.lower() == ".obj":
-        from .obj_reader import read_plain_obj
-
-        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
-        if arrays is not None:
-            return arrays
     with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
         import trimesh
         from trimesh.exchange.load import mesh_loaders
 
-    ext = path.suffix.lower().lstrip(".")
-    if ext == "stl":
-        _check_binary_stl(path)
     if ext in mesh_loaders:
         with open(path, "rb") as f:
             kw = mesh_loaders[ext](f, file_type=ext)
@@ -295,6 +308,72 @@ def _check_binary_stl(path: Path) -> None:
                                     f"({84 + 50 * count} bytes), the file has {size} bytes")
 
 
+class _BadFile(ValueError):
+    """A mesh file that contradicts itself: the message says where (the caller names the file and key)."""
+
+
+_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double",
+              b"int8", b"uint8", b"int16", b"uint16", b"int32", b"uint32", b"float32", b"float64"}
+_PLY_NOT_NUMBER = re.compile(rb"[^-+.0-9eE \t\r\n]+")
+
+
+def _check_ply(path: Path) -> None:
+    """The PLY header's own account of the file, checked before trimesh reads it (trimesh
+    answers a missing `x` with KeyError('x') and a stray word with numpy's parse error)."""
+    with open(path, "rb") as f:
+        head = f.read(PLY_HEADER_BYTES)
+        end = head.find(b"end_header")
+        if not head.startswith(b"ply") or end < 0:
+            return   # not a PLY header trimesh reads: its own error says so
+        lines = head[:end].replace(b"\r", b"").split(b"\n")
+        fmt, elements, current = None, [], None
+        for number, line in enumerate(lines, 1):
+            words = line.split()
+            if words[:1] == [b"format"] and len(words) > 1:
+                fmt = words[1]
+            elif words[:1] == [b"element"]:
+                if len(words) != 3 or not words[2].isdigit():
+                    raise _BadFile(f"PLY header line {number}: expected "
+                                                f"'element <name> <count>', got {_text(line)!r}")
+                current = (words[1], int(words[2]), [])
+                elements.append(current)
+            elif words[:1] == [b"property"] and current is not None:
+                types = words[2:4] if words[1:2] == [b"list"] else words[1:2]
+                bad = [t for t in types if t not in _PLY_TYPES]
+                if bad or len(words) != (5 if words[1:2] == [b"list"] else 3):
+                    raise _BadFile(f"PLY header line {number}: "
+                                                + (f"unknown property type {_text(bad[0])!r}" if bad
+                                                   else f"malformed property line {_text(line)!r}"))
+                current[2].append(words[-1])
+        vertex = [e for e in elements if e[0] == b"vertex"]
+        if not vertex:
+            raise _BadFile("PLY header declares no vertex element")
+        missing = [a for a in (b"x", b"y", b"z") if a not in vertex[0][2]]
+        if missing:
+            raise _BadFile(f"PLY vertex element has no {_text(missing[0])!r} property "
+                                        f"(it has {', '.join(_text(p) for p in vertex[0][2]) or 'none'})")
+        if fmt != b"ascii":
+            return
+        # the body: numbers only (len(lines) counts the end_header line: split leaves a last ""), at least as many lines as the header's elements
+        f.seek(head.index(b"\n", end) + 1 if b"\n" in head[end:] else len(head))
+        lines_read, want, last = 0, sum(e[1] for e in elements), b"\n"
+        while block := f.read(OBJ_CHUNK_BYTES):
+            word = _PLY_NOT_NUMBER.search(block)
+            if word:
+                line = len(lines) + lines_read + block.count(b"\n", 0, word.start()) + 1
+                raise _BadFile(f"PLY line {line}: {_text(word.group())[:40]!r} is not a number")
+            lines_read += block.count(b"\n")
+            last = block
+        if lines_read + (not last.endswith(b"\n")) < want:
+            counts = ", ".join(f"{e[1]} {_text(e[0])}" for e in elements)
+            raise _BadFile(f"PLY body ends after {lines_read} lines; its header declares "
+                                        f"{want} ({counts})")
+
+
+def _text(b: bytes) -> str:
+    return b.decode("utf-8", errors="replace")
+
+
 def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = False) -> np.ndarray:
     """Area-weighted average of the face normals around each vertex.
 
@@ -340,6 +419,7 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
                scene_file: str = "<scene>") -> Mesh:
     if path is not None:
         where = f"{scene_file}: [mesh].path {path}"
+        from .obj_reader import ObjError
         from .safe_read import check_regular
 
         check_regular(path, "[mesh].path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
@@ -347,6 +427,8 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
             v, f, file_n = _raw_file_arrays(path)
         except InputError:
             raise
+        except (ObjError, _BadFile) as e:
+            raise InputError(where, str(e)) from None
         except Exception as e:  # trimesh raises many kinds on corrupt files
             msg = str(e).splitlines()[0] if str(e) else type(e).__name__
             raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
@@ -400,7 +482,10 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         bad = int(np.flatnonzero(~np.isfinite(v).all(axis=1))[0])
         raise InputError(where, f"vertex {bad} has a NaN or infinite coordinate")
     if f.min() < 0 or f.max() >= len(v):
-        raise InputError(where, "a face refers to a vertex that does not exist")
+        i = int(np.flatnonzero((f < 0).any(axis=1) | (f >= len(v)).any(axis=1))[0])
+        bad = next(int(k) for k in f[i] if not 0 <= k < len(v))
+        raise InputError(where, f"face {i} refers to vertex {bad}, but there are {len(v)} vertices "
+                                f"(0 to {len(v) - 1})")
     check_triangles(len(f), where)
 
     mode = normals or ("file" if file_n is not None else "smooth")

@@ -8,18 +8,28 @@ is the same double) and keeps only the arrays. It reads only what it can read
 exactly as trimesh would: triangles in one corner format (`a`, `a/t`, `a//n`,
 `a/t/n`), v / vn lines of three numbers, vt lines (counted by the faces only), comments,
 `s`, `mtllib` and at most one `usemtl` before the first face. Anything else
-(quads, groups, objects, several materials, line continuations, CR line ends,
-tabs or leading spaces) returns None and trimesh reads the file. Split
-indices are unmerged by trimesh's own unmerge_faces.
+(quads, groups, objects, several materials, line continuations) returns None
+and trimesh reads the file, through for_trimesh. Split indices are unmerged by
+trimesh's own unmerge_faces.
+
+Both paths read the text as clean_chunks gives it (a byte-order mark dropped,
+CR and CR LF line ends made LF, tabs made spaces, leading spaces dropped) and
+resolve a negative index against the v / vt / vn defined before its face line,
+as the OBJ format says (trimesh counts back from the file's last vertex). An
+index 0, or one past the end, is an ObjError naming the line.
 """
 
 from __future__ import annotations
 
 import re
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
 
 import numpy as np
 
 from .constants import OBJ_CHUNK_BYTES
+from .safe_read import BOM
 
 # a line the reader takes: the keyword, one space, the rest; or a comment, or an empty line
 _KNOWN = re.compile(rb"^(?:(?:v|vn|vt|f|s|mtllib|usemtl) [^\n]*|#[^\n]*|)$", re.M)
@@ -30,8 +40,28 @@ _CORNERS = {"a": rb"-?\d+", "a/t": rb"-?\d+/-?\d+", "a//n": rb"-?\d+//-?\d+", "a
 _TRIANGLE = {k: re.compile(rb"^f +" + rb" +".join([c] * 3) + rb" *$", re.M) for k, c in _CORNERS.items()}
 
 
+# the start of each v / vt / vn / f line, in order: the counts a relative index counts back from
+_KEYS = re.compile(rb"^(v|vt|vn|f) ", re.M)
+_LEADING = re.compile(rb"^ +", re.M)
+_FIRST_FACE = re.compile(rb"^f ", re.M)
+_VERTEX_LINE = re.compile(rb"^v[tn]? ", re.M)
+_COLUMN = {b"v": 0, b"vt": 1, b"vn": 2, b"f": 3}
+_COLUMNS = {"a": (b"v",), "a/t": (b"v", b"vt"), "a//n": (b"v", b"vn"), "a/t/n": (b"v", b"vt", b"vn")}
+# what an index of each column refers to, in an error: (the index, the things counted)
+_NAMES = {b"v": ("face index", "vertices"), b"vt": ("texture index", "texture coordinates"),
+          b"vn": ("normal index", "vertex normals")}
+
+
 class _Plain(Exception):
     """The file is not plain: trimesh reads it."""
+
+
+class _Bad(Exception):
+    """An index 0 or past the end: the line-by-line check names it."""
+
+
+class ObjError(ValueError):
+    """A malformed OBJ: the message names the line (the caller names the file and key)."""
 
 
 def read_plain_obj(path):
@@ -41,6 +71,39 @@ def read_plain_obj(path):
         return _read(path)
     except _Plain:
         return None
+    except _Bad:
+        _scan(path, _survey(path)[0])   # raises ObjError naming the line
+        raise ObjError("a face refers to a v, vt or vn the file does not have") from None
+
+
+def clean_chunks(path):
+    """The file's text OBJ_CHUNK_BYTES at a time, each piece whole lines (the last may end
+    without a line break), as (piece, changed): a UTF-8 byte-order mark dropped, CR LF and
+    CR-only line ends made LF, tabs made spaces, leading spaces dropped."""
+    carry, first = b"", True
+    with open(path, "rb") as f:
+        while True:
+            block = f.read(OBJ_CHUNK_BYTES)
+            chunk, carry = carry + block, b""
+            changed = first and chunk.startswith(BOM)
+            if changed:
+                chunk = chunk[len(BOM):]
+            first = False
+            if block and chunk.endswith(b"\r"):
+                chunk, carry = chunk[:-1], b"\r"   # a CR LF may straddle the edge
+            if b"\r" in chunk:
+                chunk, changed = chunk.replace(b"\r\n", b"\n").replace(b"\r", b"\n"), True
+            if b"\t" in chunk:
+                chunk, changed = chunk.replace(b"\t", b" "), True
+            if chunk.startswith(b" ") or b"\n " in chunk:
+                chunk, changed = _LEADING.sub(b"", chunk), True
+            if block:
+                cut = chunk.rfind(b"\n") + 1
+                chunk, carry = chunk[:cut], chunk[cut:] + carry
+            if chunk:
+                yield chunk, changed
+            if not block:
+                return
 
 
 def _floats(text: bytes, lines: int) -> np.ndarray:
@@ -64,7 +127,7 @@ def _kind(corner: bytes):
 
 def _faces(chunk: bytes, text: bytes, lines: int, state: dict) -> np.ndarray:
     """(lines, 3, per corner) int64 of the chunk's `lines` face lines, their corners
-    in `text`; positive 1-based indices made 0-based as trimesh does."""
+    in `text`, as the file has them (1-based, or negative: counted back)."""
     first = _LINES[b"f"].search(chunk).group(1).split()
     kind = state.setdefault("kind", _kind(first[0]) if first else None)
     if kind is None or len(_TRIANGLE[kind].findall(chunk)) != lines:
@@ -73,8 +136,29 @@ def _faces(chunk: bytes, text: bytes, lines: int, state: dict) -> np.ndarray:
     a = np.fromstring(text.replace(b"/", b" "), sep=" ", dtype=np.int64)
     if a.size != 3 * per_corner * lines:
         raise _Plain
-    a[a > 0] -= 1
     return a.reshape(-1, 3, per_corner)
+
+
+def _resolve(a: np.ndarray, state: dict, chunk: bytes | None) -> np.ndarray:
+    """0-based indices, in place, of a (faces, 3, per corner) block: i > 0 is the file's i-th
+    v (vt, vn), i < 0 counts back from those defined before the face's line; chunk: the
+    lines of several kinds the block came from (None: face lines only)."""
+    if not a.all():
+        raise _Bad   # index 0
+    negative = a < 0
+    np.subtract(a, 1, out=a, where=~negative)
+    if negative.any():
+        cols = _COLUMNS[state["kind"]]
+        base = np.array([state["count"][c] for c in cols], dtype=np.int64)
+        if chunk is not None:
+            kinds = np.array([_COLUMN[k] for k in _KEYS.findall(chunk)], dtype=np.int8)
+            before = np.cumsum(kinds[:, None] == np.array([_COLUMN[c] for c in cols]), axis=0)
+            # the counts at each face line (a face line adds none)
+            base = (base + before[kinds == _COLUMN[b"f"]])[:, None, :]
+        np.add(a, np.broadcast_to(base, a.shape), out=a, where=negative)
+        if (a < 0).any():
+            raise _Bad   # counts back past the first
+    return a
 
 
 def _section(chunk: bytes) -> tuple:
@@ -90,15 +174,18 @@ def _section(chunk: bytes) -> tuple:
 def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
     """Append the chunk's v, vn and face arrays to parts; a chunk inside one section
     of the file is parsed whole, a mixed one line type by line type."""
+    count = state["count"]
     key, lines = _section(chunk)
     if key is not None:
         if key != b"vt":   # vt values are not kept: only the faces' vt indices count
             # the keyword at each line start becomes a separator
             text = (b"\n" + chunk).replace(b"\n" + key + b" ", b" ")
             if key == b"f":
-                _face_columns(_faces(chunk, text, lines, state), parts, state)
+                _face_columns(_resolve(_faces(chunk, text, lines, state), state, None), parts, state)
             else:
                 parts[key].append(_floats(text, lines))
+        if key != b"f":
+            count[key] += lines
         return
     if len(_KNOWN.findall(chunk)) != chunk.count(b"\n") + 1:
         raise _Plain   # some line the reader does not take
@@ -109,14 +196,15 @@ def _pieces(chunk: bytes, parts: dict, state: dict) -> None:
         if state.get("materials", 0) + uses > 1 or parts["fv"] or face and face.start() < first:
             raise _Plain   # faces in two material groups
         state["materials"] = state.get("materials", 0) + uses
-    for key in (b"v", b"vn", b"f"):
-        found = _LINES[key].findall(chunk)
-        if found:
-            text = b" ".join(found)
-            if key == b"f":
-                _face_columns(_faces(chunk, text, len(found), state), parts, state)
-            else:
-                parts[key].append(_floats(text, len(found)))
+    found = {key: _LINES[key].findall(chunk) for key in (b"v", b"vt", b"vn", b"f")}
+    for key in (b"v", b"vn"):
+        if found[key]:
+            parts[key].append(_floats(b" ".join(found[key]), len(found[key])))
+    if found[b"f"]:
+        faces = _faces(chunk, b" ".join(found[b"f"]), len(found[b"f"]), state)
+        _face_columns(_resolve(faces, state, chunk), parts, state)
+    for key in (b"v", b"vt", b"vn"):
+        count[key] += len(found[key])
 
 
 def _face_columns(corners: np.ndarray, parts: dict, state: dict) -> None:
@@ -133,22 +221,18 @@ def _face_columns(corners: np.ndarray, parts: dict, state: dict) -> None:
 
 def _read(path):
     parts = {b"v": [], b"vn": [], "fv": [], "ft": [], "fn": []}
-    state, carry = {}, b""
-    with open(path, "rb") as f:
-        while True:
-            block = f.read(OBJ_CHUNK_BYTES)
-            chunk = carry + block
-            if block:
-                cut = chunk.rfind(b"\n") + 1
-                chunk, carry = chunk[:cut], chunk[cut:]
-            if b"\r" in chunk or b"\\" in chunk or b"\t" in chunk:
-                raise _Plain
-            if chunk:
-                _pieces(chunk, parts, state)
-            if not block:
-                break
+    state = {"count": {b"v": 0, b"vt": 0, b"vn": 0}}
+    for chunk, _ in clean_chunks(path):
+        if b"\\" in chunk:
+            raise _Plain
+        _pieces(chunk, parts, state)
     if not parts["fv"] or not parts[b"v"]:
         raise _Plain       # trimesh says what is missing
+    count = state["count"]
+    past = {b"v": count[b"v"], b"vt": count[b"vt"], b"vn": count[b"vn"]}
+    for key, pieces in ((b"v", parts["fv"]), (b"vt", parts["ft"]), (b"vn", parts["fn"])):
+        if any(p is not None and p.max() >= past[key] for p in pieces):
+            raise _Bad     # an index past the end
     v = np.concatenate(parts.pop(b"v"))
     vn_pieces = parts.pop(b"vn")
     vn = np.concatenate(vn_pieces) if vn_pieces else None
@@ -214,3 +298,94 @@ def _renumber(faces: np.ndarray, used: np.ndarray, count: int) -> np.ndarray:
     inverse = np.zeros(count, dtype=np.int64)
     inverse[used] = np.arange(len(used))
     return inverse[faces]
+
+
+
+def _survey(path) -> tuple:
+    """({v, vt, vn: count}, changed, relative indices before later v / vt / vn lines)."""
+    totals = {b"v": 0, b"vt": 0, b"vn": 0}
+    changed = negative = interleaved = faces_seen = False
+    for chunk, c in clean_chunks(path):
+        changed |= c
+        text = b"\n" + chunk
+        for key in totals:
+            totals[key] += text.count(b"\n" + key + b" ")
+        negative = negative or re.search(rb"^f [^\n]*-", chunk, re.M) is not None
+        face = _FIRST_FACE.search(chunk)
+        after = 0 if faces_seen else face.start() if face else len(chunk)
+        interleaved = interleaved or _VERTEX_LINE.search(chunk, after) is not None
+        faces_seen = faces_seen or face is not None
+    return totals, changed, negative and interleaved
+
+
+def _corner(token: bytes, seen: dict, totals: dict, line: int) -> bytes:
+    """A face corner `a`, `a/t`, `a//n` or `a/t/n` with every index absolute, each checked."""
+    fields = token.split(b"/")
+    if len(fields) > 3 or not fields[0]:
+        raise ObjError(f"line {line}: face corner {token.decode(errors='replace')!r} is not "
+                       f"v, v/vt, v//vn or v/vt/vn")
+    out = []
+    for field, key in zip(fields, (b"v", b"vt", b"vn")):
+        if field:
+            try:
+                i = int(field)
+            except ValueError:
+                raise ObjError(f"line {line}: face corner {token.decode(errors='replace')!r} "
+                               f"is not made of indices") from None
+            what, things = _NAMES[key]
+            if i == 0:
+                raise ObjError(f"line {line}: {what} 0: OBJ indices start at 1")
+            if i < 0:
+                if -i > seen[key]:
+                    raise ObjError(f"line {line}: {what} {i} counts back past the first: "
+                                   f"{seen[key]} {things} come before this line")
+                i += seen[key] + 1
+            if i > totals[key]:
+                raise ObjError(f"line {line}: {what} {i} is past the end: the file has {totals[key]} {things}")
+            field = b"%d" % i
+        out.append(field)
+    return b"/".join(out)
+
+
+def _scan(path, totals: dict, out=None) -> None:
+    """Check every face index line by line (ObjError names the first bad one); with `out`,
+    write the clean text there, every index made absolute."""
+    seen = {b"v": 0, b"vt": 0, b"vn": 0}
+    number, pending = 0, b""
+    for chunk, _ in clean_chunks(path):
+        lines = chunk.split(b"\n")
+        if chunk.endswith(b"\n"):
+            lines.pop()
+        kept = []
+        for line in lines:
+            number += 1
+            if line.endswith(b"\\"):   # continued on the next line
+                pending += line[:-1] + b" "
+                continue
+            line, pending = pending + line, b""
+            key = line[:line.find(b" ")] if b" " in line else line
+            if key in seen:
+                seen[key] += 1
+            elif key == b"f":
+                corners = line.split(b"#", 1)[0].split()[1:]   # a comment may end the line
+                line = b"f " + b" ".join(_corner(t, seen, totals, number) for t in corners)
+            kept.append(line)
+        if out is not None:
+            out.write(b"\n".join(kept) + b"\n")
+
+
+@contextmanager
+def for_trimesh(path):
+    """The OBJ file as trimesh should read it, every index checked (ObjError names the line):
+    the file itself, or a clean copy in a temporary folder where its text needed cleaning
+    or relative indices come before later v / vt / vn lines."""
+    totals, changed, relative = _survey(path)
+    if not (changed or relative):
+        _scan(path, totals)
+        yield Path(path)
+        return
+    with tempfile.TemporaryDirectory(prefix="pyrender_obj_") as folder:
+        copy = Path(folder) / Path(path).name
+        with open(copy, "wb") as out:
+            _scan(path, totals, out)
+        yield copy

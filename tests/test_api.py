@@ -100,7 +100,7 @@ def test_scene_checks_its_parts():
         pa.Scene(mesh=np.zeros((3, 3)), lights=[pa.DirectionalLight(direction=(0, 0, -1))])
     with pytest.raises(pa.InputError, match=r"Mesh: faces: expected an \(n, 3\) array of integers"):
         pa.Mesh(np.zeros((3, 3)), np.zeros((1, 3)))
-    with pytest.raises(pa.InputError, match=r"Mesh: a face refers to a vertex that does not exist"):
+    with pytest.raises(pa.InputError, match=r"Mesh: face 0 refers to vertex 3, but there are 3 vertices"):
         pa.Mesh(np.eye(3), [[0, 1, 3]])
     m = pa.Mesh(*_ico())
     with pytest.raises(ValueError):

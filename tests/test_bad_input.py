@@ -73,8 +73,35 @@ CATALOGUE = [
         files={"inf.obj": b"v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"}),
     Bad("zero_normal_in_file", with_mesh("zeron.obj"), ("zeron.obj", "vertex normal 1", "zero"),
         files={"zeron.obj": (TRI + "vn 0 0 1\nvn 0 0 0\nvn 0 0 1\nf 1//1 2//2 3//3\n").encode()}),
-    Bad("face_index_out_of_range", with_mesh("badface.obj"), ("badface.obj", "cannot read mesh"),
+    # OBJ indices: each on the plain-triangle reader's path and, as a quad, on trimesh's
+    Bad("face_index_out_of_range", with_mesh("badface.obj"),
+        ("scene.toml", "[mesh].path", "badface.obj", "line 4", "face index 9 is past the end", "has 3 vertices"),
         files={"badface.obj": (TRI + "f 1 2 9\n").encode()}),
+    Bad("quad_index_out_of_range", with_mesh("badquad.obj"),
+        ("scene.toml", "[mesh].path", "badquad.obj", "line 5", "face index 8 is past the end", "has 4 vertices"),
+        files={"badquad.obj": (TRI + "v 1 1 0\nf 1 2 8 3\n").encode()}),
+    Bad("obj_index_zero", with_mesh("zero.obj"),
+        ("scene.toml", "[mesh].path", "zero.obj", "line 4", "index 0: OBJ indices start at 1"),
+        files={"zero.obj": (TRI + "f 0 1 2\n").encode()}),
+    Bad("obj_quad_index_zero", with_mesh("zeroq.obj"),
+        ("scene.toml", "[mesh].path", "zeroq.obj", "line 5", "index 0: OBJ indices start at 1"),
+        files={"zeroq.obj": (TRI + "v 1 1 0\nf 1 2 4 0\n").encode()}),
+    Bad("normal_index_out_of_range", with_mesh("badvn.obj"),
+        ("scene.toml", "[mesh].path", "badvn.obj", "line 5", "normal index 9 is past the end", "1 vertex normals"),
+        files={"badvn.obj": (TRI + "vn 0 0 1\nf 1//9 2//1 3//1\n").encode()}),
+    Bad("quad_normal_index_out_of_range", with_mesh("badvnq.obj"),
+        ("scene.toml", "[mesh].path", "badvnq.obj", "line 6", "normal index 2 is past the end", "1 vertex normals"),
+        files={"badvnq.obj": (TRI + "v 1 1 0\nvn 0 0 1\nf 1//1 2//1 4//2 3//1\n").encode()}),
+    Bad("relative_index_before_the_first", with_mesh("back.obj"),
+        ("back.obj", "line 4", "face index -4 counts back past the first", "3 vertices come before"),
+        files={"back.obj": (TRI + "f -4 -2 -1\nv 5 5 5\n").encode()}),
+    Bad("ply_without_x", with_mesh("nox.ply"), ("scene.toml", "[mesh].path", "nox.ply", "no 'x' property", "a, y, z"),
+        files={"nox.ply": b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float a\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}),
+    Bad("ply_word_in_numbers", with_mesh("word.ply"), ("scene.toml", "word.ply", "PLY line 11", "'x' is not a number"),
+        files={"word.ply": b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n"}),
+    Bad("ply_body_short", with_mesh("short.ply"), ("scene.toml", "short.ply", "PLY body ends after 2 lines",
+                                                   "3 vertex, 1 face"),
+        files={"short.ply": b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n"}),
     Bad("mesh_vertex_beyond_1e8", with_mesh("far.obj"), ("scene.toml", "[mesh]", "vertex 1", "1e+08"),
         files={"far.obj": b"v 0 0 0\nv 3e9 0 0\nv 0 1 0\nf 1 2 3\n"}),
     Bad("negative_shininess", GOOD + "\n[material]\nshininess = -1.0\n",
@@ -182,7 +209,8 @@ def test_bad_input_in_process(tmp_path, capsys, bad):
 
 # The real entry points, in one subprocess each (~0.5-1 s apiece).
 SUBPROCESS = ["malformed_toml", "nan_vertex", "translate_1e30", "unknown_method", "output_folder_missing",
-              "compare_unknown_method", "bench_missing_lights", "stress_out_is_a_file"]
+              "compare_unknown_method", "bench_missing_lights", "stress_out_is_a_file", "obj_index_zero",
+              "quad_normal_index_out_of_range", "ply_without_x", "normal_index_out_of_range"]
 
 
 @pytest.mark.parametrize("bad_id", SUBPROCESS)

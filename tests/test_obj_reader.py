@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from pyrender_app import constants, obj_reader
-from pyrender_app.obj_reader import read_plain_obj
+from pyrender_app.mesh import _raw_file_arrays
+from pyrender_app.obj_reader import ObjError, read_plain_obj
 
 SPOT = Path("/work/shared/meshes/spot.obj")
 
@@ -52,8 +53,6 @@ NOT_PLAIN = {
     "two materials": V + "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\n",
     "groups": V + "g top\nf 1 2 3\n",
     "vertex colours": "v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n",
-    "CR line ends": V.replace("\n", "\r\n") + "f 1 2 3\r\n",
-    "tabs": V.replace("v 1 0 0", "v\t1 0 0") + "f 1 2 3\n",
     "line continuation": V + "f 1 2 \\\n3\n",
     "mixed corner formats": V + VN + "f 1//1 2//2 3//3\nf 1 3 4\n",
     # totals that look like triangles: slashes and numbers add up, lines do not
@@ -99,3 +98,92 @@ def test_a_file_larger_than_a_chunk_is_read_across_chunk_edges(tmp_path, monkeyp
     p.write_text(text)
     assert constants.OBJ_CHUNK_BYTES > 100
     assert_same(read_plain_obj(p), trimesh_arrays(p))
+
+
+
+# The same text spelled as odd exporters write it. Expected: trimesh's arrays of the plain
+# twin (LF, one space, no byte-order mark), on both paths: triangles (the reader) and a quad (trimesh).
+SPELLINGS = {
+    "tab after the keyword": lambda t: t.replace("v ", "v\t").replace("f ", "f\t"),
+    "byte-order mark": lambda t: "\ufeff" + t,
+    "CR-only line ends": lambda t: t.replace("\n", "\r"),
+    "CR LF line ends": lambda t: t.replace("\n", "\r\n"),
+    "leading spaces and tabs": lambda t: t.replace("\nv", "\n \t v").replace("\nf", "\n\tf"),
+}
+TWINS = {"triangles": PLAIN["split v/vn indices"], "a quad": V + VN + "f 1//1 2//2 3//3 4//1\nf 5//2 1//3 2//1\n"}
+
+
+@pytest.mark.parametrize("twin", list(TWINS))
+@pytest.mark.parametrize("spelling", list(SPELLINGS))
+def test_odd_spellings_read_as_their_plain_twin(tmp_path, spelling, twin):
+    plain, odd = tmp_path / "plain.obj", tmp_path / "odd.obj"
+    plain.write_text(TWINS[twin])
+    odd.write_bytes(SPELLINGS[spelling](TWINS[twin]).encode())
+    expected = _raw_file_arrays(plain)
+    assert expected[2] is not None and len(expected[1]) == 3
+    assert_same(_raw_file_arrays(odd), expected)
+    assert (read_plain_obj(odd) is None) == (twin == "a quad")   # each path was the one taken
+
+
+def relative_blocks(rng, blocks: int, corner: str, sides: int) -> tuple:
+    """An OBJ whose v / vt / vn and face lines alternate, every face counting back from the
+    lines before it, its twin with the same indices written absolute, and each face's corner positions."""
+    rel, absolute, corners = [], [], []
+    for b in range(blocks):
+        pos = np.array([[float(f"{x:.9g}") for x in row] for row in rng.normal(size=(sides, 3))])
+        block = "".join(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in pos) \
+            + "".join(f"vt {u:.6f} {w:.6f}\n" for u, w in rng.random((sides, 2))) \
+            + "".join(f"vn {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in rng.normal(size=(sides, 3)))
+        order = rng.permutation(sides)
+        back = [k - sides for k in order]                 # -sides .. -1
+        ahead = [b * sides + k + 1 for k in order]        # the same lines, 1-based
+        rel.append(block + "f " + " ".join(corner.format(i=i) for i in back) + "\n")
+        absolute.append(block + "f " + " ".join(corner.format(i=i) for i in ahead) + "\n")
+        corners.append(pos[order])
+    return "".join(rel), "".join(absolute), corners
+
+
+@pytest.mark.parametrize("chunk", [constants.OBJ_CHUNK_BYTES, 150])
+@pytest.mark.parametrize("sides", [3, 4])
+@pytest.mark.parametrize("corner", ["{i}", "{i}/{i}", "{i}//{i}", "{i}/{i}/{i}"])
+def test_relative_indices_count_back_from_the_lines_before_them(tmp_path, monkeypatch, chunk, sides, corner):
+    """`v v v f -3 -2 -1` twice is two faces on six vertices (trimesh counts back from the
+    file's end: both on the last three); 150-byte chunks mix line kinds in one piece."""
+    monkeypatch.setattr(obj_reader, "OBJ_CHUNK_BYTES", chunk)
+    rel, absolute, corners = relative_blocks(np.random.default_rng(sides), 12, corner, sides)
+    (tmp_path / "rel.obj").write_text(rel)
+    (tmp_path / "abs.obj").write_text(absolute)
+    assert (read_plain_obj(tmp_path / "rel.obj") is None) == (sides == 4)   # quads: trimesh's path
+    v, f, n = _raw_file_arrays(tmp_path / "rel.obj")
+    assert_same((v, f, n), _raw_file_arrays(tmp_path / "abs.obj"))
+    # a quad splits as trimesh splits it, (0, 1, 2) and (2, 3, 0): every first half, then every second
+    halves = [[0, 1, 2]] if sides == 3 else [[0, 1, 2], [2, 3, 0]]
+    fans = [c[h] for h in halves for c in corners]
+    assert len(f) == len(fans)
+    np.testing.assert_array_equal(v[f], np.array(fans))   # parsed from the same decimal text: exact
+
+
+BAD_INDICES = {
+    "index 0": (V + "f 0 1 2\n", "line 6: face index 0: OBJ indices start at 1"),
+    "vertex past the end": (V + "f 1 2 6\n", "line 6: face index 6 is past the end: the file has 5 vertices"),
+    "normal past the end": (V + VN + "f 1//1 2//4 3//3\n",
+                            "line 9: normal index 4 is past the end: the file has 3 vertex normals"),
+    "normals never given": (V + "f 1//1 2//1 3//1\n", "line 6: normal index 1 is past the end: the file has 0"),
+    "texture past the end": (V + "vt 0 0\nf 1/1 2/2 3/1\n", "line 7: texture index 2 is past the end"),
+    "counting back past the first": ("v 0 0 0\nv 1 0 0\nf -3 -2 -1\nv 0 1 0\n",
+                                     "line 3: face index -3 counts back past the first: 2 vertices"),
+}
+
+
+@pytest.mark.parametrize("sides", [3, 4])
+@pytest.mark.parametrize("name", list(BAD_INDICES))
+def test_a_bad_index_names_its_line_on_both_paths(tmp_path, name, sides):
+    text, message = BAD_INDICES[name]
+    if sides == 4:   # a quad: trimesh's path; its fourth corner is a good one
+        head, face = text.rsplit("f ", 1)
+        text = head + "f " + face.split()[0] + " " + face.strip().split(maxsplit=1)[1] + " " + face.split()[0] + "\n"
+    p = tmp_path / "m.obj"
+    p.write_text(text)
+    with pytest.raises(ObjError) as e:
+        _raw_file_arrays(p)
+    assert message in str(e.value)
