@@ -312,8 +312,9 @@ class _BadFile(ValueError):
     """A mesh file that contradicts itself: the message says where (the caller names the file and key)."""
 
 
-_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double",
-              b"int8", b"uint8", b"int16", b"uint16", b"int32", b"uint32", b"float32", b"float64"}
+# the property types trimesh reads (trimesh.exchange.ply._dtypes)
+_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double", b"int8", b"uint8",
+              b"int16", b"uint16", b"int32", b"uint32", b"int64", b"uint64", b"float16", b"float32", b"float64"}
 _PLY_NOT_NUMBER = re.compile(rb"[^-+.0-9eE \t\r\n]+")
 
 

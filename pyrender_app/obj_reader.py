@@ -143,6 +143,9 @@ def _resolve(a: np.ndarray, state: dict, chunk: bytes | None) -> np.ndarray:
     """0-based indices, in place, of a (faces, 3, per corner) block: i > 0 is the file's i-th
     v (vt, vn), i < 0 counts back from those defined before the face's line; chunk: the
     lines of several kinds the block came from (None: face lines only)."""
+    if a.min() > 0:   # the usual file: no relative index
+        a -= 1
+        return a
     if not a.all():
         raise _Bad   # index 0
     negative = a < 0
@@ -347,6 +350,29 @@ def _corner(token: bytes, seen: dict, totals: dict, line: int) -> bytes:
     return b"/".join(out)
 
 
+# a corner's v, vt and vn index, where face text is digits, slashes and spaces only
+_CORNER_INDEX = {b"v": re.compile(rb"(?:^| )(\d+)"), b"vt": re.compile(rb"(?:^| )\d+/(\d+)"),
+                 b"vn": re.compile(rb"(?:^| )\d+/\d*/(\d+)")}
+_NOT_PLAIN_CORNERS = re.compile(rb"[^\d/ ]|///|(?:^| )/")
+
+
+def _indices_fit(chunk: bytes, totals: dict) -> bool:
+    """Whether every face index of the chunk is positive and within the totals, told by
+    numpy, not line by line (False also where the faces' text is not plain digits)."""
+    text = b" ".join(_LINES[b"f"].findall(chunk))
+    if not text:
+        return True
+    if _NOT_PLAIN_CORNERS.search(text):
+        return False   # relative indices, comments, malformed corners: _scan judges
+    for key, pattern in _CORNER_INDEX.items():
+        found = pattern.findall(text)   # every corner starts with a digit: one v index each
+        if found:
+            a = np.fromstring(b" ".join(found), sep=" ", dtype=np.int64)
+            if a.min() < 1 or a.max() > totals[key]:
+                return False
+    return True
+
+
 def _scan(path, totals: dict, out=None) -> None:
     """Check every face index line by line (ObjError names the first bad one); with `out`,
     write the clean text there, every index made absolute."""
@@ -381,7 +407,8 @@ def for_trimesh(path):
     or relative indices come before later v / vt / vn lines."""
     totals, changed, relative = _survey(path)
     if not (changed or relative):
-        _scan(path, totals)
+        if not all(_indices_fit(chunk, totals) for chunk, _ in clean_chunks(path)):
+            _scan(path, totals)   # names the line
         yield Path(path)
         return
     with tempfile.TemporaryDirectory(prefix="pyrender_obj_") as folder:

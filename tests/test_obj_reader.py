@@ -85,8 +85,10 @@ def test_spot_reads_as_trimesh_reads_it():
     assert_same(mine, trimesh_arrays(SPOT))
 
 
-def test_a_file_larger_than_a_chunk_is_read_across_chunk_edges(tmp_path, monkeypatch):
-    """Pieces of 100 bytes: lines cut at every chunk edge, sections changing mid-chunk."""
+@pytest.mark.parametrize("line_end", ["\n", "\r\n", "\r"])
+def test_a_file_larger_than_a_chunk_is_read_across_chunk_edges(tmp_path, monkeypatch, line_end):
+    """Pieces of 100 bytes: lines cut at every chunk edge (a CR LF split between two),
+    sections changing mid-chunk; expected: trimesh's arrays of the LF twin."""
     monkeypatch.setattr(obj_reader, "OBJ_CHUNK_BYTES", 100)
     rng = np.random.default_rng(3)
     v, n = rng.normal(size=(60, 3)), rng.normal(size=(40, 3))
@@ -94,10 +96,11 @@ def test_a_file_larger_than_a_chunk_is_read_across_chunk_edges(tmp_path, monkeyp
     text = "".join(f"v {a:.9g} {b:.9g} {c:.9g}\n" for a, b, c in v) + "# normals\n" \
         + "".join(f"vn {a:.6f} {b:.6f} {c:.6f}\n" for a, b, c in n) \
         + "".join(f"f {a}//{a} {b}//{c} {c}//{b}\n" for a, b, c in f)
-    p = tmp_path / "m.obj"
-    p.write_text(text)
+    p, twin = tmp_path / "m.obj", tmp_path / "lf.obj"
+    p.write_bytes(text.replace("\n", line_end).encode())
+    twin.write_text(text)
     assert constants.OBJ_CHUNK_BYTES > 100
-    assert_same(read_plain_obj(p), trimesh_arrays(p))
+    assert_same(read_plain_obj(p), trimesh_arrays(twin))
 
 
 
