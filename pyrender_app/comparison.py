@@ -115,23 +115,30 @@ def report(scene: "Scene", results: dict, names, size) -> dict:
 
 
 def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
-            highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None) -> dict:
-    """report.json's dict for `scene`: each of `methods` (names; None: every method) against the float64
-    evaluation of exact Phong with the same highlight, errors over covered pixels of clamped RGB.
+            highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None,
+            engine: str = M.ENGINES[0], precision: str = "float32") -> dict:
+    """report.json's dict for `scene`: each of `methods` (names; None: every method the engine runs)
+    against the float64 evaluation of exact Phong with the same highlight, errors over covered pixels
+    of clamped RGB, as `pyrender-app compare [--engine E --precision P]` writes it.
 
     renderer: an OffscreenRenderer to reuse (its GL context, programs and buffers); None makes one.
     Bad names or options raise InputError, as `pyrender-app compare` exits 2.
     """
     from .offscreen import OffscreenRenderer
 
-    names = M.parse_list(methods if methods is None or isinstance(methods, str) else ",".join(methods))
+    text = methods if methods is None or isinstance(methods, str) else ",".join(methods)
+    names = M.parse_list(text, engine=engine)
+    if engine == M.SCANLINE and methods is None:   # as the command: what the engine runs on this scene
+        from . import scanline
+        names = tuple(n for n in names if scanline.runs(scene, n))
     for n in names:
-        Options(n, vectors, highlight).validate()
+        Options(n, vectors, highlight, engine=engine, precision=precision).validate()
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:
         scene = r.unit_scene(scene)
-        results, _ = accuracy(r.renderer, scene, names, vectors, highlight)
+        plan = Setup(scene, names, vectors, highlight, Path("."), engine, precision)
+        results, _ = accuracy(r.renderer, scene, names, vectors, highlight, setup=plan)
         return report(scene, results, names, r.renderer.size)
     finally:
         if own:

@@ -208,3 +208,20 @@ def test_every_public_name_has_a_docstring_and_type_hints():
     for cls in (pa.Material, pa.Camera, pa.DirectionalLight, pa.PointLight, pa.SpotLight, pa.Scene):
         import dataclasses
         assert all(f.type for f in dataclasses.fields(cls)), cls
+
+
+def test_compare_on_the_scanline_engine_returns_its_report_json(tmp_path):
+    import json
+
+    (tmp_path / "s.toml").write_text(MINIMAL_SCENE)
+    names = f"{M.PHONG.name},{M.SCANLINE_ONLY[0].name}"
+    p = subprocess.run(APP + ["compare", "s.toml", "--engine", "scanline", "--precision", "float64",
+                              "--methods", names, "--out", "out"], cwd=tmp_path, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    from_cli = json.loads((tmp_path / "out" / "report.json").read_text())
+    report = pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=names.split(","), engine="scanline",
+                        precision="float64")
+    assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
+    assert set(report["methods"]) == set(names.split(","))
+    with pytest.raises(pa.InputError, match="--method"):   # a scan-line-only method on GL
+        pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.SCANLINE_ONLY[0].name])
