@@ -14,7 +14,7 @@ import sys
 from . import methods as M
 from .errors import InputError, NoOpenGLError
 from .constants import MAX_SIZE
-from .options import PRECISIONS
+from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
 from .pipes import quiet_when_closed
 
 PROG = "pyrender-app"
@@ -63,10 +63,10 @@ HEIGHT_HELP = "image height in pixels, overriding [camera] height"
 
 
 def _engine_options(p):
-    p.add_argument("--engine", choices=M.ENGINES, default="gl",
+    p.add_argument("--engine", choices=M.ENGINES, default=DEFAULT_ENGINE,
                    help=f"gl: the GLSL renderer (default); {M.SCANLINE}: the paper's CPU scan-line "
                         "inner loops (numba), attributes linear in screen space")
-    p.add_argument("--precision", choices=PRECISIONS, default=PRECISIONS[0],
+    p.add_argument("--precision", choices=PRECISIONS, default=DEFAULT_PRECISION,
                    help=f"the scan-line engine's recurrence state: float32 (default) or float64; "
                         f"only with --engine {M.SCANLINE} (GL shades in float32)")
 

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 from . import methods as M
 from .atomic import check_out_dir
 from .errors import InputError
-from .options import Options
+from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 
 if TYPE_CHECKING:
     from typing import Sequence
@@ -34,8 +34,8 @@ class Setup:
     vectors: str | None
     highlight: str
     out: Path
-    engine: str = "gl"
-    precision: str = "float32"
+    engine: str = DEFAULT_ENGINE
+    precision: str = DEFAULT_PRECISION
 
     def options(self, name: str) -> Options:
         return Options(name, self.vectors, self.highlight, engine=self.engine, precision=self.precision)
@@ -47,7 +47,7 @@ def setup(args) -> Setup:
     from .constants import COMPARE_BYTES_PER_PIXEL
     from .scene import load_scene
 
-    engine, precision = getattr(args, "engine", "gl"), getattr(args, "precision", "float32")
+    engine, precision = getattr(args, "engine", DEFAULT_ENGINE), getattr(args, "precision", DEFAULT_PRECISION)
     names = M.parse_list(args.methods, engine=engine)
     for n in names:
         M.require_engine(n, engine, "--methods")
@@ -116,7 +116,7 @@ def report(scene: "Scene", results: dict, names, size) -> dict:
 
 def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
             highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None,
-            engine: str = M.ENGINES[0], precision: str = "float32") -> dict:
+            engine: str = DEFAULT_ENGINE, precision: str = DEFAULT_PRECISION) -> dict:
     """report.json's dict for `scene`: each of `methods` (names; None: every method the engine runs)
     against the float64 evaluation of exact Phong with the same highlight, errors over covered pixels
     of clamped RGB, as `pyrender-app compare [--engine E --precision P]` writes it.

@@ -15,14 +15,12 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 
 from . import methods as M
-from .options import PRECISIONS, Options
+from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 
 if TYPE_CHECKING:
     from .renderer import Renderer
     from .scene import Scene
 
-DEFAULT_ENGINE = M.ENGINES[0]       # gl: the GLSL programs; scanline: the paper's CPU inner loops
-DEFAULT_PRECISION = PRECISIONS[0]  # the scan-line recurrences' state; the GL shades in float32
 
 
 class OffscreenRenderer:
@@ -78,27 +76,26 @@ class OffscreenRenderer:
         None (the method's default); highlight: "phong" or "blinn"; engine: "gl" or "scanline";
         precision: "float32" or (scanline only) "float64". Bad values raise InputError.
         """
-        options = self._options(method, vectors, highlight, engine, precision)
-        scene = self.unit_scene(scene)
-        if options.engine == M.SCANLINE:
-            return self._scanline(scene, options)
-        gl = self.renderer
-        gl.draw_scene(scene, options)
-        return gl.read()
+        img = self._draw(scene, self._options(method, vectors, highlight, engine, precision))
+        return self.renderer.read() if img is None else img
 
     def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
                precision: str = DEFAULT_PRECISION, rows: int = 64) -> Iterator[tuple]:
         """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
         never held whole beside the GL's (the command line streams these to its files)."""
-        options = self._options(method, vectors, highlight, engine, precision)
+        img = self._draw(scene, self._options(method, vectors, highlight, engine, precision))
+        if img is None:
+            return self.renderer.read_strips(rows)
+        return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
+
+    def _draw(self, scene: "Scene", options: Options) -> np.ndarray | None:
+        """Shade the scene: the scan-line engine's image, or None once the GL target holds it."""
         scene = self.unit_scene(scene)
         if options.engine == M.SCANLINE:
-            img = self._scanline(scene, options)
-            return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
-        gl = self.renderer
-        gl.draw_scene(scene, options)
-        return gl.read_strips(rows)
+            return self._scanline(scene, options)
+        self.renderer.draw_scene(scene, options)
+        return None
 
     @staticmethod
     def _options(method, vectors, highlight, engine, precision) -> Options:

@@ -9,6 +9,8 @@ from .errors import InputError
 
 
 PRECISIONS = ("float32", "float64")
+DEFAULT_ENGINE = M.ENGINES[0]       # gl: the GLSL programs; scanline: the paper's CPU inner loops
+DEFAULT_PRECISION = PRECISIONS[0]  # the scan-line recurrences' state; the GL shades in float32
 
 
 @dataclass(frozen=True)
@@ -18,8 +20,8 @@ class Options:
     highlight: str = M.DEFAULT_HIGHLIGHT
     guards: bool = True             # False: UNGUARDED formulas (stress demonstration only)
     uber: bool = False              # True: every feature compiled in, switched by uniforms
-    engine: str = "gl"              # "gl" or the CPU scan-line engine (methods.SCANLINE)
-    precision: str = "float32"      # the scan-line engine's state; GL is float32
+    engine: str = DEFAULT_ENGINE    # "gl" or the CPU scan-line engine (methods.SCANLINE)
+    precision: str = DEFAULT_PRECISION  # the scan-line engine's state; GL is float32
 
     @property
     def record(self) -> M.Method:
