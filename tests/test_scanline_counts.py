@@ -19,8 +19,8 @@ def test_counted_ops_per_pixel_equal_the_papers(what, loop, spec, blinn, stated)
     got = C.ops_per_pixel(loop, spec, blinn)
     if loop is K.hybrid_span:
         # The paper's 4 adds + 1 div (Eq. 23-26) and 1 add (the interpolated diffuse
-        # intensity) leave out the gate "spec only where N.L > 0" (SPEC 3), which needs
-        # N.L itself: one more recurrence, 1 add. Without it the counts are the paper's.
+        # intensity) leave out the gate "spec only where N.L > 0" (docs/scene-format.md,
+        # the lighting formula), which needs N.L itself: one more recurrence, 1 add. Without it the counts are the paper's.
         assert got == C.full(dict(stated, adds=stated["adds"] + 1))
     else:
         assert got == C.full(stated)
