@@ -19,10 +19,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from pyrender_app.claims.command import is_gpu  # noqa: E402
+from pyrender_app.claims.record import NOT_MEASURED  # noqa: E402
 
 BEGIN = "<!-- claims table: benchmarks/claims_table.py -->"
 END = "<!-- end of claims table -->"
-NOT_MEASURED = "not yet measured"
 
 
 def _cell(text: str) -> str:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..atomic import check_out_dir, write_text
 from ..machine import cpu_name
-from . import catalogue, cpu, gl, maths, scenes
+from . import catalogue, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
 from .provider import measure_scanline
 
@@ -42,7 +42,7 @@ def _progress():
                     auto_refresh=False)  # refreshed at each step: no thread competing with the timed frames
 
 
-def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
+def measure(repeats: int = REPEATS, progress=None) -> dict:
     """Every measurement the claims need: {name: numbers}. `progress(label)` marks each step."""
     step = progress or (lambda label: None)
     from ..platforms import create_context, renderer_string
@@ -56,12 +56,11 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     demo = scenes.demo()
     data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position)
     data["fp"] = {"counts": f_minus_p_counts()}
-    step("operation costs and F - P loops (numba)")
-    data["fp"]["timing"] = cpu.f_minus_p_ratio()
-    latency = cpu.op_latencies_ns()
     step("scan-line engine (provider)")
+    # its loops time F - P and the operations; without numba they are not measured
+    data["fp"]["timing"] = None
     data["scanline"] = measure_scanline(repeats)
-    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(), "latency_ns": latency}
+    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(), "latency_ns": None}
 
     ctx = create_context()
     data["machine"] = {"cpu": cpu_name(), "cores": _cores(), "renderer": renderer_string(ctx),
@@ -70,7 +69,7 @@ def measure(out: Path, repeats: int = REPEATS, progress=None) -> dict:
     step("GL timing: fragment-bound sphere")
     data["gl"]["timing"]["fullscreen 960x540"] = gl.timing(ctx, scenes.fullscreen(), repeats)
     step("GL timing: demo")
-    data["gl"]["timing"]["demo"] = gl.timing(ctx, scenes.demo(), repeats)
+    data["gl"]["timing"]["demo"] = gl.timing(ctx, demo, repeats)
     step("GL accuracy: demo, 1280-triangle blob")
     data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(
         ctx, demo, (M.REFLECTION.name, M.DUFF.name, M.HYBRID.name, M.GOURAUD.name))
@@ -89,7 +88,7 @@ def _cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
-STEPS = 7 + len(REFINEMENT_LEVELS)   # the step() calls in measure
+STEPS = 6 + len(REFINEMENT_LEVELS)   # the step() calls in measure
 
 
 def _finite(x):
@@ -117,7 +116,7 @@ def run_claims(args) -> int:
             bar.refresh()
 
         step.calls = 0
-        data = measure(out, getattr(args, "repeats", REPEATS), step)
+        data = measure(getattr(args, "repeats", REPEATS), step)
         bar.update(task, completed=STEPS)
     claims = catalogue.evaluate(data)
     seconds = (datetime.datetime.now(datetime.timezone.utc) - started).total_seconds()

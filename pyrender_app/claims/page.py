@@ -177,7 +177,8 @@ def html(doc: dict, data: dict) -> str:
              "<h1>Hast, Barrera, Bengtsson (WSCG 2001): the claims, measured</h1>",
              f"<p>{H.escape(m['cpu'])}, {m['cores']} cores, {H.escape(m['system'])}, Python {m['python']}; "
              f"GL renderer <code>{H.escape(m['renderer'])}</code>; scan-line engine: "
-             f"{H.escape(doc['engines']['scanline'])}; GPU: not measured. {doc['date']}, {doc['seconds']} s.</p>",
+             f"{H.escape(doc['engines']['scanline'])}; GPU: {H.escape(doc['engines']['gpu'])}. {doc['date']}, "
+             f"{doc['seconds']} s.</p>",
              "<table><tr><th>claim</th><th>section</th><th>verdict</th><th>statement</th></tr>"]
     for c in doc["claims"]:
         parts.append(f"<tr><td><a href='#{c['id']}'>{c['id']}</a></td><td>{c['section']}</td><td><span class=v "
