@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .constants import FRAME_MARGIN
+from .constants import FLOAT64_TINY, FRAME_MARGIN
 
 
 def look_at_rotation(position, target, up) -> np.ndarray:
@@ -61,7 +61,7 @@ def framed(cam, centre, radius: float) -> dict:
     forward /= np.linalg.norm(forward)
     half_y = math.radians(cam.fov_y) / 2.0
     half = min(half_y, math.atan(math.tan(half_y) * cam.width / cam.height))
-    radius = max(float(radius), 1e-300)
+    radius = max(float(radius), FLOAT64_TINY)
     distance = FRAME_MARGIN * radius / math.sin(half)
     centre = np.asarray(centre, np.float64)
     return {"position": tuple(float(x) for x in centre - distance * forward),

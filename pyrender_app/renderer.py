@@ -19,7 +19,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS
+from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS, MAX_SIZE
 from .depth import fitted_camera
 from .errors import InputError
 from .options import Options
@@ -122,7 +122,7 @@ class Geometry:
         """The per-triangle textures of `names`, the missing ones built in one pass."""
         missing = [n for n in names if n not in self._texture]
         if missing:
-            limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384)
+            limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", MAX_SIZE)
             width = min(TRIANGLE_TEXTURE_WIDTH, limit)
             rows = max(-(-self.count // width), 1)
             if rows > limit:
@@ -174,7 +174,7 @@ def _flip_rows(a: np.ndarray, chunk: int = 64) -> None:
 
 
 def _check_size(ctx, w, h):
-    limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384), ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384))
+    limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", MAX_SIZE), ctx.info.get("GL_MAX_TEXTURE_SIZE", MAX_SIZE))
     if w > limit or h > limit:
         raise InputError("--width/--height", f"{w}x{h} exceeds this GL's limit of {limit}")
 

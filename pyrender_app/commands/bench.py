@@ -49,13 +49,12 @@ def run(args) -> int:
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        acc, _ = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
+        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
         samples = time_variants(variants, args.repeats, frames, advance, layers)
         spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
                         if spec_variants else None)
 
-    tri, _ = renderer.gbuffer(s.scene)
-    covered = int((tri >= 0).sum())
+    covered = int((ref[..., 3] > 0).sum())   # the reference's alpha is the G-buffer's coverage
     phong_median = statistics.median(samples[base])
     methods = {}
     for n in s.names:

@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..constants import FLOAT64_TINY, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
 from ..errors import InputError
 from . import kernels as K
 from . import raster as R
@@ -33,7 +34,6 @@ from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
-TINY_DIST2 = 1e-12          # reference.py's floor of |X - c|^2 for k = 1/|X - c|
 POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
 
 
@@ -83,7 +83,7 @@ def clip_near(d):
 
 
 def _unit_rows(v):
-    return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), 1e-300))[..., None]
+    return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), FLOAT64_TINY))[..., None]
 
 
 def _vertex_lights(sa, P, N, blinn):
