@@ -20,17 +20,32 @@ from .constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
 from .errors import InputError
 
 
+_last = [None, None]   # ((mesh, eye, target), (zmin, zmax)): the one pose drawn last
+
+
+def _view_depths(mesh, cam) -> tuple:
+    """(closest, farthest) vertex depth along the view direction. Every draw, the G-buffer
+    and the renderer's upload ask for the same pose, so the last one is kept (mesh arrays
+    are read-only: the same mesh object has the same vertices)."""
+    pose = (tuple(cam.position), tuple(cam.target))
+    key = _last[0]
+    if key is not None and key[0] is mesh and key[1] == pose:
+        return _last[1]
+    eye = np.asarray(cam.position, np.float64)
+    forward = np.subtract(cam.target, eye).astype(np.float64)
+    forward /= np.linalg.norm(forward)
+    z = (mesh.positions - eye) @ forward
+    _last[:] = [(mesh, pose), (float(z.min()), float(z.max()))]
+    return _last[1]
+
+
 def fitted_camera(scene, strict: bool = True):
     """The scene's camera with near/far narrowed to its mesh (a dataclass copy).
 
     strict=False (each frame of the viewer, whose camera moves): what cannot be
     fitted keeps the camera's own near and far instead of raising."""
     cam = scene.camera
-    eye = np.asarray(cam.position, np.float64)
-    forward = np.subtract(cam.target, eye).astype(np.float64)
-    forward /= np.linalg.norm(forward)
-    z = (scene.mesh.positions - eye) @ forward
-    zmin, zmax = float(z.min()), float(z.max())
+    zmin, zmax = _view_depths(scene.mesh, cam)
     if zmax <= cam.near or zmin >= cam.far:
         if not strict:
             return cam
