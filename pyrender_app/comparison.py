@@ -88,7 +88,8 @@ def reference_options(highlight: str) -> Options:
     return Options(M.REFERENCE, "exact", highlight)
 
 
-def accuracy(renderer, scene, names, vectors, highlight, progress=None, setup: Setup | None = None):
+def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: str = DEFAULT_ENGINE,
+             precision: str = DEFAULT_PRECISION):
     """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference
     image: perspective-correct (the GL G-buffer's barycentrics) for either engine."""
     from . import metrics
@@ -98,7 +99,7 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, setup: S
     ref = reference_image(renderer, scene, reference_options(highlight))
     out = {}
     for name in names:
-        options = setup.options(name) if setup else Options(name, vectors, highlight)
+        options = Options(name, vectors, highlight, engine=engine, precision=precision)
         img = draw(renderer, scene, options)
         entry, diff, emap = metrics.evaluate(ref, img)
         out[name] = (img, entry, diff, emap)
@@ -137,8 +138,7 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     r = OffscreenRenderer() if own else renderer
     try:
         scene = r.unit_scene(scene)
-        plan = Setup(scene, names, vectors, highlight, Path("."), engine, precision)
-        results, _ = accuracy(r.renderer, scene, names, vectors, highlight, setup=plan)
+        results, _ = accuracy(r.renderer, scene, names, vectors, highlight, engine=engine, precision=precision)
         return report(scene, results, names, r.renderer.size)
     finally:
         if own:

@@ -288,7 +288,7 @@ def require_engine(name: str, engine: str, where: str = "--method") -> Method:
 
 def parse_list(text: str | None, where: str = "--methods", engine: str = "gl") -> tuple:
     if text is None:
-        return NAMES if engine == "gl" else engine_names(engine)
+        return engine_names(engine)
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     if not names:
         raise InputError(where, "empty method list")

@@ -114,7 +114,8 @@ def run_scanline(args, s) -> int:
         task = bar.add_task(f"bench {s.scene.camera.width}x{s.scene.camera.height} ({M.SCANLINE})",
                             total=len(s.names) + 1) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance, setup=s)
+        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
+                            engine=s.engine, precision=s.precision)
         per_sample = args.frames or frames_per_sample(s.scene, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
         t = scanline.timings(s.scene, timed, s.options(base), args.repeats, per_sample=per_sample)
         if advance:

@@ -26,7 +26,8 @@ def run(args) -> int:
 
     with OffscreenRenderer() as api:   # the Python API's renderer, as pa.compare uses
         renderer = api.renderer
-        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, setup=s)
+        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight,
+                                engine=s.engine, precision=s.precision)
         w, h = renderer.size
     report = make_report(s.scene, results, s.names, (w, h))
     files = {"reference": "reference.png", "grid": "grid.png"}
