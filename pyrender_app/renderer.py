@@ -86,10 +86,12 @@ class Geometry:
     def move(self, scene) -> None:
         """Same mesh, new eye: write the eye-relative objects again, in place."""
         self.scene = scene
-        if "a_position" in self._vertex:
-            self._vertex["a_position"].write(vertex_values(scene, "a_position"))
-        if "a_position" in self._corner:
-            self._write_corners("a_position", self._corner["a_position"])
+        if "a_position" in self._vertex or "a_position" in self._corner:
+            positions = vertex_values(scene, "a_position")   # P - E once, for both layouts
+            if "a_position" in self._vertex:
+                self._vertex["a_position"].write(positions)
+            if "a_position" in self._corner:
+                self._write_corners("a_position", self._corner["a_position"], positions)
         if "u_centroids" in self._texture:
             self._write_triangles(["u_centroids"])
 
@@ -113,8 +115,9 @@ class Geometry:
             self._write_corners(name, buf)
         return buf
 
-    def _write_corners(self, name, buf):
-        values, faces = vertex_values(self.scene, name), self.scene.mesh.faces
+    def _write_corners(self, name, buf, values=None):
+        values = vertex_values(self.scene, name) if values is None else values
+        faces = self.scene.mesh.faces
         for s in range(0, self.count, CORNER_CHUNK):
             buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * 3 * 4)
 
