@@ -138,8 +138,9 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     r = OffscreenRenderer() if own else renderer
     try:
         scene = r.unit_scene(scene)
-        results, _ = accuracy(r.renderer, scene, names, vectors, highlight, engine=engine, precision=precision)
-        return report(scene, results, names, r.renderer.size)
+        with r.gl() as gl:
+            results, _ = accuracy(gl, scene, names, vectors, highlight, engine=engine, precision=precision)
+            return report(scene, results, names, gl.size)
     finally:
         if own:
             r.release()

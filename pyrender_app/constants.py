@@ -49,6 +49,11 @@ TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
 ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
 FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
 
+# --- the Python API's GL contexts (docs/api.md) --------------------------------
+# Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making
+# and freeing an EGL context leaks ~55 KB in the driver, so 1500 renderers stay flat.
+IDLE_CONTEXTS = 4
+
 # --- viewer --------------------------------------------------------------------
 ERROR_BLOCK = 16          # the viewer's max-error pass reduces BLOCK x BLOCK pixels per texel
 

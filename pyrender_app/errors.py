@@ -20,3 +20,7 @@ class NoOpenGLError(Exception):
     """No usable OpenGL on this machine: exit status 3 and what to install."""
 
     exit_status = 3
+
+
+class GLForkError(NoOpenGLError):
+    """OpenGL asked for in a process forked after its parent started GL (it would hang there)."""

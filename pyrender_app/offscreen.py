@@ -10,6 +10,7 @@ the command line's `render` is built on `strips`.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
@@ -26,11 +27,16 @@ if TYPE_CHECKING:
 class OffscreenRenderer:
     """Renders scenes headless into float32 images; use it as a context manager.
 
+    It holds a GL context of its own (docs/api.md: what a renderer costs and holds),
+    current only during its calls: the caller's context is current again after each,
+    and any thread may call it (one call at a time; others wait).
+
     >>> with OffscreenRenderer() as r:
     ...     rgba = r.render(scene, method="phong")   # doctest: +SKIP
     """
 
     def __init__(self) -> None:
+        self._context = None        # platforms.Context, taken on first use
         self._gl = None
         self._last = (None, None)   # (scene given, the scene rescaled to unit size)
 
@@ -40,22 +46,45 @@ class OffscreenRenderer:
     def __exit__(self, *exc) -> None:
         self.release()
 
+    @contextmanager
+    def gl(self) -> "Iterator[Renderer]":
+        """The GL Renderer (programs, buffers, target) with this renderer's context current
+        for the block; both made on first use."""
+        from .platforms import take_context
+        from .renderer import Renderer
+
+        if self._context is None:
+            self._context = take_context()
+        with self._context.current(type(self).__name__):
+            if self._gl is None:
+                self._gl = Renderer(self._context.ctx)
+            yield self._gl
+
     @property
     def renderer(self) -> "Renderer":
-        """The GL Renderer (programs, buffers, target), made with the context on first use."""
+        """The GL Renderer, for its counts (uploads, programs); draw through `gl()`."""
         if self._gl is None:
-            from .platforms import create_context
-            from .renderer import Renderer
-
-            self._gl = Renderer(create_context())
+            with self.gl():
+                pass
         return self._gl
 
     def release(self) -> None:
-        """Free the GL buffers and target (the process-wide context stays for the next renderer)."""
-        if self._gl is not None:
-            self._gl.release()
-            self._gl = None
+        """Free every GL object this renderer made (programs too) and hand its context back."""
+        from .errors import GLForkError
+        from .platforms import give_back
+
+        context, gl = self._context, self._gl
+        self._context = self._gl = None
         self._last = (None, None)
+        if context is None:
+            return
+        try:
+            if gl is not None:
+                with context.current(type(self).__name__):
+                    gl.release()
+        except GLForkError:   # a fork child's copy of the parent's renderer: nothing to free here
+            return
+        give_back(context)
 
     def unit_scene(self, scene: "Scene") -> "Scene":
         """The scene as the renderer shades it: rescaled by a power of two where it is far from unit
@@ -76,26 +105,35 @@ class OffscreenRenderer:
         None (the method's default); highlight: "phong" or "blinn"; engine: "gl" or "scanline";
         precision: "float32" or (scanline only) "float64". Bad values raise InputError.
         """
-        img = self._draw(scene, self._options(method, vectors, highlight, engine, precision))
-        return self.renderer.read() if img is None else img
+        options = self._options(method, vectors, highlight, engine, precision)
+        if options.engine == M.SCANLINE:
+            return self._scanline(self.unit_scene(scene), options)
+        with self.gl() as gl:
+            gl.draw_scene(self.unit_scene(scene), options)
+            return gl.read()
 
     def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
                precision: str = DEFAULT_PRECISION, rows: int = 64) -> Iterator[tuple]:
         """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
         never held whole beside the GL's (the command line streams these to its files)."""
-        img = self._draw(scene, self._options(method, vectors, highlight, engine, precision))
-        if img is None:
-            return self.renderer.read_strips(rows)
-        return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
-
-    def _draw(self, scene: "Scene", options: Options) -> np.ndarray | None:
-        """Shade the scene: the scan-line engine's image, or None once the GL target holds it."""
-        scene = self.unit_scene(scene)
+        options = self._options(method, vectors, highlight, engine, precision)
         if options.engine == M.SCANLINE:
-            return self._scanline(scene, options)
-        self.renderer.draw_scene(scene, options)
-        return None
+            img = self._scanline(self.unit_scene(scene), options)
+            return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
+        with self.gl() as gl:
+            gl.draw_scene(self.unit_scene(scene), options)
+            strips = gl.read_strips(rows)
+        return self._current_each(strips)
+
+    def _current_each(self, items: Iterator) -> Iterator:
+        """The items of a GL generator, each read with this renderer's context current."""
+        while True:
+            with self.gl():
+                item = next(items, None)
+            if item is None:
+                return
+            yield item
 
     @staticmethod
     def _options(method, vectors, highlight, engine, precision) -> Options:

@@ -22,6 +22,7 @@ import numpy as np
 from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS, MAX_SIZE
 from .depth import fitted_camera
 from .errors import InputError
+from .globjects import GLObjects
 from .options import Options
 from .program import describe, gbuffer_program
 from .shaders import ProgramCache
@@ -69,8 +70,8 @@ class Geometry:
     written CORNER_CHUNK triangles at a time: no whole-mesh per-corner array is
     ever held beside the GL's own copy."""
 
-    def __init__(self, ctx, scene):
-        self.ctx, self.scene = ctx, scene
+    def __init__(self, objects, scene):
+        self.objects, self.ctx, self.scene = objects, objects.ctx, scene
         self.count = len(scene.mesh.faces)
         self._vertex = {}     # name -> buffer (V, 3) float32
         self._corner = {}     # name -> buffer (3F, 3) float32
@@ -78,9 +79,7 @@ class Geometry:
         self._index = None
 
     def release(self):
-        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index]:
-            if o is not None:
-                o.release()
+        self.objects.free(*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index)
         self._vertex, self._corner, self._texture, self._index = {}, {}, {}, None
 
     def move(self, scene) -> None:
@@ -97,13 +96,13 @@ class Geometry:
 
     def vertex_buffer(self, name):
         if name not in self._vertex:
-            self._vertex[name] = self.ctx.buffer(vertex_values(self.scene, name))
+            self._vertex[name] = self.objects.make("buffer", vertex_values(self.scene, name))
         return self._vertex[name]
 
     def index_buffer(self):
         if self._index is None:
             faces = self.scene.mesh.faces
-            self._index = self.ctx.buffer(reserve=max(faces.size * 4, 4))
+            self._index = self.objects.make("buffer", reserve=max(faces.size * 4, 4))
             for s in range(0, self.count, CORNER_CHUNK):
                 self._index.write(np.ascontiguousarray(faces[s:s + CORNER_CHUNK], np.uint32), offset=s * 3 * 4)
         return self._index
@@ -111,7 +110,7 @@ class Geometry:
     def corner_buffer(self, name):
         buf = self._corner.get(name)
         if buf is None:
-            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * 3 * 4, 4))
+            buf = self._corner[name] = self.objects.make("buffer", reserve=max(self.count * 3 * 3 * 4, 4))
             self._write_corners(name, buf)
         return buf
 
@@ -132,7 +131,7 @@ class Geometry:
                 raise InputError(self.scene.path, f"[mesh]: {self.count} triangles exceed this GL's "
                                                   f"{width} x {limit} per-triangle texture")
             for name in missing:
-                tex = self._texture[name] = self.ctx.texture((width, rows), 3, dtype="f4")
+                tex = self._texture[name] = self.objects.make("texture", (width, rows), 3, dtype="f4")
                 tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
                 tex.repeat_x = tex.repeat_y = False
             self._write_triangles(missing)
@@ -184,12 +183,16 @@ def _check_size(ctx, w, h):
 
 class Renderer:
     """GL state for drawing scenes: programs cached per description key, the
-    current mesh's buffers and a float32 target at the current camera size."""
+    current mesh's buffers and a float32 target at the current camera size.
+
+    Every GL object it makes is kept in one GLObjects and freed by `release`, its
+    own programs included; a ProgramCache passed in belongs to the caller."""
 
     def __init__(self, ctx, programs: ProgramCache | None = None):
         self.ctx = ctx
+        self.objects = GLObjects(ctx)
         # `is None`: an empty cache is falsy (len 0) and must still be shared
-        self.programs = programs if programs is not None else ProgramCache(ctx)
+        self.programs = programs if programs is not None else ProgramCache(ctx, self.objects)
         self.size = None
         self.vertex_count = 0
         self.uploads = 0            # times the mesh (or a new eye) was taken on: tests count them
@@ -198,20 +201,21 @@ class Renderer:
         self.fbo = self._color = self._depth = None
 
     def release(self):
-        self._release_geometry()
-        self._release_target()
+        """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
+        self.objects.release()
+        self._vaos, self._geometry, self.size = {}, None, None
+        self.fbo = self._color = self._depth = None
+        if self.programs.objects is self.objects:
+            self.programs.release()
 
     def _release_geometry(self):
-        for vao, _ in self._vaos.values():
-            vao.release()
+        self.objects.free(*(vao for vao, _ in self._vaos.values()))
         if self._geometry is not None:
             self._geometry.release()
         self._vaos, self._geometry = {}, None
 
     def _release_target(self):
-        for o in (self.fbo, self._color, self._depth):
-            if o is not None:
-                o.release()
+        self.objects.free(self.fbo, self._color, self._depth)
         self.fbo = self._color = self._depth = None
 
     # -- scene state --------------------------------------------------------
@@ -222,9 +226,10 @@ class Renderer:
             _check_size(self.ctx, w, h)
             self._release_target()
             try:
-                self._color = self.ctx.renderbuffer((w, h), components=4, dtype="f4")
-                self._depth = self.ctx.depth_renderbuffer((w, h))
-                self.fbo = self.ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
+                self._color = self.objects.make("renderbuffer", (w, h), components=4, dtype="f4")
+                self._depth = self.objects.make("depth_renderbuffer", (w, h))
+                self.fbo = self.objects.make("framebuffer", color_attachments=[self._color],
+                                             depth_attachment=self._depth)
             except moderngl.Error as e:   # the GL's own limit (memory), below its advertised size
                 self._release_target()
                 raise InputError("--width/--height", f"{w}x{h}: this GL cannot make the framebuffer "
@@ -240,7 +245,7 @@ class Renderer:
         else:
             fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
             self._release_geometry()
-            self._geometry = Geometry(self.ctx, scene)
+            self._geometry = Geometry(self.objects, scene)
             self.vertex_count = len(scene.mesh.faces) * 3
         self.uploads += 1
 
@@ -272,9 +277,9 @@ class Renderer:
             textures = [t for t in TRIANGLE_TEXTURES if t in prog]
             names = [a for a in ATTRIBUTES if a in prog]
             if corner_ids or textures:
-                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), "3f", a) for a in names])
+                vao = self.objects.make("vertex_array", prog, [(g.corner_buffer(a), "3f", a) for a in names])
             else:
-                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), "3f", a) for a in names],
+                vao = self.objects.make("vertex_array", prog, [(g.vertex_buffer(a), "3f", a) for a in names],
                                             index_buffer=g.index_buffer(), index_element_size=4)
             units = list(zip(g.textures(textures), range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
             for t, (_, unit) in zip(textures, units):

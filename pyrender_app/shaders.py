@@ -145,10 +145,16 @@ def program_key(defines: dict, vertex: str, fragment: str, chunks: dict | None =
 
 
 class ProgramCache:
-    """moderngl programs keyed by their sources' inputs (one cache per context)."""
+    """moderngl programs keyed by their sources' inputs (one cache per context).
 
-    def __init__(self, ctx):
+    objects: the GLObjects that owns the programs (a Renderer's, so its release frees
+    them); None: the cache owns them itself, freed by `release`."""
+
+    def __init__(self, ctx, objects=None):
+        from .globjects import GLObjects
+
         self.ctx = ctx
+        self.objects = objects if objects is not None else GLObjects(ctx)
         self._programs = {}
 
     def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
@@ -157,9 +163,14 @@ class ProgramCache:
         prog = self._programs.get(key)
         if prog is None:
             vs, fs = sources(defines, vertex, fragment, chunks)
-            prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
+            prog = self.objects.make("program", vertex_shader=vs, fragment_shader=fs)
             self._programs[key] = prog
         return prog
+
+    def release(self) -> None:
+        """Free every program (the owner's other objects too, when the cache owns its GLObjects)."""
+        self.objects.free(*self._programs.values())
+        self._programs = {}
 
     def __len__(self):
         return len(self._programs)

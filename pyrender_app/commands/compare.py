@@ -24,8 +24,7 @@ from ..offscreen import OffscreenRenderer
 def run(args) -> int:
     s = setup(args)
 
-    with OffscreenRenderer() as api:   # the Python API's renderer, as pa.compare uses
-        renderer = api.renderer
+    with OffscreenRenderer() as api, api.gl() as renderer:   # the Python API's renderer, as pa.compare
         results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight,
                                 engine=s.engine, precision=s.precision)
         w, h = renderer.size

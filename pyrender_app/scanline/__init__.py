@@ -6,9 +6,14 @@ never pays for it. The counted float64 recurrences of algebra.py and the
 Counted numbers stay importable from here.
 """
 
+import threading
+
 from .algebra import (PAPER_COUNTS, _quadratic_ratio, _run, _span, duff_diffuse,  # noqa: F401
                       duff_with_highlight, hybrid_highlight, reflection_diffuse)
 from .counted import Counted, Ops, csqrt  # noqa: F401
+
+# numba's fork-safe threading layer (workqueue, cache.py) takes one parallel launch at a time
+_ONE_AT_A_TIME = threading.RLock()
 
 
 def render(scene, options=None, restart=0):
@@ -16,20 +21,23 @@ def render(scene, options=None, restart=0):
     options: an options.Options (engine scanline; its precision is the state's);
     restart = K > 0 sets every span up afresh each K pixels (float32 drift remedy)."""
     from .engine import render as _render
-    return _render(scene, _options(options), restart)
+    with _ONE_AT_A_TIME:
+        return _render(scene, _options(options), restart)
 
 
 def render_ids(scene, options=None):
     """(rgba in the precision's dtype, mesh face index per pixel, -1 where uncovered)."""
     from .engine import render_ids as _render_ids
-    return _render_ids(scene, _options(options))
+    with _ONE_AT_A_TIME:
+        return _render_ids(scene, _options(options))
 
 
 def timings(scene, methods, options=None, repeats=5, restart=0, per_sample=1):
     """Per method: frame_ms, ns_per_pixel (inner loop alone), setup_ns_per_span, rounds;
     per_sample frames back to back make each timed sample."""
     from .engine import timings as _timings
-    return _timings(scene, methods, _options(options), repeats, restart, per_sample)
+    with _ONE_AT_A_TIME:
+        return _timings(scene, methods, _options(options), repeats, restart, per_sample)
 
 
 def runs(scene, method: str) -> bool:

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import math
 
-from .cache import cache_dir
+from .cache import configure
 
-cache_dir()                              # before numba reads its configuration
+configure()                              # before numba reads its configuration
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
 from numba import prange  # noqa: E402
