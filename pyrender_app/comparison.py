@@ -27,6 +27,11 @@ if TYPE_CHECKING:
     from .scene import Scene
 
 
+# Where the float64 reference samples the surface: each engine against its own interpolation.
+SAMPLING = {"gl": "perspective-correct (the GL G-buffer's barycentrics)",
+            M.SCANLINE: "screen-space linear, on the scan-line engine's own pixels"}
+
+
 @dataclass
 class Setup:
     scene: object
@@ -48,25 +53,39 @@ def setup(args) -> Setup:
     from .scene import load_scene
 
     engine, precision = getattr(args, "engine", DEFAULT_ENGINE), getattr(args, "precision", DEFAULT_PRECISION)
-    names = M.parse_list(args.methods, engine=engine)
-    for n in names:
-        M.require_engine(n, engine, "--methods")
-        Options(n, args.vectors, args.highlight, engine=engine, precision=precision).validate()
+    names = method_names(args.methods, args.vectors, args.highlight, engine, precision, "--methods")
     scene = load_scene(args.scene).with_size(getattr(args, "width", None), getattr(args, "height", None))
-    if engine == M.SCANLINE:
-        # constant-L loops need directional lights: the default list skips them, a named one is an error
-        from . import scanline
-        from .scanline.adapter import CONSTANT_L_ONLY
-        left = tuple(n for n in names if not scanline.runs(scene, n))
-        if left and args.methods is not None:
-            raise InputError("--methods", f"{left[0]} {CONSTANT_L_ONLY}")
-        if left:
-            print(f"skipped {', '.join(left)}: they need directional lights and an infinite viewer",
-                  file=sys.stderr)
-        names = tuple(n for n in names if n not in left)
+    names, skipped = runnable(scene, names, engine, args.methods is not None, "--methods")
+    if skipped:
+        print(f"skipped {', '.join(skipped)}: they need directional lights and an infinite viewer",
+              file=sys.stderr)
     check_frame(scene.camera.width, scene.camera.height, COMPARE_BYTES_PER_PIXEL, "compare")
     out = check_out_dir(args.out)
     return Setup(scene, names, args.vectors, args.highlight, out, engine, precision)
+
+
+def method_names(methods, vectors, highlight, engine, precision, key) -> tuple:
+    """The methods a comma list names (None: every method the engine runs), each checked
+    with the options it will run with; a bad one is an InputError naming `key`."""
+    names = M.parse_list(methods, engine=engine)
+    for n in names:
+        M.require_engine(n, engine, key)
+        Options(n, vectors, highlight, engine=engine, precision=precision).validate()
+    return names
+
+
+def runnable(scene, names, engine, named: bool, key) -> tuple:
+    """(the names the engine runs on this scene, the ones a default list leaves out).
+    A scan-line constant-L loop needs directional lights and an infinite viewer: a default
+    list skips it; one the user named is an InputError naming `key`."""
+    if engine != M.SCANLINE:
+        return names, ()
+    from . import scanline
+    from .scanline.adapter import CONSTANT_L_ONLY
+    left = tuple(n for n in names if not scanline.runs(scene, n))
+    if left and named:
+        raise InputError(key, f"{left[0]} {CONSTANT_L_ONLY}")
+    return tuple(n for n in names if n not in left), left
 
 
 def picture_names(methods) -> list:
@@ -90,28 +109,51 @@ def reference_options(highlight: str) -> Options:
 
 def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: str = DEFAULT_ENGINE,
              precision: str = DEFAULT_PRECISION):
-    """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference
-    image: perspective-correct (the GL G-buffer's barycentrics) for either engine."""
+    """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference image.
+
+    Each engine is measured against the float64 evaluation of its own sampling: GL against the
+    perspective-correct barycentrics of its G-buffer; the scan-line engine against screen-space
+    linear barycentrics on the pixels it covers itself (reference.screen_reference), so that an
+    exact method differs by float32 rounding only. A scan-line entry adds its difference from the
+    perspective-correct reference over the pixels both cover (`perspective_correct`, with the
+    pixels only one covers counted on their own), and the pixels whose coverage differs from its
+    own reference's (docs/scene-format.md: report.json)."""
     from . import metrics
     from .engines import draw
     from .reference import reference_image
 
-    ref = reference_image(renderer, scene, reference_options(highlight))
+    ref_options = reference_options(highlight)
+    gl_ref = ref = reference_image(renderer, scene, ref_options)
+    ids_seen = None
     out = {}
     for name in names:
         options = Options(name, vectors, highlight, engine=engine, precision=precision)
-        img = draw(renderer, scene, options)
+        if engine == M.SCANLINE:
+            from .reference import screen_reference
+            from .scanline import render_ids
+
+            img, ids = render_ids(scene, options)
+            img = img.astype("float32", copy=False)
+            if ids_seen is None or not (ids_seen == ids).all():   # same raster: evaluated once
+                ref, ids_seen = screen_reference(scene, ref_options, ids), ids
+        else:
+            img = draw(renderer, scene, options)
         entry, diff, emap = metrics.evaluate(ref, img)
+        if engine == M.SCANLINE:
+            entry["coverage_mismatch_pixels"] = metrics.coverage_mismatch(ref, img)
+            entry["perspective_correct"] = metrics.on_both(gl_ref, img)
         out[name] = (img, entry, diff, emap)
         if progress:
             progress()
     return out, ref
 
 
-def report(scene: "Scene", results: dict, names, size) -> dict:
+def report(scene: "Scene", results: dict, names, size, engine: str = DEFAULT_ENGINE,
+           precision: str = DEFAULT_PRECISION) -> dict:
     """report.json's dict (docs/scene-format.md: report.json) of accuracy()'s results."""
     w, h = size
     return {"scene": str(scene.path), "width": w, "height": h, "reference": M.REFERENCE,
+            "engine": engine, "precision": precision, "reference_sampling": SAMPLING[engine],
             "methods": {n: results[n][1] for n in names}}
 
 
@@ -128,18 +170,14 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     from .offscreen import OffscreenRenderer
 
     text = methods if methods is None or isinstance(methods, str) else ",".join(methods)
-    names = M.parse_list(text, engine=engine)
-    if engine == M.SCANLINE and methods is None:   # as the command: what the engine runs on this scene
-        from . import scanline
-        names = tuple(n for n in names if scanline.runs(scene, n))
-    for n in names:
-        Options(n, vectors, highlight, engine=engine, precision=precision).validate()
+    names = method_names(text, vectors, highlight, engine, precision, "methods")
+    names, _ = runnable(scene, names, engine, methods is not None, "methods")
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:
         scene = r.unit_scene(scene)
         results, _ = accuracy(r.renderer, scene, names, vectors, highlight, engine=engine, precision=precision)
-        return report(scene, results, names, r.renderer.size)
+        return report(scene, results, names, r.renderer.size, engine, precision)
     finally:
         if own:
             r.release()

@@ -104,6 +104,22 @@ def evaluate(ref: np.ndarray, test: np.ndarray) -> tuple[dict, np.ndarray, np.nd
     return entry, np.where(covered, d.max(axis=-1), 0.0), emap
 
 
+def coverage_mismatch(ref: np.ndarray, test: np.ndarray) -> int:
+    """Pixels one image covers and the other does not (counted apart from the errors)."""
+    return int((coverage(ref) != coverage(test)).sum())
+
+
+def on_both(ref: np.ndarray, test: np.ndarray) -> dict:
+    """max_abs_error and rmse of clamped RGB over the pixels both images cover, and the
+    pixels only one covers: a comparison across two samplings of the surface."""
+    both = coverage(ref) & coverage(test)
+    d = np.abs(clamped_rgb(ref) - clamped_rgb(test))[both]
+    n = int(both.sum())
+    return {"max_abs_error": float(d.max()) if n else 0.0,
+            "rmse": float(np.sqrt(np.mean(d * d))) if n else 0.0,
+            "coverage_mismatch_pixels": coverage_mismatch(ref, test)}
+
+
 # --- heat maps -----------------------------------------------------------
 
 def nice_scale(value: float) -> float:

@@ -75,13 +75,27 @@ def _rounding_note(f: dict) -> str:
 def index_html(report: dict, files: dict, vectors: str | None, highlight: str) -> str:
     """The page: metrics table, then each method's picture, difference and FLIP map."""
     e = html.escape
+    scanline = report["engine"] == M.SCANLINE
     rows = []
     for name, m in report["methods"].items():
         exact = "exact" if M.get(name).exact else "approximation"
+        extra = ""
+        if scanline:
+            pc = m["perspective_correct"]
+            extra = (f"<td>{m['coverage_mismatch_pixels']}</td><td>{pc['max_abs_error']:.3g}</td>"
+                     f"<td>{pc['coverage_mismatch_pixels']}</td>")
         rows.append(
             f"<tr><td>{e(name)}</td><td>{exact}</td><td>{m['max_abs_error']:.3g}</td>"
             f"<td>{m['rmse']:.3g}</td><td>{m['flip_mean']:.4f}</td><td>{m['nan_pixels']}</td>"
-            f"<td>{m['covered_pixels']}</td></tr>")
+            f"<td>{m['covered_pixels']}</td>{extra}</tr>")
+    extra_heads = ("<th>coverage mismatch</th><th>max abs error vs perspective-correct</th>"
+                   "<th>pixels only one covers</th>") if scanline else ""
+    scanline_note = ("<p>The scan-line engine interpolates linearly in screen space, as the paper's "
+                     "loops do, so its reference is the same float64 formula on the engine's own "
+                     "pixels with screen-space barycentrics: an exact method differs by float32 "
+                     "rounding only. The last columns compare it with the perspective-correct "
+                     "reference of the GL engine over the pixels both cover, and count the "
+                     "silhouette pixels only one of them covers.</p>") if scanline else ""
     figures = []
     for name in report["methods"]:
         f = files[name]
@@ -103,14 +117,17 @@ img {{ max-width: min(420px, 100%); height: auto; border: 1px solid #ccc;
 figure {{ max-width: 100%; }} figcaption {{ max-width: 420px; }}
 </style></head><body>
 <h1>{e(report['scene'])}: every method against float64 Phong</h1>
-<p>{report['width']}x{report['height']}; --vectors {e(vectors or 'method default')},
+<p>{report['width']}x{report['height']}; engine {e(report['engine'])}, precision
+{e(report['precision'])}; reference sampling: {e(report['reference_sampling'])};
+--vectors {e(vectors or 'method default')},
 --highlight {e(highlight)}. Errors are over covered pixels of RGB clamped to [0, 1], against the
 float64 evaluation of exact Phong (<code>pyrender_app/reference.py</code>). FLIP is LDR-FLIP
 (flip-evaluator), mean over covered pixels. Difference maps are magnified: full brightness is the
 value printed at the right end of each colour strip. Uncovered pixels are transparent in the PNGs and
 shown on dark grey ({BACKGROUND_CSS}) here, in grid.png and in the viewer.</p>
-<table><tr><th>method</th><th></th><th>max abs error</th><th>RMSE</th><th>FLIP mean</th>
-<th>NaN pixels</th><th>covered pixels</th></tr>
+{scanline_note}
+<table><tr><th>method</th><th>kind</th><th>max abs error</th><th>RMSE</th><th>FLIP mean</th>
+<th>NaN pixels</th><th>covered pixels</th>{extra_heads}</tr>
 {chr(10).join(rows)}
 </table>
 <h2>Reference</h2><figure><img src='{e(files['reference'])}'><figcaption>float64 Phong</figcaption></figure>

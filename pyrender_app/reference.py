@@ -204,6 +204,13 @@ def reference_image(renderer, scene, options: Options = Options(), gbuf=None):
     return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
 
 
+def screen_reference(scene, options: Options, tri) -> np.ndarray:
+    """float64 (H, W, 4) as reference_image, on triangle ids `tri` with screen-space linear
+    barycentrics: the float64 twin of the scan-line engine's interpolation."""
+    rgb = shade(scene, options, tri, screen_barycentrics(scene, tri))
+    return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
+
+
 def edge_mask(tri) -> np.ndarray:
     """True where a pixel's 3x3 neighbourhood holds another triangle (or background)."""
     pad = np.pad(tri, 1, mode="edge")

@@ -223,5 +223,5 @@ def test_compare_on_the_scanline_engine_returns_its_report_json(tmp_path):
                         precision="float64")
     assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
     assert set(report["methods"]) == set(names.split(","))
-    with pytest.raises(pa.InputError, match="--method"):   # a scan-line-only method on GL
+    with pytest.raises(pa.InputError, match="methods: reflection-prev runs on the scanline engine only"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.SCANLINE_ONLY[0].name])

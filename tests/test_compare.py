@@ -34,7 +34,7 @@ height = 36
 viewer = "local"
 """
 
-REPORT_KEYS = {"scene", "width", "height", "reference", "methods"}
+REPORT_KEYS = {"scene", "width", "height", "reference", "engine", "precision", "reference_sampling", "methods"}
 METHOD_KEYS = {"max_abs_error", "rmse", "flip_mean", "nan_pixels", "covered_pixels"}
 
 
@@ -51,6 +51,7 @@ def test_report_schema(compared):
     scene, out, r = compared
     assert set(r) == REPORT_KEYS
     assert r["scene"] == str(scene) and r["reference"] == "phong"
+    assert (r["engine"], r["precision"]) == ("gl", "float32") and "perspective-correct" in r["reference_sampling"]
     assert (r["width"], r["height"]) == (48, 36)
     assert list(r["methods"]) == list(M.NAMES)          # default: all, in registry order
     for name, m in r["methods"].items():

@@ -71,8 +71,18 @@ def test_compare_and_bench_on_the_scanline_engine(scene, tmp_path, capsys):
     gl = tmp_path / "gl"
     assert main(["compare", str(scene), "--methods", "phong", "--out", str(gl)]) == 0
     r, rg = json.loads((cmp / "report.json").read_text()), json.loads((gl / "report.json").read_text())
-    assert r.keys() == rg.keys() and r["methods"]["phong"].keys() == rg["methods"]["phong"].keys()
-    assert r["methods"]["duff-eq33"]["max_abs_error"] > 0
+    assert r.keys() == rg.keys() and rg["methods"]["phong"].keys() <= r["methods"]["phong"].keys()
+    assert (r["engine"], r["precision"], rg["engine"]) == ("scanline", "float32", "gl")
+    assert "screen-space" in r["reference_sampling"] and "perspective" in rg["reference_sampling"]
+    # exact methods are exact against the reference the report names: float32 rounding only
+    # (1e-4: a float32 R.V of ~40 ulps raised to n = 40), though screen-space and
+    # perspective-correct interpolation differ by far more on this perspective view
+    for name in ("phong", "duff-eq33"):
+        m = r["methods"][name]
+        assert m["max_abs_error"] < 1e-4 and m["coverage_mismatch_pixels"] == 0, name
+        assert m["perspective_correct"]["max_abs_error"] > 10 * m["max_abs_error"], name
+    page = (cmp / "index.html").read_text()
+    assert "engine scanline, precision\nfloat32" in page and "vs perspective-correct" in page
     assert main(["bench", str(scene), "--engine", "scanline", "--precision", "float64", "--methods",
                  "phong,reflection", "--repeats", "2", "--frames", "3", "--out", str(b)]) == 0
     j = json.loads((b / "bench.json").read_text())

@@ -29,7 +29,7 @@ def run(args) -> int:
         results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight,
                                 engine=s.engine, precision=s.precision)
         w, h = renderer.size
-    report = make_report(s.scene, results, s.names, (w, h))
+    report = make_report(s.scene, results, s.names, (w, h), s.engine, s.precision)
     files = {"reference": "reference.png", "grid": "grid.png"}
     with staged_folder(s.out, picture_names(s.names), previous_set(s.out)) as stage:   # swaps in whole at the end
         save_png(stage / "reference.png", ref.astype(np.float32))
@@ -56,9 +56,15 @@ def run(args) -> int:
         write_text(stage / "report.json", json.dumps(report, indent=2) + "\n")
 
     col = max(13, *(len(n) + 2 for n in s.names))
-    print(f"{'method':<{col}}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}  ({w}x{h}, {s.engine} {s.precision}, vs float64 phong)")
+    scanline = s.engine == M.SCANLINE
+    extra = f"{'cover≠':>8}{'vs persp':>10}" if scanline else ""
+    print(f"{'method':<{col}}{'max_abs':>10}{'rmse':>10}{'flip':>8}{'nan':>6}{extra}  ({w}x{h}, {s.engine} "
+          f"{s.precision}, vs float64 phong sampled {report['reference_sampling']})")
     for name in s.names:
         m = report["methods"][name]
-        print(f"{name:<{col}}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}")
+        more = (f"{m['coverage_mismatch_pixels']:>8}{m['perspective_correct']['max_abs_error']:>10.3g}"
+                if scanline else "")
+        print(f"{name:<{col}}{m['max_abs_error']:>10.3g}{m['rmse']:>10.3g}{m['flip_mean']:>8.4f}{m['nan_pixels']:>6}"
+              f"{more}")
     print(f"wrote {s.out / 'index.html'}")
     return 0
