@@ -85,3 +85,12 @@ def run_env(**extra) -> dict:
     env["PYTHONPATH"] = os.pathsep.join([str(REPO)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     env.update(extra)
     return env
+
+
+@pytest.fixture
+def shared_spot():
+    """spot.obj from ../shared/meshes/ (the real test mesh): skips where absent, fails under CI=true."""
+    from optional import require_shared, shared_mesh
+    path = shared_mesh("spot.obj")
+    require_shared(path)
+    return path

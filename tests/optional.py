@@ -12,6 +12,7 @@ import ctypes
 import ctypes.util
 import os
 import shutil
+from pathlib import Path
 
 import pytest
 
@@ -20,6 +21,25 @@ OSMESA = "libOSMesa.so.8", "libosmesa6"
 XVFB = "Xvfb", "xvfb xauth"
 GLX = "libGLX_mesa.so.0", "libglx-mesa0"
 CHROMIUM = "chromium", "chromium"
+
+
+# The real test meshes: ../shared/meshes/ beside the checkout (CI lays a copy of shared/ there).
+SHARED_MESHES = Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
+
+
+def shared_mesh(name: str) -> Path:
+    """Where a shared real mesh lies (it may be absent: see require_shared)."""
+    return SHARED_MESHES / name
+
+
+def require_shared(path: Path) -> None:
+    """Skip (fail under CI=true) unless the shared mesh `path` is there."""
+    if path.is_file():
+        return
+    msg = f"{path.name}: not in {path.parent} (the shared/ folder beside this checkout)"
+    if in_ci():
+        pytest.fail(f"{msg}; under CI=true this is a failure")
+    pytest.skip(msg)
 
 
 def in_ci() -> bool:

@@ -14,13 +14,14 @@ import numpy as np
 import pytest
 
 from conftest import APP, MINIMAL_SCENE, scene_toml
+from optional import shared_mesh
 
 import pyrender_app as pa
 from pyrender_app import methods as M
 from pyrender_app.scene import parse_scene
 
-SPOT = Path("/work/shared/meshes/spot.obj")   # a real downloaded model (Y-up, facing +z)
-needs_spot = pytest.mark.skipif(not SPOT.exists(), reason="spot.obj (the test mesh) is not on this machine")
+SPOT = shared_mesh("spot.obj")   # a real downloaded model (Y-up, facing +z)
+needs_spot = pytest.mark.usefixtures("shared_spot")
 
 LIGHT = {"type": "directional", "direction": [0.0, -1.0, -1.0]}
 

@@ -378,13 +378,6 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     assert "STALE ROW" not in text and text.startswith("a\n") and text.endswith("b\n") and "`prop-2.1`" in text
 
 
-def _shared_mesh(name):
-    for base in (REPO.parent / "shared", REPO.parent.parent / "shared"):
-        if (base / "meshes" / name).is_file():
-            return base / "meshes" / name
-    pytest.skip(f"shared/meshes/{name} not beside this checkout")
-
-
 def _cluster(v, f, cells):
     """Vertex-clustering decimation: vertices snapped to a grid of `cells` per side, merged to
     their mean; triangles that collapse are dropped, duplicates kept once."""
@@ -401,7 +394,7 @@ def _cluster(v, f, cells):
     return nv, nf[np.sort(first)]
 
 
-def test_reflection_on_a_real_model_of_the_papers_size(ctx):
+def test_reflection_on_a_real_model_of_the_papers_size(ctx, shared_spot):
     """spot.obj (5856 triangles) decimated to ~1.4k, as the paper's 1416-triangle statue: mean
     FLIP of reflection against float64 phong is under the claim's limit. (Its worst pixels are
     not: clustering leaves slivers whose vertex normals stray far from the face normal.)"""
@@ -412,7 +405,7 @@ def test_reflection_on_a_real_model_of_the_papers_size(ctx):
     from pyrender_app.claims import gl
     from pyrender_app.mesh import mesh_from_arrays
 
-    m = trimesh.load(_shared_mesh("spot.obj"), force="mesh")
+    m = trimesh.load(shared_spot, force="mesh")
     v, f = _cluster(np.asarray(m.vertices), np.asarray(m.faces), 18)
     v = (v - v.mean(axis=0)) / np.abs(v - v.mean(axis=0)).max()
     assert 1200 <= len(f) <= 1700

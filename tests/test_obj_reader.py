@@ -5,11 +5,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from optional import shared_mesh
+
 from pyrender_app import constants, obj_reader
 from pyrender_app.mesh import _raw_file_arrays
 from pyrender_app.obj_reader import ObjError, read_plain_obj
 
-SPOT = Path("/work/shared/meshes/spot.obj")
+SPOT = shared_mesh("spot.obj")
 
 
 def trimesh_arrays(path):
@@ -77,7 +79,7 @@ def test_other_files_are_left_to_trimesh(tmp_path, name):
     assert read_plain_obj(p) is None
 
 
-@pytest.mark.skipif(not SPOT.exists(), reason="the shared spot.obj is not on this machine")
+@pytest.mark.usefixtures("shared_spot")
 def test_spot_reads_as_trimesh_reads_it():
     """A real model: v/vt faces, a material library, UV seams unmerged."""
     mine = read_plain_obj(SPOT)

@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 
 from conftest import scene_toml
+from optional import shared_mesh
 
 import pyrender_app as pa
 from pyrender_app.scene import parse_scene
 
-SPOT = Path("/work/shared/meshes/spot.obj")   # Y-up, facing +z, 5856 triangles
-pytestmark = pytest.mark.skipif(not SPOT.exists(), reason="spot.obj (the test mesh) is not on this machine")
+SPOT = shared_mesh("spot.obj")   # Y-up, facing +z, 5856 triangles
+pytestmark = pytest.mark.usefixtures("shared_spot")
 LIGHTS = [{"type": "directional", "direction": [-0.3, -0.5, -1.0]}]
 
 
