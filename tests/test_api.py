@@ -14,13 +14,14 @@ import numpy as np
 import pytest
 
 from conftest import APP, MINIMAL_SCENE, scene_toml
+from optional import shared_mesh
 
 import pyrender_app as pa
 from pyrender_app import methods as M
 from pyrender_app.scene import parse_scene
 
-SPOT = Path("/work/shared/meshes/spot.obj")   # a real downloaded model (Y-up, facing +z)
-needs_spot = pytest.mark.skipif(not SPOT.exists(), reason="spot.obj (the test mesh) is not on this machine")
+SPOT = shared_mesh("spot.obj")   # a real downloaded model (Y-up, facing +z)
+needs_spot = pytest.mark.usefixtures("shared_spot")
 
 LIGHT = {"type": "directional", "direction": [0.0, -1.0, -1.0]}
 
@@ -223,5 +224,5 @@ def test_compare_on_the_scanline_engine_returns_its_report_json(tmp_path):
                         precision="float64")
     assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
     assert set(report["methods"]) == set(names.split(","))
-    with pytest.raises(pa.InputError, match="--method"):   # a scan-line-only method on GL
+    with pytest.raises(pa.InputError, match="methods: reflection-prev runs on the scanline engine only"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.SCANLINE_ONLY[0].name])
