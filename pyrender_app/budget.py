@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from .constants import FRAME_MEMORY_BUDGET, MAX_TRIANGLES, MESH_BYTES_PER_TRIANGLE
+from .constants import (COMPARE_BYTES_PER_PIXEL, FRAME_MEMORY_BUDGET, MAX_TRIANGLES, MESH_BYTES_PER_TRIANGLE,
+                        RENDER_BYTES_PER_PIXEL, SCANLINE_RENDER_BYTES_PER_PIXEL)
 from .errors import InputError
 
 
@@ -21,3 +22,16 @@ def check_frame(width: int, height: int, bytes_per_pixel: int, command: str) -> 
         raise InputError("--width/--height", f"{command} at {width}x{height} needs ~{need / 2**30:.1f} GiB "
                                              f"({bytes_per_pixel} bytes a pixel), over the budget of "
                                              f"{FRAME_MEMORY_BUDGET / 2**30:.0f} GiB (at most ~{most}x{most})")
+
+
+def check_render(scene, engine: str) -> None:
+    """The frame budget of one picture: the API's render and the command line's pass here."""
+    from .methods import SCANLINE
+
+    per_pixel = SCANLINE_RENDER_BYTES_PER_PIXEL if engine == SCANLINE else RENDER_BYTES_PER_PIXEL
+    check_frame(scene.camera.width, scene.camera.height, per_pixel, "render")
+
+
+def check_compare(scene) -> None:
+    """The frame budget of a comparison (pa.compare, compare, bench: all pass through accuracy())."""
+    check_frame(scene.camera.width, scene.camera.height, COMPARE_BYTES_PER_PIXEL, "compare")

@@ -13,7 +13,7 @@ import sys
 
 from . import methods as M
 from .errors import InputError, NoOpenGLError
-from .constants import MAX_SIZE
+from .constants import MAX_COUNT, MAX_REPEATS, MAX_SIZE
 from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
 from .pipes import quiet_when_closed
 
@@ -44,14 +44,20 @@ def _size(text: str) -> int:
     return v
 
 
-def _positive(text: str) -> int:
+def _positive(text: str, most: int = MAX_COUNT) -> int:
     try:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
     if v < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    if v > most:
+        raise argparse.ArgumentTypeError(f"at most {most}, got {v}")
     return v
+
+
+def _repeats(text: str) -> int:
+    return _positive(text, MAX_REPEATS)
 
 
 SCENE_HELP = "scene file (TOML; docs/scene-format.md)"
@@ -112,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
     _many_methods_options(b)
-    b.add_argument("--repeats", type=_positive, default=15, help="timed rounds (default 15)")
+    b.add_argument("--repeats", type=_repeats, default=15, help=f"timed rounds (default 15, at most {MAX_REPEATS})")
     b.add_argument("--frames", type=_positive, default=None,
                    help="draws per timed sample (default: enough for ~100 ms)")
     b.add_argument("--no-specialization", action="store_true",
@@ -139,7 +145,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
-    cl.add_argument("--repeats", type=_positive, default=31, help="timed rounds per timing (default 31)")
+    cl.add_argument("--repeats", type=_repeats, default=31,
+                    help=f"timed rounds per timing (default 31, at most {MAX_REPEATS})")
     return p
 
 

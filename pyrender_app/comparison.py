@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from . import methods as M
+from .arguments import api
 from .atomic import check_out_dir
 from .errors import InputError
 from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
@@ -48,8 +49,6 @@ class Setup:
 
 def setup(args) -> Setup:
     """Validate everything the command takes before any GL work (bad input -> InputError)."""
-    from .budget import check_frame
-    from .constants import COMPARE_BYTES_PER_PIXEL
     from .scene import load_scene
 
     engine, precision = getattr(args, "engine", DEFAULT_ENGINE), getattr(args, "precision", DEFAULT_PRECISION)
@@ -59,7 +58,6 @@ def setup(args) -> Setup:
     if skipped:
         print(f"skipped {', '.join(skipped)}: they need directional lights and an infinite viewer",
               file=sys.stderr)
-    check_frame(scene.camera.width, scene.camera.height, COMPARE_BYTES_PER_PIXEL, "compare")
     out = check_out_dir(args.out)
     return Setup(scene, names, args.vectors, args.highlight, out, engine, precision)
 
@@ -119,7 +117,10 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
     pixels only one covers counted on their own), and the pixels whose coverage differs from its
     own reference's (docs/scene-format.md: report.json)."""
     from . import metrics
+    from .budget import check_compare
     from .engines import draw
+
+    check_compare(scene)   # the one frame-budget check of compare, pa.compare and bench
     from .reference import reference_image
 
     ref_options = reference_options(highlight)
@@ -157,6 +158,8 @@ def report(scene: "Scene", results: dict, names, size, engine: str = DEFAULT_ENG
             "methods": {n: results[n][1] for n in names}}
 
 
+@api("pyrender_app.compare", scene="Scene", methods=(str, list, tuple, None), vectors=(str, None),
+     highlight=str, renderer=("OffscreenRenderer", None), engine=str, precision=str)
 def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
             highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None,
             engine: str = DEFAULT_ENGINE, precision: str = DEFAULT_PRECISION) -> dict:

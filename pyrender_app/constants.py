@@ -49,6 +49,10 @@ TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
 ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
 FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
 
+# --- counts on the command line ---------------------------------------------------
+MAX_REPEATS = 1000        # timed rounds (bench, claims): 31 take minutes; 1000 a working day
+MAX_COUNT = 1_000_000     # any other count (--frames, --layers)
+
 # --- the Python API's GL contexts (docs/api.md) --------------------------------
 # Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making
 # and freeing an EGL context leaks ~55 KB in the driver, so 1500 renderers stay flat.

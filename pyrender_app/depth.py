@@ -12,6 +12,7 @@ still cannot be resolved, or lies wholly outside [near, far], is refused.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import replace
 
 import numpy as np
@@ -20,22 +21,23 @@ from .constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
 from .errors import InputError
 
 
-_last = [None, None]   # ((mesh, eye, target), (zmin, zmax)): the one pose drawn last
+_last = [None, None]   # ((weakref to the mesh, pose), (zmin, zmax)): the one pose drawn last
 
 
 def _view_depths(mesh, cam) -> tuple:
     """(closest, farthest) vertex depth along the view direction. Every draw, the G-buffer
     and the renderer's upload ask for the same pose, so the last one is kept (mesh arrays
-    are read-only: the same mesh object has the same vertices)."""
+    are read-only: the same mesh object has the same vertices); only weakly, so a mesh
+    the caller let go of is freed (2M triangles: ~150 MB)."""
     pose = (tuple(cam.position), tuple(cam.target))
     key = _last[0]
-    if key is not None and key[0] is mesh and key[1] == pose:
+    if key is not None and key[0]() is mesh and key[1] == pose:
         return _last[1]
     eye = np.asarray(cam.position, np.float64)
     forward = np.subtract(cam.target, eye).astype(np.float64)
     forward /= np.linalg.norm(forward)
     z = (mesh.positions - eye) @ forward
-    _last[:] = [(mesh, pose), (float(z.min()), float(z.max()))]
+    _last[:] = [(weakref.ref(mesh), pose), (float(z.min()), float(z.max()))]
     return _last[1]
 
 

@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .arguments import api
 from .budget import check_triangles
 from .constants import (FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES, OBJ_CHUNK_BYTES,
                         PLY_HEADER_BYTES)
@@ -75,6 +78,7 @@ class Mesh:
     faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
     source: str
 
+    @api("Mesh")
     def __init__(self, vertices: "ArrayLike", faces: "ArrayLike", normals: "ArrayLike | None" = None, *,
                  normals_mode: str | None = None, translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
                  rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> None:
@@ -86,8 +90,9 @@ class Mesh:
         n = None if normals is None else _array(normals, np.float64, where, "normals")
         if n is not None and n.shape != v.shape:
             raise InputError(where, f"normals: shape {n.shape} differs from the vertices' {v.shape}")
-        self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False,
-                           name="Mesh(normals=None)"), "<arrays>")
+        with _quiet():   # a 1e300 vertex is its InputError alone, as from a file
+            self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False,
+                               name="Mesh(normals=None)"), "<arrays>")
 
     @classmethod
     def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
@@ -192,6 +197,14 @@ def _row_norms(x: np.ndarray) -> np.ndarray:
 
 def _unit_rows(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def unit_rows(v: np.ndarray) -> tuple:
+    """(unit rows, their largest component): each row divided by its largest |component| before
+    squaring, so lengths of 1e200 do not overflow and of 1e-200 do not underflow; zero rows stay 0."""
+    big = np.abs(v).max(axis=1)
+    m = v / np.where(big > 0, big, 1.0)[:, None]
+    return m / np.maximum(np.linalg.norm(m, axis=1), 1.0 * (big == 0))[:, None], big
 
 
 def _primitive(name: str, p: dict, where: str = "<scene>"):
@@ -406,12 +419,17 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
     return acc / length[:, None]
 
 
-def load_mesh(**kw) -> Mesh:
-    """A validated Mesh; numpy's overflow warnings stay silent (a 1e300 vertex is one error line)."""
-    import warnings
-
+@contextmanager
+def _quiet():
+    """numpy's overflow warnings silenced: what overflows is checked and refused in one line."""
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore")
+        yield
+
+
+def load_mesh(**kw) -> Mesh:
+    """A validated Mesh; numpy's overflow warnings stay silent (a 1e300 vertex is one error line)."""
+    with _quiet():
         return _load_mesh(**kw)
 
 
@@ -452,6 +470,8 @@ def _array(a, dtype, where: str, name: str) -> np.ndarray:
     if out is None or out.ndim != 2 or out.shape[1] != 3 or out.dtype.kind not in ("iu" if dtype is np.int64 else "iuf"):
         kind = "integers" if dtype is np.int64 else "numbers"
         raise InputError(where, f"{name}: expected an (n, 3) array of {kind}, got {show(a)}")
+    if out.dtype.kind == "u" and out.size and out.max() > np.iinfo(np.int64).max:   # would wrap to < 0
+        raise InputError(where, f"{name}: index {int(out.max())} is past any vertex (at most 2^63 - 1)")
     return out.astype(dtype)
 
 
@@ -497,13 +517,12 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         if not np.all(np.isfinite(file_n)):
             bad = int(np.flatnonzero(~np.isfinite(file_n).all(axis=1))[0])
             raise InputError(where, f"vertex normal {bad} is NaN or infinite")
-        length = np.linalg.norm(file_n, axis=1)
         used = np.zeros(len(v), bool)
         used[f.ravel()] = True
+        n, length = unit_rows(file_n)   # normalized on load (docs/scene-format.md), 1e-200 and 1e200 too
         zero = (length == 0) & used
         if np.any(zero):
             raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
-        n = file_n / np.where(length > 0, length, 1.0)[:, None]  # normalized on load (docs/scene-format.md)
     elif mode == "smooth":
         n = _smooth_normals(v, f, where, merge=merge)
     else:  # flat: one corner per face, each with the face's normal
@@ -539,5 +558,5 @@ def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:
     v = np.asarray(vertices, np.float64)
     f = np.asarray(faces, np.int64)
     n = _smooth_normals(v, f, "<arrays>") if normals is None else np.asarray(normals, np.float64)
-    n = n / np.linalg.norm(n, axis=1, keepdims=True)
+    n = unit_rows(n)[0]
     return Mesh._of(v, n, f, "<arrays>")

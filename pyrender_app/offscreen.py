@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 
 from . import methods as M
+from .arguments import api
+from .budget import check_render
 from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 
 if TYPE_CHECKING:
@@ -95,6 +97,8 @@ class OffscreenRenderer:
             self._last = (scene, unit_scaled(scene))
         return self._last[1]
 
+    @api("OffscreenRenderer.render", scene="Scene", method=str, vectors=(str, None), highlight=str, engine=str,
+         precision=str)
     def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
                precision: str = DEFAULT_PRECISION) -> np.ndarray:
@@ -106,6 +110,7 @@ class OffscreenRenderer:
         precision: "float32" or (scanline only) "float64". Bad values raise InputError.
         """
         options = self._options(method, vectors, highlight, engine, precision)
+        check_render(scene, options.engine)
         if options.engine == M.SCANLINE:
             return self._scanline(self.unit_scene(scene), options)
         with self.gl() as gl:
@@ -118,6 +123,7 @@ class OffscreenRenderer:
         """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
         never held whole beside the GL's (the command line streams these to its files)."""
         options = self._options(method, vectors, highlight, engine, precision)
+        check_render(scene, options.engine)   # the command line's render passes here too
         if options.engine == M.SCANLINE:
             img = self._scanline(self.unit_scene(scene), options)
             return ((top, img[top:top + rows]) for top in range(0, len(img), rows))

@@ -186,10 +186,13 @@ class Renderer:
     current mesh's buffers and a float32 target at the current camera size.
 
     Every GL object it makes is kept in one GLObjects and freed by `release`, its
-    own programs included; a ProgramCache passed in belongs to the caller."""
+    own programs included; a ProgramCache passed in belongs to the caller.
+    strict_depth=False (the viewer, whose camera moves): near/far are checked for a new
+    mesh only; a later pose that cannot be fitted draws with the camera's own."""
 
-    def __init__(self, ctx, programs: ProgramCache | None = None):
+    def __init__(self, ctx, programs: ProgramCache | None = None, strict_depth: bool = True):
         self.ctx = ctx
+        self.strict_depth = strict_depth
         self.objects = GLObjects(ctx)
         # `is None`: an empty cache is falsy (len 0) and must still be shared
         self.programs = programs if programs is not None else ProgramCache(ctx, self.objects)
@@ -221,6 +224,11 @@ class Renderer:
     # -- scene state --------------------------------------------------------
     def use(self, scene) -> None:
         """Make the buffers and target match this scene (uploads only what changed)."""
+        g = self._geometry
+        if self.strict_depth or g is None or g.scene.mesh is not scene.mesh:
+            # each call (the answer must not depend on what was drawn before): a mesh outside
+            # [near, far], or depths no buffer resolves, is InputError (exit 2)
+            fitted_camera(scene)
         w, h = scene.camera.width, scene.camera.height
         if self.size != (w, h):
             _check_size(self.ctx, w, h)
@@ -243,7 +251,6 @@ class Renderer:
             # moving camera (the viewer) keeps its own near/far where the fit fails
             g.move(scene)
         else:
-            fitted_camera(scene)   # a mesh outside [near, far] or depths no buffer resolves: exit 2
             self._release_geometry()
             self._geometry = Geometry(self.objects, scene)
             self.vertex_count = len(scene.mesh.faces) * 3

@@ -56,11 +56,12 @@ def read_bounded(path, what: str, limit: int) -> bytes:
         raise InputError(str(path), f"is a folder, not a {what}") from None
     except OSError as e:
         raise InputError(str(path), f"cannot read {what} ({e.strerror})") from None
+    st = os.fstat(fd)   # before fdopen, which refuses a folder with "3: Is a directory"
+    kind = file_kind(st.st_mode)
+    if kind:
+        os.close(fd)
+        raise InputError(str(path), f"is {kind}, not a {what}")
     with os.fdopen(fd, "rb") as f:
-        st = os.fstat(fd)
-        kind = file_kind(st.st_mode)
-        if kind:
-            raise InputError(str(path), f"is {kind}, not a {what}")
         if st.st_size > limit:
             raise InputError(str(path), f"{what} is {st.st_size} bytes, over the limit of {limit}")
         data = f.read(limit + 1)   # a file that grew since fstat is still bounded

@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from .constants import SCALE_FREE_OCTAVES
+from .errors import InputError
 
 
 def scene_extent(mesh) -> float:
@@ -35,7 +36,6 @@ def unit_scaled(scene):
     s = math.ldexp(1.0, k)
     vec = lambda v: tuple(float(x) * s for x in v)  # noqa: E731
     cam = scene.camera
-    camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s, far=cam.far * s)
 
     def light(l):
         changes = {}
@@ -46,5 +46,14 @@ def unit_scaled(scene):
             changes["attenuation"] = (c0, c1 / s, c2 / (s * s))
         return replace(l, **changes)
 
+    try:
+        camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s,
+                         far=cam.far * s)
+        lights = tuple(light(l) for l in scene.lights)
+    except InputError:   # the rescale's own numbers mean nothing to the user: name theirs
+        raise InputError(scene.path, f"[mesh]: the mesh is {extent:.3g} across, and the camera at "
+                                     f"{tuple(cam.position)} (or a light) is too far from it for float32 once "
+                                     f"the scene is rescaled to a mesh of size ~1 (by 2^{k}); bring the camera "
+                                     f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
     mesh = scene.mesh.scaled(s)
-    return replace(scene, mesh=mesh, camera=camera, lights=tuple(light(l) for l in scene.lights))
+    return replace(scene, mesh=mesh, camera=camera, lights=lights)

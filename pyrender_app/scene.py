@@ -12,6 +12,7 @@ Ranges come from pyrender_app/constants.py.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Optional
 from pathlib import Path
@@ -28,6 +29,7 @@ from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, M
                         MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, mesh_keys
+from .arguments import api, api_class
 from .validate import Reader, key_name, labelled, reader_for, show
 
 __all__ = ["Scene", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
@@ -54,6 +56,7 @@ def _check_material(r: Reader) -> dict:
     }
 
 
+@api_class
 @dataclass(frozen=True)
 class Material:
     """[material]: Phong's coefficients (Eq. 1). color: diffuse and ambient albedo C (linear RGB);
@@ -115,6 +118,7 @@ class _Light:
 # Typed lights, each with only its own fields (as pyrender's). `type` is the
 # scene file's name for the class (docs/scene-format.md: [[lights]]).
 
+@api_class
 @dataclass(frozen=True)
 class DirectionalLight(_Light):
     """[[lights]] type = "directional": parallel light travelling along `direction` (required)."""
@@ -130,6 +134,7 @@ class DirectionalLight(_Light):
         return _toward(self.direction)
 
 
+@api_class
 @dataclass(frozen=True)
 class PointLight(_Light):
     """[[lights]] type = "point": light at `position` F (required); attenuation (c0, c1, c2) gives
@@ -142,6 +147,7 @@ class PointLight(_Light):
     positional: ClassVar[bool] = True
 
 
+@api_class
 @dataclass(frozen=True)
 class SpotLight(_Light):
     """[[lights]] type = "spot": a point light at `position` aimed along `direction` (both required),
@@ -189,6 +195,7 @@ def _check_camera(r: Reader) -> dict:
     return cam
 
 
+@api_class
 @dataclass(frozen=True)
 class Camera:
     """[camera]: look-at and perspective (as gluLookAt / gluPerspective). fov_y in degrees;
@@ -211,6 +218,8 @@ class Camera:
 
 
 def _check_lights(where: str, lights) -> tuple:
+    if isinstance(lights, (str, bytes)) or not hasattr(lights, "__iter__"):
+        raise InputError(where, f"[[lights]]: expected a light or a list of lights, got {lights!r:.40}")
     lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
     if not lights:
         raise InputError(where, "[[lights]]: at least one light is required")
@@ -219,6 +228,7 @@ def _check_lights(where: str, lights) -> tuple:
     return lights
 
 
+@api_class
 @dataclass(frozen=True)
 class Scene:
     """A mesh, its material, one or more lights and a camera (the scene file's four tables).
@@ -245,17 +255,21 @@ class Scene:
             from .camera import framed
 
             centre, radius = self.mesh.bounding_sphere()
+            if not radius > 0:
+                raise InputError(self.path, "[camera].frame: true, but the mesh is one point (every vertex at "
+                                            f"{show(tuple(centre.tolist()))}): nothing to frame; set frame = false "
+                                            "and place the camera")
             object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
 
     def with_size(self, width: int | None, height: int | None) -> "Scene":
-        """The scene at another image size (None keeps the camera's)."""
+        """The scene at another image size (None keeps the camera's; 0 is refused as any bad size)."""
         cam = self.camera
-        return replace(self, camera=replace(cam, width=width or cam.width,
-                                            height=height or cam.height))
+        return replace(self, camera=replace(cam, width=cam.width if width is None else width,
+                                            height=cam.height if height is None else height))
 
     def with_lights(self, lights) -> "Scene":
-        """The scene with other lights."""
-        return replace(self, lights=tuple(lights))
+        """The scene with other lights (one light, or a list)."""
+        return replace(self, lights=lights)
 
     def with_camera(self, **changes) -> "Scene":
         """The scene with camera keys changed."""
@@ -370,6 +384,7 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
     return load_mesh(primitive=prim, params=params, **keys, scene_file=file)
 
 
+@api("pyrender_app.parse_scene", text=str, file=str, base=(Path, None))
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
     """The Scene a scene file's text describes; mesh paths are relative to `base`."""
     from .safe_read import check_toml_shape
@@ -396,6 +411,7 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
     ))
 
 
+@api("pyrender_app.load_scene", path=(str, os.PathLike))
 def load_scene(path) -> Scene:
     """The Scene of a scene file (TOML, docs/scene-format.md); bad input raises InputError."""
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped

@@ -51,7 +51,7 @@ class ViewPipeline:
         self.programs = programs if programs is not None else ProgramCache(ctx)
         self.scene = scene
         # programs are shared: a resize or a new eye re-uploads, but compiles nothing
-        self.renderer = Renderer(ctx, self.programs)
+        self.renderer = Renderer(ctx, self.programs, strict_depth=False)
         self._targets = []
         self._target_size = None
         self.screen_prog = self.programs.get({}, "viewer/screen.vert", "viewer/screen.frag")

@@ -162,11 +162,11 @@ def test_engines_and_precisions():
 
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     r = pa.OffscreenRenderer()
-    with pytest.raises(pa.InputError, match=r"--precision: float64 needs --engine scanline"):
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: precision: float64 needs --engine scanline"):
         r.render(scene, precision="float64")
-    with pytest.raises(pa.InputError, match=r"--engine: unknown engine 'cuda'"):
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: engine: unknown engine 'cuda'"):
         r.render(scene, engine="cuda")
-    with pytest.raises(pa.InputError, match=r"--method"):   # a scan-line-only method on the GL engine
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: method: reflection-prev runs on the scanline engine only"):   # a scan-line-only method on the GL engine
         r.render(scene, method=M.SCANLINE_ONLY[0].name)
     # the API's scan-line render is the engine's own, as float32, streamed in strips too
     img = r.render(scene, method=M.DUFF.name, highlight="blinn", engine="scanline", precision="float64")
@@ -189,7 +189,7 @@ def test_compare_returns_report_json(tmp_path):
     report = pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.PHONG.name, M.DUFF.name])
     assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
     assert from_cli["scene"] == "s.toml"
-    with pytest.raises(pa.InputError, match="--methods"):
+    with pytest.raises(pa.InputError, match="pyrender_app.compare: methods: unknown method"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=["nope"])
 
 

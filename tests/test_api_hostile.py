@@ -14,7 +14,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from conftest import MINIMAL_SCENE, PYTHON, run_env
+from conftest import MINIMAL_SCENE, PYTHON, REPO, run_env
 from test_hostile import GIB, _limits, one_line_error, run
 
 import pyrender_app as pa
@@ -166,3 +166,164 @@ def test_row2_fork_children_render_or_say_why_in_one_line(tmp_path):
     assert n > 500 and out["gl before"] == [n, n] and out["spawn"] == [n], out
     assert out["scanline after"] == [out["parent scanline"]] * 2, out
     assert "forked" in out["gl after"] and "spawn" in out["gl after"] and "\n" not in out["gl after"], out
+
+
+# --- 6: the same answer whatever the renderer drew before -----------------------------
+
+@pytest.mark.parametrize("changes", [{"near": 50.0, "far": 60.0}, {"position": (0.0, 0.0, 0.9), "near": 1e-7}],
+                         ids=["mesh outside near..far", "near 1e-7 crossing the mesh"])
+def test_row6_a_camera_change_is_judged_alike_on_a_used_renderer(changes):
+    scene = parse_scene(MINIMAL_SCENE, "s.toml")
+    bad = scene.with_camera(**changes)
+    with pa.OffscreenRenderer() as fresh, pytest.raises(pa.InputError) as first:   # control: a fresh renderer
+        fresh.render(bad)
+    with pa.OffscreenRenderer() as used:
+        assert used.render(scene)[..., 3].sum() > 500
+        with pytest.raises(pa.InputError) as again:
+            used.render(bad)
+        assert str(again.value) == str(first.value) and "[camera]" in str(first.value)
+        assert used.render(scene)[..., 3].sum() > 500     # and it still draws the good scene
+
+
+# --- 7: normals of any finite non-zero length -----------------------------------------
+
+def _triangle_scene(normals):
+    v = np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]])
+    mesh = pa.Mesh(v, [[0, 1, 2]], normals)
+    return pa.Scene(mesh=mesh, lights=[pa.DirectionalLight(direction=(0.3, -0.2, -1.0))],
+                    camera=pa.Camera(width=32, height=32))
+
+
+@pytest.mark.parametrize("length", [1e200, 1e-200, 1e300, 1e-305])
+def test_row7_huge_and_tiny_normals_are_normalized(length):
+    n = np.array([[0.2, 0.1, 1.0], [-0.1, 0.2, 1.0], [0.0, -0.2, 1.0]])
+    unit = n / np.linalg.norm(n, axis=1, keepdims=True)
+    with pa.OffscreenRenderer() as r:
+        ref = r.render(_triangle_scene(unit))                     # control: unit normals
+        got = r.render(_triangle_scene(n * length))
+    assert ref[..., 3].sum() > 100 and ref[..., 0].max() > 0.5     # lit, not ambient only
+    # float64 normalization of the scaled rows differs from the unit rows by an ulp or two;
+    # float32 shading then by at most a few float32 ulps
+    np.testing.assert_allclose(got, ref, atol=2e-6, rtol=0)
+    assert np.allclose(_triangle_scene(n * length).mesh.normals, unit, atol=1e-15, rtol=0)
+
+
+def test_row7_only_a_true_zero_normal_is_refused(tmp_path):
+    obj = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 {}\nf 1//1 2//1 3//1\n"
+    scene = ('[mesh]\npath = "m.obj"\n[[lights]]\ntype = "directional"\ndirection = [0.3, -0.2, -1.0]\n'
+             '[camera]\nwidth = 32\nheight = 32\n')
+    (tmp_path / "s.toml").write_text(scene)
+    images = {}
+    for z in ("1", "1e200", "1e-200"):
+        (tmp_path / "m.obj").write_text(obj.format(z))
+        with pa.OffscreenRenderer() as r:
+            images[z] = r.render(pa.load_scene(tmp_path / "s.toml"))
+    assert images["1"][..., 0].max() > 0.5
+    assert np.array_equal(images["1e200"], images["1"]) and np.array_equal(images["1e-200"], images["1"])
+    (tmp_path / "m.obj").write_text(obj.format("0"))
+    with pytest.raises(pa.InputError, match="vertex normal 0 is zero"):
+        pa.load_scene(tmp_path / "s.toml")
+
+
+# --- 11: the frame budget on the API ----------------------------------------------------
+
+@pytest.mark.parametrize("call", ["r.render(SCENE.with_size(16384, 16384), engine='scanline')",
+                                  "r.render(SCENE.with_size(16384, 16384))",
+                                  "pa.compare(SCENE.with_size(4096, 4096))"])
+def test_row11_the_api_passes_the_command_lines_budget_check(tmp_path, call):
+    out = script(f"""
+        r = pa.OffscreenRenderer()
+        ok = float(r.render(SCENE.with_size(640, 480))[..., 3].sum())       # control: a normal size
+        try:
+            {call}
+            res = "drew"
+        except pa.InputError as e:
+            res = str(e)
+        print(json.dumps({{"ok": ok, "res": res}}))
+    """, tmp_path, mem=2 * GIB)
+    assert out["ok"] > 1000
+    assert "budget of 4 GiB" in out["res"] and "width/height" in out["res"], out
+
+
+# --- 12: every bad API argument is one InputError naming the call and the key ------------
+
+def test_row12_bad_api_arguments_name_the_call_and_the_key(tmp_path):
+    scene = parse_scene(MINIMAL_SCENE, "s.toml")
+    r = pa.OffscreenRenderer()
+    assert r.render(scene)[..., 3].sum() > 500                    # control
+    one_point = pa.Mesh([[1.0, 1.0, 1.0]] * 3, [[0, 1, 2]], normals=[[0.0, 0.0, 1.0]] * 3)
+    cases = [
+        (lambda: r.render(None), ["OffscreenRenderer.render", "scene", "pyrender_app.Scene", "None"]),
+        (lambda: r.render(scene, methd="phong"), ["OffscreenRenderer.render", "methd", "it takes scene, method"]),
+        (lambda: r.render(scene, method=3), ["OffscreenRenderer.render", "method", "got 3"]),
+        (lambda: r.render(scene, method="phogn"), ["OffscreenRenderer.render", "method", "phogn"]),
+        (lambda: pa.compare(scene, methods=3), ["pyrender_app.compare", "methods", "got 3"]),
+        (lambda: pa.Scene(mesh=scene.mesh, lights=None), ["[[lights]]", "None"]),
+        (lambda: scene.with_lights(None), ["s.toml", "[[lights]]", "None"]),
+        (lambda: scene.with_camera(fov=30), ["Camera", "'fov'", "fov_y"]),
+        (lambda: pa.load_scene("/tmp"), ["/tmp", "is a folder"]),
+        (lambda: pa.load_scene(None), ["pyrender_app.load_scene", "path", "None"]),
+        (lambda: pa.Scene(mesh=one_point, lights=scene.lights, camera=pa.Camera(frame=True)),
+         ["[camera].frame", "one point", "(1.0, 1.0, 1.0)"]),
+        (lambda: pa.Mesh(one_point.positions, np.array([[0, 1, 2**64 - 1]], np.uint64)),
+         ["Mesh", "faces", "18446744073709551615"]),
+    ]
+    for call, words in cases:
+        with pytest.raises(pa.InputError) as e:
+            call()
+        line = str(e.value)
+        assert "\n" not in line and all(w in line for w in words), (line, words)
+    r.release()
+
+
+def test_row12_a_tiny_mesh_scale_names_the_users_camera(tmp_path):
+    text = (REPO / "assets" / "demo.toml").read_text()
+    (tmp_path / "s.toml").write_text(text)
+    assert run(["render", "s.toml", "--output", "o.png"], tmp_path).returncode == 0   # control
+    (tmp_path / "o.png").unlink()
+    (tmp_path / "s.toml").write_text(text.replace("[mesh]\n", "[mesh]\nscale = 1e-9\n", 1))
+    p = run(["render", "s.toml", "--output", "o.png"], tmp_path)
+    line = one_line_error(p, "s.toml", "[mesh]", "(0.0, -2.6, 3.0)", "[mesh].scale")
+    assert "697932185" not in line and not (tmp_path / "o.png").exists()   # not the rescale's numbers
+    p = run(["render", str(tmp_path), "--output", "o.png"], tmp_path)
+    one_line_error(p, str(tmp_path), "is a folder")
+
+
+# --- 15: the smaller ones -----------------------------------------------------------------
+
+def test_row15_a_zero_size_is_refused():
+    scene = parse_scene(MINIMAL_SCENE, "s.toml")
+    assert scene.with_size(None, 32).camera.width == 64          # control: None keeps the camera's
+    with pytest.raises(pa.InputError, match=r"\[camera\].width: 0 is out of range"):
+        scene.with_size(0, 0)
+
+
+def test_row15_repeats_have_a_stated_maximum(tmp_path):
+    p = run(["claims", "--out", "c", "--repeats", "1" + "0" * 23], tmp_path, timeout=30)
+    one_line_error(p, "--repeats", "at most 1000")
+    assert not (tmp_path / "c").exists()
+
+
+def test_row15_a_released_mesh_is_not_kept_by_the_depth_memo():
+    import gc
+    import weakref
+
+    scene = parse_scene(MINIMAL_SCENE, "s.toml")
+    with pa.OffscreenRenderer() as r:
+        r.render(scene)
+    alive = weakref.ref(scene.mesh)
+    del scene
+    gc.collect()
+    assert alive() is None
+
+
+def test_row15_a_1e300_mesh_is_its_input_error_alone():
+    import warnings
+
+    v = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        pa.Mesh(v, [[0, 1, 2]])                                   # control: no warning either
+        with pytest.raises(pa.InputError, match="vertex 1 lies at"):
+            pa.Mesh(v * 1e300, [[0, 1, 2]])
+    assert not seen, [str(w.message) for w in seen]

@@ -8,8 +8,6 @@ import numpy as np
 
 from .. import methods as M
 from ..atomic import check_writable
-from ..budget import check_frame
-from ..constants import RENDER_BYTES_PER_PIXEL, SCANLINE_RENDER_BYTES_PER_PIXEL
 from ..errors import InputError
 from ..images import save_png, save_raw_strips, to_rgba8
 from ..offscreen import OffscreenRenderer
@@ -32,10 +30,8 @@ def run(args) -> int:
             raise InputError(args.raw, "--raw must name a .npy file")
         check_writable(args.raw, "--raw", inputs=[args.scene])
     scene = load_scene(args.scene).with_size(args.width, args.height)
-    check_frame(scene.camera.width, scene.camera.height,
-                SCANLINE_RENDER_BYTES_PER_PIXEL if options.engine == M.SCANLINE else RENDER_BYTES_PER_PIXEL, "render")
 
-    with OffscreenRenderer() as renderer:   # the Python API's renderer: the same pixels as pa's render
+    with OffscreenRenderer() as renderer:   # the Python API's renderer: its pixels and its frame budget
         drawn = renderer.strips(scene, options.method, options.vectors, options.highlight,
                                  options.engine, options.precision)
         # Stream the readback: raw strips go straight to the file and PNG strips into
