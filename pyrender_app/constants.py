@@ -14,7 +14,7 @@ MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
 # Coordinates (translate, positions, target, mesh vertices after scale and
 # translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
 # past 1e8 a vertex cannot be placed to better than ~8 units and squared
-# lengths approach float32's range in Eq. 27-38. README: design choices.
+# lengths approach float32's range in Eq. 27-38. docs/design.md: coordinate range.
 MAX_COORD = 1e8
 MAX_COEFF = 1e6           # colours, ka, kd, ks: radiance stays far from float32 overflow
 MAX_INTENSITY = 1e6       # a light's intensity, for the same reason

@@ -1,6 +1,6 @@
 """`pyrender-app claims --out DIR`: measure every claim, write DIR/claims.json and DIR/claims.html.
 
-Sizes are chosen so the whole run takes about a minute on 2 cores (README);
+Sizes are chosen so the whole run takes about a minute on 2 cores (docs/claims.md);
 every output is written whole or not at all (temp file, then rename).
 """
 
