@@ -3,7 +3,7 @@ direct evaluation of the same formulas, and their measured per-pixel operation
 counts equal the counts the paper states (Sections 1.2, 3, 4, 4.2)."""
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pyrender_app import surfaces as ref
@@ -31,8 +31,7 @@ def _nearby(N1, N2):
 @settings(max_examples=60, deadline=None)
 @given(unit, unit, unit, st.integers(1, 64))
 def test_duff_recurrence_is_eq5(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
+    assume(_nearby(N1, N2))
     values, ops = S.duff_diffuse(N1, N2, L, n)
     N = _N(N1, N2, n)
     np.testing.assert_allclose(values, (N @ L) / np.linalg.norm(N, axis=1), rtol=RTOL, atol=1e-12)
@@ -42,8 +41,7 @@ def test_duff_recurrence_is_eq5(N1, N2, L, n):
 @settings(max_examples=60, deadline=None)
 @given(unit, unit, unit, st.integers(1, 64))
 def test_duff_highlight_recurrence_is_eq34(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
+    assume(_nearby(N1, N2))
     values, ops = S.duff_with_highlight(N1, N2, L, n)
     N = _N(N1, N2, n)
     V = np.array([0.0, 0.0, -1.0])
@@ -57,8 +55,7 @@ def test_duff_highlight_recurrence_is_eq34(N1, N2, L, n):
 @settings(max_examples=60, deadline=None)
 @given(unit, unit, unit, st.integers(1, 64))
 def test_hybrid_recurrence_is_eq17_without_a_square_root(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
+    assume(_nearby(N1, N2))
     values, ops = S.hybrid_highlight(N1, N2, L, n)
     N = _N(N1, N2, n)
     V = np.array([0.0, 0.0, -1.0])
@@ -70,8 +67,7 @@ def test_hybrid_recurrence_is_eq17_without_a_square_root(N1, N2, L, n):
 @settings(max_examples=60, deadline=None)
 @given(unit, unit, unit, st.integers(1, 64))
 def test_reflection_recurrence_is_eq29(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
+    assume(_nearby(N1, N2))
     n_face = (N1 + N2) / np.linalg.norm(N1 + N2)   # a face normal between the two
     values, ops = S.reflection_diffuse(N1, N2, n_face, L, n)
     H = n_face + _N(N1, N2, n)                     # Eq. 28
