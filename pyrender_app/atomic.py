@@ -157,6 +157,20 @@ def _exchange(a: Path, b: Path) -> bool:
     return renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
 
 
+def _check_replaceable(stage: Path, out: Path, names) -> None:
+    """Raise the OSError a rename of each file over its old one would, before any is renamed:
+    a file cannot replace a folder (nor a folder a file), nor anything in a folder we cannot write."""
+    import errno
+
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(out))
+    for n in names:
+        old = out / n
+        if old.is_dir() != (stage / n).is_dir() and (old.exists() or old.is_symlink()):
+            code = errno.EISDIR if old.is_dir() else errno.ENOTDIR
+            raise OSError(code, os.strerror(code), str(old))
+
+
 @contextmanager
 def staged_folder(out, names, previous=()):
     """Yield a staging folder beside `out` for the files `names`; on success they
@@ -183,6 +197,7 @@ def staged_folder(out, names, previous=()):
         os.chmod(stage, os.stat(out).st_mode & 0o7777)
         ours = set(names) | set(previous)
         if not all(p.name in ours for p in out.iterdir()) or not _exchange(stage, out):
+            _check_replaceable(stage, out, names)   # refuse before the first rename, not after it
             for n in names:
                 if (stage / n).is_dir() and (out / n).is_dir():
                     shutil.rmtree(out / n)   # a folder of the set (stress's img/) goes whole

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from conftest import MINIMAL_SCENE, PYTHON, REPO, run_env
-from test_hostile import GIB, _limits, one_line_error, run
+from test_hostile import GIB, _limits, listing, one_line_error, run
 
 import pyrender_app as pa
 from pyrender_app.scene import parse_scene
@@ -327,3 +329,138 @@ def test_row15_a_1e300_mesh_is_its_input_error_alone():
         with pytest.raises(pa.InputError, match="vertex 1 lies at"):
             pa.Mesh(v * 1e300, [[0, 1, 2]])
     assert not seen, [str(w.message) for w in seen]
+
+
+# --- 13: nothing measured is null, with a note ----------------------------------------------
+
+def test_row13_bench_of_an_off_screen_mesh_reports_null_not_numbers(tmp_path):
+    results = {}
+    for name, x in (("on", 0.0), ("off", 20.0)):          # control first: the mesh in view
+        (tmp_path / f"{name}.toml").write_text(
+            f'[mesh]\nprimitive = "icosphere"\nsubdivisions = 1\ntranslate = [{x}, 0.0, 0.0]\n'
+            '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n[camera]\nwidth = 32\nheight = 24\n')
+        p = run(["bench", f"{name}.toml", "--engine", "scanline", "--methods", "phong", "--repeats", "2",
+                 "--frames", "1", "--out", name], tmp_path, mem=4 * GIB, timeout=300)
+        assert p.returncode == 0, p.stderr
+        results[name] = json.loads((tmp_path / name / "bench.json").read_text())["methods"]["phong"]
+    on, off = results["on"], results["off"]
+    assert on["pixels"] > 100 and on["ns_per_pixel"] is not None and on["setup_ns_per_span"] is not None
+    assert "note" not in on
+    assert off["pixels"] == 0 and off["spans"] == 0
+    assert off["ns_per_pixel"] is None and off["setup_ns_per_span"] is None and off["combine_ns_per_pixel"] is None
+    assert off["ns_per_pixel_min_max"] is None and "nothing measured" in off["note"]
+
+
+# --- 10: claims writes its two files as one set ---------------------------------------------
+
+CLAIMS = f"""
+import sys
+sys.path.insert(0, {str(REPO / "tests")!r})
+from test_claims import accuracy_case, ratios
+from pyrender_app import cli
+from pyrender_app.claims import command, counts, maths, scenes
+demo = scenes.demo()
+data = {{"prop21": maths.prop21(samples=200), "spot": maths.spot(samples=401), "blinn": maths.blinn_fit(pairs=400),
+        "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
+                                samples_per_triangle=2),
+        "fp": {{"counts": counts.f_minus_p_counts(), "timing": None}}, "scanline": None,
+        "counts": {{"inner": counts.inner_counts(None), "setup": counts.setup_counts(), "latency_ns": None}},
+        "machine": {{"cpu": "test", "cores": 2, "renderer": "test", "python": "3", "system": "x"}},
+        "gl": {{"timing": {{"demo": {{"scene": "demo", "size": [64, 48],
+                                   "relative_to_phong": {{"phong": 1.0, "reflection": 1.1}},
+                                   "ratios": {{"hybrid/phong": ratios(0.9), "reflection/duff": ratios(1.1)}}}}}},
+               "accuracy": {{"cases": {{"demo": accuracy_case(400, 0.013, 0.015)}}, "refinement": []}}}},
+        "gpu": None}}
+command.measure = lambda repeats, step: data     # crafted measurements: the writing is under test
+sys.exit(cli.main(["claims", "--out", sys.argv[1]]))
+"""
+
+
+def test_row10_claims_files_are_replaced_together_or_not_at_all(tmp_path):
+    out = tmp_path / "c"
+    p = run([str(out)], tmp_path, script=CLAIMS, timeout=120)           # control: both written
+    assert p.returncode == 0, p.stderr
+    old = listing(out)
+    assert set(old) == {"claims.html", "claims.json"}
+    (out / "notes.txt").write_text("the user's own file")              # so the folder cannot be swapped whole
+    (out / "claims.json").unlink()
+    (out / "claims.json").mkdir()                                      # a claims.json that cannot be replaced
+    (out / "claims.json" / "x").write_text("x")
+    p = run([str(out)], tmp_path, script=CLAIMS, timeout=120)
+    one_line_error(p, "claims.json")
+    assert (out / "claims.html").read_bytes() == old["claims.html"]    # the old set, not half the new one
+    assert (out / "notes.txt").exists() and sorted(q.name for q in tmp_path.iterdir()) == ["c"]
+
+
+# --- 9: a damaged or unwritable numba cache ---------------------------------------------------
+
+def _seeded_cache(tmp_path) -> tuple:
+    """A NUMBA_CACHE_DIR holding a copy of the engine's cache, where numba looks for it."""
+    import shutil
+
+    from pyrender_app.scanline import cache
+
+    import hashlib
+
+    folder = tmp_path / "numba"
+    # numba's layout (caching._CacheLocator.get_suitable_cache_subpath): folder name _ sha1 of its path
+    where = folder / f"{cache.HERE.name}_{hashlib.sha1(str(cache.HERE).encode()).hexdigest()}"
+    where.mkdir(parents=True)
+    for p in cache.cache_files([cache.HERE / "__pycache__"]):
+        shutil.copy2(p, where / p.name)
+    return folder, where
+
+
+def test_row9_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
+    from pyrender_app.scanline import cache
+
+    folder, where = _seeded_cache(tmp_path)
+    files = sorted(p.name for p in cache.cache_files([folder]))
+    assert len(files) > 10 and cache.repair([folder]) == []              # control: an intact copy
+    index = next(where.glob("kernels.gouraud_span*.nbi"))
+    data = next(where.glob("kernels.duff_span*.nbc"))
+    index.write_bytes(index.read_bytes()[:20])                           # cut short
+    data.write_bytes(b"\x80\x04garbage")                                 # garbled
+    removed = sorted(p.name for p in cache.repair([folder]))
+    duff_index = data.name.split(".py")[0] + f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    assert removed == sorted({index.name, data.name, duff_index})
+    assert sorted(p.name for p in cache.cache_files([folder])) == sorted(set(files) - set(removed))
+
+
+def test_row9_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
+    folder, where = _seeded_cache(tmp_path)
+    body = """
+        img = pa.OffscreenRenderer().render(SCENE, engine="scanline")
+        print(json.dumps({"covered": float(img[..., 3].sum()), "sum": float(img.astype(np.float64).sum())}))
+    """
+    env = {"NUMBA_CACHE_DIR": str(folder)}
+    control = script(body, tmp_path, mem=4 * GIB, env=env)
+    for p in where.glob("kernels.gouraud_span*"):
+        p.write_bytes(p.read_bytes()[:30])
+    path = tmp_path / "case.py"
+    runs = [subprocess.run([PYTHON, str(path)], cwd=tmp_path, env=run_env(**env), capture_output=True, text=True,
+                           timeout=300, preexec_fn=_limits(4 * GIB, None)) for _ in range(2)]
+    assert all(p.returncode == 0 for p in runs), runs[0].stderr[-2000:]
+    assert json.loads(runs[0].stdout.splitlines()[-1]) == control and control["covered"] > 500
+    warning = runs[0].stderr.strip().splitlines()
+    assert len(warning) == 1 and "damaged numba cache" in warning[0], runs[0].stderr
+    assert runs[1].stderr.strip() == ""                                  # said once: the damage is gone
+
+
+def test_row9_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeypatch, tmp_path, capsys):
+    import os
+
+    from pyrender_app.scanline import cache
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    (tmp_path / "file").write_text("XDG_CACHE_HOME is a file")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "file"))
+    monkeypatch.setattr(cache.os, "access", lambda path, mode: False if Path(path) == cache.HERE else True)
+    cache.cache_dir()
+    chosen = Path(os.environ["NUMBA_CACHE_DIR"])
+    assert chosen.is_dir() and "pyrender_app-numba-" in chosen.name
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "compiled for this run only" in err[0] and "NUMBA_CACHE_DIR" in err[0]
+    monkeypatch.setattr(cache.os, "access", lambda path, mode: True)  # control: a writable package
+    monkeypatch.delenv("NUMBA_CACHE_DIR")
+    cache.cache_dir()
+    assert "NUMBA_CACHE_DIR" not in os.environ and capsys.readouterr().err == ""

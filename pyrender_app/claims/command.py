@@ -16,7 +16,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..atomic import check_out_dir, write_text
+from ..atomic import check_out_dir, staged_folder, write_text
 from ..machine import cpu_name
 from . import catalogue, gl, maths, scenes
 from .counts import f_minus_p_counts, inner_counts, setup_counts
@@ -128,8 +128,9 @@ def run_claims(args) -> int:
                        "gpu": data["machine"]["renderer"] if data["gpu"] else "not measured"}}
     from .page import html
 
-    write_text(out / "claims.html", html(doc, data))
-    write_text(out / "claims.json", json.dumps(doc, indent=2) + "\n")
+    with staged_folder(out, ["claims.html", "claims.json"]) as stage:   # one set: the old or the new
+        write_text(stage / "claims.html", html(doc, data))
+        write_text(stage / "claims.json", json.dumps(doc, indent=2) + "\n")
     width = max(len(c["id"]) for c in claims)
     for c in claims:
         cond = c["measured"].get("condition")

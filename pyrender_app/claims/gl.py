@@ -25,9 +25,9 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
         frames = frames_for(r, variants[M.PHONG.name][1])
         samples = time_variants(variants, repeats, frames, advance)
         tri, _ = r.gbuffer(scene)
+        w, h = r.size
     finally:
         r.release()
-    w, h = r.size
     return {"scene": scene.path, "size": [w, h], "triangles": len(scene.mesh.faces),
             "covered_fraction": float((tri >= 0).mean()), "frames_per_sample": frames,
             "methods": {n: summary(samples[n]) for n in TIMED},
@@ -45,10 +45,11 @@ def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:
     try:
         results, _ = compare_accuracy(r, scene, methods, None, M.DEFAULT_HIGHLIGHT)
         tri, _ = r.gbuffer(scene)
+        size = list(r.size)
     finally:
         r.release()
     out = {n: {k: results[n][1][k] for k in ("max_abs_error", "rmse", "flip_mean")} for n in methods}
-    return {"scene": scene.path, "size": list(r.size), "triangles": len(scene.mesh.faces),
+    return {"scene": scene.path, "size": size, "triangles": len(scene.mesh.faces),
             "methods": out, "mean_span_px": mean_span(tri)}
 
 

@@ -99,6 +99,10 @@ def run(args) -> int:
     return 0
 
 
+def _cell(v, width: int, fmt: str) -> str:
+    return f"{'-':>{width}}" if v is None else f"{v:>{width}{fmt}}"
+
+
 def run_scanline(args, s) -> int:
     """The scan-line engine's bench: whole frames timed round by round as GL's are,
     plus each method's inner loop alone (ns per shaded pixel) and span setup
@@ -129,12 +133,15 @@ def run_scanline(args, s) -> int:
         entry["max_abs_error"] = acc[n][1]["max_abs_error"]
         entry["flip_mean"] = acc[n][1]["flip_mean"]
         entry["ns_per_pixel"] = t[n]["ns_per_pixel"]
-        entry["ns_per_pixel_min_max"] = [min(t[n]["rounds"]), max(t[n]["rounds"])]
+        rounds = t[n]["rounds"]
+        entry["ns_per_pixel_min_max"] = [min(rounds), max(rounds)] if rounds else None
         ratios = round_ratios(t[n]["rounds"], t[base]["rounds"])
         entry["ns_per_pixel_relative_to_phong"] = statistics.median(ratios) if ratios else None
         entry["setup_ns_per_span"] = t[n]["setup_ns_per_span"]
         entry["combine_ns_per_pixel"] = t[n]["combine_ns_per_pixel"]
         entry["spans"], entry["pixels"] = t[n]["spans"], t[n]["pixels"]
+        if "note" in t[n]:
+            entry["note"] = t[n]["note"]
         methods[n] = entry
     result = {
         "renderer": describe(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
@@ -155,7 +162,10 @@ def run_scanline(args, s) -> int:
     print(f"{result['renderer']} | {w}x{h}, {args.repeats} rounds, covered {covered / (w * h):.0%}")
     print(f"{'method':<18}{'frame ms':>9}{'x phong':>9}{'ns/px':>8}{'setup ns/span':>15}{'max_abs':>10}{'flip':>8}")
     for n, m in methods.items():
-        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}{m['ns_per_pixel']:>8.2f}"
-              f"{m['setup_ns_per_span']:>15.1f}{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
+        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}{_cell(m['ns_per_pixel'], 8, '.2f')}"
+              f"{_cell(m['setup_ns_per_span'], 15, '.1f')}{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
+    notes = {m["note"] for m in methods.values() if "note" in m}
+    for note in notes:
+        print(f"note: {note}")
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0

@@ -1,17 +1,27 @@
 """numba's settings for the engine: where it caches the compiled code, which threading layer.
 
 numba reads NUMBA_CACHE_DIR and NUMBA_THREADING_LAYER when it is first
-imported, so raster.py calls `configure` before its `import numba`.
+imported, so raster.py calls `configure` before its `import numba`. A cache
+file cut short (a full disk, a killed compile) made every later run fail in
+numba's unpickling until it was deleted: `repair` checks each of the engine's
+cache files first and removes the damaged ones, which numba then rebuilds.
 """
 
 from __future__ import annotations
 
 import os
+import pickletools
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+CACHE_SUFFIXES = (".nbi", ".nbc")   # numba's index and data files
 
 
 def configure() -> None:
     cache_dir()
     threading_layer()
+    repair()
 
 
 def threading_layer() -> None:
@@ -23,13 +33,81 @@ def threading_layer() -> None:
     os.environ.setdefault("NUMBA_THREADING_LAYER", "forksafe")
 
 
+def _writable(folder: str) -> bool:
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return False
+    return os.path.isdir(folder) and os.access(folder, os.W_OK | os.X_OK)
+
+
 def cache_dir() -> None:
     """A read-only package folder (a system install) caches to
     $XDG_CACHE_HOME/pyrender_app/numba (default ~/.cache/...); a folder set by
-    the user in NUMBA_CACHE_DIR is left alone."""
+    the user in NUMBA_CACHE_DIR is left alone. Where neither can be written, a
+    temporary folder, removed at exit, holds this run's compiled code (one line says so)."""
     if "NUMBA_CACHE_DIR" in os.environ:
         return
-    here = os.path.dirname(__file__)
-    if not os.access(here, os.W_OK):
-        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, "pyrender_app", "numba")
+    if os.access(HERE, os.W_OK):
+        return
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    user = os.path.join(base, "pyrender_app", "numba")
+    if _writable(user):
+        os.environ["NUMBA_CACHE_DIR"] = user
+        return
+    import atexit
+    import shutil
+    import tempfile
+
+    temp = tempfile.mkdtemp(prefix="pyrender_app-numba-")
+    atexit.register(shutil.rmtree, temp, True)
+    os.environ["NUMBA_CACHE_DIR"] = temp
+    print(f"pyrender-app: note: neither {HERE} nor {user} can be written: the scan-line engine is "
+          f"compiled for this run only (set NUMBA_CACHE_DIR to a writable folder to keep it)", file=sys.stderr)
+
+
+def _complete(path: Path) -> bool:
+    """Whether the file is whole pickles end to end (an index holds two): read, never executed."""
+    try:
+        data = path.read_bytes()
+        pos = 0
+        while pos < len(data):
+            for op, _, at in pickletools.genops(data[pos:]):
+                end = at
+            if op.name != "STOP":
+                return False
+            pos += end + 1
+        return len(data) > 0
+    except Exception:   # genops raises ValueError, EOFError, ... on a cut or garbled pickle
+        return False
+
+
+def cache_files(folders=None) -> list:
+    """The engine's numba cache files: beside the package, or under NUMBA_CACHE_DIR."""
+    if folders is None:
+        user = os.environ.get("NUMBA_CACHE_DIR")
+        folders = [Path(user)] if user else [HERE / "__pycache__"]
+    stems = tuple(f"{p.stem}." for p in HERE.glob("*.py"))
+    return [p for folder in folders if Path(folder).is_dir() for p in Path(folder).rglob("*")
+            if p.suffix in CACHE_SUFFIXES and p.name.startswith(stems) and p.is_file()]
+
+
+def repair(folders=None) -> list:
+    """Remove damaged cache files (and the index of a damaged data file), saying so in one line;
+    numba compiles what they held again and caches it afresh."""
+    removed = []
+    for p in cache_files(folders):
+        if not _complete(p):
+            index = p.with_name(p.name.split(".py")[0] + f".py{sys.version_info[0]}{sys.version_info[1]}.nbi")
+            for q in {p, index}:
+                try:
+                    q.unlink()
+                    removed.append(q)
+                except FileNotFoundError:
+                    pass
+                except OSError:
+                    return removed
+    if removed:
+        print(f"pyrender-app: warning: {len(removed)} damaged numba cache file(s) of the scan-line engine "
+              f"removed ({removed[0].name}, ...); they are compiled again", file=sys.stderr)
+    return removed

@@ -334,14 +334,25 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
         spans, pixels = (int(x) for x in counts[m])   # of mode 0
         out[m] = {
             "frame_ms": med[0] * 1e3,
-            "ns_per_pixel": max(med[1] - med[2], 0.0) / max(pixels, 1) * 1e9,
-            "combine_ns_per_pixel": max(med[0] - med[1], 0.0) / max(pixels, 1) * 1e9,
-            "setup_ns_per_span": max(med[2] - med[3], 0.0) / max(spans, 1) * 1e9,
+            "ns_per_pixel": _per(med[1] - med[2], pixels),
+            "combine_ns_per_pixel": _per(med[0] - med[1], pixels),
+            "setup_ns_per_span": _per(med[2] - med[3], spans),
             "spans": spans, "pixels": pixels,
-            "rounds": [max(a - b, 0.0) / max(pixels, 1) * 1e9 for a, b in zip(times[m][1], times[m][2])],
+            "rounds": [_per(a - b, pixels) for a, b in zip(times[m][1], times[m][2])] if pixels else [],
             "frame_rounds_ms": [t * 1e3 for t in times[m][0]],
         }
+        if not pixels:
+            out[m]["note"] = NOTHING_MEASURED
     return out
+
+
+NOTHING_MEASURED = ("nothing measured per pixel or per span: the frame shades no pixel "
+                    "(the mesh is off screen or culled), so those are null")
+
+
+def _per(seconds: float, count: int) -> float | None:
+    """ns per item of a time difference (clamped at 0: noise can make it negative); None for no items."""
+    return max(seconds, 0.0) / count * 1e9 if count else None
 
 
 def frames_per_sample(scene, options: Options, target_s: float, most: int) -> int:
