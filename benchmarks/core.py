@@ -49,7 +49,7 @@ def mark(name):
 import numpy
 from pyrender_app import cli
 from pyrender_app.options import Options
-from pyrender_app.images import save_png
+from pyrender_app.images import write_png
 from pyrender_app.platforms import create_context
 from pyrender_app.renderer import Renderer
 from pyrender_app.scene import load_scene
@@ -64,7 +64,7 @@ mark("buffers + program")
 r.draw(vao)
 img = r.read()
 mark("draw + readback")
-save_png(sys.argv[2], img)
+write_png(sys.argv[2], img)
 mark("PNG")
 out, prev = {}, t0
 for k, v in marks.items():

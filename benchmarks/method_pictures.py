@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO))
 from pyrender_app import metrics, reference  # noqa: E402
 from pyrender_app import report as R  # noqa: E402
 from pyrender_app.options import Options  # noqa: E402
-from pyrender_app.images import save_png  # noqa: E402
+from pyrender_app.images import write_png  # noqa: E402
 from pyrender_app.methods import METHODS  # noqa: E402
 from pyrender_app.platforms import create_context, renderer_string  # noqa: E402
 from pyrender_app.renderer import Renderer  # noqa: E402
@@ -72,8 +72,8 @@ def main(argv=None) -> int:
     for m in METHODS:
         img = r.render(scene, Options(m.name))
         # opaque, uncovered pixels on the one background grey, as compare's grid shows them
-        save_png(out / f"method-{m.name}.png", R.rgb8(img))
-        save_png(out / f"method-{m.name}-diff.png", R.heat(metrics.abs_diff(phong, img), DIFF_SCALE, COLORMAP, covered))
+        write_png(out / f"method-{m.name}.png", R.rgb8(img))
+        write_png(out / f"method-{m.name}-diff.png", R.heat(metrics.abs_diff(phong, img), DIFF_SCALE, COLORMAP, covered))
         rows.append((m.name, m.default_vectors, metrics.max_abs_error(phong, img), metrics.rmse(phong, img),
                      metrics.flip_mean(phong, img)))
     save_scale(out / "method-diff-scale.png", a.width)

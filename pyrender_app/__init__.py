@@ -8,6 +8,8 @@ class and each key a keyword with the same default and the same checks:
     scene = pa.load_scene("scene.toml")
     with pa.OffscreenRenderer() as r:
         rgba = r.render(scene, method="reflection")   # float32 (H, W, 4), as `render --raw`
+        rgba, depth = r.render(scene, depth=True)            # and eye-space depth (H, W)
+    pa.save_png(rgba, "out.png", srgb=True)                   # or pa.to_pil(rgba), pa.show(rgba)
     report = pa.compare(scene, methods=["phong", "reflection"])   # report.json's dict
 
 Names are imported on first use, so `import pyrender_app` (and the command
@@ -18,14 +20,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-__version__ = "0.1.0"
-
 # public name -> the module that defines it (one concept per module)
 _API = {
     "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "Material": "scene",
     "DirectionalLight": "scene", "PointLight": "scene", "SpotLight": "scene", "Camera": "scene",
     "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
     "InputError": "errors", "NoOpenGLError": "errors",
+    "save_png": "pictures", "to_pil": "pictures", "show": "pictures",
 }
 __all__ = sorted(_API)
 
@@ -34,10 +35,28 @@ if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imp
     from .errors import InputError, NoOpenGLError
     from .mesh import Mesh
     from .offscreen import OffscreenRenderer
+    from .pictures import save_png, show, to_pil
     from .scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight, load_scene, parse_scene
 
 
+def version() -> str:
+    """The installed package's version (its metadata); from pyproject.toml in a bare checkout."""
+    from importlib import metadata
+
+    try:
+        return metadata.version(__name__)
+    except metadata.PackageNotFoundError:
+        from pathlib import Path
+        import re
+
+        text = (Path(__file__).resolve().parent.parent / "pyproject.toml").read_text()
+        return re.search(r'^version = "([^"]+)"', text, re.M).group(1)
+
+
 def __getattr__(name: str):
+    if name == "__version__":   # read from the metadata on first use: the one place it is written
+        globals()[name] = value = version()
+        return value
     module = _API.get(name)
     if module is None:
         raise AttributeError(f"module 'pyrender_app' has no attribute {name!r}")

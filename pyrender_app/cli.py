@@ -54,6 +54,16 @@ def _positive(text: str) -> int:
     return v
 
 
+def _color(text: str) -> tuple:
+    try:
+        c = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        c = ()
+    if len(c) != 3 or not all(0.0 <= x <= 1.0 for x in c):
+        raise argparse.ArgumentTypeError(f"expected R,G,B: 3 numbers in [0, 1], got {text!r}")
+    return c
+
+
 SCENE_HELP = "scene file (TOML; docs/scene-format.md)"
 VECTORS_HELP = ("light/view vectors: exact (default; reflection: reflect), reflect "
                 "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
@@ -95,6 +105,8 @@ def _many_methods_options(p):
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Shading without normalization (Hast, Barrera, Bengtsson 2001), "
                                        "rendered headless and measured against float64.")
+    p.add_argument("--version", action="version", version=f"{PROG} {_version()}",
+                   help="print the version (the package's) and exit")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND",
                            help="one of the commands below; `pyrender-app COMMAND --help` lists its options")
 
@@ -106,6 +118,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--height", type=_size, help=HEIGHT_HELP)
     r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
+    r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
+                                   "view axis, inf where uncovered")
+    r.add_argument("--srgb", action="store_true",
+                   help="store the PNG's RGB sRGB-encoded (default: linear, as the raw values clamped)")
+    r.add_argument("--background", type=_color, metavar="R,G,B",
+                   help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
+                        "opaque (default: transparent)")
 
     c = sub.add_parser("compare", help="every method against float64 phong: report.json, pictures, index.html")
     _many_methods_options(c)
@@ -141,6 +160,11 @@ def build_parser() -> argparse.ArgumentParser:
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
     cl.add_argument("--repeats", type=_positive, default=31, help="timed rounds per timing (default 31)")
     return p
+
+
+def _version() -> str:
+    from . import version
+    return version()
 
 
 def _command(name: str):

@@ -127,13 +127,22 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     """
     from .offscreen import OffscreenRenderer
 
-    text = methods if methods is None or isinstance(methods, str) else ",".join(methods)
-    names = M.parse_list(text, engine=engine)
-    if engine == M.SCANLINE and methods is None:   # as the command: what the engine runs on this scene
-        from . import scanline
-        names = tuple(n for n in names if scanline.runs(scene, n))
+    from .scene import require_scene
+
+    require_scene("compare", scene)
+    Options(M.REFERENCE, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
+    if methods is None:
+        names = M.engine_names(engine)
+        if engine == M.SCANLINE:   # as the command: what the engine runs on this scene
+            from . import scanline
+            names = tuple(n for n in names if scanline.runs(scene, n))
+    else:
+        names = tuple(n.strip() for n in methods.split(",") if n.strip()) if isinstance(methods, str) \
+            else tuple(methods)
+        if not names:
+            raise InputError("compare", "methods: an empty list (give method names, or None for all)")
     for n in names:
-        Options(n, vectors, highlight, engine=engine, precision=precision).validate()
+        Options(n, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:

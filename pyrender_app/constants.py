@@ -34,6 +34,11 @@ MAX_ROTATE_DEGREES = 360.0   # [mesh] rotate: each angle within one turn either 
 # [camera] frame = true: the camera stands back this much beyond where the mesh's
 # bounding sphere touches the narrower side of the view, so the silhouette keeps a margin
 FRAME_MARGIN = 1.05
+# an orthographic camera framing a mesh stands this many bounding radii from its centre:
+# outside the sphere, with near and far bracketing it (the picture does not depend on it)
+ORTHO_FRAME_DISTANCE = 3.0
+MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
+MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
 UBER_DIRECTIONAL_LIGHTS = 4

@@ -16,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .camera import ORTHOGRAPHIC
 from .constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
 from .errors import InputError
 
@@ -54,7 +55,8 @@ def fitted_camera(scene, strict: bool = True):
     near = max(cam.near, DEPTH_FIT_NEAR * zmin) if zmin > cam.near else cam.near
     far = min(cam.far, zmax * (1.0 + DEPTH_FIT_MARGIN))
     # the farthest surface point must keep a few of the buffer's bits: 1 - d ~ near / z
-    if near / min(zmax, far) < 2.0 ** -(DEPTH_BITS - 4) and strict:
+    # (perspective; an orthographic depth is linear in z and has no such loss)
+    if near / min(zmax, far) < 2.0 ** -(DEPTH_BITS - 4) and strict and cam.projection != ORTHOGRAPHIC:
         raise InputError(scene.path, f"[camera].near: {cam.near:g} is too small for a {DEPTH_BITS}-bit depth "
                                      f"buffer to resolve a mesh reaching depth {min(zmax, far):.3g} "
                                      f"(the mesh crosses near, so near cannot be fitted); raise near to at "

@@ -1,4 +1,4 @@
-"""Readback arrays -> files (docs/scene-format.md: outputs): PNG clamped, no gamma; raw float32."""
+"""Readback arrays -> files (docs/scene-format.md: outputs): PNG clamped, linear unless sRGB is asked for; raw float32."""
 
 from __future__ import annotations
 
@@ -17,16 +17,34 @@ BACKGROUND8 = tuple(round(c * 255) for c in BACKGROUND)
 BACKGROUND_CSS = "#{:02x}{:02x}{:02x}".format(*BACKGROUND8)
 
 
-def to_rgba8(img: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, no gamma; alpha = coverage."""
+def srgb_encode(linear: np.ndarray) -> np.ndarray:
+    """The sRGB transfer function (IEC 61966-2-1) of linear values in [0, 1], in place."""
+    low = linear <= 0.0031308
+    high = 1.055 * np.power(linear, 1.0 / 2.4) - 0.055
+    np.multiply(linear, 12.92, out=linear, where=low)
+    np.copyto(linear, high, where=~low)
+    return linear
+
+
+def to_rgba8(img: np.ndarray, out: np.ndarray | None = None, srgb: bool = False,
+             background=None) -> np.ndarray:
+    """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, alpha = coverage. The defaults are
+    the PNG layout (linear, transparent where uncovered); srgb=True encodes RGB with the
+    sRGB curve, background=(r, g, b) (linear, as every colour) fills uncovered pixels and
+    makes the picture opaque."""
     rgb = np.nan_to_num(img[..., :3], nan=0.0, posinf=1.0, neginf=0.0)  # the one temporary
     np.clip(rgb, 0.0, 1.0, out=rgb)
+    covered = img[..., 3] > 0.5
+    if background is not None:
+        rgb[~covered] = background
+    if srgb:
+        srgb_encode(rgb)
     rgb *= 255.0
     np.rint(rgb, out=rgb)
     if out is None:
         out = np.empty(img.shape[:2] + (4,), np.uint8)
     out[..., :3] = rgb
-    out[..., 3] = np.where(img[..., 3] > 0.5, 255, 0)
+    out[..., 3] = 255 if background is not None else np.where(covered, 255, 0)
     return out
 
 
@@ -37,10 +55,17 @@ def png_bytes(rgba8: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def save_png(path, img: np.ndarray) -> None:
+def write_png(path, img: np.ndarray) -> None:
     """Float (H, W, 4) readback or uint8 (H, W, 3|4) picture, written atomically."""
     data = img if img.dtype == np.uint8 else to_rgba8(img)
     write_bytes(path, png_bytes(data))
+
+
+def write_npy(path, array: np.ndarray) -> None:
+    """One array as a .npy file, written atomically."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.save(f, array)
 
 
 def save_raw_strips(path, shape, strips) -> None:

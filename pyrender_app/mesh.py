@@ -123,6 +123,11 @@ class Mesh:
             object.__setattr__(self, name, a)
         object.__setattr__(self, "source", source)
 
+    @property
+    def vertices(self) -> np.ndarray:
+        """The positions, read-only, by trimesh's name for them."""
+        return self.positions
+
     def __setattr__(self, name, value):
         raise AttributeError(f"Mesh is immutable: make a new Mesh instead of setting {name}")
 

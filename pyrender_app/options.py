@@ -30,18 +30,33 @@ class Options:
     def resolved_vectors(self) -> str:
         return self.vectors or self.record.default_vectors
 
-    def validate(self) -> "Options":
+    def validate(self, api: str | None = None) -> "Options":
+        """Self, or InputError naming the option: the command line's flag (`--method: ...`),
+        or with api the function and its keyword (`OffscreenRenderer.render: method ...`)."""
+        def unknown(key, value, choices, noun=None):
+            if api is not None:
+                return InputError(api, f"{key} {value!r} is unknown ({', '.join(choices)})")
+            return InputError(f"--{key}", f"unknown {noun or key} {value!r} (expected {', '.join(choices)})")
+
+        if api is not None and not (isinstance(self.method, str) and self.method in M.BY_NAME):
+            raise unknown("method", self.method, M.ALL_NAMES)
         M.get(self.method)
         if self.engine not in M.ENGINES:
-            raise InputError("--engine", f"unknown engine {self.engine!r} (expected {', '.join(M.ENGINES)})")
+            raise unknown("engine", self.engine, M.ENGINES)
+        if api is not None and self.engine not in self.record.engines:
+            raise InputError(api, f"method {self.method!r} runs on the {' or '.join(self.record.engines)} engine "
+                                  f"only (engine={self.record.engines[0]!r}), not on {self.engine}")
         M.require_engine(self.method, self.engine)
         if self.precision not in PRECISIONS:
-            raise InputError("--precision", f"unknown precision {self.precision!r} (expected float32, float64)")
+            raise unknown("precision", self.precision, PRECISIONS)
         if self.precision != PRECISIONS[0] and self.engine != M.SCANLINE:
+            if api is not None:
+                raise InputError(api, f"precision {self.precision!r} needs engine={M.SCANLINE!r} "
+                                      "(the GL engine shades in float32)")
             raise InputError("--precision", f"{self.precision} needs --engine {M.SCANLINE} "
                              "(the GL engine shades in float32)")
         if self.vectors is not None and self.vectors not in M.VECTOR_MODES:
-            raise InputError("--vectors", f"unknown mode {self.vectors!r} (expected {', '.join(M.VECTOR_MODES)})")
+            raise unknown("vectors", self.vectors, M.VECTOR_MODES, "mode")
         if self.highlight not in M.HIGHLIGHTS:
-            raise InputError("--highlight", f"unknown highlight {self.highlight!r} (expected phong, blinn)")
+            raise unknown("highlight", self.highlight, M.HIGHLIGHTS)
         return self

@@ -19,6 +19,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from . import camera as cam_math
 from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS, MAX_SIZE
 from .depth import fitted_camera
 from .errors import InputError
@@ -331,6 +332,15 @@ class Renderer:
         self.fbo.read_into(data, components=4, dtype="f4")
         _flip_rows(data)  # GL's row 0 is the bottom; the raw layout's is the top
         return data
+
+    def read_depth(self, scene) -> np.ndarray:
+        """float32 (H, W): the eye-space distance along the view axis of what the target
+        holds, inf where nothing was drawn, row 0 at the top: the depth buffer inverted
+        through the near and far the draw used (fitted, depth.py)."""
+        w, h = self.size
+        d = np.frombuffer(self.fbo.read(components=1, attachment=-1, dtype="f4"), np.float32).reshape(h, w)[::-1]
+        return cam_math.view_distance(2.0 * d.astype(np.float64) - 1.0, fitted_camera(scene, strict=False),
+                                      d < 1.0)
 
     def draw_scene(self, scene, options: Options = Options()) -> None:
         """Draw (scene, options) into the target (self.fbo), not read back."""

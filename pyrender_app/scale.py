@@ -16,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .camera import ORTHOGRAPHIC
 from .constants import SCALE_FREE_OCTAVES
 
 
@@ -24,18 +25,24 @@ def scene_extent(mesh) -> float:
     return float(np.linalg.norm(hi - lo))
 
 
-def unit_scaled(scene):
-    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
+def unit_factor(scene) -> float:
+    """The power of two unit_scaled multiplies every length by (1.0: left as it is)."""
     extent = scene_extent(scene.mesh)
     if extent <= 0 or not math.isfinite(extent):
-        return scene
+        return 1.0
     k = -round(math.log2(extent))
-    if abs(k) <= SCALE_FREE_OCTAVES:
+    return 1.0 if abs(k) <= SCALE_FREE_OCTAVES else math.ldexp(1.0, k)
+
+
+def unit_scaled(scene):
+    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
+    s = unit_factor(scene)
+    if s == 1.0:
         return scene
-    s = math.ldexp(1.0, k)
     vec = lambda v: tuple(float(x) * s for x in v)  # noqa: E731
     cam = scene.camera
-    camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s, far=cam.far * s)
+    camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s, far=cam.far * s,
+                     ymag=cam.ymag * s if cam.projection == ORTHOGRAPHIC else cam.ymag)
 
     def light(l):
         changes = {}

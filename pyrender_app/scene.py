@@ -23,8 +23,9 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
+from .camera import PROJECTIONS
 from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
-                        MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
+                        MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG,
                         MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, mesh_keys
@@ -169,7 +170,9 @@ def _check_camera(r: Reader) -> dict:
         "position": r.vector("position", None, bound=MAX_COORD),
         "target": r.vector("target", None, bound=MAX_COORD),
         "up": r.vector("up", None, nonzero=True, bound=MAX_COORD),
+        "projection": r.choice("projection", None, PROJECTIONS),
         "fov_y": r.number("fov_y", None, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
+        "ymag": r.number("ymag", None, lo=0.0, hi=MAX_YMAG, lo_open=True),
         "width": r.integer("width", None, 1, MAX_SIZE),
         "height": r.integer("height", None, 1, MAX_SIZE),
         "near": r.number("near", None, lo=0.0, hi=MAX_DEPTH, lo_open=True),
@@ -179,6 +182,8 @@ def _check_camera(r: Reader) -> dict:
     }
     if 1.0 / math.tan(math.radians(cam["fov_y"]) / 2.0) > MAX_FOCAL:
         r.fail("fov_y", f"{cam['fov_y']:g} is too small: the projection overflows float32")
+    if 1.0 / cam["ymag"] > MAX_FOCAL:
+        r.fail("ymag", f"{cam['ymag']:g} is too small: the projection overflows float32")
     if cam["far"] <= cam["near"]:
         r.fail("far", f"must be greater than near ({cam['near']:g}), got {cam['far']:g}")
     fwd = np.subtract(cam["target"], cam["position"])
@@ -191,14 +196,19 @@ def _check_camera(r: Reader) -> dict:
 
 @dataclass(frozen=True)
 class Camera:
-    """[camera]: look-at and perspective (as gluLookAt / gluPerspective). fov_y in degrees;
-    viewer "infinite" (V constant) or "local" (V = E - P). frame=True places the camera to fit
-    the mesh: it looks at the mesh's bounding-sphere centre from the direction of position
-    relative to target, at the distance where the sphere fits the view (docs/scene-format.md)."""
+    """[camera]: look-at and projection (as gluLookAt / gluPerspective / glOrtho).
+    projection "perspective" takes fov_y (degrees, vertical), "orthographic" ymag (half
+    the view's height in world units, as pyrender's OrthographicCamera); each ignores
+    the other's key. viewer "infinite" (V constant) or "local" (V = E - P). frame=True
+    places the camera to fit the mesh: it looks at the mesh's bounding-sphere centre from
+    the direction of position relative to target, at the distance (perspective) or ymag
+    (orthographic) where the sphere fits the view (docs/scene-format.md)."""
     position: tuple = (0.0, 0.0, 3.0)
     target: tuple = (0.0, 0.0, 0.0)
     up: tuple = (0.0, 1.0, 0.0)
+    projection: str = "perspective"
     fov_y: float = 45.0
+    ymag: float = 1.0
     width: int = 800
     height: int = 600
     near: float = 0.01
@@ -211,12 +221,33 @@ class Camera:
 
 
 def _check_lights(where: str, lights) -> tuple:
-    lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
+    try:
+        lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
+    except TypeError:
+        raise InputError(where, f"lights: expected a light or a list of lights, got {show_object(lights)}") from None
     if not lights:
+        if where == "Scene":
+            raise InputError(where, "lights: at least one light is required, e.g. "
+                                    "lights=[pyrender_app.DirectionalLight(direction=(0, -1, -1))]")
         raise InputError(where, "[[lights]]: at least one light is required")
     if len(lights) > MAX_LIGHTS:
-        raise InputError(where, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
+        raise InputError(where, f"{'lights' if where == 'Scene' else '[[lights]]'}: {len(lights)} lights, "
+                                f"at most {MAX_LIGHTS} are supported")
     return lights
+
+
+def require_scene(where: str, scene) -> None:
+    """InputError naming the function unless `scene` is a Scene."""
+    if not isinstance(scene, Scene):
+        hint = " (pa.load_scene(path) reads a scene file)" if isinstance(scene, (str, Path)) else ""
+        raise InputError(where, f"scene: expected a pyrender_app.Scene, got {show_object(scene)}{hint}")
+
+
+def show_object(v) -> str:
+    """A value for a message: a foreign object by its type (its repr may run to pages), else show()."""
+    if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
+        return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
+    return show(v)
 
 
 @dataclass(frozen=True)
@@ -231,15 +262,21 @@ class Scene:
     path: str = "<scene>"
 
     def __post_init__(self):
+        # built from Python (no file): errors name the class and its keyword
+        where, key = ("Scene", "{}") if self.path == "<scene>" else (self.path, "[{}]")
         for name, cls in (("mesh", Mesh), ("material", Material), ("camera", Camera)):
-            if not isinstance(getattr(self, name), cls):
-                raise InputError(self.path, f"[{name}]: expected a pyrender_app.{cls.__name__}, "
-                                            f"got {show(getattr(self, name))}")
-        lights = _check_lights(self.path, self.lights)
+            value = getattr(self, name)
+            if not isinstance(value, cls):
+                hint = ""
+                if name == "mesh" and type(value).__module__.split(".")[0] == "trimesh":
+                    hint = ": make one with pyrender_app.Mesh.from_trimesh(mesh)"
+                raise InputError(where, f"{key.format(name)}: expected a pyrender_app.{cls.__name__}, "
+                                        f"got {show_object(value)}{hint}")
+        lights = _check_lights(where, self.lights)
         for i, light in enumerate(lights):
             if not isinstance(light, tuple(LIGHT_CLASSES.values())):
-                raise InputError(self.path, f"[lights][{i}]: expected a DirectionalLight, PointLight or "
-                                            f"SpotLight, got {show(light)}")
+                raise InputError(where, f"lights[{i}]: expected a DirectionalLight, PointLight or "
+                                        f"SpotLight, got {show_object(light)}")
         object.__setattr__(self, "lights", lights)
         if self.camera.frame:   # again after every change: the fit depends on the size and the mesh
             from .camera import framed
@@ -314,8 +351,19 @@ def _read_lights(file, doc) -> tuple:
     return tuple(_read_light(file, t, i) for i, t in enumerate(lights))
 
 
+# the key each projection takes, which the other refuses in a file (a typo'd intent)
+_PROJECTION_KEY = {PROJECTIONS[0]: "fov_y", PROJECTIONS[1]: "ymag"}
+
+
 def _read_camera(file, doc) -> Camera:
-    return _build(Camera, file, _table(file, doc, "camera"), "[camera]")
+    table = _table(file, doc, "camera")
+    projection = table.get("projection", PROJECTIONS[0])
+    if projection in _PROJECTION_KEY:
+        for other, key in _PROJECTION_KEY.items():
+            if other != projection and key in table:
+                raise InputError(file, f"[camera].{key}: applies to projection = \"{other}\"; "
+                                       f"a {projection} camera takes {_PROJECTION_KEY[projection]}")
+    return _build(Camera, file, table, "[camera]")
 
 
 def _read_mesh(file, doc, base: Path) -> Mesh:

@@ -338,9 +338,9 @@ class Viewer:
         return read_framebuffer(self.wnd.fbo, self.size)
 
     def save_screenshot(self, path) -> Path:
-        from .images import save_png
+        from .images import write_png
 
-        save_png(path, self.read_window())
+        write_png(path, self.read_window())
         return Path(path)
 
     def _next_screenshot_path(self) -> Path:

@@ -18,7 +18,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from . import camera as cam_math
 from . import methods as M
+from .constants import MAX_YMAG, MIN_YMAG
 from .options import Options
 
 ORBIT_RAD_PER_PX = 0.01
@@ -91,10 +93,11 @@ def pan(cam, dx: float, dy: float, viewport_height: int):
     """Right/middle/shift drag: eye and target move together in the view plane.
 
     Scaled so that a point at the target's depth follows the cursor: one pixel
-    is 2 d tan(fov_y/2) / height world units at distance d.
+    is 2 d tan(fov_y/2) / height world units at distance d (orthographic:
+    2 ymag / height at every depth).
     """
     _, r, u = camera_frame(cam)
-    scale = 2.0 * distance(cam) * math.tan(math.radians(cam.fov_y) / 2.0) / max(viewport_height, 1)
+    scale = 1.0 / cam_math.pixels_per_unit(replace(cam, height=max(viewport_height, 1)), distance(cam))
     shift = (-dx * r + dy * u) * scale  # y is down in window coordinates
     eye = np.asarray(cam.position, np.float64) + shift
     target = np.asarray(cam.target, np.float64) + shift
@@ -105,8 +108,11 @@ def zoom(cam, steps: float):
     """Scroll: steps > 0 moves toward the target (distance x 0.9 per step).
 
     The distance stays within [4 near, far / 2] so the target never leaves the
-    depth range.
+    depth range. Orthographic: moving closer changes nothing on screen, so the
+    view's half height ymag shrinks by the same factor instead.
     """
+    if cam.projection == cam_math.ORTHOGRAPHIC:
+        return replace(cam, ymag=float(np.clip(cam.ymag * ZOOM_PER_STEP ** steps, MIN_YMAG, MAX_YMAG)))
     d = distance(cam)
     lo, hi = 4.0 * cam.near, 0.5 * cam.far
     new = float(np.clip(d * ZOOM_PER_STEP ** steps, lo, hi))

@@ -90,13 +90,13 @@ def test_defaults_and_values_are_the_scene_files():
 
 def test_scene_checks_its_parts():
     mesh = pa.Mesh(*_ico())
-    with pytest.raises(pa.InputError, match=r"\[\[lights\]\]: at least one light is required"):
+    with pytest.raises(pa.InputError, match=r"^Scene: lights: at least one light is required"):
         pa.Scene(mesh=mesh)
-    with pytest.raises(pa.InputError, match=r"\[\[lights\]\]: 9 lights, at most 8"):
+    with pytest.raises(pa.InputError, match=r"^Scene: lights: 9 lights, at most 8"):
         pa.Scene(mesh=mesh, lights=[pa.DirectionalLight(direction=(0, 0, -1))] * 9)
-    with pytest.raises(pa.InputError, match=r"\[lights\]\[0\]: expected a DirectionalLight"):
+    with pytest.raises(pa.InputError, match=r"^Scene: lights\[0\]: expected a DirectionalLight"):
         pa.Scene(mesh=mesh, lights=[{"type": "directional"}])
-    with pytest.raises(pa.InputError, match=r"\[mesh\]: expected a pyrender_app.Mesh"):
+    with pytest.raises(pa.InputError, match=r"^Scene: mesh: expected a pyrender_app.Mesh"):
         pa.Scene(mesh=np.zeros((3, 3)), lights=[pa.DirectionalLight(direction=(0, 0, -1))])
     with pytest.raises(pa.InputError, match=r"Mesh: faces: expected an \(n, 3\) array of integers"):
         pa.Mesh(np.zeros((3, 3)), np.zeros((1, 3)))
@@ -161,11 +161,11 @@ def test_engines_and_precisions():
 
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     r = pa.OffscreenRenderer()
-    with pytest.raises(pa.InputError, match=r"--precision: float64 needs --engine scanline"):
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: precision 'float64' needs engine='scanline'"):
         r.render(scene, precision="float64")
-    with pytest.raises(pa.InputError, match=r"--engine: unknown engine 'cuda'"):
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: engine 'cuda' is unknown \(gl, scanline\)"):
         r.render(scene, engine="cuda")
-    with pytest.raises(pa.InputError, match=r"--method"):   # a scan-line-only method on the GL engine
+    with pytest.raises(pa.InputError, match=r"OffscreenRenderer.render: method '.*' runs on the scanline engine only"):
         r.render(scene, method=M.SCANLINE_ONLY[0].name)
     # the API's scan-line render is the engine's own, as float32, streamed in strips too
     img = r.render(scene, method=M.DUFF.name, highlight="blinn", engine="scanline", precision="float64")
@@ -188,7 +188,7 @@ def test_compare_returns_report_json(tmp_path):
     report = pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.PHONG.name, M.DUFF.name])
     assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
     assert from_cli["scene"] == "s.toml"
-    with pytest.raises(pa.InputError, match="--methods"):
+    with pytest.raises(pa.InputError, match="^compare: method 'nope' is unknown"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=["nope"])
 
 
@@ -223,5 +223,5 @@ def test_compare_on_the_scanline_engine_returns_its_report_json(tmp_path):
                         precision="float64")
     assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
     assert set(report["methods"]) == set(names.split(","))
-    with pytest.raises(pa.InputError, match="--method"):   # a scan-line-only method on GL
+    with pytest.raises(pa.InputError, match="^compare: method '.*' runs on the scanline engine only"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.SCANLINE_ONLY[0].name])

@@ -40,12 +40,12 @@ def test_the_readme_synopsis_lists_every_option_of_every_command():
     block = README.split("## Command line\n", 1)[1].split("```\n", 2)[1]
     listed, command = {}, None
     for line in block.splitlines():
-        m = re.match(r"pyrender-app (\w+)", line)
+        m = re.match(r"pyrender-app (\w+|--)", line)
         if m:
-            command = m.group(1)
-            listed[command] = set()
+            command = "" if m.group(1) == "--" else m.group(1)   # "": the program's own options
+            listed.setdefault(command, set())
         listed[command] |= set(re.findall(r"--[a-z][a-z-]*", line))
-    commands = {k: v for k, v in _subparsers().items() if k}
+    commands = _subparsers()
     assert set(listed) == set(commands)
     for name, parser in commands.items():
         options = {o for a in parser._actions for o in a.option_strings if o.startswith("--") and o != "--help"}

@@ -15,7 +15,7 @@ from .. import methods as M
 from .. import report as R
 from ..atomic import staged_folder, write_bytes, write_text
 from ..comparison import accuracy, picture_names, previous_set, report as make_report, setup
-from ..images import png_bytes, save_png
+from ..images import png_bytes, write_png
 from ..metrics import coverage, nice_scale
 from ..pages import index_html
 from ..offscreen import OffscreenRenderer
@@ -32,7 +32,7 @@ def run(args) -> int:
     report = make_report(s.scene, results, s.names, (w, h))
     files = {"reference": "reference.png", "grid": "grid.png"}
     with staged_folder(s.out, picture_names(s.names), previous_set(s.out)) as stage:   # swaps in whole at the end
-        save_png(stage / "reference.png", ref.astype(np.float32))
+        write_png(stage / "reference.png", ref.astype(np.float32))
         rows = [[(f"reference: float64 {M.REFERENCE}", R.rgb8(ref))]]
         for name in s.names:
             img, entry, diff, emap = results[name]
@@ -43,7 +43,7 @@ def run(args) -> int:
             files[name] = f
             covered = coverage(ref) | coverage(img)
             dpic, fpic = R.diff_picture(diff, top, covered, caption), R.flip_picture(emap, covered)
-            save_png(stage / f["image"], img)
+            write_png(stage / f["image"], img)
             write_bytes(stage / f["diff"], png_bytes(dpic))
             write_bytes(stage / f["flip"], png_bytes(fpic))
             rows.append([(name, R.rgb8(img)),

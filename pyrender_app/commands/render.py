@@ -11,33 +11,45 @@ from ..atomic import check_writable
 from ..budget import check_frame
 from ..constants import RENDER_BYTES_PER_PIXEL, SCANLINE_RENDER_BYTES_PER_PIXEL
 from ..errors import InputError
-from ..images import save_png, save_raw_strips, to_rgba8
-from ..offscreen import OffscreenRenderer
+from ..images import save_raw_strips, to_rgba8, write_npy, write_png
+from ..offscreen import STRIP_ROWS, OffscreenRenderer
 from ..options import Options
 from ..scene import load_scene
+
+
+def _npy_option(path, option: str, scene) -> None:
+    if path is not None:
+        if not str(path).lower().endswith(".npy"):
+            raise InputError(path, f"{option} must name a .npy file")
+        check_writable(path, option, inputs=[scene])
 
 
 def run(args) -> int:
     options = Options(args.method, args.vectors, args.highlight, engine=args.engine,
                       precision=args.precision).validate()
     output = args.output
-    if output is None and args.raw is None:
+    if output is None and args.raw is None and args.depth is None:
         output = f"{Path(args.scene).stem}-{args.method}.png"
     if output is not None:
         if not str(output).lower().endswith(".png"):
             raise InputError(output, "--output must name a .png file")
         check_writable(output, "--output", inputs=[args.scene])
-    if args.raw is not None:
-        if not str(args.raw).lower().endswith(".npy"):
-            raise InputError(args.raw, "--raw must name a .npy file")
-        check_writable(args.raw, "--raw", inputs=[args.scene])
+    elif args.srgb or args.background is not None:
+        raise InputError("--srgb/--background", "apply to the PNG: give --output FILE.png too")
+    _npy_option(args.raw, "--raw", args.scene)
+    _npy_option(args.depth, "--depth", args.scene)
     scene = load_scene(args.scene).with_size(args.width, args.height)
     check_frame(scene.camera.width, scene.camera.height,
                 SCANLINE_RENDER_BYTES_PER_PIXEL if options.engine == M.SCANLINE else RENDER_BYTES_PER_PIXEL, "render")
 
+    depth = None
     with OffscreenRenderer() as renderer:   # the Python API's renderer: the same pixels as pa's render
-        drawn = renderer.strips(scene, options.method, options.vectors, options.highlight,
-                                 options.engine, options.precision)
+        shading = (scene, options.method, options.vectors, options.highlight, options.engine, options.precision)
+        if args.depth is None:
+            drawn = renderer.strips(*shading)
+        else:   # depth comes with the whole image (the streamed path keeps none)
+            img, depth = renderer.render(*shading, depth=True)
+            drawn = ((top, img[top:top + STRIP_ROWS]) for top in range(0, len(img), STRIP_ROWS))
         # Stream the readback: raw strips go straight to the file and PNG strips into
         # an 8-bit image, so peak memory holds no full float32 copy (docs/benchmarks.md).
         w, h = scene.camera.width, scene.camera.height
@@ -46,7 +58,7 @@ def run(args) -> int:
         def strips():
             for top, strip in drawn:
                 if rgba8 is not None:
-                    to_rgba8(strip, out=rgba8[top:top + len(strip)])
+                    to_rgba8(strip, out=rgba8[top:top + len(strip)], srgb=args.srgb, background=args.background)
                 yield top, strip
 
         if args.raw is not None:
@@ -54,9 +66,11 @@ def run(args) -> int:
         else:
             for _ in strips():
                 pass
+    if depth is not None:
+        write_npy(args.depth, depth)
     if output is not None:
-        save_png(output, rgba8)
-    for path in (args.raw, output):
+        write_png(output, rgba8)
+    for path in (args.raw, args.depth, output):
         if path is not None:
             print(f"wrote {path}")
     return 0

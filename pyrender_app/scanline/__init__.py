@@ -19,6 +19,12 @@ def render(scene, options=None, restart=0):
     return _render(scene, _options(options), restart)
 
 
+def render_depth(scene, options=None, restart=0):
+    """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis, inf where uncovered)."""
+    from .engine import render_depth as _render_depth
+    return _render_depth(scene, _options(options), restart)
+
+
 def render_ids(scene, options=None):
     """(rgba in the precision's dtype, mesh face index per pixel, -1 where uncovered)."""
     from .engine import render_ids as _render_ids

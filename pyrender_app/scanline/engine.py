@@ -24,12 +24,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .. import camera as cam_math
 from ..constants import FLOAT64_TINY, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
 from ..errors import InputError
 from . import kernels as K
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
 from .. import methods as M
+from ..depth import fitted_camera
 from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
@@ -293,6 +295,20 @@ def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> n
     restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
     out, _, _ = run(prepare(scene, options, restart))
     return out.astype(np.float32, copy=False)
+
+
+def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0):
+    """(float32 rgba as render, float32 (H, W) eye-space distance along the view axis, inf
+    where uncovered): the visible triangle's NDC z plane at each pixel centre, in float64,
+    inverted through the projection (camera.view_distance)."""
+    frame = prepare(scene, options, restart)
+    out, ids, _ = run(frame)
+    org, zp = frame.args[4], frame.args[5]
+    rows, cols = np.nonzero(ids >= 0)
+    t = ids[rows, cols]
+    z = np.ones(frame.shape)
+    z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
+    return out.astype(np.float32, copy=False), cam_math.view_distance(z, fitted_camera(scene), ids >= 0)
 
 
 def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):
