@@ -62,9 +62,20 @@ def setup(args) -> Setup:
     return Setup(scene, names, args.vectors, args.highlight, out, engine, precision)
 
 
-def method_names(methods, vectors, highlight, engine, precision, key) -> tuple:
+def method_names(methods, vectors, highlight, engine, precision, key, api: str | None = None) -> tuple:
     """The methods a comma list names (None: every method the engine runs), each checked
-    with the options it will run with; a bad one is an InputError naming `key`."""
+    with the options it will run with; a bad one is an InputError naming `key` (the command's
+    option), or with api the function and its keyword (a list of names is taken too)."""
+    if api is not None:
+        if methods is None:
+            return M.engine_names(engine)
+        names = tuple(n.strip() for n in methods.split(",") if n.strip()) if isinstance(methods, str) \
+            else tuple(methods)
+        if not names:
+            raise InputError(api, f"{key}: an empty list (give method names, or None for all)")
+        for n in names:
+            Options(n, vectors, highlight, engine=engine, precision=precision).validate(api=api)
+        return names
     names = M.parse_list(methods, engine=engine)
     for n in names:
         M.require_engine(n, engine, key)
@@ -172,9 +183,12 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     """
     from .offscreen import OffscreenRenderer
 
-    text = methods if methods is None or isinstance(methods, str) else ",".join(methods)
-    names = method_names(text, vectors, highlight, engine, precision, "methods")
-    names, _ = runnable(scene, names, engine, methods is not None, "methods")
+    from .scene import require_scene
+
+    require_scene("compare", scene)
+    Options(M.REFERENCE, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
+    names = method_names(methods, vectors, highlight, engine, precision, "methods", api="compare")
+    names, _ = runnable(scene, names, engine, methods is not None, "compare: methods")
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:

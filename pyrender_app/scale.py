@@ -16,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .camera import ORTHOGRAPHIC
 from .constants import SCALE_FREE_OCTAVES
 from .errors import InputError
 
@@ -25,15 +26,20 @@ def scene_extent(mesh) -> float:
     return float(np.linalg.norm(hi - lo))
 
 
-def unit_scaled(scene):
-    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
+def unit_factor(scene) -> float:
+    """The power of two unit_scaled multiplies every length by (1.0: left as it is)."""
     extent = scene_extent(scene.mesh)
     if extent <= 0 or not math.isfinite(extent):
-        return scene
+        return 1.0
     k = -round(math.log2(extent))
-    if abs(k) <= SCALE_FREE_OCTAVES:
+    return 1.0 if abs(k) <= SCALE_FREE_OCTAVES else math.ldexp(1.0, k)
+
+
+def unit_scaled(scene):
+    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
+    s = unit_factor(scene)
+    if s == 1.0:
         return scene
-    s = math.ldexp(1.0, k)
     vec = lambda v: tuple(float(x) * s for x in v)  # noqa: E731
     cam = scene.camera
 
@@ -48,12 +54,12 @@ def unit_scaled(scene):
 
     try:
         camera = replace(cam, position=vec(cam.position), target=vec(cam.target), near=cam.near * s,
-                         far=cam.far * s)
+                         far=cam.far * s, ymag=cam.ymag * s if cam.projection == ORTHOGRAPHIC else cam.ymag)
         lights = tuple(light(l) for l in scene.lights)
     except InputError:   # the rescale's own numbers mean nothing to the user: name theirs
-        raise InputError(scene.path, f"[mesh]: the mesh is {extent:.3g} across, and the camera at "
-                                     f"{tuple(cam.position)} (or a light) is too far from it for float32 once "
-                                     f"the scene is rescaled to a mesh of size ~1 (by 2^{k}); bring the camera "
+        raise InputError(scene.path, f"[mesh]: the mesh is {scene_extent(scene.mesh):.3g} across, and the camera "
+                                     f"at {tuple(cam.position)} (or a light) is too far from it for float32 once "
+                                     f"the scene is rescaled to a mesh of size ~1 (by {s:g}); bring the camera "
                                      f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
     mesh = scene.mesh.scaled(s)
     return replace(scene, mesh=mesh, camera=camera, lights=lights)
