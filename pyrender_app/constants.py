@@ -24,6 +24,11 @@ MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range dist
 MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
 MAX_LIGHTS = 8            # of any type: 8 point lights with reflect vectors need ~20 vec4 varyings
 MAX_FOCAL = 1e30          # 1/tan(fov_y/2) beyond this overflows the float32 projection
+# The narrowest perspective view, in degrees. A mesh reaching past a narrow view lands
+# at huge screen coordinates: llvmpipe drops triangles past ~1e9 pixels (a 2-unit plane
+# seen from 3 units lost 3/4 of the view at fov_y = 1e-8) and the scan-line engine's int64
+# span bounds overflowed at 1e-17; at 1e-4 that plane's corners stay within ~1e6 pixels.
+MIN_FOV_Y = 1e-4
 MIN_DIRECTION_LENGTH = 1e-100   # a vector shorter than this has no direction in float64
 MIN_PRIMITIVE_SIZE = 1e-8       # primitive radii and sizes: float32 needs a scale
 MAX_SUBDIVISIONS = 7      # icosphere: 20 * 4^7 = 327680 triangles

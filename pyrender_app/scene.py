@@ -27,7 +27,7 @@ import numpy as np
 from .camera import PROJECTIONS
 from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
                         MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG,
-                        MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
+                        MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, mesh_keys
 from .arguments import api, api_class
@@ -177,7 +177,7 @@ def _check_camera(r: Reader) -> dict:
         "target": r.vector("target", None, bound=MAX_COORD),
         "up": r.vector("up", None, nonzero=True, bound=MAX_COORD),
         "projection": r.choice("projection", None, PROJECTIONS),
-        "fov_y": r.number("fov_y", None, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
+        "fov_y": r.number("fov_y", None, lo=MIN_FOV_Y, hi=180.0, hi_open=True),
         "ymag": r.number("ymag", None, lo=0.0, hi=MAX_YMAG, lo_open=True),
         "width": r.integer("width", None, 1, MAX_SIZE),
         "height": r.integer("height", None, 1, MAX_SIZE),
@@ -186,8 +186,6 @@ def _check_camera(r: Reader) -> dict:
         "viewer": r.choice("viewer", None, VIEWERS),
         "frame": r.boolean("frame", None),
     }
-    if 1.0 / math.tan(math.radians(cam["fov_y"]) / 2.0) > MAX_FOCAL:
-        r.fail("fov_y", f"{cam['fov_y']:g} is too small: the projection overflows float32")
     if 1.0 / cam["ymag"] > MAX_FOCAL:
         r.fail("ymag", f"{cam['ymag']:g} is too small: the projection overflows float32")
     if cam["far"] <= cam["near"]:

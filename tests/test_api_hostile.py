@@ -464,3 +464,32 @@ def test_row9_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeyp
     monkeypatch.delenv("NUMBA_CACHE_DIR")
     cache.cache_dir()
     assert "NUMBA_CACHE_DIR" not in os.environ and capsys.readouterr().err == ""
+
+
+# --- 8: the narrowest view both engines draw -----------------------------------------------
+
+def _narrow(fov_y):
+    from pyrender_app.constants import MIN_FOV_Y  # noqa: F401  (the bound under test)
+
+    return parse_scene(f'[mesh]\nprimitive = "plane"\ncount = 8\n[[lights]]\ntype = "directional"\n'
+                       f'direction = [0.2, 0.1, -1.0]\n[camera]\nposition = [0.1, 0.05, 3.0]\n'
+                       f'target = [0.1, 0.05, 0.0]\nfov_y = {fov_y!r}\nwidth = 64\nheight = 48\n', "p.toml")
+
+
+@pytest.mark.parametrize("engine", ["gl", "scanline"])
+def test_row8_a_plane_past_the_narrowest_view_fills_it(engine):
+    from pyrender_app.constants import MIN_FOV_Y
+
+    with pa.OffscreenRenderer() as r:
+        wide = r.render(_narrow(10.0), engine=engine)              # control: an ordinary view
+        narrow = r.render(_narrow(MIN_FOV_Y), engine=engine)
+    assert wide[..., 3].all() and narrow[..., 3].all()           # every pixel: no triangle lost
+    # a directional light and an infinite viewer light a plane evenly: the same colour at any fov
+    np.testing.assert_allclose(narrow[..., :3], wide[..., :3], atol=2e-6, rtol=0)
+
+
+def test_row8_below_the_narrowest_view_is_one_range_error():
+    from pyrender_app.constants import MIN_FOV_Y
+
+    with pytest.raises(pa.InputError, match=r"p.toml: \[camera\].fov_y: 1e-05 is out of range \[0.0001, 180\)"):
+        _narrow(MIN_FOV_Y / 10)
