@@ -493,3 +493,30 @@ def test_row8_below_the_narrowest_view_is_one_range_error():
 
     with pytest.raises(pa.InputError, match=r"p.toml: \[camera\].fov_y: 1e-05 is out of range \[0.0001, 180\)"):
         _narrow(MIN_FOV_Y / 10)
+
+
+# --- 5: equal-angle in float32 ---------------------------------------------------------------
+
+SHINY_SPHERE = ('[mesh]\nprimitive = "icosphere"\nsubdivisions = 3\n[material]\nshininess = 200.0\nks = 1.0\n'
+                '[[lights]]\ntype = "directional"\ndirection = [-0.3, -0.4, -1.0]\n'
+                '[camera]\nposition = [0.0, 0.0, 2.6]\nwidth = 1920\nheight = 1080\n')
+
+
+@pytest.mark.parametrize("shininess", [40.0, 200.0])
+def test_row5_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
+    from pyrender_app.options import Options
+    from pyrender_app.scanline import engine as E
+
+    scene = parse_scene(SHINY_SPHERE.replace("200.0", repr(shininess)), "s.toml")
+
+    def rgb(precision, restart=0):
+        img = E.render(scene, Options("equal-angle", engine="scanline", precision=precision), restart)
+        return np.clip(img[..., :3].astype(np.float64), 0.0, 1.0)
+
+    K = E.equal_angle_restart(shininess)
+    one_arc = np.abs(rgb("float32", 10**6) - rgb("float64", 10**6)).max()
+    # control: one recurrence over each whole span (the paper's) drifts past 1/255 in float32
+    assert one_arc > 4e-3, one_arc
+    # the engine's pieces: the same method in both precisions, float32 rounding only
+    assert np.abs(rgb("float32") - rgb("float64")).max() < 2e-3
+    assert np.array_equal(rgb("float32"), rgb("float32", K))     # the pieces are its default

@@ -6,7 +6,8 @@ the highlight peaks, R.V = 1, on the span), set up in float64 as raster.shade_sp
 the compiled inner loops in both precisions; the drift is max |f32 - f64| of
 the diffuse value N'.L and of the highlight base R.V, and of the highlight
 after the power (shininess 40 and 10000). `restart` runs the span in pieces
-of that many pixels, each set up afresh from float64 (the remedy).
+of that many pixels, each set up afresh from float64 (the remedy; equal-angle
+runs in pieces by default, engine.equal_angle_restart).
 """
 
 from __future__ import annotations
@@ -50,8 +51,19 @@ def _state(kind, m, k, face, dt):
             dt(q[2]), dt(r[0]), dt(r[1]), dt(r[2]), np.zeros(1, dt), np.zeros(1, dt), np.zeros(1, dt), LV)
 
 
+def _equal_angle_state(N1, N2, n, dt):
+    """equal_angle_span's state from the unit end normals of an n-pixel span, as raster.shade_span
+    sets it up: 2cos(t), and each dot product at x = 0 and x = -1 (Chebyshev needs two)."""
+    cc, Nm1 = R._slerp_pair(N1, N2, n)
+    Hb = (L + V) / np.linalg.norm(L + V)
+    arr = lambda v: np.array([v], dt)  # noqa: E731
+    return (np.asarray(K.CONSTANTS, dt), dt(cc), arr(N1 @ L), arr(Nm1 @ L), dt(2 * N1 @ V), dt(2 * Nm1 @ V),
+            arr(N1 @ Hb), arr(Nm1 @ Hb), np.array([L @ V], dt))
+
+
 LOOPS = {"duff_span": (R.duff_span, (True, False)), "hybrid_span": (R.hybrid_span, (True, False)),
-         "reflection_span": (R.reflection_span, (True, False))}
+         "reflection_span": (R.reflection_span, (True, False)),
+         "equal_angle_span": (R.equal_angle_span, (True, False))}
 
 
 def run_span(kind, n, dt, restart=0):
@@ -64,7 +76,10 @@ def run_span(kind, n, dt, restart=0):
     for x0 in range(0, n, step):
         m_ = N1 + kN * x0
         cnt = min(step, n - x0)
-        if kind == "reflection_span":
+        if kind == "equal_angle_span":   # each piece steps at equal angles between its own ends
+            unit = lambda v: v / np.linalg.norm(v)  # noqa: E731
+            st = _equal_angle_state(unit(m_), unit(m_ + kN * (cnt - 1)), cnt, dt)
+        elif kind == "reflection_span":
             st = _state(kind, m_ + face, kN, face, dt)
         else:
             st = _state(kind, m_, kN, face, dt)
@@ -85,5 +100,5 @@ def drift(kind, n, shininess=(40.0, 10000.0), restart=0) -> dict:
     return out
 
 
-def table(lengths=(256, 1024, 4096, 16384), kinds=("duff_span", "hybrid_span", "reflection_span"), restart=0):
+def table(lengths=(256, 1024, 4096, 16384), kinds=tuple(LOOPS), restart=0):
     return [dict(kind=k, **drift(k, n, restart=restart)) for k in kinds for n in lengths]

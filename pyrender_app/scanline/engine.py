@@ -37,6 +37,9 @@ from ..options import Options
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
 POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
+EQUAL_ANGLE_TOLERANCE = 1e-3   # the highlight error an equal-angle piece may reach (equal_angle_restart)
+EQUAL_ANGLE_MAX_PIECE = 256    # at shininess ~1 the recurrence needs few restarts
+FLOAT32_EPS = 2.0 ** -24       # float32's unit roundoff
 
 
 
@@ -253,6 +256,8 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
     cfg = np.zeros(18, np.int64)
     cfg[R.C_PREVL] = lp.prev_light and wrapv
+    if restart == 0 and kind == K.EQUAL_ANGLE_LOOP:
+        restart = equal_angle_restart(sa.shininess)
     cfg[R.C_RESTART] = int(restart)
     cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
     cfg[R.C_WRAPV], cfg[R.C_LOCAL], cfg[R.C_NDIR], cfg[R.C_NPOS] = wrapv, local, ndir, npos
@@ -273,6 +278,17 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
             cast(sa.ka * sa.color), cast(sa.kd * sa.color), cast(sa.ks * sa.specular_color), dt(shin))
     return Frame(args, (H, W), dt, keep)
+
+
+def equal_angle_restart(shininess: float) -> int:
+    """Pixels per equal-angle piece: 2cos(t) rounded to float32 (6e-8) bends the Chebyshev
+    recurrence by ~K^2 6e-8 / 2 over K pixels, and the power multiplies an error of R.V by the
+    shininess n, so K = sqrt(EQUAL_ANGLE_TOLERANCE / (n 6e-8)) keeps the highlight within ~1e-3
+    (measured, 1080p: max |f32 - f64| 0.017 unrestarted; docs/scanline.md). Both precisions run
+    the same pieces, so float64 is the same method exactly: each piece steps at equal angles from
+    its own end normals (closer to Phong's normalize(lerp) than one whole-span arc)."""
+    n = max(float(shininess), 1.0)
+    return int(min(max(math.sqrt(EQUAL_ANGLE_TOLERANCE / (n * FLOAT32_EPS)), 2), EQUAL_ANGLE_MAX_PIECE))
 
 
 def run(frame: Frame, mode: int = 0):
