@@ -35,7 +35,7 @@ def patched(src, table):
 def main(frames=20, rounds=12, warmup=2):
     ctx = create_context()
     s = load_scene("assets/demo.toml").with_size(640, 480)
-    s = replace(s, lights=(s.lights[0],), material=replace(s.material, ks=0.0)).with_camera(viewer="infinite")
+    s = s.with_lights((s.lights[0],)).with_materials(ks=0.0).with_camera(viewer="infinite")
     r = Renderer(ctx)
     r.use(s)
     vs_u, fs_u = describe(s, Options("phong", uber=True)).sources()

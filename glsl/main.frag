@@ -24,7 +24,7 @@ void main() {
 #if VERTEX_LIGHTING
     vec3 color = v_color;                 // ambient (+ diffuse, + highlight for Gouraud)
 #else
-    vec3 color = u_ka * u_color;
+    vec3 color = MAT_KA * MAT_COLOR;
 #endif
 #if FRAGMENT_LIGHTING
     color += accumulate_lights(surface_at_fragment(), view_vector());

@@ -15,6 +15,13 @@
 #if NEEDS_N || VERTEX_LIGHTING || NEEDS_H
 in vec3 a_normal;            // N_i, unit length (docs/scene-format.md)
 #endif
+#if MATERIAL_TABLE
+in float a_material;                // the vertex's object's row of u_materials
+uniform sampler2D u_materials;      // per material: (C, ka), (C_s, kd), (ks, n, 0, 0)
+#endif
+#if VERTEX_ALBEDO
+in vec3 a_albedo;                   // C of the vertex
+#endif
 #if (NEEDS_H && FRAGMENT_LIGHTING) || VECTORS_REFLECT
 #include "common/triangle_data.glsl"
 #endif
@@ -46,6 +53,15 @@ float triangle_scale(vec3 X) {
 #endif
 
 void main() {
+#if MATERIAL_TABLE
+    int row = int(a_material);
+    v_mat0 = texelFetch(u_materials, ivec2(0, row), 0);
+    v_mat1 = texelFetch(u_materials, ivec2(1, row), 0);
+    v_mat2 = texelFetch(u_materials, ivec2(2, row), 0).xy;
+#endif
+#if VERTEX_ALBEDO
+    v_albedo = a_albedo;
+#endif
 #if NEEDS_H && FRAGMENT_LIGHTING
     face_normal = triangle_value(u_face_normals);
 #endif
@@ -92,6 +108,6 @@ void main() {
 #endif
 #if VERTEX_LIGHTING
     g_position = a_position;
-    v_color = u_ka * u_color + accumulate_lights(Surface(a_normal), view_vector());
+    v_color = MAT_KA * MAT_COLOR + accumulate_lights(Surface(a_normal), view_vector());
 #endif
 }

@@ -117,8 +117,8 @@ def diffuse_directional(scene):
     from .scene import DirectionalLight
 
     d = next((l.direction for l in scene.lights if isinstance(l, DirectionalLight)), (-0.4, -0.6, -1.0))
-    return replace(scene.with_lights([DirectionalLight(direction=tuple(d))]),
-                   material=replace(scene.material, ks=0.0)).with_camera(viewer="infinite")
+    return scene.with_lights([DirectionalLight(direction=tuple(d))]).with_materials(ks=0.0) \
+        .with_camera(viewer="infinite")
 
 
 def _progress(total: int, label: str):

@@ -31,6 +31,7 @@ MIN_SECTIONS = 3          # cylinder/torus/uv-sphere sections around a circle
 MAX_SECTIONS = 4096       # sections and plane/box counts along one side
 MIN_PARALLEL_SINE = 1e-6  # camera up closer than this to the view direction is parallel
 MAX_ROTATE_DEGREES = 360.0   # [mesh] rotate: each angle within one turn either way
+MAX_OBJECTS = 4096        # objects of a scene: rows of the material table texture (GL 3.3 allows 1024 x 4096+)
 # [camera] frame = true: the camera stands back this much beyond where the mesh's
 # bounding sphere touches the narrower side of the view, so the silhouette keeps a margin
 FRAME_MARGIN = 1.05

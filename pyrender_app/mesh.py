@@ -48,12 +48,14 @@ NORMAL_MODES = ("file", "smooth", "flat")
 
 
 def mesh_keys(r: Reader) -> dict:
-    """normals, translate, scale and rotate of a [mesh] table, or of Mesh's keywords (one check for both)."""
+    """normals, translate, scale, rotate and vertex_colors of a [mesh] table, or of Mesh's keywords
+    (one check for both)."""
     return {
         "normals": r.choice("normals", None, NORMAL_MODES) if r.raw("normals") is not None else None,
         "translate": r.vector("translate", [0.0, 0.0, 0.0], bound=MAX_COORD),
         "scale": r.number("scale", 1.0, lo=0.0, hi=MAX_COORD, lo_open=True),
         "rotate": r.vector("rotate", [0.0, 0.0, 0.0], lo=-MAX_ROTATE_DEGREES, hi=MAX_ROTATE_DEGREES),
+        "vertex_colors": r.boolean("vertex_colors", True),
     }
 
 
@@ -66,28 +68,33 @@ class Mesh:
     The keywords are the [mesh] table's keys, with its defaults and its checks:
     `normals_mode` is the table's `normals` ("file" when normals are given,
     else "smooth"; "flat"), then `scale`, `rotate` (degrees about x, then y,
-    then z) and `translate` are applied in that order. Bad input raises
-    InputError. The arrays are read-only: a changed mesh is a new Mesh.
+    then z) and `translate` are applied in that order. `colors` (V, 3) or
+    (V, 4) in [0, 1] are vertex colours, the diffuse and ambient colour C in
+    place of the material's (alpha is ignored). Bad input raises InputError.
+    The arrays are read-only: a changed mesh is a new Mesh.
     """
 
     positions: np.ndarray  # (V, 3) float64, world units
     normals: np.ndarray    # (V, 3) float64, unit length
     faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
+    colors: "np.ndarray | None"   # (V, 3) float64 linear RGB in [0, 1]: the diffuse colour C per vertex
     source: str
 
     def __init__(self, vertices: "ArrayLike", faces: "ArrayLike", normals: "ArrayLike | None" = None, *,
                  normals_mode: str | None = None, translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-                 rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> None:
+                 rotate: "ArrayLike" = (0.0, 0.0, 0.0), colors: "ArrayLike | None" = None) -> None:
         keys = mesh_keys(reader_for(self, "[mesh]", {"normals": normals_mode, "translate": translate,
                                                      "scale": scale, "rotate": rotate}))
+        keys.pop("vertex_colors")   # arrays: colors= is given or not
         where = type(self).__name__
         v = _array(vertices, np.float64, where, "vertices")
         f = _array(faces, np.int64, where, "faces")
         n = None if normals is None else _array(normals, np.float64, where, "normals")
         if n is not None and n.shape != v.shape:
             raise InputError(where, f"normals: shape {n.shape} differs from the vertices' {v.shape}")
+        c = None if colors is None else _color_array(colors, len(v), where)
         self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False,
-                           name="Mesh(normals=None)"), "<arrays>")
+                           name="Mesh(normals=None)", colors=c), "<arrays>")
 
     @classmethod
     def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
@@ -102,24 +109,27 @@ class Mesh:
     @classmethod
     def load(cls, path: "str | os.PathLike", *, normals_mode: str | None = None,
              translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-             rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
-        """A mesh file (any format trimesh reads), read as the scene file's [mesh] path is."""
+             rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True) -> "Mesh":
+        """A mesh file (any format trimesh reads), read as the scene file's [mesh] path is: a file of
+        several parts is one merged mesh (pyrender_app.load_objects keeps the parts)."""
         where = f"{cls.__name__}.load"
-        keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (("normals", normals_mode), ("translate", translate),
-                                                                 ("scale", scale), ("rotate", rotate))}, "[mesh]"))
+        keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (
+            ("normals", normals_mode), ("translate", translate), ("scale", scale), ("rotate", rotate),
+            ("vertex_colors", vertex_colors))}, "[mesh]"))
         return load_mesh(path=Path(path), **keys, scene_file=where)
 
     @classmethod
-    def _of(cls, positions, normals, faces, source) -> "Mesh":
+    def _of(cls, positions, normals, faces, source, colors=None) -> "Mesh":
         """A Mesh of arrays already checked (the loader's, a rescaled copy)."""
         m = object.__new__(cls)
-        m._set(positions, normals, faces, source)
+        m._set(positions, normals, faces, colors, source)
         return m
 
-    def _set(self, positions, normals, faces, source):
-        for name, a in (("positions", positions), ("normals", normals), ("faces", faces)):
-            a = np.ascontiguousarray(a)
-            a.flags.writeable = False   # the renderer keeps uploaded buffers by mesh identity
+    def _set(self, positions, normals, faces, colors, source):
+        for name, a in (("positions", positions), ("normals", normals), ("faces", faces), ("colors", colors)):
+            if a is not None:
+                a = np.ascontiguousarray(a)
+                a.flags.writeable = False   # the renderer keeps uploaded buffers by mesh identity
             object.__setattr__(self, name, a)
         object.__setattr__(self, "source", source)
 
@@ -131,7 +141,7 @@ class Mesh:
 
     def scaled(self, s: float) -> "Mesh":
         """The same mesh with every position multiplied by s (normals unchanged)."""
-        return Mesh._of(self.positions * s, self.normals, self.faces, self.source)
+        return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors)
 
     def bounding_sphere(self) -> tuple:
         """(centre, radius): centred on the bounding box, through the farthest vertex."""
@@ -176,6 +186,22 @@ class Mesh:
         return (a + b + c) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
 
 
+def merged(meshes) -> Mesh:
+    """One mesh of several, their vertices and faces concatenated in order (a scene's objects
+    drawn at once); colours where any has them, the others' rows NaN (the caller fills them)."""
+    meshes = list(meshes)
+    if len(meshes) == 1:
+        return meshes[0]
+    offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
+    colors = None
+    if any(m.colors is not None for m in meshes):
+        colors = np.concatenate([m.colors if m.colors is not None else np.full((len(m.positions), 3), np.nan)
+                                 for m in meshes])
+    return Mesh._of(np.concatenate([m.positions for m in meshes]), np.concatenate([m.normals for m in meshes]),
+                    np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]),
+                    " + ".join(m.source for m in meshes[:3]) + (" + ..." if len(meshes) > 3 else ""), colors)
+
+
 def _cross_rows(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """np.cross of (n, 3) rows, the same products and differences, at half its time."""
     out = np.empty_like(u)
@@ -194,7 +220,7 @@ def _unit_rows(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
-def _primitive(name: str, p: dict, where: str = "<scene>"):
+def _primitive(name: str, p: dict, where: str = "<scene>", table: str = "[mesh]"):
     """(vertices, faces, analytic normals or None); numpy only (see primitives.py: no trimesh import)."""
     from . import primitives as prim
 
@@ -203,7 +229,7 @@ def _primitive(name: str, p: dict, where: str = "<scene>"):
             value = p.pop(alias)
             p.update(zip(keys, value if len(keys) > 1 else (value,)))
     count, keys = prim.triangle_count(name, p)   # before any array is allocated
-    check_triangles(count, f"{where}: [mesh].{keys}")
+    check_triangles(count, f"{where}: {table}.{keys}")
     if name == "plane":
         v, f = prim.plane(tuple(p.get("size", (2.0, 2.0))), tuple(p.get("count", (1, 1))))
         return v, f, np.tile([0.0, 0.0, 1.0], (len(v), 1))
@@ -238,7 +264,7 @@ def _raw_file_arrays(path: Path):
 
         arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
         if arrays is not None:
-            return arrays
+            return (*arrays, None)
         with for_trimesh(path) as readable:
             return _trimesh_arrays(readable, ext)
     if ext == "stl":
@@ -280,9 +306,9 @@ def _trimesh_arrays(path: Path, ext: str):
                 ns.append(vn if vn is not None and vn.shape == v.shape else None)
                 offset += len(v)
             normals = None if any(n is None for n in ns) else np.concatenate(ns)
-            return np.concatenate(vs), np.concatenate(fs), normals
+            return np.concatenate(vs), np.concatenate(fs), normals, None
     loaded = trimesh.load(str(path), force="mesh", process=False)
-    return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None
+    return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None, None
 
 
 def _triangles(faces) -> np.ndarray:
@@ -381,6 +407,8 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
     merge: average over every face touching the same position, not just the
     same vertex index (STL stores each triangle's corners separately, OBJ may
     split at seams); the vertex arrays themselves are left as they are.
+    A vertex whose faces cancel or have zero area takes its largest face's
+    normal (one warning line counts them); one with only zero-area faces, (0, 0, 1).
     """
     tri = v[f]
     fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # length = 2 * area
@@ -395,15 +423,46 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
         acc = summed[group]
     length = np.linalg.norm(acc, axis=1)
     if np.any(length == 0):
-        used = np.zeros(len(v), bool)
-        used[f.ravel()] = True
-        bad = np.flatnonzero((length == 0) & used)
-        if len(bad):
-            raise InputError(where, f"vertex {bad[0]} has no smooth normal (its faces cancel or have "
-                                    f"zero area); use normals = \"flat\" or fix the mesh")
-        acc[length == 0] = [0.0, 0.0, 1.0]
-        length[length == 0] = 1.0
+        bad = length == 0
+        area = np.linalg.norm(fn, axis=1)
+        best = np.full(len(v), -1.0)
+        pick = np.zeros((len(v), 3))
+        pick[:, 2] = 1.0
+        for k in range(3):   # the largest adjacent face, corner by corner
+            idx = f[:, k]
+            order = np.argsort(area, kind="stable")   # later writes win: the largest face last
+            i, a = idx[order], area[order]
+            take = a > best[i]
+            best[i[take]] = a[take]
+            pick[i[take]] = fn[order][take]
+        pick_len = np.linalg.norm(pick, axis=1)
+        pick = np.where(pick_len[:, None] > 0, pick / np.maximum(pick_len, FLOAT64_TINY)[:, None], [0.0, 0.0, 1.0])
+        acc[bad] = pick[bad]
+        length[bad] = 1.0
+        warn(where, f"{int(bad.sum())} vertices have no smooth normal (their faces cancel or have zero area): "
+                    "each takes its largest face's normal")
     return acc / length[:, None]
+
+
+def warn(where: str, what: str) -> None:
+    """One warning line on stderr: something repaired, the file still renders."""
+    import sys
+
+    print(f"{where}: warning: {what}".replace("\r", " ").replace("\n", " "), file=sys.stderr)
+
+
+def _color_array(colors, count: int, where: str) -> np.ndarray:
+    """(V, 3) float64 in [0, 1] of (V, 3) or (V, 4) colours: floats as they are, integers / 255."""
+    try:
+        c = np.asarray(colors)
+    except (ValueError, TypeError):
+        c = None
+    if c is None or c.ndim != 2 or c.shape[1] not in (3, 4) or len(c) != count or c.dtype.kind not in "iuf":
+        raise InputError(where, f"colors: expected a ({count}, 3) or ({count}, 4) array, got {show(colors)}")
+    c = c[:, :3].astype(np.float64) / (255.0 if c.dtype.kind in "iu" else 1.0)
+    if not np.all(np.isfinite(c)) or c.min() < 0.0 or c.max() > 1.0:
+        raise InputError(where, "colors: every component must lie in [0, 1] (integers in [0, 255])")
+    return c
 
 
 def load_mesh(**kw) -> Mesh:
@@ -417,15 +476,16 @@ def load_mesh(**kw) -> Mesh:
 
 def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
                normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0, rotate=(0.0, 0.0, 0.0),
-               scene_file: str = "<scene>") -> Mesh:
+               vertex_colors: bool = True, scene_file: str = "<scene>", table: str = "[mesh]") -> Mesh:
+    """table: the scene file's table that names this mesh, as errors name it ([mesh], [objects][1])."""
     if path is not None:
-        where = f"{scene_file}: [mesh].path {path}"
+        where = f"{scene_file}: {table}.path {path}"
         from .obj_reader import ObjError
         from .safe_read import check_regular
 
-        check_regular(path, "[mesh].path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
+        check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
         try:
-            v, f, file_n = _raw_file_arrays(path)
+            v, f, file_n, colors = _raw_file_arrays(path)
         except InputError:
             raise
         except (ObjError, _BadFile) as e:
@@ -434,13 +494,14 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
             msg = str(e).splitlines()[0] if str(e) else type(e).__name__
             raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
     else:
-        v, f, file_n = _primitive(primitive, params or {}, scene_file)
-        v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
-        where = f"{scene_file}: [mesh].primitive"
-    positions, n, f = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale, rotate=rotate,
-                              where=where, scene_file=scene_file, merge=path is not None,
-                              name=path.name if path is not None else primitive)
-    return Mesh._of(positions, n, f, str(path or primitive))
+        v, f, file_n = _primitive(primitive, params or {}, scene_file, table)
+        v, f, colors = np.asarray(v, np.float64), np.asarray(f, np.int64), None
+        where = f"{scene_file}: {table}.primitive"
+    positions, n, f, colors = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale,
+                                      rotate=rotate, where=where, scene_file=scene_file, merge=path is not None,
+                                      name=path.name if path is not None else primitive,
+                                      colors=colors if vertex_colors else None, table=table)
+    return Mesh._of(positions, n, f, str(path or primitive), colors)
 
 
 def _array(a, dtype, where: str, name: str) -> np.ndarray:
@@ -471,8 +532,9 @@ def rotation(degrees) -> np.ndarray:
 
 
 def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scene_file: str, merge: bool,
-            name: str = "the mesh"):
-    """Checked (positions, unit normals, faces) of read arrays: the loader's and Mesh's one path.
+            name: str = "the mesh", colors=None, table: str = "[mesh]"):
+    """Checked (positions, unit normals, faces, colours or None) of read arrays: the loader's and
+    Mesh's one path. Vertices no face uses are dropped (one warning line counts them).
 
     normals: the mode ("file", "smooth", "flat"; None: "file" when there are normals);
     name: the mesh as an error names it (its file's name, the primitive).
@@ -488,19 +550,25 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         raise InputError(where, f"face {i} refers to vertex {bad}, but there are {len(v)} vertices "
                                 f"(0 to {len(v) - 1})")
     check_triangles(len(f), where)
+    used = np.zeros(len(v), bool)
+    used[f.ravel()] = True
+    if not used.all():   # stray points: no normal, no pixel, but they would move the framing and depth fit
+        warn(where, f"{int((~used).sum())} vertices no face uses are dropped")
+        new = np.cumsum(used) - 1
+        v, f = v[used], new[f]
+        file_n = None if file_n is None else file_n[used]
+        colors = None if colors is None else colors[used]
 
     mode = normals or ("file" if file_n is not None else "smooth")
     if mode == "file":
         if file_n is None:
-            raise InputError(scene_file, f'[mesh].normals: "file", but {name} has no vertex normals '
+            raise InputError(scene_file, f'{table}.normals: "file", but {name} has no vertex normals '
                                          '(use "smooth" or "flat")')
         if not np.all(np.isfinite(file_n)):
             bad = int(np.flatnonzero(~np.isfinite(file_n).all(axis=1))[0])
             raise InputError(where, f"vertex normal {bad} is NaN or infinite")
         length = np.linalg.norm(file_n, axis=1)
-        used = np.zeros(len(v), bool)
-        used[f.ravel()] = True
-        zero = (length == 0) & used
+        zero = length == 0
         if np.any(zero):
             raise InputError(where, f"vertex normal {int(np.flatnonzero(zero)[0])} is zero")
         n = file_n / np.where(length > 0, length, 1.0)[:, None]  # normalized on load (docs/scene-format.md)
@@ -513,6 +581,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         fn = np.where(length[:, None] > 0, fn / np.maximum(length, FLOAT64_TINY)[:, None], [0.0, 0.0, 1.0])
         v = tri.reshape(-1, 3)
         n = np.repeat(fn, 3, axis=0)
+        colors = None if colors is None else colors[f.ravel()]
         f = np.arange(len(v)).reshape(-1, 3)
 
     # scale, then rotate (a uniform scale keeps normals; a rotation turns them too), then translate
@@ -526,11 +595,11 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
     big = np.abs(v).max(axis=1) > MAX_COORD
     if np.any(big):
         i = int(np.flatnonzero(big)[0])
-        raise InputError(scene_file, f"[mesh]: vertex {i} lies at {show(v[i].tolist())} after scale "
+        raise InputError(scene_file, f"{table}: vertex {i} lies at {show(v[i].tolist())} after scale "
                                      f"and translate: coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
     if not np.all(np.isfinite(n)):
-        raise InputError(scene_file, "[mesh]: vertex normals are not finite (a mesh too small to have directions?)")
-    return v, np.ascontiguousarray(n), f
+        raise InputError(scene_file, f"{table}: vertex normals are not finite (a mesh too small to have directions?)")
+    return v, np.ascontiguousarray(n), f, colors
 
 
 def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:

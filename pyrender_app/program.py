@@ -94,7 +94,7 @@ def defines(scene, options: Options) -> tuple:
     rec, uber = options.record, options.uber
     by_class = _by_class(scene.lights)
     counts = {cls: (lay.uber_count if uber else len(by_class[cls])) for cls, lay in LIGHT_LAYOUTS.items()}
-    specular = uber or scene.material.ks > 0
+    specular = uber or any(m.ks > 0 for m in scene.materials)
     atten = uber or any(getattr(l, "attenuation", None) is not None for l in scene.lights)
     local = uber or scene.camera.viewer == "local"
 
@@ -127,6 +127,10 @@ def defines(scene, options: Options) -> tuple:
     }
     if not options.guards:
         d["UNGUARDED"] = 1   # glsl/common/guards.glsl; absent by default, so default keys stay as they are
+    if len(scene.materials) > 1:
+        d["MATERIAL_TABLE"] = 1   # objects of several materials: a row per vertex (glsl/common/uniforms.glsl)
+    if scene.mesh.colors is not None:
+        d["VERTEX_ALBEDO"] = 1    # vertex colours: C per vertex
     chunks = {"METHOD_SURFACE": rec.glsl} if frag_lighting else {}
     return d, chunks
 
@@ -151,7 +155,7 @@ def light_uniforms(scene, uber: bool = False) -> dict:
     if uber:
         for cls, lights in _by_class(scene.lights).items():
             u[LIGHT_LAYOUTS[cls].count_uniform] = len(lights)
-        u["u_specular_on"] = scene.material.ks > 0
+        u["u_specular_on"] = any(m.ks > 0 for m in scene.materials)
         u["u_atten_on"] = any(getattr(l, "attenuation", None) is not None for l in scene.lights)
         u["u_local_viewer_on"] = scene.camera.viewer == "local"
     return u
@@ -164,14 +168,21 @@ def camera_uniforms(scene) -> dict:
             "u_view_dir": cam_math.view_direction(c).astype("f4")}
 
 
+def material_table(scene) -> np.ndarray:
+    """float32 (M, 3, 4): per material (C, ka), (C_s, kd), (ks, n, 0, 0), the rows u_materials holds."""
+    return np.asarray([[(*m.color, m.ka), (*m.specular_color, m.kd), (m.ks, m.shininess, 0.0, 0.0)]
+                       for m in scene.materials], "f4")
+
+
 def scene_uniforms(scene, uber: bool = False) -> dict:
-    m = scene.material
     u = camera_uniforms(scene)
-    u.update({
-        "u_color": np.asarray(m.color, "f4"),
-        "u_specular_color": np.asarray(m.specular_color, "f4"),
-        "u_ka": m.ka, "u_kd": m.kd, "u_ks": m.ks, "u_shininess": m.shininess,
-    })
+    if len(scene.materials) == 1:   # else the material table (Renderer binds it)
+        m = scene.materials[0]
+        u.update({
+            "u_color": np.asarray(m.color, "f4"),
+            "u_specular_color": np.asarray(m.specular_color, "f4"),
+            "u_ka": m.ka, "u_kd": m.kd, "u_ks": m.ks, "u_shininess": m.shininess,
+        })
     u.update(light_uniforms(scene, uber))
     return u
 

@@ -131,34 +131,54 @@ def view_vectors(scene, P, vectors="exact", centroid=None, probe=NO_PROBE):
     return eq27_wrap(H, np.broadcast_to(v, EP.shape))  # Eq. 38
 
 
-def _lit(scene, surface, samples, V, diffuse=True, specular=True, probe=NO_PROBE):
-    m = scene.material
-    C, Cs = np.asarray(m.color), np.asarray(m.specular_color)
+class Materials:
+    """Each shaded point's material: C and C_s (..., 3), ka, kd, ks and n (...); a scene of
+    objects has one per triangle, and vertex colours give C per point."""
+
+    def __init__(self, scene, t, C=None):
+        table = np.asarray([[*m.color, *m.specular_color, m.ka, m.kd, m.ks, m.shininess] for m in scene.materials])
+        rows = table[scene.face_material()[t]] if len(table) > 1 else np.broadcast_to(table[0], (len(t), 10))
+        self.C = rows[:, 0:3] if C is None else C
+        self.Cs, self.ka, self.kd, self.ks, self.n = rows[:, 3:6], rows[:, 6], rows[:, 7], rows[:, 8], rows[:, 9]
+        self.any_specular = any(m.ks > 0 for m in scene.materials)
+
+    def at_corners(self, C):
+        """The same materials at each of the triangles' three corners, C (K, 3, 3) given per corner."""
+        out = object.__new__(Materials)
+        out.C = C
+        out.Cs = np.broadcast_to(self.Cs[:, None], C.shape)
+        for k in ("ka", "kd", "ks", "n"):
+            setattr(out, k, np.broadcast_to(getattr(self, k)[:, None], C.shape[:-1]))
+        out.any_specular = self.any_specular
+        return out
+
+
+def _lit(mat, surface, samples, V, diffuse=True, specular=True, probe=NO_PROBE):
     total = 0.0
     for L, rad in samples:
         NL = surface.diffuse(L)
         probe.gate(NL)
         c = 0.0
         if diffuse:
-            c = c + m.kd * C * np.maximum(NL, 0.0)[..., None]
-        if specular and m.ks > 0:
+            c = c + (mat.kd * np.maximum(NL, 0.0))[..., None] * mat.C
+        if specular and mat.any_specular:
             gate = NL > 0.0
             if surface.blinn:
                 probe.squared("|L+V|^2 (Blinn)", dot(L + V, L + V), TINY2, 4.0, where=gate)
             base = surface.highlight(L, V, NL)
-            exponent = m.shininess * surface.exponent_scale
+            exponent = mat.n * surface.exponent_scale
             probe.pow_base(base, exponent, where=gate)
             spec = gate.astype(np.float64) * pow01(base, exponent)
-            c = c + m.ks * Cs * spec[..., None]
+            c = c + (mat.ks * spec)[..., None] * mat.Cs
         total = total + rad * c
     return total
 
 
-def _stage(scene, surface, P, centroid, vectors, terms, probe):
+def _stage(scene, mat, surface, P, centroid, vectors, terms, probe):
     """One stage's lighting: `terms` of the surface at P, with the stage's vectors."""
-    specular = "specular" in terms and scene.material.ks > 0
+    specular = "specular" in terms and mat.any_specular
     V = view_vectors(scene, P, vectors, centroid, probe if specular else NO_PROBE)
-    return _lit(scene, surface, light_samples(scene, P, vectors, centroid, probe), V,
+    return _lit(mat, surface, light_samples(scene, P, vectors, centroid, probe), V,
                 diffuse="diffuse" in terms, specular="specular" in terms, probe=probe)
 
 
@@ -174,14 +194,18 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     corners = mesh.faces[t]                                   # (K, 3)
     Pc = mesh.positions[corners] - eye                        # (K, 3, 3) camera-relative
     Nc = mesh.normals[corners]
-    m = scene.material
-    color = m.ka * np.asarray(m.color)                        # ambient
+    albedo = scene.vertex_albedo()
+    Cc = None if albedo is None else albedo[corners]          # (K, 3, 3) vertex colours
+    mat = Materials(scene, t, None if Cc is None else np.einsum("ki,kij->kj", b, Cc))
+    color = mat.ka[:, None] * mat.C                           # ambient
     centroid = Pc.mean(axis=1)
 
     if rec.vertex_terms:
         # Eq. 1 at each corner with exact vectors, then interpolated with b.
-        vc = color + _stage(scene, UnitNormal(Nc, blinn), Pc, np.broadcast_to(centroid[:, None], Pc.shape),
-                            "exact", rec.vertex_terms, probe)
+        at = mat.at_corners(np.broadcast_to(mat.C[:, None], Pc.shape) if Cc is None else Cc)
+        vc = at.ka[..., None] * at.C + _stage(scene, at, UnitNormal(Nc, blinn), Pc,
+                                              np.broadcast_to(centroid[:, None], Pc.shape),
+                                              "exact", rec.vertex_terms, probe)
         color = np.einsum("ki,kij->kj", b, np.broadcast_to(vc, Pc.shape))
     if rec.fragment_terms:
         P = np.einsum("ki,kij->kj", b, Pc)
@@ -189,8 +213,8 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
         n = mesh.face_normals()[t]
         H = n + N                                              # Eq. 28
         surface = rec.surface(N, H, n, blinn, probe)
-        if "diffuse" in rec.fragment_terms or m.ks > 0 or probe is not NO_PROBE:
-            color = color + _stage(scene, surface, P, centroid, options.resolved_vectors(),
+        if "diffuse" in rec.fragment_terms or mat.any_specular or probe is not NO_PROBE:
+            color = color + _stage(scene, mat, surface, P, centroid, options.resolved_vectors(),
                                    rec.fragment_terms, probe)
     out = np.zeros(tri.shape + (3,))
     out[covered] = color

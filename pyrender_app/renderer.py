@@ -16,6 +16,8 @@ are camera-relative (P - E, in float64 then float32).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import moderngl
 import numpy as np
 
@@ -23,10 +25,12 @@ from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS, MAX_SIZE
 from .depth import fitted_camera
 from .errors import InputError
 from .options import Options
-from .program import describe, gbuffer_program
+from .program import describe, gbuffer_program, material_table
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal")                  # per vertex, or per corner when de-indexed
+ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo")   # per vertex, or per corner when de-indexed
+WIDTHS = {"a_material": 1}                               # components of each attribute (3 unless named)
+MATERIAL_TEXTURE = "u_materials"                         # a scene of several materials: their table
 TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl_VertexID / 3
 CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
 FIRST_TEXTURE_UNIT = 8   # above the units the viewer's own programs bind
@@ -36,10 +40,16 @@ TRIANGLE_TEXTURE_WIDTH = 1 << 12   # texels a row; divides CORNER_CHUNK, so a pi
 
 
 def vertex_values(scene, name: str) -> np.ndarray:
-    """float32 (V, 3) of one attribute: P - E (rounded once from float64) or N."""
+    """float32 (V, 3) of one attribute: P - E (rounded once from float64), N, C (vertex colours),
+    or (V, 1) the vertex's row of the material table."""
     mesh = scene.mesh
     if name == "a_position":
         return (mesh.positions - np.asarray(scene.camera.position, np.float64)).astype("f4")
+    if name == "a_material":
+        counts = [len(o.mesh.positions) for o in scene.objects]
+        return np.repeat(np.asarray(scene.object_material, "f4"), counts)[:, None]
+    if name == "a_albedo":
+        return scene.vertex_albedo().astype("f4")
     return mesh.normals.astype("f4")
 
 
@@ -76,12 +86,28 @@ class Geometry:
         self._corner = {}     # name -> buffer (3F, 3) float32
         self._texture = {}    # name -> texture of F float32 RGB texels
         self._index = None
+        self._materials = None   # the material table's texture (several materials)
 
     def release(self):
-        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index]:
+        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index,
+                  self._materials]:
             if o is not None:
                 o.release()
-        self._vertex, self._corner, self._texture, self._index = {}, {}, {}, None
+        self._vertex, self._corner, self._texture, self._index, self._materials = {}, {}, {}, None, None
+
+    def material_texture(self):
+        """The material table: 3 RGBA float32 texels a material, a row each (program.material_table)."""
+        if self._materials is None:
+            self._materials = self.ctx.texture((3, len(self.scene.materials)), 4, dtype="f4")
+            self._materials.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._materials.write(material_table(self.scene))
+        return self._materials
+
+    def write_materials(self, scene) -> None:
+        """The same objects with other material values (as many): the table written again."""
+        self.scene = replace(self.scene, objects=scene.objects, mesh=scene.mesh, material=scene.material)
+        if self._materials is not None:
+            self._materials.write(material_table(scene))
 
     def move(self, scene) -> None:
         """Same mesh, new eye: write the eye-relative objects again, in place."""
@@ -111,15 +137,16 @@ class Geometry:
     def corner_buffer(self, name):
         buf = self._corner.get(name)
         if buf is None:
-            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * 3 * 4, 4))
+            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * WIDTHS.get(name, 3) * 4, 4))
             self._write_corners(name, buf)
         return buf
 
     def _write_corners(self, name, buf, values=None):
         values = vertex_values(self.scene, name) if values is None else values
         faces = self.scene.mesh.faces
+        width = values.shape[1]
         for s in range(0, self.count, CORNER_CHUNK):
-            buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * 3 * 4)
+            buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * width * 4)
 
     def textures(self, names) -> list:
         """The per-triangle textures of `names`, the missing ones built in one pass."""
@@ -231,9 +258,12 @@ class Renderer:
                                                      f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
         g = self._geometry
-        if g is not None and g.scene.mesh is scene.mesh and g.scene.camera.position == scene.camera.position:
+        same = g is not None and g.scene.mesh is scene.mesh and g.scene.material_key() == scene.material_key()
+        if same and g.scene.materials != scene.materials:   # other values, same layout: the table in place
+            g.write_materials(scene)
+        if same and g.scene.camera.position == scene.camera.position:
             return
-        if g is not None and g.scene.mesh is scene.mesh:
+        if same:
             # same mesh, new eye: positions are stored camera-relative (P - E); a
             # moving camera (the viewer) keeps its own near/far where the fit fails
             g.move(scene)
@@ -271,12 +301,16 @@ class Renderer:
             g = self._geometry
             textures = [t for t in TRIANGLE_TEXTURES if t in prog]
             names = [a for a in ATTRIBUTES if a in prog]
+            fmt = {a: f"{WIDTHS.get(a, 3)}f" for a in names}
             if corner_ids or textures:
-                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), "3f", a) for a in names])
+                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), fmt[a], a) for a in names])
             else:
-                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), "3f", a) for a in names],
+                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), fmt[a], a) for a in names],
                                             index_buffer=g.index_buffer(), index_element_size=4)
-            units = list(zip(g.textures(textures), range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
+            bound = g.textures(textures)
+            if MATERIAL_TEXTURE in prog:
+                textures, bound = [*textures, MATERIAL_TEXTURE], [*bound, g.material_texture()]
+            units = list(zip(bound, range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
             for t, (_, unit) in zip(textures, units):
                 prog[t].value = unit
             entry = self._vaos[prog.glo] = (vao, units)

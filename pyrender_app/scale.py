@@ -46,5 +46,8 @@ def unit_scaled(scene):
             changes["attenuation"] = (c0, c1 / s, c2 / (s * s))
         return replace(l, **changes)
 
-    mesh = scene.mesh.scaled(s)
-    return replace(scene, mesh=mesh, camera=camera, lights=tuple(light(l) for l in scene.lights))
+    lights = tuple(light(l) for l in scene.lights)
+    if scene.objects.one:
+        return replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
+    objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
+    return replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)

@@ -25,12 +25,13 @@ import numpy as np
 
 from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
                         MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
-                        MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
+                        MAX_OBJECTS, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
+from .budget import check_triangles
 from .errors import InputError
-from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, mesh_keys
+from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, merged, mesh_keys
 from .validate import Reader, key_name, labelled, reader_for, show
 
-__all__ = ["Scene", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
+__all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene"]
 
 VIEWERS = ("infinite", "local")
@@ -220,32 +221,129 @@ def _check_lights(where: str, lights) -> tuple:
 
 
 @dataclass(frozen=True)
-class Scene:
-    """A mesh, its material, one or more lights and a camera (the scene file's four tables).
-
-    path names the scene in messages and reports (the file it was read from)."""
+class Object:
+    """[[objects]]: a mesh and its own material (None: the scene's [material])."""
     mesh: Mesh
-    material: Material = field(default_factory=Material)
+    material: Optional[Material] = None
+
+    def __post_init__(self):
+        if not isinstance(self.mesh, Mesh):
+            hint = " (pyrender_app.Mesh.from_trimesh makes one of a trimesh)" if "trimesh" in type(self.mesh).__module__ else ""
+            raise InputError("Object", f"mesh: expected a pyrender_app.Mesh, got {show(self.mesh)}{hint}")
+        if self.material is not None and not isinstance(self.material, Material):
+            raise InputError("Object", f"material: expected a pyrender_app.Material or None, got {show(self.material)}")
+
+
+class _Objects(tuple):
+    """The objects as a Scene holds them, with their merged mesh: dataclasses.replace hands both back,
+    and `one` says the scene was given mesh= (a replaced mesh then replaces the object's)."""
+    merged: Mesh
+    one: bool
+
+
+@dataclass(frozen=True)
+class Scene:
+    """One or more objects, one or more lights and a camera (the scene file's tables).
+
+    `Scene(mesh=, material=)` is one object; `Scene(objects=[Object(mesh, material), ...],
+    material=)` several, `material` the default of those without their own. `mesh` is then
+    the objects' meshes merged in order (what every stage draws), `materials` the distinct
+    materials and `face_material()` each triangle's row of them.
+    path names the scene in messages and reports (the file it was read from)."""
+    mesh: Optional[Mesh] = None
+    material: Optional[Material] = None
     lights: tuple = ()
     camera: Camera = field(default_factory=Camera)
     path: str = "<scene>"
+    objects: tuple = ()
 
     def __post_init__(self):
-        for name, cls in (("mesh", Mesh), ("material", Material), ("camera", Camera)):
-            if not isinstance(getattr(self, name), cls):
-                raise InputError(self.path, f"[{name}]: expected a pyrender_app.{cls.__name__}, "
-                                            f"got {show(getattr(self, name))}")
+        for name, cls in (("material", Material), ("camera", Camera)):
+            v = getattr(self, name)
+            if not isinstance(v, cls) and not (name == "material" and v is None):
+                raise InputError(self.path, f"[{name}]: expected a pyrender_app.{cls.__name__}, got {show(v)}")
+        if self.material is None:
+            object.__setattr__(self, "material", Material())
+        held = self.objects
+        if not (isinstance(held, _Objects) and (self.mesh is held.merged or (self.mesh is None and not held.one))):
+            held = self._held(held.__class__ is _Objects and held.one, self.mesh, held)
+        object.__setattr__(self, "objects", held)
+        object.__setattr__(self, "mesh", held.merged)
         lights = _check_lights(self.path, self.lights)
         for i, light in enumerate(lights):
             if not isinstance(light, tuple(LIGHT_CLASSES.values())):
                 raise InputError(self.path, f"[lights][{i}]: expected a DirectionalLight, PointLight or "
                                             f"SpotLight, got {show(light)}")
         object.__setattr__(self, "lights", lights)
+        own = [self.material if o.material is None else o.material for o in held]
+        materials = tuple(dict.fromkeys(own))           # distinct, in order of first use
+        object.__setattr__(self, "materials", materials)
+        object.__setattr__(self, "object_material", tuple(materials.index(m) for m in own))
         if self.camera.frame:   # again after every change: the fit depends on the size and the mesh
             from .camera import framed
 
             centre, radius = self.mesh.bounding_sphere()
             object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
+
+    def _held(self, replaced_one: bool, mesh, objects) -> _Objects:
+        """The objects checked, with their merged mesh. replaced_one: dataclasses.replace gave a
+        one-object scene a new mesh, which replaces its object's."""
+        if replaced_one:
+            objects = ()
+        if isinstance(objects, (Object, Mesh)):
+            objects = (objects,)
+        try:
+            objects = tuple(objects)
+        except TypeError:
+            raise InputError(self.path, f"[[objects]]: expected a list of pyrender_app.Object, "
+                                        f"got {show(objects)}") from None
+        if objects and mesh is not None:
+            raise InputError(self.path, "give mesh= (one object) or objects=, not both")
+        if len(objects) > MAX_OBJECTS:
+            raise InputError(self.path, f"[[objects]]: {len(objects)} objects, at most {MAX_OBJECTS} are supported")
+        if not objects:
+            if not isinstance(mesh, Mesh):
+                hint = " (pyrender_app.Mesh.from_trimesh makes one of a trimesh)" \
+                    if "trimesh" in type(mesh).__module__ else ""
+                raise InputError(self.path, "[mesh]: missing (give mesh= or objects=)" if mesh is None else
+                                 f"[mesh]: expected a pyrender_app.Mesh, got {show(mesh)}{hint}")
+            objects = (Object(mesh),)
+        for i, o in enumerate(objects):
+            if not isinstance(o, Object):
+                raise InputError(self.path, f"[objects][{i}]: expected a pyrender_app.Object, got {show(o)}")
+        held = _Objects(objects)
+        held.one = mesh is not None
+        if len(objects) > 1:
+            check_triangles(sum(len(o.mesh.faces) for o in objects), f"{self.path}: [[objects]]")
+        held.merged = merged([o.mesh for o in objects])
+        return held
+
+    def face_material(self) -> np.ndarray:
+        """(F,) int32: each triangle's index into `materials` (all 0 for one material)."""
+        counts = [len(o.mesh.faces) for o in self.objects]
+        return np.repeat(np.asarray(self.object_material, np.int32), counts)
+
+    def vertex_albedo(self) -> "np.ndarray | None":
+        """(V, 3) float64: each vertex's C, its vertex colour or else its object's material colour;
+        None when no object has vertex colours (C is then the material's, per triangle)."""
+        if self.mesh.colors is None:
+            return None
+        rows = [o.mesh.colors if o.mesh.colors is not None else
+                np.broadcast_to(self.materials[k].color, (len(o.mesh.positions), 3))
+                for o, k in zip(self.objects, self.object_material)]
+        return np.concatenate(rows).astype(np.float64)
+
+    def material_key(self) -> tuple:
+        """What the per-vertex material data depends on besides the mesh (the renderer's upload key)."""
+        return self.object_material, self.materials if self.mesh.colors is not None else len(self.materials)
+
+    def with_materials(self, **changes) -> "Scene":
+        """The scene with material keys changed in every material (the default and each object's)."""
+        objects = tuple(Object(o.mesh, None if o.material is None else replace(o.material, **changes))
+                        for o in self.objects)
+        if self.objects.one:
+            return replace(self, material=replace(self.material, **changes))
+        return replace(self, objects=objects, mesh=None, material=replace(self.material, **changes))
 
     def with_size(self, width: int | None, height: int | None) -> "Scene":
         """The scene at another image size (None keeps the camera's)."""
@@ -318,9 +416,33 @@ def _read_camera(file, doc) -> Camera:
     return _build(Camera, file, _table(file, doc, "camera"), "[camera]")
 
 
-def _read_mesh(file, doc, base: Path) -> Mesh:
-    table = _table(file, doc, "mesh", required=True)
-    r = Reader(file, table, "[mesh]")
+def _read_objects(file, doc, base: Path) -> dict:
+    """mesh= (the [mesh] table) or objects= (the [[objects]] tables, each with its [objects.material])."""
+    if "objects" not in doc:
+        return {"mesh": _read_mesh(file, _table(file, doc, "mesh", required=True), base, "[mesh]")}
+    if "mesh" in doc:
+        raise InputError(file, "[[objects]]: a scene gives [mesh] (one object) or [[objects]], not both")
+    tables = doc["objects"]
+    if not isinstance(tables, list) or not tables:
+        raise InputError(file, f"objects: expected an array of tables [[objects]], got {show(tables)}")
+    if len(tables) > MAX_OBJECTS:
+        raise InputError(file, f"[[objects]]: {len(tables)} objects, at most {MAX_OBJECTS} are supported")
+    objects = []
+    for i, t in enumerate(tables):
+        where = f"[objects][{i}]"
+        if not isinstance(t, dict):
+            raise InputError(file, f"{where}: expected a table, got {show(t)}")
+        t = dict(t)
+        material = t.pop("material", None)
+        if material is not None and not isinstance(material, dict):
+            raise InputError(file, f"{where}.material: expected a table, got {show(material)}")
+        objects.append(Object(_read_mesh(file, t, base, where),
+                              None if material is None else _build(Material, file, material, f"{where}.material")))
+    return {"objects": tuple(objects)}
+
+
+def _read_mesh(file, table, base: Path, where: str) -> Mesh:
+    r = Reader(file, table, where)
     has_path, has_prim = r.has("path"), r.has("primitive")
     if has_path == has_prim:
         r.fail("", "give exactly one of path or primitive")
@@ -332,7 +454,7 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
             r.fail("path", f"{show(raw)} contains a control character")
         path = base / raw
         r.finish({"path"} | placement)
-        return load_mesh(path=path, **keys, scene_file=file)
+        return load_mesh(path=path, **keys, scene_file=file, table=where)
     prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
     allowed = PRIMITIVE_KEYS[prim]
     r.finish({"primitive"} | placement | set(allowed))
@@ -367,7 +489,7 @@ def _read_mesh(file, doc, base: Path) -> Mesh:
             r.fail(alias, f"give {alias} or {both[0]}, not both")
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
-    return load_mesh(primitive=prim, params=params, **keys, scene_file=file)
+    return load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where)
 
 
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
@@ -382,8 +504,8 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
     except RecursionError:   # tomllib recurses into nested arrays and inline tables
         raise InputError(file, "malformed TOML: nested too deeply") from None
     for key in doc:
-        if key not in ("mesh", "material", "lights", "camera"):
-            raise InputError(file, f"{key_name(key)}: unknown key (expected mesh, material, lights, camera)")
+        if key not in ("mesh", "objects", "material", "lights", "camera"):
+            raise InputError(file, f"{key_name(key)}: unknown key (expected mesh or objects, material, lights, camera)")
     base = Path(file).parent if base is None else base
     from .scale import unit_scaled   # far from unit size: rescaled by 2^k, exactly
 
@@ -392,7 +514,7 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
         material=_read_material(file, doc),
         lights=_read_lights(file, doc),
         camera=_read_camera(file, doc),
-        mesh=_read_mesh(file, doc, base),
+        **_read_objects(file, doc, base),
     ))
 
 

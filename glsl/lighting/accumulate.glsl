@@ -6,13 +6,13 @@ vec3 eq01_light_term(Surface s, LightSample ls, vec3 V) {
     float NL = surface_diffuse(s, ls.L);
     vec3 c = vec3(0.0);
 #if STAGE_NEEDS_DIFFUSE
-    c += u_kd * u_color * max(NL, 0.0);
+    c += MAT_KD * MAT_COLOR * max(NL, 0.0);
 #endif
 #if USE_SPECULAR && STAGE_NEEDS_SPECULAR
     if (SPECULAR_ON) {
         float gate = float(NL > 0.0);
-        c += gate * u_ks * u_specular_color
-             * pow01(surface_highlight(s, ls.L, V, NL), u_shininess * HIGHLIGHT_EXPONENT_SCALE);
+        c += gate * MAT_KS * MAT_SPECULAR_COLOR
+             * pow01(surface_highlight(s, ls.L, V, NL), MAT_SHININESS * HIGHLIGHT_EXPONENT_SCALE);
     }
 #endif
     return ls.radiance * c;

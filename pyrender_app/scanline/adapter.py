@@ -44,12 +44,14 @@ class SceneArrays:
     width: int
     height: int
     local_viewer: bool
-    color: np.ndarray
-    specular_color: np.ndarray
-    ka: float
-    kd: float
-    ks: float
-    shininess: float
+    color: np.ndarray           # (M, 3) per material (a scene's objects may have several)
+    specular_color: np.ndarray  # (M, 3)
+    ka: np.ndarray              # (M,)
+    kd: np.ndarray
+    ks: np.ndarray
+    shininess: np.ndarray
+    face_material: np.ndarray   # (F,) each triangle's material
+    albedo: "np.ndarray | None"  # (V, 3) C per vertex (vertex colours), or None
     lights: Lights
 
 
@@ -57,11 +59,11 @@ def constant_vectors(scene) -> bool:
     """L and V the same at every pixel (directional lights; an infinite viewer or no
     highlight): the case where the paper's dot products are polynomials in x."""
     return not any(l.positional for l in scene.lights) and (scene.camera.viewer != "local"
-                                                             or scene.material.ks <= 0)
+                                                             or all(m.ks <= 0 for m in scene.materials))
 
 
 def scene_arrays(scene) -> SceneArrays:
-    mesh, cam, m = scene.mesh, scene.camera, scene.material
+    mesh, cam, ms = scene.mesh, scene.camera, scene.materials
     eye = np.asarray(cam.position, np.float64)
     # the classes say what they are: positional or not, a spot by its axis and exponent
     dirs = [l for l in scene.lights if not l.positional]
@@ -92,7 +94,10 @@ def scene_arrays(scene) -> SceneArrays:
         view_dir=cam_math.view_direction(cam),
         width=int(cam.width), height=int(cam.height),
         local_viewer=cam.viewer == "local",
-        color=np.asarray(m.color, np.float64), specular_color=np.asarray(m.specular_color, np.float64),
-        ka=float(m.ka), kd=float(m.kd), ks=float(m.ks), shininess=float(m.shininess),
+        color=np.asarray([m.color for m in ms], np.float64),
+        specular_color=np.asarray([m.specular_color for m in ms], np.float64),
+        **{k: np.asarray([getattr(m, k) for m in ms], np.float64) for k in ("ka", "kd", "ks", "shininess")},
+        face_material=scene.face_material().astype(np.int64),
+        albedo=scene.vertex_albedo(),
         lights=lights,
     )

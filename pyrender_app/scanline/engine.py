@@ -86,8 +86,9 @@ def _unit_rows(v):
     return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), FLOAT64_TINY))[..., None]
 
 
-def _vertex_lights(sa, P, N, blinn):
-    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors."""
+def _vertex_lights(sa, P, N, blinn, mat):
+    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors;
+    mat: each triangle's material."""
     L_all, f_all = [], []
     for L in sa.lights.dir_L:
         L_all.append(np.broadcast_to(L, P.shape))
@@ -115,7 +116,8 @@ def _vertex_lights(sa, P, N, blinn):
         else:
             base = 2.0 * np.einsum("...i,...i->...", N, V) * NL - np.einsum("...i,...i->...", L, V)
         diff.append(np.maximum(NL, 0.0) * f)
-        s = np.where(NL > 0.0, np.clip(base, 1e-30, 1.0) ** sa.shininess, 0.0) if sa.ks > 0 else 0.0 * NL
+        shin, ks = sa.shininess[mat][:, None], sa.ks[mat][:, None]
+        s = np.where((NL > 0.0) & (ks > 0), np.clip(base, 1e-30, 1.0) ** shin, 0.0)
         spec.append(s * f)
     rad = np.concatenate([sa.lights.dir_rad, lt.rad]).reshape(-1, 3)
     return np.stack(diff, -1) if diff else np.zeros(P.shape[:-1] + (0,)), \
@@ -144,7 +146,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     W, H = sa.width, sa.height
     ndir, npos = len(lt.dir_L), len(lt.F)
     nl = ndir + npos
-    spec = sa.ks > 0
+    spec = bool(np.any(sa.ks > 0))
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
     gouraud = lp.kind == K.GOURAUD_LOOP
@@ -178,6 +180,8 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     N = sa.normals[f[keep]]
     n = sa.face_normals[keep]
     cen = P.mean(axis=1)
+    mat = sa.face_material[keep]                               # each triangle's material
+    albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
 
     # --- per-corner attributes -------------------------------------------------
     cols, offs = [], {}
@@ -203,13 +207,16 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
         add("FP", np.concatenate(FPs, axis=-1))
     if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
-        diff, _, _ = _vertex_lights(sa, P, N, blinn)
+        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
         add("IDF", diff)
     if gouraud:
-        diff, specv, rad = _vertex_lights(sa, P, N, blinn)
-        colr = sa.ka * sa.color + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd * sa.color) \
-            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks * sa.specular_color)
+        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
+        C = sa.color[mat][:, None] if albedo is None else albedo
+        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
+            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
         add("RGB", colr)
+    elif albedo is not None:
+        add("ALB", albedo)                                     # C, interpolated as the other attributes
     corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
     corner = np.einsum("tij,tjk->tik", Wc, corner)
     # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
@@ -249,7 +256,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(18, np.int64)
+    cfg = np.zeros(19, np.int64)
     cfg[R.C_PREVL] = lp.prev_light and wrapv
     cfg[R.C_RESTART] = int(restart)
     cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
@@ -260,16 +267,20 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     cfg[R.C_OFF_FP] = offs.get("FP", 0)
     cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
     cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
+    cfg[R.C_OFF_ALB] = offs.get("ALB", 0)   # > 0 when present: N comes first
     cfg[R.C_MODIFY] = lp.modify
     cfg[R.C_SURFACE] = surface
     shin = sa.shininess * (0.5 if (blinn and lp.half_blinn_exponent) else 1.0)
     cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
-    pow_cut = POW_FLOOR ** (1.0 / shin) if shin > 0 else 0.0
+    pow_cut = np.where(shin > 0, POW_FLOOR ** (1.0 / np.maximum(shin, FLOAT64_TINY)), 0.0)
+    table = np.concatenate([sa.ka[:, None] * sa.color, sa.kd[:, None] * sa.color, sa.ks[:, None] * sa.specular_color,
+                            shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None]],
+                           axis=1)   # raster.M_*
     args = (W, H, ROWS_PER_BLOCK, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
-            cast(K.CONSTANTS + (pow_cut,)), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
+            cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
             cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
             cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
-            cast(sa.ka * sa.color), cast(sa.kd * sa.color), cast(sa.ks * sa.specular_color), dt(shin))
+            cast(table), np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64))
     return Frame(args, (H, W), dt, keep)
 
 

@@ -41,7 +41,9 @@ gouraud_span = K.jit(K.gouraud_span)
 
 # cfg indices (engine.py fills them)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
-    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL = range(18)
+    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB = range(19)
+# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut 1e-12^(1/n), ka, kd, ks
+M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS = 0, 3, 6, 9, 10, 11, 12, 13
 VECTOR, DUFF, EQ33, EQ17, HYBRID, REFLECTION, FASTRV, EQUAL_ANGLE, TAYLOR, GOURAUD = (
     K.VECTOR_LOOP, K.DUFF_LOOP, K.EQ33_LOOP, K.EQ17_LOOP, K.HYBRID_LOOP, K.REFLECTION_LOOP,
     K.FASTRV_LOOP, K.EQUAL_ANGLE_LOOP, K.TAYLOR_LOOP, K.GOURAUD_LOOP)
@@ -128,11 +130,12 @@ def _taylor(mA, kA, m, k, xc, out, i):
 
 @jit
 def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-               st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb):
+               st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb, spec_t):
     """Set up the span's recurrences from m (attributes at its first pixel) and k
-    (their step per pixel), then run its inner loop."""
+    (their step per pixel), then run its inner loop. spec_t: the triangle's material
+    has a highlight (ks > 0): as a GL program of that material alone, none is computed."""
     kind = cfg[C_KIND]
-    spec = cfg[C_SPEC] != 0
+    spec = cfg[C_SPEC] != 0 and spec_t
     blinn = cfg[C_BLINN] != 0
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
@@ -305,27 +308,49 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
 
 
 @jit
-def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb):
+def combine(cfg, n, row, x0, c, mat, rad, dv, gv, sb, fac, rgb, m, k, alb):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
-    radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0).
-    A base b with b^n < 1e-12 adds nothing (c[8] = 1e-12^(1/n)): below float32's
-    resolution of any lit pixel, and pow skipped on most of the frame."""
+    radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
+    with the triangle's row `mat` of the material table (M_* above). A base b with
+    b^n < 1e-12 adds nothing (mat[M_CUT] = 1e-12^(1/n)): below float32's resolution of
+    any lit pixel, and pow skipped on most of the frame. cfg[C_OFF_ALB] > 0: C is the
+    span's interpolated vertex colour, m + k i at pixel i (from float64, as the setup,
+    rounded into alb: the state's dtype)."""
     one = c[0]
     zero = c[7]
-    cut = c[8]      # bases below it give pow < 1e-12: skipped (powf is most of this loop's time)
+    cut = mat[M_CUT]      # bases below it give pow < 1e-12: skipped (powf is most of this loop's time)
+    shin = mat[M_SHIN]
     kind = cfg[C_KIND]
-    spec = cfg[C_SPEC] != 0
+    spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
     hybrid = kind == HYBRID or (kind == VECTOR and cfg[C_SURFACE] == K.HYBRID)
     nl = cfg[C_NDIR] + cfg[C_NPOS]
+    oa = cfg[C_OFF_ALB]
+    ar = mat[M_AMB]
+    ag = mat[M_AMB + 1]
+    ab = mat[M_AMB + 2]
+    dr = mat[M_KDC]
+    dg = mat[M_KDC + 1]
+    db = mat[M_KDC + 2]
     for i in range(n):
+        if oa > 0 and kind != GOURAUD:
+            for a in range(3):
+                alb[i, a] = m[oa + a] + k[oa + a] * i
+            ka = mat[M_KA]
+            kd = mat[M_KD]
+            ar = ka * alb[i, 0]
+            ag = ka * alb[i, 1]
+            ab = ka * alb[i, 2]
+            dr = kd * alb[i, 0]
+            dg = kd * alb[i, 1]
+            db = kd * alb[i, 2]
         if kind == GOURAUD:
             cr = rgb[i, 0]
             cg = rgb[i, 1]
             cb = rgb[i, 2]
         else:
-            cr = amb[0]
-            cg = amb[1]
-            cb = amb[2]
+            cr = ar
+            cg = ag
+            cb = ab
             for j in range(nl):
                 f = fac[i, j]
                 if hybrid:
@@ -335,17 +360,17 @@ def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb)
                     if d < zero:
                         d = zero
                     d = d * f
-                wr = kdC[0] * d
-                wg = kdC[1] * d
-                wb = kdC[2] * d
+                wr = dr * d
+                wg = dg * d
+                wb = db * d
                 if spec and gv[i, j] > zero and sb[i, j] > cut:
                     b = sb[i, j]
                     if b > one:
                         b = one
                     s = math.pow(b, shin) * f
-                    wr += ksCs[0] * s
-                    wg += ksCs[1] * s
-                    wb += ksCs[2] * s
+                    wr += mat[M_KSCS] * s
+                    wg += mat[M_KSCS + 1] * s
+                    wb += mat[M_KSCS + 2] * s
                 cr += rad[j, 0] * wr
                 cg += rad[j, 1] * wg
                 cb += rad[j, 2] * wb
@@ -357,9 +382,10 @@ def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb)
 
 @numba.njit(cache=True, parallel=True)
 def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
-           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, amb, kdC, ksCs, shin, out, ids, counts):
+           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, out, ids, counts):
     """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
-    visible triangle (-1: none); counts[block] = (spans, pixels) shaded."""
+    visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
+    material table (M, 13), tmat: each triangle's row of it."""
     nblocks = len(bin_start) - 1
     A = ap.shape[1]
     nl = cfg[C_NDIR] + cfg[C_NPOS]
@@ -382,6 +408,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         sb = np.zeros((W, nlb), c.dtype)
         fac = np.ones((W, nlb), c.dtype)
         rgb = np.zeros((W, 3), c.dtype)
+        alb = np.zeros((W, 3), c.dtype)
         spans = 0
         pixels = 0
         for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
@@ -430,9 +457,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
                     k[a] = ap[t, a, 1]
                 shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb)
+                           st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb, mat[tmat[t], M_KS] > 0)
                 if mode == 0:
-                    combine(cfg, n, out[y], x, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb)
+                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, gv, sb, fac, rgb, m, k, alb)
                 spans += 1
                 pixels += n
                 x = x1
