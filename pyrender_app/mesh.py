@@ -423,7 +423,9 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
         acc = summed[group]
     length = np.linalg.norm(acc, axis=1)
     if np.any(length == 0):
-        bad = length == 0
+        used = np.zeros(len(v), bool)
+        used[f.ravel()] = True
+        bad = (length == 0) & used   # an unused vertex (arrays given to Mesh) has no face to take: (0, 0, 1)
         area = np.linalg.norm(fn, axis=1)
         best = np.full(len(v), -1.0)
         pick = np.zeros((len(v), 3))
@@ -437,10 +439,11 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
             pick[i[take]] = fn[order][take]
         pick_len = np.linalg.norm(pick, axis=1)
         pick = np.where(pick_len[:, None] > 0, pick / np.maximum(pick_len, FLOAT64_TINY)[:, None], [0.0, 0.0, 1.0])
-        acc[bad] = pick[bad]
-        length[bad] = 1.0
-        warn(where, f"{int(bad.sum())} vertices have no smooth normal (their faces cancel or have zero area): "
-                    "each takes its largest face's normal")
+        acc[length == 0] = pick[length == 0]
+        length[length == 0] = 1.0
+        if bad.any():
+            warn(where, f"{int(bad.sum())} vertices have no smooth normal (their faces cancel or have zero area): "
+                        "each takes its largest face's normal")
     return acc / length[:, None]
 
 
@@ -552,7 +555,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
     check_triangles(len(f), where)
     used = np.zeros(len(v), bool)
     used[f.ravel()] = True
-    if not used.all():   # stray points: no normal, no pixel, but they would move the framing and depth fit
+    if merge and not used.all():   # a file's stray points: no pixel, but they would move the framing and depth fit
         warn(where, f"{int((~used).sum())} vertices no face uses are dropped")
         new = np.cumsum(used) - 1
         v, f = v[used], new[f]

@@ -71,7 +71,13 @@ def corner_arrays(scene) -> dict:
     """The de-indexed layout whole, as numpy: per-corner float32 (3F, 3) attributes
     and per-triangle float32 (F, 3) values (tests; the renderer builds it in pieces)."""
     corners = scene.mesh.faces.ravel()
-    return {**{a: vertex_values(scene, a)[corners] for a in ATTRIBUTES}, **triangle_pieces(scene)}
+    return {**{a: vertex_values(scene, a)[corners] for a in scene_attributes(scene)}, **triangle_pieces(scene)}
+
+
+def scene_attributes(scene) -> tuple:
+    """The ATTRIBUTES this scene has: a material row only for several materials, C only with vertex colours."""
+    return tuple(a for a in ATTRIBUTES if not (a == "a_material" and len(scene.materials) == 1
+                                               or a == "a_albedo" and scene.mesh.colors is None))
 
 
 class Geometry:

@@ -159,8 +159,8 @@ def test_relative_indices_count_back_from_the_lines_before_them(tmp_path, monkey
     (tmp_path / "rel.obj").write_text(rel)
     (tmp_path / "abs.obj").write_text(absolute)
     assert (read_plain_obj(tmp_path / "rel.obj") is None) == (sides == 4)   # quads: trimesh's path
-    v, f, n = _raw_file_arrays(tmp_path / "rel.obj")
-    assert_same((v, f, n), _raw_file_arrays(tmp_path / "abs.obj"))
+    v, f, n, _ = _raw_file_arrays(tmp_path / "rel.obj")
+    assert_same((v, f, n), _raw_file_arrays(tmp_path / "abs.obj")[:3])
     # a quad splits as trimesh splits it, (0, 1, 2) and (2, 3, 0): every first half, then every second
     halves = [[0, 1, 2]] if sides == 3 else [[0, 1, 2], [2, 3, 0]]
     fans = [c[h] for h in halves for c in corners]

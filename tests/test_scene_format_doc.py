@@ -41,7 +41,13 @@ def test_every_light_and_mesh_key_is_documented():
     lights = _rows("[[lights]]")
     assert scene._LIGHT_KEYS <= set(lights), scene._LIGHT_KEYS - set(lights)
     mesh_rows = _rows("[mesh]")
-    assert {"path", "primitive", "normals", "translate", "scale", "rotate"} <= set(mesh_rows)
+    assert {"path", "primitive", "normals", "translate", "scale", "rotate", "vertex_colors"} <= set(mesh_rows)
+    from pyrender_app.validate import Reader
+    assert set(mesh.mesh_keys(Reader("doc", {}, "[mesh]"))) <= set(mesh_rows)   # every key the loader reads
+    objects = DOC.split("## [[objects]]\n", 1)[1].split("\n## ", 1)[0]
+    for key in ("[objects.material]", "MAX_OBJECTS", "pa.Object(mesh, material=None)", "frame = true"):
+        assert key in objects, key
+    assert f"at most {scene.MAX_OBJECTS} objects" in objects
     for prim, keys in mesh.PRIMITIVE_KEYS.items():
         block = [line for line in DOC.splitlines() if line.startswith("| ") and "`" in line]
         assert any(f"`{prim}`" in line for line in block), prim
