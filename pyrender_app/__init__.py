@@ -24,7 +24,7 @@ __version__ = "0.1.0"
 _API = {
     "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "Material": "scene",
     "DirectionalLight": "scene", "PointLight": "scene", "SpotLight": "scene", "Camera": "scene",
-    "Object": "scene", "load_objects": "parts", "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
+    "Object": "scene", "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
     "InputError": "errors", "NoOpenGLError": "errors",
 }
 __all__ = sorted(_API)
@@ -34,7 +34,6 @@ if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imp
     from .errors import InputError, NoOpenGLError
     from .mesh import Mesh
     from .offscreen import OffscreenRenderer
-    from .parts import load_objects
     from .scene import (Camera, DirectionalLight, Material, Object, PointLight, Scene, SpotLight, load_scene,
                         parse_scene)
 
