@@ -23,9 +23,10 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
+from .camera import PROJECTIONS
 from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS,
-                        MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
-                        MAX_OBJECTS, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
+                        MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS,
+                        MAX_YMAG, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .budget import check_triangles
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, merged, mesh_keys
@@ -170,7 +171,9 @@ def _check_camera(r: Reader) -> dict:
         "position": r.vector("position", None, bound=MAX_COORD),
         "target": r.vector("target", None, bound=MAX_COORD),
         "up": r.vector("up", None, nonzero=True, bound=MAX_COORD),
+        "projection": r.choice("projection", None, PROJECTIONS),
         "fov_y": r.number("fov_y", None, lo=0.0, hi=180.0, lo_open=True, hi_open=True),
+        "ymag": r.number("ymag", None, lo=0.0, hi=MAX_YMAG, lo_open=True),
         "width": r.integer("width", None, 1, MAX_SIZE),
         "height": r.integer("height", None, 1, MAX_SIZE),
         "near": r.number("near", None, lo=0.0, hi=MAX_DEPTH, lo_open=True),
@@ -180,6 +183,8 @@ def _check_camera(r: Reader) -> dict:
     }
     if 1.0 / math.tan(math.radians(cam["fov_y"]) / 2.0) > MAX_FOCAL:
         r.fail("fov_y", f"{cam['fov_y']:g} is too small: the projection overflows float32")
+    if 1.0 / cam["ymag"] > MAX_FOCAL:
+        r.fail("ymag", f"{cam['ymag']:g} is too small: the projection overflows float32")
     if cam["far"] <= cam["near"]:
         r.fail("far", f"must be greater than near ({cam['near']:g}), got {cam['far']:g}")
     fwd = np.subtract(cam["target"], cam["position"])
@@ -192,14 +197,19 @@ def _check_camera(r: Reader) -> dict:
 
 @dataclass(frozen=True)
 class Camera:
-    """[camera]: look-at and perspective (as gluLookAt / gluPerspective). fov_y in degrees;
-    viewer "infinite" (V constant) or "local" (V = E - P). frame=True places the camera to fit
-    the mesh: it looks at the mesh's bounding-sphere centre from the direction of position
-    relative to target, at the distance where the sphere fits the view (docs/scene-format.md)."""
+    """[camera]: look-at and projection (as gluLookAt / gluPerspective / glOrtho).
+    projection "perspective" takes fov_y (degrees, vertical), "orthographic" ymag (half
+    the view's height in world units, as pyrender's OrthographicCamera); each ignores
+    the other's key. viewer "infinite" (V constant) or "local" (V = E - P). frame=True
+    places the camera to fit the mesh: it looks at the mesh's bounding-sphere centre from
+    the direction of position relative to target, at the distance (perspective) or ymag
+    (orthographic) where the sphere fits the view (docs/scene-format.md)."""
     position: tuple = (0.0, 0.0, 3.0)
     target: tuple = (0.0, 0.0, 0.0)
     up: tuple = (0.0, 1.0, 0.0)
+    projection: str = "perspective"
     fov_y: float = 45.0
+    ymag: float = 1.0
     width: int = 800
     height: int = 600
     near: float = 0.01
@@ -212,12 +222,33 @@ class Camera:
 
 
 def _check_lights(where: str, lights) -> tuple:
-    lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
+    try:
+        lights = (lights,) if isinstance(lights, _Light) else tuple(lights)   # one light needs no list
+    except TypeError:
+        raise InputError(where, f"lights: expected a light or a list of lights, got {show_object(lights)}") from None
     if not lights:
+        if where == "Scene":
+            raise InputError(where, "lights: at least one light is required, e.g. "
+                                    "lights=[pyrender_app.DirectionalLight(direction=(0, -1, -1))]")
         raise InputError(where, "[[lights]]: at least one light is required")
     if len(lights) > MAX_LIGHTS:
-        raise InputError(where, f"[[lights]]: {len(lights)} lights, at most {MAX_LIGHTS} are supported")
+        raise InputError(where, f"{'lights' if where == 'Scene' else '[[lights]]'}: {len(lights)} lights, "
+                                f"at most {MAX_LIGHTS} are supported")
     return lights
+
+
+def require_scene(where: str, scene) -> None:
+    """InputError naming the function unless `scene` is a Scene."""
+    if not isinstance(scene, Scene):
+        hint = " (pa.load_scene(path) reads a scene file)" if isinstance(scene, (str, Path)) else ""
+        raise InputError(where, f"scene: expected a pyrender_app.Scene, got {show_object(scene)}{hint}")
+
+
+def show_object(v) -> str:
+    """A value for a message: a foreign object by its type (its repr may run to pages), else show()."""
+    if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
+        return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
+    return show(v)
 
 
 @dataclass(frozen=True)
@@ -228,10 +259,12 @@ class Object:
 
     def __post_init__(self):
         if not isinstance(self.mesh, Mesh):
-            hint = " (pyrender_app.Mesh.from_trimesh makes one of a trimesh)" if "trimesh" in type(self.mesh).__module__ else ""
-            raise InputError("Object", f"mesh: expected a pyrender_app.Mesh, got {show(self.mesh)}{hint}")
+            hint = ": make one with pyrender_app.Mesh.from_trimesh(mesh)" \
+                if type(self.mesh).__module__.split(".")[0] == "trimesh" else ""
+            raise InputError("Object", f"mesh: expected a pyrender_app.Mesh, got {show_object(self.mesh)}{hint}")
         if self.material is not None and not isinstance(self.material, Material):
-            raise InputError("Object", f"material: expected a pyrender_app.Material or None, got {show(self.material)}")
+            raise InputError("Object", f"material: expected a pyrender_app.Material or None, "
+                                       f"got {show_object(self.material)}")
 
 
 class _Objects(tuple):
@@ -258,22 +291,25 @@ class Scene:
     objects: tuple = ()
 
     def __post_init__(self):
+        # built from Python (no file): errors name the class and its keyword
+        where, key = ("Scene", "{}") if self.path == "<scene>" else (self.path, "[{}]")
         for name, cls in (("material", Material), ("camera", Camera)):
-            v = getattr(self, name)
-            if not isinstance(v, cls) and not (name == "material" and v is None):
-                raise InputError(self.path, f"[{name}]: expected a pyrender_app.{cls.__name__}, got {show(v)}")
+            value = getattr(self, name)
+            if not isinstance(value, cls) and not (name == "material" and value is None):
+                raise InputError(where, f"{key.format(name)}: expected a pyrender_app.{cls.__name__}, "
+                                        f"got {show_object(value)}")
         if self.material is None:
             object.__setattr__(self, "material", Material())
         held = self.objects
         if not (isinstance(held, _Objects) and (self.mesh is held.merged or (self.mesh is None and not held.one))):
-            held = self._held(held.__class__ is _Objects and held.one, self.mesh, held)
+            held = self._held(held.__class__ is _Objects and held.one, self.mesh, held, where, key)
         object.__setattr__(self, "objects", held)
         object.__setattr__(self, "mesh", held.merged)
-        lights = _check_lights(self.path, self.lights)
+        lights = _check_lights(where, self.lights)
         for i, light in enumerate(lights):
             if not isinstance(light, tuple(LIGHT_CLASSES.values())):
-                raise InputError(self.path, f"[lights][{i}]: expected a DirectionalLight, PointLight or "
-                                            f"SpotLight, got {show(light)}")
+                raise InputError(where, f"lights[{i}]: expected a DirectionalLight, PointLight or "
+                                        f"SpotLight, got {show_object(light)}")
         object.__setattr__(self, "lights", lights)
         own = [self.material if o.material is None else o.material for o in held]
         materials = tuple(dict.fromkeys(own))           # distinct, in order of first use
@@ -285,9 +321,10 @@ class Scene:
             centre, radius = self.mesh.bounding_sphere()
             object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
 
-    def _held(self, replaced_one: bool, mesh, objects) -> _Objects:
+    def _held(self, replaced_one: bool, mesh, objects, where: str, key: str) -> _Objects:
         """The objects checked, with their merged mesh. replaced_one: dataclasses.replace gave a
-        one-object scene a new mesh, which replaces its object's."""
+        one-object scene a new mesh, which replaces its object's. where, key: as errors name the
+        scene and a keyword (the class from Python, the file's table from a file)."""
         if replaced_one:
             objects = ()
         if isinstance(objects, (Object, Mesh)):
@@ -295,26 +332,29 @@ class Scene:
         try:
             objects = tuple(objects)
         except TypeError:
-            raise InputError(self.path, f"[[objects]]: expected a list of pyrender_app.Object, "
-                                        f"got {show(objects)}") from None
+            raise InputError(where, f"{key.format('objects')}: expected a list of pyrender_app.Object, "
+                                    f"got {show_object(objects)}") from None
         if objects and mesh is not None:
-            raise InputError(self.path, "give mesh= (one object) or objects=, not both")
+            raise InputError(where, "give mesh= (one object) or objects=, not both")
         if len(objects) > MAX_OBJECTS:
-            raise InputError(self.path, f"[[objects]]: {len(objects)} objects, at most {MAX_OBJECTS} are supported")
+            raise InputError(where, f"{key.format('objects')}: {len(objects)} objects, at most {MAX_OBJECTS} "
+                                    "are supported")
         if not objects:
             if not isinstance(mesh, Mesh):
-                hint = " (pyrender_app.Mesh.from_trimesh makes one of a trimesh)" \
-                    if "trimesh" in type(mesh).__module__ else ""
-                raise InputError(self.path, "[mesh]: missing (give mesh= or objects=)" if mesh is None else
-                                 f"[mesh]: expected a pyrender_app.Mesh, got {show(mesh)}{hint}")
+                hint = ""
+                if type(mesh).__module__.split(".")[0] == "trimesh":
+                    hint = ": make one with pyrender_app.Mesh.from_trimesh(mesh)"
+                raise InputError(where, f"{key.format('mesh')}: missing (give mesh= or objects=)" if mesh is None
+                                 else f"{key.format('mesh')}: expected a pyrender_app.Mesh, "
+                                      f"got {show_object(mesh)}{hint}")
             objects = (Object(mesh),)
         for i, o in enumerate(objects):
             if not isinstance(o, Object):
-                raise InputError(self.path, f"[objects][{i}]: expected a pyrender_app.Object, got {show(o)}")
+                raise InputError(where, f"objects[{i}]: expected a pyrender_app.Object, got {show_object(o)}")
         held = _Objects(objects)
         held.one = mesh is not None
         if len(objects) > 1:
-            check_triangles(sum(len(o.mesh.faces) for o in objects), f"{self.path}: [[objects]]")
+            check_triangles(sum(len(o.mesh.faces) for o in objects), f"{where}: objects")
         held.merged = merged([o.mesh for o in objects])
         return held
 
@@ -412,8 +452,19 @@ def _read_lights(file, doc) -> tuple:
     return tuple(_read_light(file, t, i) for i, t in enumerate(lights))
 
 
+# the key each projection takes, which the other refuses in a file (a typo'd intent)
+_PROJECTION_KEY = {PROJECTIONS[0]: "fov_y", PROJECTIONS[1]: "ymag"}
+
+
 def _read_camera(file, doc) -> Camera:
-    return _build(Camera, file, _table(file, doc, "camera"), "[camera]")
+    table = _table(file, doc, "camera")
+    projection = table.get("projection", PROJECTIONS[0])
+    if projection in _PROJECTION_KEY:
+        for other, key in _PROJECTION_KEY.items():
+            if other != projection and key in table:
+                raise InputError(file, f"[camera].{key}: applies to projection = \"{other}\"; "
+                                       f"a {projection} camera takes {_PROJECTION_KEY[projection]}")
+    return _build(Camera, file, table, "[camera]")
 
 
 def _read_objects(file, doc, base: Path) -> dict:

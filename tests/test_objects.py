@@ -137,8 +137,8 @@ def test_objects_framed_together():
 @pytest.mark.parametrize("kwargs,message", [
     ({"objects": [pa.Object(prim("box"))], "mesh": prim("box")},
      "give mesh= (one object) or objects=, not both"),
-    ({"objects": ["box"]}, "[objects][0]: expected a pyrender_app.Object"),
-    ({}, "[mesh]: missing"),
+    ({"objects": ["box"]}, "Scene: objects[0]: expected a pyrender_app.Object"),
+    ({}, "Scene: mesh: missing"),
 ])
 def test_scene_api_errors(kwargs, message):
     with pytest.raises(InputError) as e:
