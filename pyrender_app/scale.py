@@ -61,5 +61,7 @@ def unit_scaled(scene):
                                      f"at {tuple(cam.position)} (or a light) is too far from it for float32 once "
                                      f"the scene is rescaled to a mesh of size ~1 (by {s:g}); bring the camera "
                                      f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
-    mesh = scene.mesh.scaled(s)
-    return replace(scene, mesh=mesh, camera=camera, lights=lights)
+    if scene.objects.one:
+        return replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
+    objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
+    return replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)
