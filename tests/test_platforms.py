@@ -60,6 +60,7 @@ def test_no_context_exits_3_with_what_to_install(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(egl, "create", fail)
     monkeypatch.setattr(osmesa, "create", fail)
     monkeypatch.setattr(platforms, "_context", None)  # the session's context is put back afterwards
+    monkeypatch.setattr(platforms, "_pool", [])       # and the renderers' idle ones
     monkeypatch.delenv("PYRENDER_APP_GL", raising=False)
     scene = write_scene(tmp_path, SCENE)
     raw, png = tmp_path / "x.npy", tmp_path / "x.png"
