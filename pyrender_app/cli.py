@@ -81,10 +81,12 @@ def _engine_options(p):
                         f"only with --engine {M.SCANLINE} (GL shades in float32)")
 
 
-def _shading_options(p, method_default=M.REFERENCE):
-    p.add_argument("--method", default=method_default, choices=M.ALL_NAMES, metavar="M",
-                   help=f"one of {', '.join(M.NAMES)}; with --engine {M.SCANLINE} also "
-                        f"{', '.join(m.name for m in M.SCANLINE_ONLY)} (default {method_default})")
+def _shading_options(p, method_default=M.REFERENCE, scanline_only=True):
+    """scanline_only=False: the methods both engines run (the viewer's keys 1-7)."""
+    also = (f"; with --engine {M.SCANLINE} also {', '.join(m.name for m in M.SCANLINE_ONLY)}"
+            if scanline_only else ", on either engine")
+    p.add_argument("--method", default=method_default, choices=M.ALL_NAMES if scanline_only else M.NAMES,
+                   metavar="M", help=f"one of {', '.join(M.NAMES)}{also} (default {method_default})")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
     p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
 
@@ -146,7 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("view", help="interactive window (keys: h)")
     v.add_argument("scene", help=SCENE_HELP)
-    _shading_options(v)
+    _shading_options(v, scanline_only=False)
+    _engine_options(v)
     v.add_argument("--width", type=_size, help="window width in pixels (default: the scene camera's)")
     v.add_argument("--height", type=_size, help="window height in pixels (default: the scene camera's)")
     v.add_argument("--frames", type=_positive, help="draw N frames, then exit")

@@ -157,10 +157,17 @@ def light_uniforms(scene, uber: bool = False) -> dict:
     return u
 
 
+# The GL engine draws the image mirrored in y (NDC y -> -y, front faces then clockwise in GL's
+# window coordinates): GL's row 0, the first a readback returns, is then the image's top row,
+# and the pixel centres sampled are the same (row j at NDC y = 1 - 2 (j + 0.5) / height).
+ROWS_TOP_FIRST = np.diag([1.0, -1.0, 1.0, 1.0])
+
+
 def camera_uniforms(scene) -> dict:
     c = scene.camera
     # near/far fitted to the mesh (pyrender_app/depth.py): the depth buffer resolves what is drawn
-    return {"u_view_proj": cam_math.view_projection(fitted_camera(scene, strict=False)).T.astype("f4"),
+    view_proj = ROWS_TOP_FIRST @ cam_math.view_projection(fitted_camera(scene, strict=False))
+    return {"u_view_proj": view_proj.T.astype("f4"),
             "u_view_dir": cam_math.view_direction(c).astype("f4")}
 
 

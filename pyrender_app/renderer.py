@@ -32,6 +32,7 @@ TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl
 CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
 FIRST_TEXTURE_UNIT = 8   # above the units the viewer's own programs bind
 
+DESCRIPTIONS_KEPT = 8    # (scene, options) descriptions a renderer keeps: a loop over methods stays cached
 CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
 TRIANGLE_TEXTURE_WIDTH = 1 << 12   # texels a row; divides CORNER_CHUNK, so a piece is whole rows
 
@@ -166,17 +167,6 @@ def set_uniforms(prog, values: dict) -> None:
             member.value = v
 
 
-def _flip_rows(a: np.ndarray, chunk: int = 64) -> None:
-    """Reverse the rows of `a` in place, through a temporary of `chunk` rows."""
-    h = a.shape[0]
-    for top in range(0, h // 2, chunk):
-        n = min(chunk, h // 2 - top)
-        bottom = a[h - top - n:h - top]
-        saved = a[top:top + n].copy()
-        a[top:top + n] = bottom[::-1]
-        bottom[...] = saved[::-1]
-
-
 def _check_size(ctx, w, h):
     limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", MAX_SIZE), ctx.info.get("GL_MAX_TEXTURE_SIZE", MAX_SIZE))
     if w > limit or h > limit:
@@ -196,11 +186,13 @@ class Renderer:
         self.uploads = 0            # times the mesh (or a new eye) was taken on: tests count them
         self._geometry = None       # Geometry of the current mesh and eye
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
+        self._described = {}        # (id(scene), options) -> (scene, description): the last few
         self.fbo = self._color = self._depth = None
 
     def release(self):
         self._release_geometry()
         self._release_target()
+        self._described = {}
 
     def _release_geometry(self):
         for vao, _ in self._vaos.values():
@@ -286,12 +278,30 @@ class Renderer:
     def _prepare(self, scene, description):
         self.use(scene)
         prog = self._compile(scene, description)
-        set_uniforms(prog, description.uniforms)
+        # a program's uniforms stay set until another description writes them (the cache is
+        # shared, so the last writer is kept beside the programs): a repeated call sets none
+        if self.programs.uniforms_from.get(prog.glo) is not description:
+            set_uniforms(prog, description.uniforms)
+            self.programs.uniforms_from[prog.glo] = description
         return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
 
     def prepare(self, scene, options: Options = Options()):
         """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
-        return self._prepare(scene, describe(scene, options))
+        return self._prepare(scene, self._describe(scene, options))
+
+    def _describe(self, scene, options: Options):
+        """describe(scene, options), kept for the last few (scene, options): scenes are immutable,
+        so the same scene object asked again (a render loop) gets the same description without
+        the projection, light rows and defines being formed again."""
+        key = (id(scene), options)
+        hit = self._described.get(key)
+        if hit is not None and hit[0] is scene:
+            return hit[1]
+        description = describe(scene, options)
+        if len(self._described) >= DESCRIPTIONS_KEPT:
+            self._described.pop(next(iter(self._described)))
+        self._described[key] = (scene, description)   # the scene kept alive: its id stays its own
+        return description
 
     # -- drawing ------------------------------------------------------------
     def _begin(self, fbo):
@@ -299,7 +309,7 @@ class Renderer:
         fbo.use()
         ctx.viewport = (0, 0, *self.size)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.front_face = "ccw"
+        ctx.front_face = "cw"   # counter-clockwise as seen: the y-mirrored projection reverses the winding
         ctx.cull_face = "back"
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
@@ -320,17 +330,16 @@ class Renderer:
         for top in range(0, h, rows):
             n = min(rows, h - top)
             strip = np.empty((n, w, 4), np.float32)
-            # GL's row 0 is the bottom: image rows top..top+n-1 are GL rows h-top-n..h-top-1
-            self.fbo.read_into(strip, viewport=(0, h - top - n, w, n), components=4, dtype="f4")
-            yield top, strip[::-1]
+            # the target holds the image's rows top first (program.ROWS_TOP_FIRST)
+            self.fbo.read_into(strip, viewport=(0, top, w, n), components=4, dtype="f4")
+            yield top, strip
 
     def read(self) -> np.ndarray:
         w, h = self.size
-        # one read straight into the result, flipped in place: one (H, W, 4) array
-        # instead of bytes + a flipped copy (1080p: 33 MB each, and ~2 ms faster)
+        # one read straight into the result, already top row first (program.ROWS_TOP_FIRST):
+        # no flip, which at 1080p cost ~5 ms of a ~50 ms call
         data = np.empty((h, w, 4), np.float32)
         self.fbo.read_into(data, components=4, dtype="f4")
-        _flip_rows(data)  # GL's row 0 is the bottom; the raw layout's is the top
         return data
 
     def read_depth(self, scene) -> np.ndarray:
@@ -338,7 +347,7 @@ class Renderer:
         holds, inf where nothing was drawn, row 0 at the top: the depth buffer inverted
         through the near and far the draw used (fitted, depth.py)."""
         w, h = self.size
-        d = np.frombuffer(self.fbo.read(components=1, attachment=-1, dtype="f4"), np.float32).reshape(h, w)[::-1]
+        d = np.frombuffer(self.fbo.read(components=1, attachment=-1, dtype="f4"), np.float32).reshape(h, w)
         return cam_math.view_distance(2.0 * d.astype(np.float64) - 1.0, fitted_camera(scene, strict=False),
                                       d < 1.0)
 

@@ -150,6 +150,7 @@ class ProgramCache:
     def __init__(self, ctx):
         self.ctx = ctx
         self._programs = {}
+        self.uniforms_from = {}   # program glo -> the description whose uniforms it holds (renderer.py)
 
     def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
             chunks: dict | None = None):

@@ -23,6 +23,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from . import methods as M
 from . import viewer_logic as logic
 from .constants import ERROR_BLOCK
 from .errors import InputError, NoOpenGLError
@@ -66,6 +67,7 @@ class ViewPipeline:
         self._overlay_tex = None
         self._overlay_key = None
         self.draw_ms = None
+        self.image = None
 
     @property
     def size(self):
@@ -103,13 +105,38 @@ class ViewPipeline:
         ctx, r = self.ctx, self.renderer
         ctx.finish()
         t0 = time.perf_counter()
-        r.draw_scene(self.scene, options)
-        ctx.finish()
-        self.draw_ms = (time.perf_counter() - t0) * 1e3
-        ctx.copy_framebuffer(self.main_fbo, r.fbo)
+        if options.engine == M.SCANLINE:   # the paper's CPU loops: their image, uploaded
+            from . import scanline
+
+            self.image = scanline.render(self.scene, options)
+            self.draw_ms = (time.perf_counter() - t0) * 1e3
+            self.main_tex.write(self.image)   # top row first, as the GL engine's targets hold it
+        else:
+            r.draw_scene(self.scene, options)
+            ctx.finish()
+            self.draw_ms = (time.perf_counter() - t0) * 1e3
+            ctx.copy_framebuffer(self.main_fbo, r.fbo)
+            self.image = None   # read back from main_tex only when asked (method_image)
         r.draw_scene(self.scene, reference)
         ctx.copy_framebuffer(self.ref_fbo, r.fbo)
         return self.draw_ms
+
+    def method_image(self) -> np.ndarray:
+        """float32 (H, W, 4), row 0 at the top: the method's last image, unclamped."""
+        if self.image is None:
+            w, h = self.size
+            self.image = np.frombuffer(self.main_tex.read(), np.float32).reshape(h, w, 4)
+        return self.image
+
+    def error64(self, highlight: str) -> float:
+        """max over covered pixels of |clamp(method) - clamp(float64 phong)|, as compare measures
+        it (the G-buffer and reference.py): seconds on a large view, so asked for only when still."""
+        from .metrics import max_abs_error
+        from .reference import reference_image
+
+        img = self.method_image()
+        ref = reference_image(self.renderer, self.scene, logic.ViewerState(highlight=highlight).reference_options())
+        return max_abs_error(ref, img)
 
     def max_error(self) -> float:
         """max over covered pixels of max-channel |clamp(method) - clamp(phong)| (float32 vs float32)."""
@@ -251,6 +278,11 @@ class Viewer:
         self.screenshot_dir = Path(screenshot_dir)
         self.status = ""
         self.max_error = None
+        self.error64 = None          # against float64 phong, computed once the view is still
+        self.draw_times = []         # the method's last draws (ms), at most MEDIAN_FRAMES
+        self.median_ms = None
+        self._view = None            # (scene, options) of the last frame, and for how many frames
+        self._still = 0
         self.frame_ms = None
         self._last_frame = None
         self._last_title = 0.0
@@ -323,7 +355,9 @@ class Viewer:
             self.frame_ms = dt if self.frame_ms is None else 0.9 * self.frame_ms + 0.1 * dt
         self._last_frame = now
         ms, self.max_error = self.pipeline.frame(self.wnd.fbo, self.state)
-        self.status = logic.status_line(self.state, ms, self.frame_ms, self.max_error)
+        self._measure(ms)
+        self.status = logic.status_line(self.state, ms, self.frame_ms, self.max_error,
+                                        (self.median_ms, len(self.draw_times)), self.error64)
         if self.state.help:
             self.pipeline.overlay(self.wnd.fbo, logic.help_text() + "\n\n" + self.status)
         if now - self._last_title >= self.TITLE_EVERY_S:
@@ -332,6 +366,24 @@ class Viewer:
         if self._want_screenshot:
             self._want_screenshot = False
             self.saved.append(self.save_screenshot(self._next_screenshot_path()))
+
+    def _measure(self, ms: float) -> None:
+        """The median of the method's last draws (reset when the method or engine changes), and
+        its error against float64 phong once the view (scene and options) has stayed the same
+        for STILL_FRAMES frames: the float64 evaluation costs far more than a frame."""
+        options = self.state.options()
+        if self._view is None or self._view[1] != options:
+            self.draw_times = []
+        self.draw_times = (self.draw_times + [ms])[-logic.MEDIAN_FRAMES:]
+        self.median_ms = float(np.median(self.draw_times))
+        view = (self.scene, options)
+        if self._view is not None and self._view[0] is view[0] and self._view[1] == options:
+            self._still += 1
+        else:
+            self._still, self.error64 = 1, None
+        self._view = view
+        if self._still == logic.STILL_FRAMES:
+            self.error64 = self.pipeline.error64(self.state.highlight)
 
     def read_window(self) -> np.ndarray:
         """uint8 (H, W, 3), top row first: the window's framebuffer as drawn."""

@@ -21,13 +21,15 @@ import numpy as np
 from . import camera as cam_math
 from . import methods as M
 from .constants import MAX_YMAG, MIN_YMAG
-from .options import Options
+from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 
 ORBIT_RAD_PER_PX = 0.01
 ZOOM_PER_STEP = 0.9            # distance factor per scroll step toward the target
 PITCH_MARGIN = math.radians(1.0)
 DEFAULT_GAIN = 10.0           # heat-map magnification of |method - phong|
 GAINS = (1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+MEDIAN_FRAMES = 15            # the status line's median: the method's last draws, this many at most
+STILL_FRAMES = 3              # frames of one unchanged view before the float64 error is computed
 
 
 def _unit(v) -> np.ndarray:
@@ -157,6 +159,7 @@ def move_lights(lights, cam, dx: float, dy: float, world_up=None, rad_per_px: fl
 # key name -> (action, argument, help text); the help overlay is built from this.
 KEYS = {
     **{str(i + 1): ("method", i, f"method {name}") for i, name in enumerate(M.NAMES)},
+    "e": ("engine", None, f"switch engine: gl / {M.SCANLINE} (the paper's CPU scan-line loops)"),
     "b": ("highlight", None, "toggle phong / blinn highlight"),
     "v": ("vectors", None, "toggle exact / reflect light and view vectors"),
     "d": ("diff", None, "heat map of |method - phong| (magnified)"),
@@ -194,6 +197,8 @@ class ViewerState:
     light_mode: bool = False
     help: bool = False
     gain: float = DEFAULT_GAIN
+    engine: str = DEFAULT_ENGINE
+    precision: str = DEFAULT_PRECISION   # the scan-line engine's state (gl shades in float32)
     _l_held: bool = field(default=False, repr=False)
     _l_dragged: bool = field(default=False, repr=False)
     _l_was_on: bool = field(default=False, repr=False)
@@ -201,14 +206,16 @@ class ViewerState:
     @classmethod
     def from_options(cls, options: Options) -> "ViewerState":
         return cls(method_index=M.NAMES.index(options.method), vectors=options.vectors,
-                   highlight=options.highlight)
+                   highlight=options.highlight, engine=options.engine, precision=options.precision)
 
     @property
     def method(self) -> str:
         return M.NAMES[self.method_index]
 
     def options(self) -> Options:
-        return Options(self.method, self.vectors, self.highlight)
+        """The method on screen; --precision applies while the scan-line engine draws."""
+        precision = self.precision if self.engine == M.SCANLINE else DEFAULT_PRECISION
+        return Options(self.method, self.vectors, self.highlight, engine=self.engine, precision=precision)
 
     def reference_options(self) -> Options:
         """Phong with exact vectors and the same highlight: what the error is measured against."""
@@ -224,6 +231,8 @@ class ViewerState:
         action, arg, _ = KEYS[key]
         if action == "method":
             self.method_index = arg
+        elif action == "engine":
+            self.engine = M.ENGINES[(M.ENGINES.index(self.engine) + 1) % len(M.ENGINES)]
         elif action == "highlight":
             i = M.HIGHLIGHTS.index(self.highlight)
             self.highlight = M.HIGHLIGHTS[(i + 1) % len(M.HIGHLIGHTS)]
@@ -266,17 +275,28 @@ class ViewerState:
         return None
 
 
+def _error_text(e: float) -> str:
+    return "NaN" if not math.isfinite(e) else f"{e:.4f}"
+
+
 def status_line(state: ViewerState, draw_ms: float | None, frame_ms: float | None,
-                max_error: float | None) -> str:
-    """method | vectors | highlight | ms/frame | max error against phong (GPU float32 vs float32)."""
+                max_error: float | None, median_ms: tuple | None = None,
+                error64: float | None = None) -> str:
+    """method | engine | vectors | highlight | ms/frame | median of the last frames |
+    max error against phong (float32 vs float32, each frame) | against float64 phong
+    (once the view is still; "..." while it moves). median_ms: (ms, frames)."""
     opts = state.options()
-    parts = [f"{state.method_index + 1}:{state.method}", f"vectors {opts.resolved_vectors()}",
+    engine = state.engine + (f" {opts.precision}" if state.engine == M.SCANLINE else "")
+    parts = [f"{state.method_index + 1}:{state.method}", engine, f"vectors {opts.resolved_vectors()}",
              f"highlight {state.highlight}"]
     if draw_ms is not None:
         parts.append(f"{draw_ms:.2f} ms/frame" + (f" (window {frame_ms:.1f} ms)" if frame_ms is not None else ""))
+    if median_ms is not None:
+        parts.append(f"median {median_ms[0]:.2f} ms of {median_ms[1]}")
     if max_error is not None:
-        err = "NaN" if not math.isfinite(max_error) else f"{max_error:.4f}"
-        parts.append(f"max err vs phong {err}")
+        parts.append(f"max err vs phong {_error_text(max_error)}")
+    if median_ms is not None:
+        parts.append(f"vs float64 phong {'...' if error64 is None else _error_text(error64)}")
     modes = [m for m, on in (("diff x%g" % state.gain, state.diff), ("split", state.split),
                              ("light", state.light_mode)) if on]
     if modes:

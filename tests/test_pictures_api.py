@@ -23,6 +23,13 @@ def srgb8(linear):
     return np.rint(255.0 * np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)).astype(np.uint8)
 
 
+def assert_8bit(actual, expected):
+    """The encoder rounds in float32, the expectation in float64: equal but where a value
+    sits within float32 rounding of a half step (then one apart)."""
+    d = np.abs(actual.astype(int) - expected.astype(int))
+    assert d.max() <= 1 and (d == 0).mean() > 0.99, (d.max(), (d == 0).mean())
+
+
 def image():
     """A float (4, 5, 4) render-like image: a ramp of linear values, the last column uncovered,
     one value above 1 (clamped) and one NaN (as 0)."""
@@ -46,7 +53,7 @@ def test_save_png_round_trips_linear_and_transparent_by_default(tmp_path):
     assert back.dtype == np.uint8 and back.shape == (4, 5, 4)
     covered = rgba[..., 3] > 0.5
     np.testing.assert_array_equal(back[..., 3], np.where(covered, 255, 0))
-    np.testing.assert_array_equal(back[covered, :3], np.rint(255 * expected_rgb(rgba))[covered])
+    assert_8bit(back[covered, :3], np.rint(255 * expected_rgb(rgba))[covered])
     # the same bytes as the command line's PNG layout and to_pil's picture
     np.testing.assert_array_equal(np.asarray(pa.to_pil(rgba)), back)
 
@@ -58,8 +65,8 @@ def test_save_png_srgb_and_background(tmp_path):
     back = np.asarray(Image.open(tmp_path / "b.png"))
     covered = rgba[..., 3] > 0.5
     assert np.all(back[..., 3] == 255)                       # opaque
-    np.testing.assert_array_equal(back[covered, :3], srgb8(expected_rgb(rgba))[covered])
-    np.testing.assert_array_equal(back[~covered, :3], np.broadcast_to(srgb8(bg), (int((~covered).sum()), 3)))
+    assert_8bit(back[covered, :3], srgb8(expected_rgb(rgba))[covered])
+    assert_8bit(back[~covered, :3], np.broadcast_to(srgb8(bg), (int((~covered).sum()), 3)))
     assert srgb8(0.5)[()] == 188                               # mid grey is brighter in sRGB
     # a picture read back as 8 bits round-trips unchanged
     pa.save_png(back, tmp_path / "c.png")
@@ -119,7 +126,7 @@ def test_render_srgb_background_and_depth_files(tmp_path):
                      "--srgb", "--background", "0.1,0.2,0.3"]) == 0
     img, pic, z = np.load(raw), np.asarray(Image.open(png)), np.load(depth)
     covered = img[..., 3] > 0.5
-    np.testing.assert_array_equal(pic[covered, :3], srgb8(expected_rgb(img))[covered])
+    assert_8bit(pic[covered, :3], srgb8(expected_rgb(img))[covered])
     assert np.all(pic[~covered, :3] == srgb8((0.1, 0.2, 0.3))) and np.all(pic[..., 3] == 255)
     assert z.dtype == np.float32 and z.shape == img.shape[:2]
     np.testing.assert_array_equal(np.isfinite(z), covered)

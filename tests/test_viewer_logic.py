@@ -413,3 +413,17 @@ def test_help_overlay_covers_only_its_box(ctx, pipeline):
     assert 0.02 < box.mean() < 0.5
     assert np.abs(img - plain)[box].max() > 0.2
     assert np.array_equal(img[~box], plain[~box])
+
+
+def test_the_engine_key_switches_engines_and_keeps_the_precision_for_the_scanline():
+    s = logic.ViewerState.from_options(Options("duff", engine="scanline", precision="float64"))
+    assert s.options() == Options("duff", engine="scanline", precision="float64")
+    s.press("e")
+    assert s.engine == "gl" and s.options() == Options("duff")   # GL shades in float32: a valid Options
+    s.options().validate()
+    s.press("e")
+    assert s.options().engine == "scanline" and s.options().precision == "float64"
+    line = logic.status_line(s, 20.0, None, 0.01, (18.5, 15), None)
+    assert "3:duff | scanline float64" in line and "median 18.50 ms of 15" in line
+    assert "vs float64 phong ..." in line
+    assert "vs float64 phong 0.0123" in logic.status_line(s, 20.0, None, 0.01, (18.5, 15), 0.0123)

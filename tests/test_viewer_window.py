@@ -55,6 +55,8 @@ def drive(scene_path: str, out: str) -> None:
         s = viewer.state
         record[name] = {"method": s.method, "diff": s.diff, "split": s.split, "status": viewer.status,
                         "max_error": viewer.max_error, "camera": asdict(viewer.scene.camera),
+                        "engine": s.engine, "draw_times": viewer.draw_times, "median_ms": viewer.median_ms,
+                        "error64": viewer.error64,
                         "saved": [str(p) for p in viewer.saved]}
         wnd.swap_buffers()
 
@@ -74,6 +76,14 @@ def drive(scene_path: str, out: str) -> None:
     shot("diff_unnormalized")
     press(K.D, K.S)
     shot("split_unnormalized")
+    # the scan-line engine, switched live: after a few still frames the float64 error is in
+    press(K.S, K.E)
+    shot("scanline_moving")
+    for _ in range(4):
+        viewer.frame()
+        wnd.swap_buffers()
+    shot("scanline")
+    press(K.E, K.S)
     press(K.S, K.NUMBER_1)
     # pyglet coordinates: y up; left button = 1
     wnd.on_mouse_press(80, 60, 1, 0)
@@ -204,6 +214,36 @@ def test_status_line_reports_the_error_against_phong(driven, ctx, scene):
     assert err == pytest.approx(np.abs(ru - rp)[covered].max(), abs=1e-3) and err > 0.05
     status = record["unnormalized"]["status"]
     assert "7:unnormalized" in status and f"max err vs phong {err:.4f}" in status and "ms/frame" in status
+
+
+def test_the_scanline_engine_runs_live_with_its_median_time_and_float64_error(driven, ctx, scene):
+    from pyrender_app import metrics
+    from pyrender_app import scanline
+    from pyrender_app.options import Options
+    from pyrender_app.reference import reference_image
+    from pyrender_app.renderer import Renderer
+
+    out, record = driven
+    moving, still = record["scanline_moving"], record["scanline"]
+    assert moving["engine"] == still["engine"] == "scanline" and still["method"] == "unnormalized"
+    # the median of the method's last draws, reset when the engine changed
+    assert len(moving["draw_times"]) == 1 and len(still["draw_times"]) == 6
+    assert still["median_ms"] == pytest.approx(float(np.median(still["draw_times"])))
+    assert f"median {still['median_ms']:.2f} ms of 6" in still["status"]
+    # the float64 error waits for the view to stand still ...
+    assert moving["error64"] is None and "vs float64 phong ..." in moving["status"]
+    # ... then is the scan-line image's against float64 phong, as compare measures it
+    img = scanline.render(scene, Options("unnormalized", engine="scanline"))
+    r = Renderer(ctx)
+    expect = metrics.max_abs_error(reference_image(r, scene, Options("phong", "exact")), img)
+    r.release()
+    assert still["error64"] == pytest.approx(expect, abs=1e-5) and expect > 0.05
+    assert f"vs float64 phong {still['error64']:.4f}" in still["status"]
+    assert "7:unnormalized | scanline float32" in still["status"]
+    # and the window shows the scan-line picture (screen-space interpolation), not the GL one
+    shown = _shot(out, "scanline")
+    covered = img[..., 3] > 0.5
+    assert np.abs(shown - np.clip(img[..., :3], 0, 1))[covered].max() <= TOL8
 
 
 def test_diff_view_is_a_heat_map_of_the_difference(driven, ctx, scene):

@@ -1,7 +1,8 @@
 // Viewer screen pass: shows the method's float32 render clamped to [0, 1]
 // (as the PNG stores it, docs/scene-format.md), or its magnified difference from phong as
 // a heat map, optionally split with phong on the right. The render targets
-// are the size of the window, so texel = pixel (texelFetch, no filtering).
+// are the size of the window, so texel = pixel (texelFetch, no filtering); they hold
+// the image's top row first (the renderer's readback layout), the window its bottom row.
 uniform sampler2D u_main;        // the method, float32 RGB + coverage
 uniform sampler2D u_ref;         // phong, same view
 uniform sampler2D u_heat;        // 256 x 1 colour map, linear filtering
@@ -19,8 +20,9 @@ vec3 shown(vec4 c) {
 
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
-    vec4 a = texelFetch(u_main, p, 0);
-    vec4 b = texelFetch(u_ref, p, 0);
+    ivec2 t = ivec2(p.x, textureSize(u_main, 0).y - 1 - p.y);
+    vec4 a = texelFetch(u_main, t, 0);
+    vec4 b = texelFetch(u_ref, t, 0);
     bool right = u_split && p.x >= u_split_x;
     vec4 s = right ? b : a;
     vec3 rgb;

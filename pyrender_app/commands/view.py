@@ -17,7 +17,8 @@ from ..viewer import Viewer, open_headless_window, open_window
 
 
 def run(args) -> int:
-    options = Options(args.method, args.vectors, args.highlight).validate()
+    options = Options(args.method, args.vectors, args.highlight, engine=args.engine,
+                      precision=args.precision).validate()
     if args.screenshot is not None:
         if args.frames is None:
             raise InputError("--screenshot", "needs --frames N (the frame to capture)")
