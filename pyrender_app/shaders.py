@@ -156,6 +156,7 @@ class ProgramCache:
         self.ctx = ctx
         self.objects = objects if objects is not None else GLObjects(ctx)
         self._programs = {}
+        self.uniforms_from = {}   # program glo -> the description whose uniforms it holds (renderer.py)
 
     def get(self, defines: dict, vertex: str = "main.vert", fragment: str = "main.frag",
             chunks: dict | None = None):
@@ -171,6 +172,7 @@ class ProgramCache:
         """Free every program (the owner's other objects too, when the cache owns its GLObjects)."""
         self.objects.free(*self._programs.values())
         self._programs = {}
+        self.uniforms_from = {}   # a freed program's glo may name the next one
 
     def __len__(self):
         return len(self._programs)
