@@ -71,10 +71,17 @@ class OffscreenRenderer:
 
     @property
     def renderer(self) -> "Renderer":
-        """The GL Renderer, for its counts (uploads, programs); draw through `gl()`."""
+        """The GL Renderer for low-level use (reference.reference_image(r.renderer, ...), its counts),
+        with this renderer's context made current on the calling thread and left current there;
+        `with r.gl() as gl:` is the same but gives the caller's context back afterwards."""
+        from .platforms import take_context
+        from .renderer import Renderer
+
+        if self._context is None:
+            self._context = take_context()
+        self._context.make_current(type(self).__name__)
         if self._gl is None:
-            with self.gl():
-                pass
+            self._gl = Renderer(self._context.ctx)
         return self._gl
 
     def release(self) -> None:

@@ -520,3 +520,60 @@ def test_row5_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess
     # the engine's pieces: the same method in both precisions, float32 rounding only
     assert np.abs(rgb("float32") - rgb("float64")).max() < 2e-3
     assert np.array_equal(rgb("float32"), rgb("float32", K))     # the pieces are its default
+
+
+# --- 4: the scan-line engine at millions of triangles ------------------------------------------
+
+def _clip_near_loop(d):
+    """The per-triangle Sutherland-Hodgman the engine's vectorized clip replaced (the reference)."""
+    inside = d >= 0
+    full = np.all(inside, axis=1)
+    src, weights, eye = [np.nonzero(full)[0]], [np.broadcast_to(np.eye(3), (int(full.sum()), 3, 3))], np.eye(3)
+    for t in np.nonzero(~full & np.any(inside, axis=1))[0]:
+        poly = []
+        for i in range(3):
+            j = (i + 1) % 3
+            if inside[t, i]:
+                poly.append(eye[i])
+            if inside[t, i] != inside[t, j]:
+                a = d[t, i] / (d[t, i] - d[t, j])
+                poly.append((1.0 - a) * eye[i] + a * eye[j])
+        for k in range(1, len(poly) - 1):
+            src.append(np.array([t]))
+            weights.append(np.stack([poly[0], poly[k], poly[k + 1]])[None])
+    src = np.concatenate(src).astype(np.int64)
+    order = np.argsort(src, kind="stable")
+    return src[order], np.concatenate(weights, axis=0)[order]
+
+
+def test_row4_the_vectorized_near_clip_is_the_loop_it_replaced():
+    from pyrender_app.scanline.engine import clip_near
+
+    d = np.random.default_rng(4).normal(size=(5000, 3))
+    d[:50] = np.abs(d[:50])                       # wholly inside
+    d[50:100] = -np.abs(d[50:100])                # wholly outside
+    d[100:110, 0] = 0.0                           # a corner on the plane
+    src, w = clip_near(d)
+    ref_src, ref_w = _clip_near_loop(d)
+    assert len(ref_src) > 5000                    # control: many triangles became two
+    assert np.array_equal(src, ref_src) and np.array_equal(w, ref_w)
+
+
+def test_row4_row_bins_stay_within_their_budget_and_hold_every_triangle_in_order():
+    from pyrender_app.scanline import engine as E
+
+    rng = np.random.default_rng(5)
+    small = rng.uniform(0, 64, size=(300, 3))     # control: small triangles keep 4-row blocks
+    rpb, start, items = E.row_bins(small, 64)
+    assert rpb == E.ROWS_PER_BLOCK
+    for b in range(len(start) - 1):               # each block: its triangles, in index order
+        lo, hi = b * rpb, (b + 1) * rpb - 1
+        r0 = np.clip(np.floor(small.min(1) - 0.5), 0, 63) // 1
+        r1 = np.clip(np.ceil(small.max(1) - 0.5), 0, 63) // 1
+        expect = np.nonzero((r0 // rpb <= b) & (r1 // rpb >= b))[0]
+        assert np.array_equal(items[start[b]:start[b + 1]], expect), (b, lo, hi)
+    slivers = np.tile([0.0, 2048.0, 1024.0], (400_000, 1))   # 400k slivers over 2048 rows
+    rpb, start, items = E.row_bins(slivers, 2048)
+    assert len(items) <= E.MAX_BIN_ENTRIES and rpb > E.ROWS_PER_BLOCK
+    assert np.all(np.diff(start) == 400_000)      # every block holds every sliver, in order
+    assert np.array_equal(items[start[-2]:start[-1]], np.arange(400_000))

@@ -98,6 +98,26 @@ class Context:
                 _current.restore(saved, lambda: self.ctx.__exit__(None, None, None))
 
 
+    def make_current(self, what: str) -> None:
+        """Make the context current on this thread and leave it so (low-level access to the
+        Renderer; `current()` is the call that gives the caller's context back)."""
+        _check_fork(what)
+        with self.lock:
+            if is_osmesa(self.ctx):
+                lib, handle, buf = self.ctx.extra["osmesa"]
+                lib.OSMesaMakeCurrent(handle, buf, 0x1401, 1, 1)
+                return
+            self.ctx.__enter__()
+            if _current.egl_context() != self.handle:
+                raise RuntimeError(f"{what}: its GL context could not be made current on this thread "
+                                   f"(it is current on another)")
+
+    def let_go(self) -> None:
+        """Release the context from this thread if it is current here (before it is pooled)."""
+        if not is_osmesa(self.ctx) and _current.egl_context() == self.handle:
+            self.ctx.__exit__(None, None, None)
+
+
 def take_context() -> Context:
     """An idle pooled context, or a new one; current nowhere (the caller's context stays current)."""
     _check_fork("OffscreenRenderer")
@@ -117,6 +137,7 @@ def give_back(context: Context) -> None:
     """Return a renderer's context (its objects already freed) to the pool, or free it."""
     if _started_in != os.getpid():
         return   # a fork child's copy: never touched
+    context.let_go()
     with _pool_lock:
         if len(_pool) < IDLE_CONTEXTS and context not in _pool:
             _pool.append(context)

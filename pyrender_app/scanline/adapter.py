@@ -38,7 +38,7 @@ class SceneArrays:
     positions: np.ndarray     # (V, 3) P - E, float64
     normals: np.ndarray       # (V, 3) unit
     faces: np.ndarray         # (F, 3)
-    face_normals: np.ndarray  # (F, 3) n of each triangle
+    mesh: object              # the scene's mesh: n of the triangles drawn, from mesh.face_normals(faces)
     view_proj: np.ndarray     # (4, 4) of camera-relative positions
     view_dir: np.ndarray      # v = normalize(E - T)
     width: int
@@ -88,7 +88,7 @@ def scene_arrays(scene) -> SceneArrays:
         positions=np.asarray(mesh.positions, np.float64) - eye,
         normals=np.asarray(mesh.normals, np.float64),
         faces=np.asarray(mesh.faces, np.int64),
-        face_normals=np.asarray(mesh.face_normals(), np.float64),
+        mesh=mesh,   # n only for the triangles drawn: a whole (F, 3, 3) corner array at 5M is 360 MB
         # the GL engine's camera: near/far fitted to the mesh (a mesh outside them: exit 2)
         view_proj=cam_math.view_projection(fitted_camera(scene)),
         view_dir=cam_math.view_direction(cam),

@@ -36,6 +36,9 @@ from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
+TRIANGLE_CHUNK = 1 << 18    # triangles per piece of the screen-space stage (screen_triangles)
+MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: ~64 MB each array (row_bins)
+CULL_MARGIN = 1e-6          # pixels: a box this near a pixel centre is kept (the edges' rounding)
 POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
 EQUAL_ANGLE_TOLERANCE = 1e-3   # the highlight error an equal-angle piece may reach (equal_angle_restart)
 EQUAL_ANGLE_MAX_PIECE = 256    # at shininess ~1 the recurrence needs few restarts
@@ -63,28 +66,92 @@ def loop_of(record: M.Method) -> Loop:
 
 def clip_near(d):
     """Sutherland-Hodgman against d = z + w >= 0 for each triangle (d: (T, 3)):
-    (source triangle index (T',), corner weights (T', 3, 3) over its corners)."""
+    (source triangle index (T',), corner weights (T', 3, 3) over its corners).
+
+    Vectorized over the triangles that cross the plane: each edge i -> i+1 gives its
+    inside corner and its crossing, in order, so a polygon has 3 or 4 points (one or two
+    corners inside), fanned from its first point as the loop over triangles did."""
     inside = d >= 0
     full = np.all(inside, axis=1)
-    src = [np.nonzero(full)[0]]
-    weights = [np.broadcast_to(np.eye(3), (len(src[0]), 3, 3))]
+    src_full = np.nonzero(full)[0]
     part = np.nonzero(~full & np.any(inside, axis=1))[0]
     eye = np.eye(3)
-    for t in part:
-        poly = []
-        for i in range(3):
-            j = (i + 1) % 3
-            if inside[t, i]:
-                poly.append(eye[i])
-            if inside[t, i] != inside[t, j]:
-                a = d[t, i] / (d[t, i] - d[t, j])
-                poly.append((1.0 - a) * eye[i] + a * eye[j])
-        for k in range(1, len(poly) - 1):                      # a fan keeps the winding
-            src.append(np.array([t]))
-            weights.append(np.stack([poly[0], poly[k], poly[k + 1]])[None])
-    src = np.concatenate(src).astype(np.int64)
-    order = np.argsort(src, kind="stable")                     # index order: GL's order for depth ties
-    return src[order], np.concatenate(weights, axis=0)[order]
+    di, ins = d[part], inside[part]
+    pts, ok = [], []
+    for i in range(3):
+        j = (i + 1) % 3
+        pts.append(np.broadcast_to(eye[i], (len(part), 3)))
+        ok.append(ins[:, i])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = di[:, i] / (di[:, i] - di[:, j])
+        pts.append((1.0 - a)[:, None] * eye[i] + a[:, None] * eye[j])
+        ok.append(ins[:, i] != ins[:, j])
+    pts, ok = np.stack(pts, 1), np.stack(ok, 1)                # (P, 6, 3), (P, 6)
+    first = np.argsort(~ok, axis=1, kind="stable")[:, :4]      # the valid points, in edge order
+    poly = np.take_along_axis(pts, first[..., None], axis=1)   # (P, 4, 3): 3 or 4 of them valid
+    quad = ok.sum(axis=1) == 4
+    fans = [(part, poly[:, [0, 1, 2]], 0), (part[quad], poly[quad][:, [0, 2, 3]], 1)]
+    src = np.concatenate([src_full] + [f[0] for f in fans]).astype(np.int64)
+    fan = np.concatenate([np.zeros(len(src_full), np.int64)] + [np.full(len(f[0]), f[2]) for f in fans])
+    weights = np.concatenate([np.broadcast_to(eye, (len(src_full), 3, 3))] + [f[1] for f in fans], axis=0)
+    order = np.lexsort((fan, src))                             # index order: GL's order for depth ties
+    return src[order], weights[order]
+
+
+def screen_triangles(sa, W: int, H: int):
+    """(mesh triangle of each kept triangle, corner weights (T, 3, 3), NDC (T, 3, 3)), in index order:
+    near-clipped, front-facing, and covering at least one pixel centre (its bounding box
+    holds one), so a 5M-triangle mesh seen small keeps only what can be drawn. Built
+    TRIANGLE_CHUNK triangles at a time: the float64 temporaries stay ~100 MB whatever the mesh."""
+    f = sa.faces
+    keep, Wcs, ndcs = [], [], []
+    for s0 in range(0, len(f), TRIANGLE_CHUNK):
+        fc = f[s0:s0 + TRIANGLE_CHUNK]
+        clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.positions[fc]) + sa.view_proj[:, 3]
+        src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])     # against z >= -w, as GL clips
+        clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ndc = clip[..., :3] / clip[..., 3:4]
+        area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
+            - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
+        sx = (ndc[..., 0] + 1.0) * 0.5 * W
+        sy = (1.0 - ndc[..., 1]) * 0.5 * H
+        # the raster covers columns ceil(xl - 0.5) .. ceil(xr - 0.5) - 1 of rows ceil(y0 - 0.5) ..
+        # ceil(y1 - 0.5) - 1 (half-open): none in the box, none drawn; a pixel's margin for rounding
+        with np.errstate(invalid="ignore"):
+            cols = np.maximum(np.ceil(sx.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sx.max(1) - 0.5 + CULL_MARGIN), W)
+            rows = np.maximum(np.ceil(sy.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sy.max(1) - 0.5 + CULL_MARGIN), H)
+        k = (area > 0) & cols & rows                           # counter-clockwise front faces
+        keep.append(src[k] + s0)
+        Wcs.append(Wc[k])
+        ndcs.append(ndc[k])
+    if not keep:
+        return np.zeros(0, np.int64), np.zeros((0, 3, 3)), np.zeros((0, 3, 3))
+    return np.concatenate(keep), np.concatenate(Wcs), np.concatenate(ndcs)
+
+
+def row_bins(sy, H: int):
+    """(rows per block, bin_start, bin_items): each block's triangles in index order (GL's draw
+    order for depth ties). Blocks of ROWS_PER_BLOCK rows, doubled while the bins would hold
+    more than MAX_BIN_ENTRIES entries (tall slivers: 400k over 2048 rows were 1.06 GiB of bins)."""
+    T = len(sy)
+    r0 = np.clip(np.floor(sy.min(axis=1) - 0.5), 0, H - 1).astype(np.int64) if T else np.zeros(0, np.int64)
+    r1 = np.clip(np.ceil(sy.max(axis=1) - 0.5), 0, H - 1).astype(np.int64) if T else np.zeros(0, np.int64)
+    rpb = ROWS_PER_BLOCK
+    while rpb < H and int((r1 // rpb - r0 // rpb + 1).sum()) > MAX_BIN_ENTRIES:
+        rpb *= 2
+    nblocks = (H + rpb - 1) // rpb
+    y0, y1 = r0 // rpb, r1 // rpb
+    reps = y1 - y0 + 1
+    tri = np.repeat(np.arange(T), reps)
+    blk = np.repeat(y0, reps) + (np.arange(len(tri)) - np.repeat(np.cumsum(reps) - reps, reps))
+    del reps
+    order = np.argsort(blk, kind="stable")                     # tri ascends already: index order kept
+    bin_items = tri[order].astype(np.int64)
+    del tri, order
+    bin_start = np.zeros(nblocks + 1, np.int64)
+    np.add.at(bin_start, blk + 1, 1)
+    return rpb, np.cumsum(bin_start), bin_items
 
 
 def _unit_rows(v):
@@ -167,14 +234,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
 
     # --- triangles in screen space -------------------------------------------
     f = sa.faces
-    clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.positions[f]) + sa.view_proj[:, 3]
-    src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])         # against z >= -w, as GL clips
-    clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
-    ndc = clip[..., :3] / clip[..., 3:4]
-    area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
-        - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
-    front = area > 0                                           # counter-clockwise front faces
-    keep, Wc, ndc = src[front], Wc[front], ndc[front]
+    keep, Wc, ndc = screen_triangles(sa, W, H)
     T = len(keep)
     sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
     sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
@@ -183,7 +243,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
     P = sa.positions[f[keep]]
     N = sa.normals[f[keep]]
-    n = sa.face_normals[keep]
+    n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
     cen = P.mean(axis=1)
     mat = sa.face_material[keep]                               # each triangle's material
     albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
@@ -242,17 +302,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
 
     # --- row bins, triangles in index order (GL's draw order for depth ties) ----
-    nblocks = (H + ROWS_PER_BLOCK - 1) // ROWS_PER_BLOCK
-    y0 = np.clip(np.floor(sy.min(axis=1) - 0.5), 0, H - 1).astype(np.int64) // ROWS_PER_BLOCK
-    y1 = np.clip(np.ceil(sy.max(axis=1) - 0.5), 0, H - 1).astype(np.int64) // ROWS_PER_BLOCK
-    reps = y1 - y0 + 1
-    tri = np.repeat(np.arange(T), reps)
-    blk = np.repeat(y0, reps) + (np.arange(len(tri)) - np.repeat(np.cumsum(reps) - reps, reps))
-    order = np.lexsort((tri, blk))
-    bin_items = tri[order].astype(np.int64)
-    bin_start = np.zeros(nblocks + 1, np.int64)
-    np.add.at(bin_start, blk + 1, 1)
-    bin_start = np.cumsum(bin_start)
+    rows_per_block, bin_start, bin_items = row_bins(sy, H)
 
     # --- lights and material in the state's dtype -------------------------------
     v = sa.view_dir
@@ -283,7 +333,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     table = np.concatenate([sa.ka[:, None] * sa.color, sa.kd[:, None] * sa.color, sa.ks[:, None] * sa.specular_color,
                             shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None]],
                            axis=1)   # raster.M_*
-    args = (W, H, ROWS_PER_BLOCK, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
+    args = (W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
             cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
             cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
             cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
