@@ -97,14 +97,31 @@ class Mesh:
                            name="Mesh(normals=None)", colors=c), "<arrays>")
 
     @classmethod
-    def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
+    def from_trimesh(cls, tm: "trimesh.Trimesh | trimesh.Scene", *, normals_mode: str | None = None,
                      translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-                     rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
-        """A Mesh of a trimesh.Trimesh's vertices and faces; its vertex normals only with normals_mode="file"
-        (otherwise the smooth normals of docs/scene-format.md, as for a mesh file without normals)."""
-        normals = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
-        return cls(np.asarray(tm.vertices), np.asarray(tm.faces), normals, normals_mode=normals_mode,
-                   translate=translate, scale=scale, rotate=rotate)
+                     rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True) -> "Mesh":
+        """A Mesh of a trimesh.Trimesh, or of a trimesh.Scene's geometries placed by its graph and
+        merged; its vertex normals only with normals_mode="file" (otherwise the smooth normals of
+        docs/scene-format.md, as for a mesh file without normals); its vertex colours unless
+        vertex_colors=False. Anything else (a point cloud, a path) raises InputError."""
+        import trimesh
+
+        from .parts import _colors, _parts
+
+        where = f"{cls.__name__}.from_trimesh"
+        if isinstance(tm, trimesh.Scene):
+            v, f, n, colors = _joined(_parts(tm, where))
+            n = n if normals_mode == "file" else None
+        elif isinstance(tm, trimesh.Trimesh):
+            v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
+            n = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
+            colors = _colors(tm)[0]
+        else:
+            raise InputError(where, f"expected a trimesh.Trimesh or trimesh.Scene, got a "
+                                    f"{type(tm).__module__.split('.')[0]}.{type(tm).__name__}"
+                                    + (" (no triangles)" if type(tm).__module__.startswith("trimesh") else ""))
+        return cls(v, f, n, normals_mode=normals_mode, translate=translate, scale=scale, rotate=rotate,
+                   colors=colors if vertex_colors else None)
 
     @classmethod
     def load(cls, path: "str | os.PathLike", *, normals_mode: str | None = None,
@@ -258,62 +275,21 @@ def _primitive(name: str, p: dict, where: str = "<scene>", table: str = "[mesh]"
     raise AssertionError(name)
 
 
-def _raw_file_arrays(path: Path):
-    """vertices, faces and the file's own vertex normals (or None): a plain OBJ by
-    obj_reader (trimesh's arrays at a fraction of its memory), anything else by trimesh
-    (an OBJ first checked and cleaned by obj_reader.for_trimesh).
-    """
-    ext = path.suffix.lower().lstrip(".")
-    if ext == "obj":
-        from .obj_reader import for_trimesh, read_plain_obj
+def _raw_file_arrays(path: Path, where: str = "<mesh>"):
+    """vertices, faces, the file's own vertex normals (or None) and vertex colours (or None) of
+    the whole file, its parts merged (parts.read_parts): normals and colours only where every
+    part has them."""
+    from .parts import read_parts
 
-        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
-        if arrays is not None:
-            return (*arrays, None)
-        with for_trimesh(path) as readable:
-            return _trimesh_arrays(readable, ext)
-    if ext == "stl":
-        _check_binary_stl(path)
-    if ext == "ply":
-        _check_ply(path)
-    return _trimesh_arrays(path, ext)
+    return _joined(read_parts(path, where))
 
 
-def _trimesh_arrays(path: Path, ext: str):
-    """_raw_file_arrays by trimesh.
-
-    trimesh.Trimesh silently drops or re-derives file normals, so the normals
-    are taken from trimesh's format loader output before a Trimesh is built.
-    """
-    from .atomic import deferred_interrupts
-
-    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
-        import trimesh
-        from trimesh.exchange.load import mesh_loaders
-
-    if ext in mesh_loaders:
-        with open(path, "rb") as f:
-            kw = mesh_loaders[ext](f, file_type=ext)
-        geoms = [g for g in (kw.get("geometry") or {}).values() if isinstance(g, dict)] \
-            if isinstance(kw, dict) and "geometry" in kw else [kw]
-        # a scene (GLB, or an OBJ split by material) is taken raw only when no node
-        # moves its geometry; the graph is a deque for GLB, so it is listed first
-        graph = list(kw.get("graph") or []) if isinstance(kw, dict) else []
-        placed = all(np.allclose(e.get("matrix", np.eye(4)), np.eye(4)) for e in graph if isinstance(e, dict))
-        if geoms and placed and all(isinstance(g, dict) and "vertices" in g and "faces" in g for g in geoms):
-            vs, fs, ns, offset = [], [], [], 0
-            for g in geoms:
-                v = np.asarray(g["vertices"], dtype=np.float64)
-                vn = g.get("vertex_normals")
-                vn = np.asarray(vn, dtype=np.float64) if vn is not None else None
-                vs.append(v)
-                fs.append(_triangles(g["faces"]) + offset)
-                ns.append(vn if vn is not None and vn.shape == v.shape else None)
-                offset += len(v)
-            normals = None if any(n is None for n in ns) else np.concatenate(ns)
-            return np.concatenate(vs), np.concatenate(fs), normals, None
-    loaded = trimesh.load(str(path), force="mesh", process=False)
-    return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None, None
+def _joined(parts) -> tuple:
+    offsets = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
+    normals = None if any(p.normals is None for p in parts) else np.concatenate([p.normals for p in parts])
+    colors = None if any(p.colors is None for p in parts) else np.concatenate([p.colors for p in parts])
+    return (np.concatenate([p.vertices for p in parts]), np.concatenate([p.faces + o for p, o in zip(parts, offsets)]),
+            normals, colors)
 
 
 def _triangles(faces) -> np.ndarray:
@@ -488,19 +464,7 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
     """table: the scene file's table that names this mesh, as errors name it ([mesh], [objects][1])."""
     if path is not None:
         where = f"{scene_file}: {table}.path {path}"
-        from .obj_reader import ObjError
-        from .safe_read import check_regular
-
-        check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
-        try:
-            v, f, file_n, colors = _raw_file_arrays(path)
-        except InputError:
-            raise
-        except (ObjError, _BadFile) as e:
-            raise InputError(where, str(e)) from None
-        except Exception as e:  # trimesh raises many kinds on corrupt files
-            msg = str(e).splitlines()[0] if str(e) else type(e).__name__
-            raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
+        v, f, file_n, colors = _joined(_file_parts(path, where, scene_file, table))
     else:
         v, f, file_n = _primitive(primitive, params or {}, scene_file, table)
         v, f, colors = np.asarray(v, np.float64), np.asarray(f, np.int64), None
@@ -510,6 +474,51 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
                                       name=path.name if path is not None else primitive,
                                       colors=colors if vertex_colors else None, table=table)
     return Mesh._of(positions, n, f, str(path or primitive), colors)
+
+
+def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
+    """parts.read_parts of a mesh file, every failure one InputError naming the file and key."""
+    from .obj_reader import ObjError
+    from .parts import missing_module, read_parts, FORMATS_EXTRA
+    from .safe_read import check_regular
+
+    check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
+    try:
+        return read_parts(path, where)
+    except InputError:
+        raise
+    except (ObjError, _BadFile) as e:
+        raise InputError(where, str(e)) from None
+    except Exception as e:  # trimesh raises many kinds on corrupt files
+        module = missing_module(e)
+        if module is not None:
+            raise InputError(where, f"reading this format needs the optional module {module}: "
+                                    f"{FORMATS_EXTRA}") from None
+        msg = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
+
+
+def file_objects(path: Path, *, normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
+                 rotate=(0.0, 0.0, 0.0), vertex_colors: bool = True, scene_file: str = "<scene>",
+                 table: str = "[mesh]") -> list:
+    """[(Mesh, base colour or None)]: a mesh file's parts, each placed by its node transform and
+    then by the table's scale, rotate and translate, as load_mesh places the whole file."""
+    import warnings
+
+    where = f"{scene_file}: {table}.path {path}"
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        parts = _file_parts(path, where, scene_file, table)
+        out = []
+        for p in parts:
+            label = where if len(parts) == 1 else f"{where} (part {p.name})"
+            positions, n, f, colors = _finish(p.vertices, p.faces, p.normals, normals=normals, translate=translate,
+                                              scale=scale, rotate=rotate, where=label, scene_file=scene_file,
+                                              merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
+                                              colors=p.colors if vertex_colors else None, table=table)
+            out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors),
+                        p.base_color))
+        return out
 
 
 def _array(a, dtype, where: str, name: str) -> np.ndarray:

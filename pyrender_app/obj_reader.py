@@ -15,8 +15,10 @@ trimesh's own unmerge_faces.
 Both paths read the text as clean_chunks gives it (a byte-order mark dropped,
 CR and CR LF line ends made LF, tabs made spaces, leading spaces dropped) and
 resolve a negative index against the v / vt / vn defined before its face line,
-as the OBJ format says (trimesh counts back from the file's last vertex). An
-index 0, or one past the end, is an ObjError naming the line.
+as the OBJ format says (trimesh counts back from the file's last vertex). A
+vertex index 0, or one past the end, is an ObjError naming the line; a bad
+texture or normal index drops that attribute for the whole file (as trimesh
+does), told by one warning naming the first such line.
 """
 
 from __future__ import annotations
@@ -64,6 +66,14 @@ class ObjError(ValueError):
     """A malformed OBJ: the message names the line (the caller names the file and key)."""
 
 
+class _Drop(Exception):
+    """A vt or vn index the file does not have: that attribute is dropped for the file."""
+
+    def __init__(self, key: bytes, message: str):
+        super().__init__(message)
+        self.key = key
+
+
 def read_plain_obj(path):
     """(vertices (V, 3) float64, faces (F, 3) int64, vertex normals (V, 3) float64 or None)
     as trimesh's OBJ loader gives them, or None where the file is not plain."""
@@ -72,7 +82,10 @@ def read_plain_obj(path):
     except _Plain:
         return None
     except _Bad:
-        _scan(path, _survey(path)[0])   # raises ObjError naming the line
+        try:
+            _scan(path, _survey(path)[0])   # raises ObjError naming the line
+        except _Drop:
+            return None   # a vt or vn index the file lacks: for_trimesh drops the attribute
         raise ObjError("a face refers to a v, vt or vn the file does not have") from None
 
 
@@ -321,14 +334,17 @@ def _survey(path) -> tuple:
     return totals, changed, negative and interleaved
 
 
-def _corner(token: bytes, seen: dict, totals: dict, line: int) -> bytes:
-    """A face corner `a`, `a/t`, `a//n` or `a/t/n` with every index absolute, each checked."""
+def _corner(token: bytes, seen: dict, totals: dict, line: int, drop=()) -> bytes:
+    """A face corner `a`, `a/t`, `a//n` or `a/t/n` with every index absolute, each checked;
+    the attributes in `drop` (b"vt", b"vn") left out."""
     fields = token.split(b"/")
     if len(fields) > 3 or not fields[0]:
         raise ObjError(f"line {line}: face corner {token.decode(errors='replace')!r} is not "
                        f"v, v/vt, v//vn or v/vt/vn")
     out = []
     for field, key in zip(fields, (b"v", b"vt", b"vn")):
+        if key in drop:
+            field = b""
         if field:
             try:
                 i = int(field)
@@ -336,17 +352,20 @@ def _corner(token: bytes, seen: dict, totals: dict, line: int) -> bytes:
                 raise ObjError(f"line {line}: face corner {token.decode(errors='replace')!r} "
                                f"is not made of indices") from None
             what, things = _NAMES[key]
+            bad = ObjError if key == b"v" else lambda m: _Drop(key, f"{m}: the file's {things} are not used")
             if i == 0:
-                raise ObjError(f"line {line}: {what} 0: OBJ indices start at 1")
+                raise bad(f"line {line}: {what} 0: OBJ indices start at 1")
             if i < 0:
                 if -i > seen[key]:
-                    raise ObjError(f"line {line}: {what} {i} counts back past the first: "
-                                   f"{seen[key]} {things} come before this line")
+                    raise bad(f"line {line}: {what} {i} counts back past the first: "
+                              f"{seen[key]} {things} come before this line")
                 i += seen[key] + 1
             if i > totals[key]:
-                raise ObjError(f"line {line}: {what} {i} is past the end: the file has {totals[key]} {things}")
+                raise bad(f"line {line}: {what} {i} is past the end: the file has {totals[key]} {things}")
             field = b"%d" % i
         out.append(field)
+    while len(out) > 1 and not out[-1]:
+        out.pop()   # a/t/ or a// left by a dropped attribute: a/t or a
     return b"/".join(out)
 
 
@@ -373,9 +392,10 @@ def _indices_fit(chunk: bytes, totals: dict) -> bool:
     return True
 
 
-def _scan(path, totals: dict, out=None) -> None:
-    """Check every face index line by line (ObjError names the first bad one); with `out`,
-    write the clean text there, every index made absolute."""
+def _scan(path, totals: dict, out=None, drop=()) -> None:
+    """Check every face index line by line (ObjError names the first bad one; _Drop the first bad
+    vt or vn index not in `drop`); with `out`, write the clean text there, every index made
+    absolute, the attributes in `drop` left out."""
     seen = {b"v": 0, b"vt": 0, b"vn": 0}
     number, pending = 0, b""
     for chunk, _ in clean_chunks(path):
@@ -394,25 +414,35 @@ def _scan(path, totals: dict, out=None) -> None:
                 seen[key] += 1
             elif key == b"f":
                 corners = line.split(b"#", 1)[0].split()[1:]   # a comment may end the line
-                line = b"f " + b" ".join(_corner(t, seen, totals, number) for t in corners)
+                line = b"f " + b" ".join(_corner(t, seen, totals, number, drop) for t in corners)
             kept.append(line)
         if out is not None:
             out.write(b"\n".join(kept) + b"\n")
 
 
 @contextmanager
-def for_trimesh(path):
+def for_trimesh(path, warn=print):
     """The OBJ file as trimesh should read it, every index checked (ObjError names the line):
-    the file itself, or a clean copy in a temporary folder where its text needed cleaning
-    or relative indices come before later v / vt / vn lines."""
+    the file itself, or a clean copy in a temporary folder where its text needed cleaning,
+    relative indices come before later v / vt / vn lines, or a texture or normal index the
+    file lacks drops that attribute (warn(message) names the line)."""
     totals, changed, relative = _survey(path)
-    if not (changed or relative):
-        if not all(_indices_fit(chunk, totals) for chunk, _ in clean_chunks(path)):
-            _scan(path, totals)   # names the line
+    drop = set()
+    if not (changed or relative) and all(_indices_fit(chunk, totals) for chunk, _ in clean_chunks(path)):
+        yield Path(path)
+        return
+    while True:   # at most twice more: vt, then vn
+        try:
+            _scan(path, totals, None, drop)   # names the line of a bad vertex index
+            break
+        except _Drop as e:
+            drop.add(e.key)
+            warn(str(e))
+    if not (changed or relative or drop):
         yield Path(path)
         return
     with tempfile.TemporaryDirectory(prefix="pyrender_obj_") as folder:
         copy = Path(folder) / Path(path).name
         with open(copy, "wb") as out:
-            _scan(path, totals, out)
+            _scan(path, totals, out, drop)
         yield copy

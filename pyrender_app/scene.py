@@ -29,7 +29,7 @@ from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, M
                         MAX_YMAG, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS)
 from .budget import check_triangles
 from .errors import InputError
-from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, merged, mesh_keys
+from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_objects, load_mesh, merged, mesh_keys
 from .validate import Reader, key_name, labelled, reader_for, show
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
@@ -467,10 +467,20 @@ def _read_camera(file, doc) -> Camera:
     return _build(Camera, file, table, "[camera]")
 
 
-def _read_objects(file, doc, base: Path) -> dict:
-    """mesh= (the [mesh] table) or objects= (the [[objects]] tables, each with its [objects.material])."""
+def _with_colour(default: Material, color) -> Material | None:
+    """A file part's material: the default with the part's base colour (None: no colour of its own)."""
+    return None if color is None else replace(default, color=color)
+
+
+def _read_objects(file, doc, base: Path, default: Material) -> dict:
+    """mesh= (the [mesh] table) or objects= (the [[objects]] tables, each with its [objects.material]).
+    A file of several parts, or one with a base colour, gives an object per part: its base colour
+    stands unless the table has a material of its own ([material] is [mesh]'s own)."""
     if "objects" not in doc:
-        return {"mesh": _read_mesh(file, _table(file, doc, "mesh", required=True), base, "[mesh]")}
+        parts = _read_mesh(file, _table(file, doc, "mesh", required=True), base, "[mesh]")
+        if len(parts) == 1 and (parts[0][1] is None or "material" in doc):
+            return {"mesh": parts[0][0]}
+        return {"objects": tuple(Object(m, None if "material" in doc else _with_colour(default, c)) for m, c in parts)}
     if "mesh" in doc:
         raise InputError(file, "[[objects]]: a scene gives [mesh] (one object) or [[objects]], not both")
     tables = doc["objects"]
@@ -487,12 +497,13 @@ def _read_objects(file, doc, base: Path) -> dict:
         material = t.pop("material", None)
         if material is not None and not isinstance(material, dict):
             raise InputError(file, f"{where}.material: expected a table, got {show(material)}")
-        objects.append(Object(_read_mesh(file, t, base, where),
-                              None if material is None else _build(Material, file, material, f"{where}.material")))
+        own = None if material is None else _build(Material, file, material, f"{where}.material")
+        objects += [Object(m, own if own is not None else _with_colour(default, c)) for m, c in _read_mesh(file, t, base, where)]
     return {"objects": tuple(objects)}
 
 
-def _read_mesh(file, table, base: Path, where: str) -> Mesh:
+def _read_mesh(file, table, base: Path, where: str) -> list:
+    """[(Mesh, base colour or None)]: a primitive, or a mesh file's parts (mesh.file_objects)."""
     r = Reader(file, table, where)
     has_path, has_prim = r.has("path"), r.has("primitive")
     if has_path == has_prim:
@@ -505,7 +516,7 @@ def _read_mesh(file, table, base: Path, where: str) -> Mesh:
             r.fail("path", f"{show(raw)} contains a control character")
         path = base / raw
         r.finish({"path"} | placement)
-        return load_mesh(path=path, **keys, scene_file=file, table=where)
+        return file_objects(path, **keys, scene_file=file, table=where)
     prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
     allowed = PRIMITIVE_KEYS[prim]
     r.finish({"primitive"} | placement | set(allowed))
@@ -540,7 +551,7 @@ def _read_mesh(file, table, base: Path, where: str) -> Mesh:
             r.fail(alias, f"give {alias} or {both[0]}, not both")
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
-    return load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where)
+    return [(load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where), None)]
 
 
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
@@ -560,12 +571,13 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
     base = Path(file).parent if base is None else base
     from .scale import unit_scaled   # far from unit size: rescaled by 2^k, exactly
 
+    material = _read_material(file, doc)
     return unit_scaled(Scene(
         path=file,
-        material=_read_material(file, doc),
+        material=material,
         lights=_read_lights(file, doc),
         camera=_read_camera(file, doc),
-        **_read_objects(file, doc, base),
+        **_read_objects(file, doc, base, material),
     ))
 
 
