@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 _API = {
     "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "Material": "scene",
     "DirectionalLight": "scene", "PointLight": "scene", "SpotLight": "scene", "Camera": "scene",
-    "Object": "scene", "load_objects": "parts", "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
+    "Object": "scene", "load_objects": "scene", "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
     "InputError": "errors", "NoOpenGLError": "errors",
     "save_png": "pictures", "to_pil": "pictures", "show": "pictures",
 }
@@ -35,10 +35,9 @@ if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imp
     from .errors import InputError, NoOpenGLError
     from .mesh import Mesh
     from .offscreen import OffscreenRenderer
-    from .parts import load_objects
     from .pictures import save_png, show, to_pil
-    from .scene import (Camera, DirectionalLight, Material, Object, PointLight, Scene, SpotLight, load_scene,
-                        parse_scene)
+    from .scene import (Camera, DirectionalLight, Material, Object, PointLight, Scene, SpotLight, load_objects,
+                        load_scene, parse_scene)
 
 
 def version() -> str:

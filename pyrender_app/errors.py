@@ -20,3 +20,10 @@ class NoOpenGLError(Exception):
     """No usable OpenGL on this machine: exit status 3 and what to install."""
 
     exit_status = 3
+
+
+def warn(where: str, what: str) -> None:
+    """One warning line on stderr: something repaired, the file still renders."""
+    import sys
+
+    print(f"{where}: warning: {what}".replace("\r", " ").replace("\n", " "), file=sys.stderr)

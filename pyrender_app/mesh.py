@@ -8,16 +8,15 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 from __future__ import annotations
 
 import math
-import re
+
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .budget import check_triangles
-from .constants import (FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES, OBJ_CHUNK_BYTES,
-                        PLY_HEADER_BYTES)
-from .errors import InputError
+from .constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
+from .errors import InputError, warn
 from .validate import Reader, plain, reader_for, show
 
 if TYPE_CHECKING:
@@ -301,87 +300,6 @@ def _triangles(faces) -> np.ndarray:
     return np.asarray(f, dtype=np.int64).reshape(-1, 3)
 
 
-def _check_binary_stl(path: Path) -> None:
-    """A binary STL (80-byte header, uint32 count, 50 bytes a triangle) cut short says so;
-    trimesh would fall back to reading it as ASCII and find nothing."""
-    size = path.stat().st_size
-    with open(path, "rb") as f:
-        head = f.read(84)
-    if len(head) < 84 or head[:5].lower() == b"solid" and size != 84 + 50 * int.from_bytes(head[80:84], "little"):
-        return   # ASCII STL (or too short to be binary): trimesh reports its own errors
-    count = int.from_bytes(head[80:84], "little")
-    if size < 84 + 50 * count:
-        raise InputError(str(path), f"truncated binary STL: its header says {count} triangles "
-                                    f"({84 + 50 * count} bytes), the file has {size} bytes")
-
-
-class _BadFile(ValueError):
-    """A mesh file that contradicts itself: the message says where (the caller names the file and key)."""
-
-
-# the property types trimesh reads (trimesh.exchange.ply._dtypes)
-_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double", b"int8", b"uint8",
-              b"int16", b"uint16", b"int32", b"uint32", b"int64", b"uint64", b"float16", b"float32", b"float64"}
-_PLY_NOT_NUMBER = re.compile(rb"[^-+.0-9eE \t\r\n]+")
-
-
-def _check_ply(path: Path) -> None:
-    """The PLY header's own account of the file, checked before trimesh reads it (trimesh
-    answers a missing `x` with KeyError('x') and a stray word with numpy's parse error)."""
-    with open(path, "rb") as f:
-        head = f.read(PLY_HEADER_BYTES)
-        end = head.find(b"end_header")
-        if not head.startswith(b"ply") or end < 0:
-            return   # not a PLY header trimesh reads: its own error says so
-        lines = head[:end].replace(b"\r", b"").split(b"\n")
-        fmt, elements, current = None, [], None
-        for number, line in enumerate(lines, 1):
-            words = line.split()
-            if words[:1] == [b"format"] and len(words) > 1:
-                fmt = words[1]
-            elif words[:1] == [b"element"]:
-                if len(words) != 3 or not words[2].isdigit():
-                    raise _BadFile(f"PLY header line {number}: expected "
-                                                f"'element <name> <count>', got {_text(line)!r}")
-                current = (words[1], int(words[2]), [])
-                elements.append(current)
-            elif words[:1] == [b"property"] and current is not None:
-                types = words[2:4] if words[1:2] == [b"list"] else words[1:2]
-                bad = [t for t in types if t not in _PLY_TYPES]
-                if bad or len(words) != (5 if words[1:2] == [b"list"] else 3):
-                    raise _BadFile(f"PLY header line {number}: "
-                                                + (f"unknown property type {_text(bad[0])!r}" if bad
-                                                   else f"malformed property line {_text(line)!r}"))
-                current[2].append(words[-1])
-        vertex = [e for e in elements if e[0] == b"vertex"]
-        if not vertex:
-            raise _BadFile("PLY header declares no vertex element")
-        missing = [a for a in (b"x", b"y", b"z") if a not in vertex[0][2]]
-        if missing:
-            raise _BadFile(f"PLY vertex element has no {_text(missing[0])!r} property "
-                                        f"(it has {', '.join(_text(p) for p in vertex[0][2]) or 'none'})")
-        if fmt != b"ascii":
-            return
-        # the body: numbers only (len(lines) counts the end_header line: split leaves a last ""), at least as many lines as the header's elements
-        f.seek(head.index(b"\n", end) + 1 if b"\n" in head[end:] else len(head))
-        lines_read, want, last = 0, sum(e[1] for e in elements), b"\n"
-        while block := f.read(OBJ_CHUNK_BYTES):
-            word = _PLY_NOT_NUMBER.search(block)
-            if word:
-                line = len(lines) + lines_read + block.count(b"\n", 0, word.start()) + 1
-                raise _BadFile(f"PLY line {line}: {_text(word.group())[:40]!r} is not a number")
-            lines_read += block.count(b"\n")
-            last = block
-        if lines_read + (not last.endswith(b"\n")) < want:
-            counts = ", ".join(f"{e[1]} {_text(e[0])}" for e in elements)
-            raise _BadFile(f"PLY body ends after {lines_read} lines; its header declares "
-                                        f"{want} ({counts})")
-
-
-def _text(b: bytes) -> str:
-    return b.decode("utf-8", errors="replace")
-
-
 def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = False) -> np.ndarray:
     """Area-weighted average of the face normals around each vertex.
 
@@ -428,13 +346,6 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
     return acc / length[:, None]
 
 
-def warn(where: str, what: str) -> None:
-    """One warning line on stderr: something repaired, the file still renders."""
-    import sys
-
-    print(f"{where}: warning: {what}".replace("\r", " ").replace("\n", " "), file=sys.stderr)
-
-
 def _color_array(colors, count: int, where: str) -> np.ndarray:
     """(V, 3) float64 in [0, 1] of (V, 3) or (V, 4) colours: floats as they are, integers / 255."""
     try:
@@ -479,7 +390,7 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
 def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
     """parts.read_parts of a mesh file, every failure one InputError naming the file and key."""
     from .obj_reader import ObjError
-    from .parts import missing_module, read_parts, FORMATS_EXTRA
+    from .parts import FORMATS_EXTRA, BadFile, missing_module, read_parts
     from .safe_read import check_regular
 
     check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
@@ -487,7 +398,7 @@ def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
         return read_parts(path, where)
     except InputError:
         raise
-    except (ObjError, _BadFile) as e:
+    except (ObjError, BadFile) as e:
         raise InputError(where, str(e)) from None
     except Exception as e:  # trimesh raises many kinds on corrupt files
         module = missing_module(e)

@@ -11,16 +11,14 @@ out; a file with none is refused in one line.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import InputError
-
-if TYPE_CHECKING:
-    import os
+from .constants import OBJ_CHUNK_BYTES, PLY_HEADER_BYTES
+from .errors import InputError, warn
 
 # trimesh's optional loaders and the module each needs: the `formats` extra installs them
 FORMATS_EXTRA = "pip install 'pyrender-app[formats]'"
@@ -51,8 +49,6 @@ def missing_module(e: BaseException) -> "str | None":
 
 def read_parts(path: Path, where: str) -> list:
     """The file's parts (at least one, each with triangles); InputError names `where`."""
-    from .mesh import _check_binary_stl, _check_ply, warn
-
     ext = path.suffix.lower().lstrip(".")
     if ext == "obj":
         from .obj_reader import for_trimesh, read_plain_obj
@@ -63,9 +59,9 @@ def read_parts(path: Path, where: str) -> list:
         with for_trimesh(path, lambda message: warn(where, message)) as readable:
             return _parts(_trimesh_load(readable, path, where), where)
     if ext == "stl":
-        _check_binary_stl(path)
+        check_binary_stl(path)
     if ext == "ply":
-        _check_ply(path)
+        check_ply(path)
     return _parts(_trimesh_load(path, path, where), where)
 
 
@@ -76,7 +72,7 @@ def _trimesh_load(readable: Path, original: Path, where: str):
 
     with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
         import trimesh
-        from trimesh.resolvers import FilePathResolver
+    from trimesh.resolvers import FilePathResolver
 
     try:
         return trimesh.load(str(readable), process=False, resolver=FilePathResolver(str(original)))
@@ -147,12 +143,84 @@ def _colors(tm) -> tuple:
     return None, None
 
 
-def load_objects(path: "str | os.PathLike", *, vertex_colors: bool = True) -> list:
-    """A mesh file's parts as pyrender_app.Object, each with its node transform applied and its
-    base colour as its material's colour (the default material where the file gives none).
-    A file of one part gives one object; pyrender_app.Mesh.load merges the parts instead."""
-    from .scene import Material, Object
-    from .mesh import file_objects
+def check_binary_stl(path: Path) -> None:
+    """A binary STL (80-byte header, uint32 count, 50 bytes a triangle) cut short says so;
+    trimesh would fall back to reading it as ASCII and find nothing."""
+    size = path.stat().st_size
+    with open(path, "rb") as f:
+        head = f.read(84)
+    if len(head) < 84 or head[:5].lower() == b"solid" and size != 84 + 50 * int.from_bytes(head[80:84], "little"):
+        return   # ASCII STL (or too short to be binary): trimesh reports its own errors
+    count = int.from_bytes(head[80:84], "little")
+    if size < 84 + 50 * count:
+        raise InputError(str(path), f"truncated binary STL: its header says {count} triangles "
+                                    f"({84 + 50 * count} bytes), the file has {size} bytes")
 
-    return [Object(mesh, None if color is None else Material(color=color))
-            for mesh, color in file_objects(Path(path), vertex_colors=vertex_colors, scene_file="load_objects")]
+
+class BadFile(ValueError):
+    """A mesh file that contradicts itself: the message says where (the caller names the file and key)."""
+
+
+# the property types trimesh reads (trimesh.exchange.ply._dtypes)
+_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double", b"int8", b"uint8",
+              b"int16", b"uint16", b"int32", b"uint32", b"int64", b"uint64", b"float16", b"float32", b"float64"}
+_PLY_NOT_NUMBER = re.compile(rb"[^-+.0-9eE \t\r\n]+")
+
+
+def check_ply(path: Path) -> None:
+    """The PLY header's own account of the file, checked before trimesh reads it (trimesh
+    answers a missing `x` with KeyError('x') and a stray word with numpy's parse error)."""
+    with open(path, "rb") as f:
+        head = f.read(PLY_HEADER_BYTES)
+        end = head.find(b"end_header")
+        if not head.startswith(b"ply") or end < 0:
+            return   # not a PLY header trimesh reads: its own error says so
+        lines = head[:end].replace(b"\r", b"").split(b"\n")
+        fmt, elements, current = None, [], None
+        for number, line in enumerate(lines, 1):
+            words = line.split()
+            if words[:1] == [b"format"] and len(words) > 1:
+                fmt = words[1]
+            elif words[:1] == [b"element"]:
+                if len(words) != 3 or not words[2].isdigit():
+                    raise BadFile(f"PLY header line {number}: expected "
+                                                f"'element <name> <count>', got {_text(line)!r}")
+                current = (words[1], int(words[2]), [])
+                elements.append(current)
+            elif words[:1] == [b"property"] and current is not None:
+                types = words[2:4] if words[1:2] == [b"list"] else words[1:2]
+                bad = [t for t in types if t not in _PLY_TYPES]
+                if bad or len(words) != (5 if words[1:2] == [b"list"] else 3):
+                    raise BadFile(f"PLY header line {number}: "
+                                                + (f"unknown property type {_text(bad[0])!r}" if bad
+                                                   else f"malformed property line {_text(line)!r}"))
+                current[2].append(words[-1])
+        vertex = [e for e in elements if e[0] == b"vertex"]
+        if not vertex:
+            raise BadFile("PLY header declares no vertex element")
+        missing = [a for a in (b"x", b"y", b"z") if a not in vertex[0][2]]
+        if missing:
+            raise BadFile(f"PLY vertex element has no {_text(missing[0])!r} property "
+                                        f"(it has {', '.join(_text(p) for p in vertex[0][2]) or 'none'})")
+        if fmt != b"ascii":
+            return
+        # the body: numbers only (len(lines) counts the end_header line: split leaves a last ""), at least as many lines as the header's elements
+        f.seek(head.index(b"\n", end) + 1 if b"\n" in head[end:] else len(head))
+        lines_read, want, last = 0, sum(e[1] for e in elements), b"\n"
+        while block := f.read(OBJ_CHUNK_BYTES):
+            word = _PLY_NOT_NUMBER.search(block)
+            if word:
+                line = len(lines) + lines_read + block.count(b"\n", 0, word.start()) + 1
+                raise BadFile(f"PLY line {line}: {_text(word.group())[:40]!r} is not a number")
+            lines_read += block.count(b"\n")
+            last = block
+        if lines_read + (not last.endswith(b"\n")) < want:
+            counts = ", ".join(f"{e[1]} {_text(e[0])}" for e in elements)
+            raise BadFile(f"PLY body ends after {lines_read} lines; its header declares "
+                                        f"{want} ({counts})")
+
+
+def _text(b: bytes) -> str:
+    return b.decode("utf-8", errors="replace")
+
+

@@ -33,7 +33,7 @@ from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_ob
 from .validate import Reader, key_name, labelled, reader_for, show
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
-           "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene"]
+           "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene", "load_objects"]
 
 VIEWERS = ("infinite", "local")
 
@@ -586,3 +586,14 @@ def load_scene(path) -> Scene:
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)
+
+
+def load_objects(path, *, vertex_colors: bool = True) -> list:
+    """A mesh file's parts as Objects, each placed by its node transform, its base colour (glTF
+    baseColorFactor, an MTL Kd, trimesh's main colour of the part) as its material's colour, or no
+    material of its own where the file gives none. A file of one part gives one object;
+    pyrender_app.Mesh.load merges the parts instead. Bad input raises InputError."""
+    where = "load_objects"
+    keys = mesh_keys(Reader(where, {"vertex_colors": vertex_colors}, "[mesh]"))
+    return [Object(mesh, _with_colour(Material(), color))
+            for mesh, color in file_objects(Path(path), **keys, scene_file=where)]

@@ -86,12 +86,6 @@ CATALOGUE = [
     Bad("obj_quad_index_zero", with_mesh("zeroq.obj"),
         ("scene.toml", "[mesh].path", "zeroq.obj", "line 5", "index 0: OBJ indices start at 1"),
         files={"zeroq.obj": (TRI + "v 1 1 0\nf 1 2 4 0\n").encode()}),
-    Bad("normal_index_out_of_range", with_mesh("badvn.obj"),
-        ("scene.toml", "[mesh].path", "badvn.obj", "line 5", "normal index 9 is past the end", "1 vertex normals"),
-        files={"badvn.obj": (TRI + "vn 0 0 1\nf 1//9 2//1 3//1\n").encode()}),
-    Bad("quad_normal_index_out_of_range", with_mesh("badvnq.obj"),
-        ("scene.toml", "[mesh].path", "badvnq.obj", "line 6", "normal index 2 is past the end", "1 vertex normals"),
-        files={"badvnq.obj": (TRI + "v 1 1 0\nvn 0 0 1\nf 1//1 2//1 4//2 3//1\n").encode()}),
     Bad("relative_index_before_the_first", with_mesh("back.obj"),
         ("back.obj", "line 4", "face index -4 counts back past the first", "3 vertices come before"),
         files={"back.obj": (TRI + "f -4 -2 -1\nv 5 5 5\n").encode()}),
@@ -210,7 +204,7 @@ def test_bad_input_in_process(tmp_path, capsys, bad):
 # The real entry points, in one subprocess each (~0.5-1 s apiece).
 SUBPROCESS = ["malformed_toml", "nan_vertex", "translate_1e30", "unknown_method", "output_folder_missing",
               "compare_unknown_method", "bench_missing_lights", "stress_out_is_a_file", "obj_index_zero",
-              "quad_normal_index_out_of_range", "ply_without_x", "normal_index_out_of_range"]
+              "ply_without_x"]   # a bad vt/vn index drops the attribute: tests/test_mesh_files.py
 
 
 @pytest.mark.parametrize("bad_id", SUBPROCESS)

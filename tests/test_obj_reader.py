@@ -171,24 +171,45 @@ def test_relative_indices_count_back_from_the_lines_before_them(tmp_path, monkey
 BAD_INDICES = {
     "index 0": (V + "f 0 1 2\n", "line 6: face index 0: OBJ indices start at 1"),
     "vertex past the end": (V + "f 1 2 6\n", "line 6: face index 6 is past the end: the file has 5 vertices"),
+    "counting back past the first": ("v 0 0 0\nv 1 0 0\nf -3 -2 -1\nv 0 1 0\n",
+                                     "line 3: face index -3 counts back past the first: 2 vertices"),
+}
+
+
+# a texture or normal index the file lacks drops that attribute, as trimesh does, with a warning
+DROPPED = {
     "normal past the end": (V + VN + "f 1//1 2//4 3//3\n",
                             "line 9: normal index 4 is past the end: the file has 3 vertex normals"),
     "normals never given": (V + "f 1//1 2//1 3//1\n", "line 6: normal index 1 is past the end: the file has 0"),
     "texture past the end": (V + "vt 0 0\nf 1/1 2/2 3/1\n", "line 7: texture index 2 is past the end"),
-    "counting back past the first": ("v 0 0 0\nv 1 0 0\nf -3 -2 -1\nv 0 1 0\n",
-                                     "line 3: face index -3 counts back past the first: 2 vertices"),
 }
+
+
+def _as_quad(text: str, sides: int) -> str:
+    if sides == 4:   # a quad: trimesh's path; its fourth corner is a good one
+        head, face = text.rsplit("f ", 1)
+        text = head + "f " + face.split()[0] + " " + face.strip().split(maxsplit=1)[1] + " " + face.split()[0] + "\n"
+    return text
 
 
 @pytest.mark.parametrize("sides", [3, 4])
 @pytest.mark.parametrize("name", list(BAD_INDICES))
 def test_a_bad_index_names_its_line_on_both_paths(tmp_path, name, sides):
     text, message = BAD_INDICES[name]
-    if sides == 4:   # a quad: trimesh's path; its fourth corner is a good one
-        head, face = text.rsplit("f ", 1)
-        text = head + "f " + face.split()[0] + " " + face.strip().split(maxsplit=1)[1] + " " + face.split()[0] + "\n"
     p = tmp_path / "m.obj"
-    p.write_text(text)
+    p.write_text(_as_quad(text, sides))
     with pytest.raises(ObjError) as e:
         _raw_file_arrays(p)
     assert message in str(e.value)
+
+
+@pytest.mark.parametrize("sides", [3, 4])
+@pytest.mark.parametrize("name", list(DROPPED))
+def test_a_bad_attribute_index_drops_it_with_a_warning_naming_the_line(tmp_path, capfd, name, sides):
+    text, message = DROPPED[name]
+    p = tmp_path / "m.obj"
+    p.write_text(_as_quad(text, sides))
+    v, f, n, _ = _raw_file_arrays(p, "m.obj")
+    assert n is None and len(f) == sides - 2                  # normals dropped, the faces kept
+    err = capfd.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith("m.obj: warning: ") and message in err[0], err
