@@ -8,7 +8,6 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 from __future__ import annotations
 
 import math
-
 from pathlib import Path
 from typing import TYPE_CHECKING
 
