@@ -24,3 +24,10 @@ class NoOpenGLError(Exception):
 
 class GLForkError(NoOpenGLError):
     """OpenGL asked for in a process forked after its parent started GL (it would hang there)."""
+
+
+def warn(where: str, what: str) -> None:
+    """One warning line on stderr: something repaired, the file still renders."""
+    import sys
+
+    print(f"{where}: warning: {what}".replace("\r", " ").replace("\n", " "), file=sys.stderr)
