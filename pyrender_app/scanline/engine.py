@@ -392,7 +392,8 @@ def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):
     """(rgba in the precision's dtype, visible triangle per pixel: mesh face index, -1 for none)."""
     frame = prepare(scene, options)
     out, ids, _ = run(frame)
-    ids = np.where(ids >= 0, frame.faces[np.maximum(ids, 0)], -1)
+    faces = frame.faces if len(frame.faces) else np.full(1, -1)   # nothing drawn: every id is -1
+    ids = np.where(ids >= 0, faces[np.maximum(ids, 0)], -1)
     return out, ids
 
 
