@@ -577,3 +577,39 @@ def test_row4_row_bins_stay_within_their_budget_and_hold_every_triangle_in_order
     assert len(items) <= E.MAX_BIN_ENTRIES and rpb > E.ROWS_PER_BLOCK
     assert np.all(np.diff(start) == 400_000)      # every block holds every sliver, in order
     assert np.array_equal(items[start[-2]:start[-1]], np.arange(400_000))
+
+
+@pytest.mark.parametrize("method", ["phong", "duff", "gouraud"])
+def test_row4_pieces_of_any_size_give_the_same_picture(monkeypatch, method):
+    from pyrender_app.options import Options
+    from pyrender_app.scanline import engine as E
+
+    scene = pa.load_scene(REPO / "assets" / "demo.toml").with_size(96, 72)
+    options = Options(method, engine="scanline")
+    whole = E.render(scene, options)
+    assert whole[..., 3].sum() > 1000
+    monkeypatch.setattr(E, "TRIANGLE_CHUNK", 7)    # 400 triangles in 58 pieces, clipped or not
+    assert np.array_equal(E.render(scene, options), whole)
+
+
+def test_row4_tall_slivers_bin_within_the_memory_limit(tmp_path):
+    out = script("""
+        n = 100_000
+        x = np.linspace(-0.15, 0.15, n)
+        v = np.empty((3 * n, 3))
+        v[0::3] = np.stack([x, np.full(n, -1.3), np.zeros(n)], 1)
+        v[1::3] = np.stack([x + 0.0024, np.full(n, -1.3), np.zeros(n)], 1)   # ~2 px wide at the bottom
+        v[2::3] = np.stack([x, np.full(n, 1.3), np.zeros(n)], 1)
+        mesh = pa.Mesh(v, np.arange(3 * n).reshape(n, 3), normals=np.tile([0.0, 0.0, 1.0], (3 * n, 1)))
+        res = {}
+        for w, h in ((40, 256), (320, 2048)):   # control first: the same view, 1/64 of the pixels
+            scene = pa.Scene(mesh=mesh, lights=[pa.DirectionalLight(direction=(0.0, 0.0, -1.0))],
+                             camera=pa.Camera(width=w, height=h))
+            img = pa.OffscreenRenderer().render(scene, engine="scanline")
+            res[h] = float(img[..., 3].mean())
+        hwm = [int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM")][0]
+        print(json.dumps({"covered": res, "peak_mib": hwm / 1024}))
+    """, tmp_path, mem=2 * GIB, timeout=300)
+    # the slivers fill the middle of the view: the same fraction at either height
+    assert out["covered"]["256"] > 0.5 and abs(out["covered"]["2048"] - out["covered"]["256"]) < 0.02, out
+    assert out["peak_mib"] < 1024, out   # 4-row bins were 51M entries (1.6 GB) at 2048 rows

@@ -236,70 +236,85 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     f = sa.faces
     keep, Wc, ndc = screen_triangles(sa, W, H)
     T = len(keep)
-    sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
-    sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
-    xy = np.ascontiguousarray(np.stack([sx, sy], -1))
-    # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
-    # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
-    P = sa.positions[f[keep]]
-    N = sa.normals[f[keep]]
-    n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
-    cen = P.mean(axis=1)
-    mat = sa.face_material[keep]                               # each triangle's material
-    albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
 
-    # --- per-corner attributes -------------------------------------------------
-    cols, offs = [], {}
+    def attributes(keep, Wc, ndc):
+        """Screen positions, attribute and depth planes, per-triangle constants of these triangles."""
+        T = len(keep)
+        sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
+        sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
+        xy = np.ascontiguousarray(np.stack([sx, sy], -1))
+        # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
+        # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
+        P = sa.positions[f[keep]]
+        N = sa.normals[f[keep]]
+        n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
+        cen = P.mean(axis=1)
+        mat = sa.face_material[keep]                               # each triangle's material
+        albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
 
-    def add(name, a):
-        offs[name] = sum(c.shape[-1] for c in cols)
-        cols.append(a if a.ndim == 3 else a[..., None])
+        # --- per-corner attributes -------------------------------------------------
+        cols, offs = [], {}
 
-    add("N", (N + n[:, None, :]) if reflect_slot else N)
-    fragment_lit = not gouraud
-    if fragment_lit and local and kind == K.VECTOR_LOOP:
-        kE = np.ones(T) if (not wrapv or literal) else \
-            1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
-        add("EP", -P * kE[:, None, None])
-    tconst = [n]
-    if kind == K.VECTOR_LOOP and npos:
-        FPs = []
-        for j in range(npos):
-            Fc = lt.F[j] - cen
-            d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
-            kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
-            FPs.append(kj[:, None, None] * (lt.F[j] - P))
-            tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
-        add("FP", np.concatenate(FPs, axis=-1))
-    if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
-        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
-        add("IDF", diff)
-    if gouraud:
-        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
-        C = sa.color[mat][:, None] if albedo is None else albedo
-        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
-            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
-        add("RGB", colr)
-    elif albedo is not None:
-        add("ALB", albedo)                                     # C, interpolated as the other attributes
-    corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
-    corner = np.einsum("tij,tjk->tik", Wc, corner)
-    # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
-    d1 = xy[:, 1] - xy[:, 0]
-    d2 = xy[:, 2] - xy[:, 0]
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    det = np.where(det != 0, det, 1.0)
+        def add(name, a):
+            offs[name] = sum(c.shape[-1] for c in cols)
+            cols.append(a if a.ndim == 3 else a[..., None])
 
-    def planes(a):                                             # a: (T, 3, A)
-        a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
-        ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
-        ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
-        return np.stack([a[:, 0], ax, ay], -1)
+        add("N", (N + n[:, None, :]) if reflect_slot else N)
+        fragment_lit = not gouraud
+        if fragment_lit and local and kind == K.VECTOR_LOOP:
+            kE = np.ones(T) if (not wrapv or literal) else \
+                1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
+            add("EP", -P * kE[:, None, None])
+        tconst = [n]
+        if kind == K.VECTOR_LOOP and npos:
+            FPs = []
+            for j in range(npos):
+                Fc = lt.F[j] - cen
+                d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
+                kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
+                FPs.append(kj[:, None, None] * (lt.F[j] - P))
+                tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
+            add("FP", np.concatenate(FPs, axis=-1))
+        if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
+            diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
+            add("IDF", diff)
+        if gouraud:
+            diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
+            C = sa.color[mat][:, None] if albedo is None else albedo
+            colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
+                + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
+            add("RGB", colr)
+        elif albedo is not None:
+            add("ALB", albedo)                                     # C, interpolated as the other attributes
+        corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
+        corner = np.einsum("tij,tjk->tik", Wc, corner)
+        # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
+        d1 = xy[:, 1] - xy[:, 0]
+        d2 = xy[:, 2] - xy[:, 0]
+        det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+        det = np.where(det != 0, det, 1.0)
 
-    ap = np.ascontiguousarray(planes(corner))
-    zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
-    org = np.ascontiguousarray(xy[:, 0])
-    tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
+        def planes(a):                                             # a: (T, 3, A)
+            a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
+            ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
+            ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
+            return np.stack([a[:, 0], ax, ay], -1)
+
+        ap = np.ascontiguousarray(planes(corner))
+        zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
+        org = np.ascontiguousarray(xy[:, 0])
+        tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
+        return xy, org, zp, ap, tc, mat, offs
+
+    # in pieces, so the float64 temporaries (~1.4 KB a triangle) stay ~350 MB whatever is drawn
+    pieces = [attributes(keep[s0:s0 + TRIANGLE_CHUNK], Wc[s0:s0 + TRIANGLE_CHUNK], ndc[s0:s0 + TRIANGLE_CHUNK])
+              for s0 in range(0, max(T, 1), TRIANGLE_CHUNK)]
+    del Wc, ndc
+    offs = pieces[0][6]
+    xy, org, zp, ap, tc, mat = (np.ascontiguousarray(np.concatenate([p[i] for p in pieces]))
+                                if len(pieces) > 1 else pieces[0][i] for i in range(6))
+    del pieces
+    sy = xy[..., 1]
 
     # --- row bins, triangles in index order (GL's draw order for depth ties) ----
     rows_per_block, bin_start, bin_items = row_bins(sy, H)
