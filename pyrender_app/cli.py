@@ -64,7 +64,7 @@ def _color(text: str) -> tuple:
     return c
 
 
-SCENE_HELP = "scene file (TOML; docs/scene-format.md)"
+SCENE_HELP = "scene file (TOML; docs/scene-format.md), or a mesh file (OBJ, PLY, GLB, ...) in a default scene"
 VECTORS_HELP = ("light/view vectors: exact (default; reflection: reflect), reflect "
                 "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
 HIGHLIGHT_HELP = "phong: (R.V)^n (default); blinn: (N'.H_b)^n"

@@ -581,8 +581,41 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
     ))
 
 
+# A mesh file given where a scene file goes (docs/scene-format.md: a mesh file as the scene):
+# a key light from the upper left, in front, and a dimmer fill from the right; the camera frames it all.
+MESH_FILE_LIGHTS = (DirectionalLight(direction=(0.4, -0.6, -1.0), intensity=0.8),
+                    DirectionalLight(direction=(-0.7, 0.1, -0.6), intensity=0.3))
+MESH_FILE_CAMERA = Camera(position=(0.0, 0.0, 3.0), frame=True)
+
+
+def is_mesh_file(path) -> bool:
+    """Whether a path names a mesh file (an extension trimesh reads) rather than a scene file."""
+    ext = Path(path).suffix.lower().lstrip(".")
+    if ext in ("", "toml"):
+        return False
+    from .atomic import deferred_interrupts
+
+    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
+        import trimesh
+    return ext in trimesh.available_formats()
+
+
+def mesh_file_scene(path) -> Scene:
+    """The default scene of a mesh file: its objects (its parts, with their base colours, else
+    the default material), MESH_FILE_LIGHTS and MESH_FILE_CAMERA framing every object."""
+    from .scale import unit_scaled
+
+    file = str(path)
+    objects = tuple(Object(mesh, _with_colour(Material(), color))
+                    for mesh, color in file_objects(Path(path), scene_file=file))
+    return unit_scaled(Scene(objects=objects, lights=MESH_FILE_LIGHTS, camera=MESH_FILE_CAMERA, path=file))
+
+
 def load_scene(path) -> Scene:
-    """The Scene of a scene file (TOML, docs/scene-format.md); bad input raises InputError."""
+    """The Scene of a scene file (TOML, docs/scene-format.md), or the default scene of a mesh file
+    (mesh_file_scene: any extension trimesh reads); bad input raises InputError."""
+    if is_mesh_file(path):
+        return mesh_file_scene(path)
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)

@@ -192,3 +192,27 @@ def test_the_formats_extra_is_declared_and_installed_by_make():
     assert {e.split(">")[0] for e in extra} >= {"networkx", "lxml", "pycollada"}
     assert ".[test,formats]" in (REPO / "Makefile").read_text()
     import collada, lxml, networkx  # noqa: F401  (installed here: CI runs make)
+
+
+def test_a_mesh_file_where_a_scene_goes_gets_the_default_scene(tmp_path):
+    """render, compare and view take a mesh file: its parts framed, the key and fill lights, the
+    file's colours else the default material; --method and the rest as for a scene."""
+    from pyrender_app.scene import MESH_FILE_LIGHTS
+
+    scene, _, _ = _two_parts()
+    scene.export(str(tmp_path / "two.glb"))
+    s = pa.load_scene(tmp_path / "two.glb")
+    assert s.lights == MESH_FILE_LIGHTS and len(s.objects) == 2 and s.camera.frame
+    raw = tmp_path / "two.npy"
+    p = subprocess.run([*APP, "render", "two.glb", "--method", "gouraud", "--width", "64", "--height", "32",
+                        "--raw", str(raw)], cwd=tmp_path, capture_output=True, text=True, env=run_env(), timeout=120)
+    assert p.returncode == 0, p.stderr
+    img = np.load(raw)
+    cols = np.flatnonzero(img[..., 3].any(axis=0))
+    assert cols.min() > 0 and cols.max() < 63 and cols.max() - cols.min() > 20   # both parts, framed
+    p = subprocess.run([*APP, "compare", "two.glb", "--methods", "phong,duff", "--width", "32", "--height", "16",
+                        "--out", "cmp"], cwd=tmp_path, capture_output=True, text=True, env=run_env(), timeout=120)
+    assert p.returncode == 0 and (tmp_path / "cmp" / "report.json").exists(), p.stderr
+    p = subprocess.run([*APP, "render", "missing.glb"], cwd=tmp_path, capture_output=True, text=True,
+                       env=run_env(), timeout=60)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "missing.glb" in p.stderr and "not found" in p.stderr

@@ -48,6 +48,16 @@ def test_every_light_and_mesh_key_is_documented():
     for key in ("[objects.material]", "MAX_OBJECTS", "pa.Object(mesh, material=None)", "frame = true"):
         assert key in objects, key
     assert f"at most {scene.MAX_OBJECTS} objects" in objects
+
+
+def test_the_mesh_file_defaults_are_documented():
+    """The default scene of a mesh file: its lights' directions and intensities, its camera."""
+    section = DOC.split("### A mesh file as the scene\n", 1)[1].split("\n## ", 1)[0].replace("\n", " ")
+    for light in scene.MESH_FILE_LIGHTS:
+        assert f"direction = [{', '.join(repr(float(x)) for x in light.direction)}]" in section, light
+        assert f"intensity = {light.intensity!r}" in section, light
+    assert scene.MESH_FILE_CAMERA.frame and "frame = true" in section
+    assert "pip install 'pyrender-app[formats]'" in DOC
     for prim, keys in mesh.PRIMITIVE_KEYS.items():
         block = [line for line in DOC.splitlines() if line.startswith("| ") and "`" in line]
         assert any(f"`{prim}`" in line for line in block), prim
