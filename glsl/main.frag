@@ -21,6 +21,9 @@
 layout(location = 0) out vec4 f_color;   // linear RGB before clamping; alpha = coverage
 
 void main() {
+#if MATERIAL_TABLE
+    load_material(v_material);
+#endif
 #if VERTEX_LIGHTING
     vec3 color = v_color;                 // ambient (+ diffuse, + highlight for Gouraud)
 #else

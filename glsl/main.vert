@@ -17,7 +17,6 @@ in vec3 a_normal;            // N_i, unit length (docs/scene-format.md)
 #endif
 #if MATERIAL_TABLE
 in float a_material;                // the vertex's object's row of u_materials
-uniform sampler2D u_materials;      // per material: (C, ka), (C_s, kd), (ks, n, 0, 0)
 #endif
 #if VERTEX_ALBEDO
 in vec3 a_albedo;                   // C of the vertex
@@ -54,10 +53,10 @@ float triangle_scale(vec3 X) {
 
 void main() {
 #if MATERIAL_TABLE
-    int row = int(a_material);
-    v_mat0 = texelFetch(u_materials, ivec2(0, row), 0);
-    v_mat1 = texelFetch(u_materials, ivec2(1, row), 0);
-    v_mat2 = texelFetch(u_materials, ivec2(2, row), 0).xy;
+    v_material = a_material;
+#if VERTEX_LIGHTING
+    load_material(a_material);
+#endif
 #endif
 #if VERTEX_ALBEDO
     v_albedo = a_albedo;

@@ -1,16 +1,23 @@
 // Material, camera and lights. Only what the scene calls for is declared.
 // The material is read through MAT_*: uniforms for a scene of one material, or
-// (MATERIAL_TABLE) the vertex's object's row of u_materials, fetched in the
-// vertex stage (main.vert) and passed on flat; C (VERTEX_ALBEDO) per vertex.
+// (MATERIAL_TABLE) the vertex's object's row of u_materials, its index passed on
+// flat and the row fetched by each stage that shades (one varying, not ten: the
+// rasterizer sets up every varying of every triangle); C (VERTEX_ALBEDO) per vertex.
 #if MATERIAL_TABLE
-flat VARYING vec4 v_mat0;        // C, ka
-flat VARYING vec4 v_mat1;        // C_s, kd
-flat VARYING vec2 v_mat2;        // ks, n
-#define MAT_KA v_mat0.a
-#define MAT_KD v_mat1.a
-#define MAT_SPECULAR_COLOR v_mat1.rgb
-#define MAT_KS v_mat2.x
-#define MAT_SHININESS v_mat2.y
+flat VARYING float v_material;   // the row of u_materials (main.vert writes it)
+uniform sampler2D u_materials;   // per material: (C, ka), (C_s, kd), (ks, n, 0, 0)
+vec4 g_mat0, g_mat1, g_mat2;     // the row of this vertex or fragment
+void load_material(float row) {
+    int r = int(row);
+    g_mat0 = texelFetch(u_materials, ivec2(0, r), 0);
+    g_mat1 = texelFetch(u_materials, ivec2(1, r), 0);
+    g_mat2 = texelFetch(u_materials, ivec2(2, r), 0);
+}
+#define MAT_KA g_mat0.a
+#define MAT_KD g_mat1.a
+#define MAT_SPECULAR_COLOR g_mat1.rgb
+#define MAT_KS g_mat2.x
+#define MAT_SHININESS g_mat2.y
 #else
 uniform float u_ka;
 #define MAT_KA u_ka
@@ -31,7 +38,7 @@ uniform float u_shininess;       // n of Eq. 1
 VARYING vec3 v_albedo;           // C: the vertex colour (or its object's), interpolated
 #define MAT_COLOR v_albedo
 #elif MATERIAL_TABLE
-#define MAT_COLOR v_mat0.rgb
+#define MAT_COLOR g_mat0.rgb
 #else
 uniform vec3 u_color;            // C: diffuse and ambient albedo
 #define MAT_COLOR u_color
