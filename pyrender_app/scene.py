@@ -383,7 +383,9 @@ class Scene:
                         for o in self.objects)
         if self.objects.one:
             return replace(self, material=replace(self.material, **changes))
-        return replace(self, objects=objects, mesh=None, material=replace(self.material, **changes))
+        held = _Objects(objects)   # the same meshes: their merged mesh (and its upload) is kept
+        held.one, held.merged = False, self.objects.merged
+        return replace(self, objects=held, mesh=held.merged, material=replace(self.material, **changes))
 
     def with_size(self, width: int | None, height: int | None) -> "Scene":
         """The scene at another image size (None keeps the camera's)."""

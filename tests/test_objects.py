@@ -198,3 +198,18 @@ def test_objects_table_errors_name_file_and_key(scene_from, change, message):
     with pytest.raises(InputError) as e:
         scene_from(change(OBJECTS_TOML))
     assert "scene.toml" in str(e.value) and message in str(e.value)
+
+
+def test_objects_draw_in_one_call_of_one_program():
+    """Several materials are one program and one draw call a frame, whatever the object count."""
+    s = _scene(_objects(), DIRECTIONAL, "infinite")
+    with pa.OffscreenRenderer() as r:
+        r.render(s, method="phong")
+        gl = r.renderer
+        programs, uploads = len(gl.programs), gl.uploads
+        _, vao = gl.prepare(s.with_materials(shininess=80.0), Options("phong"))   # other values, same layout
+        calls = []
+        real = vao.render
+        vao.render = lambda *a, **k: (calls.append(1), real(*a, **k))
+        gl.draw(vao)
+        assert calls == [1] and len(gl.programs) == programs == 1 and gl.uploads == uploads
