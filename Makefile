@@ -20,12 +20,16 @@ $(VENV)/.installed: pyproject.toml
 # pyrender_app/methods.py) into out/, the comparison report against float64 Phong
 # (out/compare/index.html), and the scan-line engine's comparison of every method it
 # runs on this scene, its own methods included (out/compare-scanline/).
+# DEMO_SIZE: the size the README's method table is measured at (benchmarks/method_pictures.py),
+# so the compare page `make demo` writes shows the README's numbers.
+DEMO_SIZE := --width 320 --height 240
+
 demo: setup
 	mkdir -p out
 	for m in $$($(PY) -c 'from pyrender_app.methods import NAMES; print(*NAMES)'); do \
-		$(APP) render assets/demo.toml --method $$m --output out/demo-$$m.png || exit 1; done
-	$(APP) compare assets/demo.toml --out out/compare
-	$(APP) compare assets/demo.toml --engine scanline --out out/compare-scanline
+		$(APP) render assets/demo.toml $(DEMO_SIZE) --method $$m --output out/demo-$$m.png || exit 1; done
+	$(APP) compare assets/demo.toml $(DEMO_SIZE) --out out/compare
+	$(APP) compare assets/demo.toml $(DEMO_SIZE) --engine scanline --out out/compare-scanline
 	@echo "wrote out/demo-*.png, out/compare/index.html and out/compare-scanline/index.html"
 
 test: setup

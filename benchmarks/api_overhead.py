@@ -29,35 +29,24 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from api_vs_pyrender import SCENE, SPOT  # noqa: E402  (the same scene as the pyrender comparison)
 from core import DOCS, fmt, machine, spread  # noqa: E402
 
 import moderngl  # noqa: E402
 
 import pyrender_app as pa  # noqa: E402
+from pyrender_app.camera import view_projection  # noqa: E402
+from pyrender_app.depth import fitted_camera  # noqa: E402
 from pyrender_app.options import Options  # noqa: E402
 from pyrender_app.platforms import renderer_string  # noqa: E402
 from pyrender_app.program import describe  # noqa: E402
 from pyrender_app.renderer import set_uniforms  # noqa: E402
 from pyrender_app.shaders import sources  # noqa: E402
 
-SPOT = Path("/work/shared/meshes/spot.obj")
 SIZES = ((320, 240), (1920, 1080))
 SECTION = "## Per-call cost against a bare moderngl program"
 START, END = "<!-- overhead numbers: benchmarks/api_overhead.py -->", "<!-- end of overhead numbers -->"
-
-SCENE = """
-[mesh]
-path = "{mesh}"
-normals = "smooth"
-[[lights]]
-type = "directional"
-direction = [-1.0, -0.4, -2.0]
-[camera]
-frame = true
-position = [1.0, 0.4, 2.0]
-width = {w}
-height = {h}
-"""
+FORWARD = [-1.0, -0.4, -2.0]   # the light travels along the framed camera's view direction
 
 
 class Bare:
@@ -69,11 +58,11 @@ class Bare:
         d = describe(r.unit_scene(scene), Options("phong"))
         src = sources(d.defines, d.vertex, d.fragment, d.chunks)
         self.prog = ctx.program(vertex_shader=src[0], fragment_shader=src[1])
-        uniforms = dict(d.uniforms)
-        # GL's own orientation (the renderer mirrors y so its readback is top row first):
-        # ROWS_TOP_FIRST undone, exactly (a sign), so the default counter-clockwise culling holds
-        uniforms["u_view_proj"] = uniforms["u_view_proj"] * np.array([1, -1, 1, 1], "f4")
-        set_uniforms(self.prog, uniforms)
+        # GL's own orientation, as a hand-written program has it (the renderer's may differ):
+        # the plain look-at and projection, counter-clockwise front faces
+        unit = r.unit_scene(scene)
+        proj = view_projection(fitted_camera(unit, strict=False)).T.astype("f4")
+        set_uniforms(self.prog, {**d.uniforms, "u_view_proj": proj})
         geo = gl._geometry
         names = [a for a in ("a_position", "a_normal") if a in self.prog]
         self.vao = ctx.vertex_array(self.prog, [(geo.vertex_buffer(a), "3f", a) for a in names],
@@ -95,7 +84,7 @@ class Bare:
 
 def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
     path = tmp / f"spot-{w}x{h}.toml"
-    path.write_text(SCENE.format(mesh=SPOT, w=w, h=h))
+    path.write_text(SCENE.format(mesh=SPOT, forward=FORWARD, w=w, h=h))
     scene = pa.load_scene(path)
     r = pa.OffscreenRenderer()
     ours = r.render(scene, method="phong")

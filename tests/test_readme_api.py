@@ -50,3 +50,12 @@ def test_the_readme_synopsis_lists_every_option_of_every_command():
     for name, parser in commands.items():
         options = {o for a in parser._actions for o in a.option_strings if o.startswith("--") and o != "--help"}
         assert listed[name] == options, f"{name}: missing {options - listed[name]}, extra {listed[name] - options}"
+
+
+def test_the_readme_method_table_is_measured_at_the_size_make_demo_renders():
+    # the compare page `make demo` writes shows the numbers of the README's method table
+    w, h = re.search(r"DEMO_SIZE := --width (\d+) --height (\d+)", (REPO / "Makefile").read_text()).groups()
+    table = README.split("The demo scene (`assets/demo.toml`", 1)[1].split("| method |", 1)[0]
+    assert f"at {w}x{h}" in " ".join(table.split())
+    script = (REPO / "benchmarks" / "method_pictures.py").read_text()
+    assert f'"--width", type=int, default={w})' in script and f'"--height", type=int, default={h})' in script
