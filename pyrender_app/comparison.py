@@ -181,11 +181,15 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     from .offscreen import OffscreenRenderer
 
     from .scene import require_scene
+    from .validate import show_object
 
     require_scene("compare", scene)
     Options(M.REFERENCE, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
     names = method_names(methods, vectors, highlight, engine, precision, "methods", api="compare")
     names, _ = runnable(scene, names, engine, methods is not None, "compare: methods")
+    if renderer is not None and not isinstance(renderer, OffscreenRenderer):
+        raise InputError("compare", f"renderer: expected a pyrender_app.OffscreenRenderer or None, "
+                                    f"got {show_object(renderer)}")
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:

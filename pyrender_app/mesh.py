@@ -18,7 +18,7 @@ from .budget import check_triangles
 from .constants import (FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES, OBJ_CHUNK_BYTES,
                         PLY_HEADER_BYTES)
 from .errors import InputError
-from .validate import Reader, plain, reader_for, show
+from .validate import Reader, plain, reader_for, show, show_object
 
 if TYPE_CHECKING:
     import os
@@ -102,6 +102,8 @@ class Mesh:
                      rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
         """A Mesh of a trimesh.Trimesh's vertices and faces; its vertex normals only with normals_mode="file"
         (otherwise the smooth normals of docs/scene-format.md, as for a mesh file without normals)."""
+        if not (hasattr(tm, "vertices") and hasattr(tm, "faces")):
+            raise InputError(f"{cls.__name__}.from_trimesh", f"tm: expected a trimesh.Trimesh, got {show_object(tm)}")
         normals = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
         return cls(np.asarray(tm.vertices), np.asarray(tm.faces), normals, normals_mode=normals_mode,
                    translate=translate, scale=scale, rotate=rotate)

@@ -12,6 +12,7 @@ Ranges come from pyrender_app/constants.py.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Optional
 from pathlib import Path
@@ -30,7 +31,7 @@ from .constants import (MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, M
 from .budget import check_triangles
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, load_mesh, merged, mesh_keys
-from .validate import Reader, key_name, labelled, reader_for, show
+from .validate import Reader, key_name, labelled, reader_for, show, show_object
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene"]
@@ -242,13 +243,6 @@ def require_scene(where: str, scene) -> None:
     if not isinstance(scene, Scene):
         hint = " (pa.load_scene(path) reads a scene file)" if isinstance(scene, (str, Path)) else ""
         raise InputError(where, f"scene: expected a pyrender_app.Scene, got {show_object(scene)}{hint}")
-
-
-def show_object(v) -> str:
-    """A value for a message: a foreign object by its type (its repr may run to pages), else show()."""
-    if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
-        return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
-    return show(v)
 
 
 @dataclass(frozen=True)
@@ -573,4 +567,6 @@ def load_scene(path) -> Scene:
     """The Scene of a scene file (TOML, docs/scene-format.md); bad input raises InputError."""
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)

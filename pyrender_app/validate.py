@@ -49,6 +49,13 @@ def plain(v):
     return v
 
 
+def show_object(v) -> str:
+    """A value for a message: a foreign object by its type (its repr may run to pages), else show()."""
+    if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
+        return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
+    return show(v)
+
+
 # --- typed readers: each names the key on failure ---------------------------
 
 class Reader:

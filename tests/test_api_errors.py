@@ -86,3 +86,13 @@ def test_mesh_vertices_is_the_read_only_positions():
         mesh.vertices[0, 0] = 5.0            # the array is read-only
     with pytest.raises(AttributeError):
         mesh.vertices = np.zeros((3, 3))     # and the mesh immutable
+
+
+def test_wrong_kinds_of_argument_name_the_function_and_keyword(scene):
+    with pytest.raises(pa.InputError, match=r"^compare: renderer: expected a pyrender_app\.OffscreenRenderer or None, "
+                                            r"got 'x'"):
+        pa.compare(scene, methods=["phong"], renderer="x")
+    with pytest.raises(pa.InputError, match=r"^load_scene: path: expected a file name, got 123"):
+        pa.load_scene(123)
+    with pytest.raises(pa.InputError, match=r"^Mesh\.from_trimesh: tm: expected a trimesh\.Trimesh, got 'x'"):
+        pa.Mesh.from_trimesh("x")
