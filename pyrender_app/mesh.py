@@ -8,17 +8,15 @@ which reflection shading (Eq. 27) and the per-triangle vector scaling use.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .budget import check_triangles
-from .constants import (FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES, OBJ_CHUNK_BYTES,
-                        PLY_HEADER_BYTES)
-from .errors import InputError
-from .validate import Reader, plain, reader_for, show, show_object
+from .constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
+from .errors import InputError, warn
+from .validate import Reader, plain, reader_for, show
 
 if TYPE_CHECKING:
     import os
@@ -97,16 +95,31 @@ class Mesh:
                            name="Mesh(normals=None)", colors=c), "<arrays>")
 
     @classmethod
-    def from_trimesh(cls, tm: "trimesh.Trimesh", *, normals_mode: str | None = None,
+    def from_trimesh(cls, tm: "trimesh.Trimesh | trimesh.Scene", *, normals_mode: str | None = None,
                      translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-                     rotate: "ArrayLike" = (0.0, 0.0, 0.0)) -> "Mesh":
-        """A Mesh of a trimesh.Trimesh's vertices and faces; its vertex normals only with normals_mode="file"
-        (otherwise the smooth normals of docs/scene-format.md, as for a mesh file without normals)."""
-        if not (hasattr(tm, "vertices") and hasattr(tm, "faces")):
-            raise InputError(f"{cls.__name__}.from_trimesh", f"tm: expected a trimesh.Trimesh, got {show_object(tm)}")
-        normals = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
-        return cls(np.asarray(tm.vertices), np.asarray(tm.faces), normals, normals_mode=normals_mode,
-                   translate=translate, scale=scale, rotate=rotate)
+                     rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True) -> "Mesh":
+        """A Mesh of a trimesh.Trimesh, or of a trimesh.Scene's geometries placed by its graph and
+        merged; its vertex normals only with normals_mode="file" (otherwise the smooth normals of
+        docs/scene-format.md, as for a mesh file without normals); its vertex colours unless
+        vertex_colors=False. Anything else (a point cloud, a path) raises InputError."""
+        import trimesh
+
+        from .parts import _colors, _parts
+
+        where = f"{cls.__name__}.from_trimesh"
+        if isinstance(tm, trimesh.Scene):
+            v, f, n, colors = _joined(_parts(tm, where))
+            n = n if normals_mode == "file" else None
+        elif isinstance(tm, trimesh.Trimesh):
+            v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
+            n = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
+            colors = _colors(tm)[0]
+        else:
+            raise InputError(where, f"expected a trimesh.Trimesh or trimesh.Scene, got a "
+                                    f"{type(tm).__module__.split('.')[0]}.{type(tm).__name__}"
+                                    + (" (no triangles)" if type(tm).__module__.startswith("trimesh") else ""))
+        return cls(v, f, n, normals_mode=normals_mode, translate=translate, scale=scale, rotate=rotate,
+                   colors=colors if vertex_colors else None)
 
     @classmethod
     def load(cls, path: "str | os.PathLike", *, normals_mode: str | None = None,
@@ -260,62 +273,21 @@ def _primitive(name: str, p: dict, where: str = "<scene>", table: str = "[mesh]"
     raise AssertionError(name)
 
 
-def _raw_file_arrays(path: Path):
-    """vertices, faces and the file's own vertex normals (or None): a plain OBJ by
-    obj_reader (trimesh's arrays at a fraction of its memory), anything else by trimesh
-    (an OBJ first checked and cleaned by obj_reader.for_trimesh).
-    """
-    ext = path.suffix.lower().lstrip(".")
-    if ext == "obj":
-        from .obj_reader import for_trimesh, read_plain_obj
+def _raw_file_arrays(path: Path, where: str = "<mesh>"):
+    """vertices, faces, the file's own vertex normals (or None) and vertex colours (or None) of
+    the whole file, its parts merged (parts.read_parts): normals and colours only where every
+    part has them."""
+    from .parts import read_parts
 
-        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
-        if arrays is not None:
-            return (*arrays, None)
-        with for_trimesh(path) as readable:
-            return _trimesh_arrays(readable, ext)
-    if ext == "stl":
-        _check_binary_stl(path)
-    if ext == "ply":
-        _check_ply(path)
-    return _trimesh_arrays(path, ext)
+    return _joined(read_parts(path, where))
 
 
-def _trimesh_arrays(path: Path, ext: str):
-    """_raw_file_arrays by trimesh.
-
-    trimesh.Trimesh silently drops or re-derives file normals, so the normals
-    are taken from trimesh's format loader output before a Trimesh is built.
-    """
-    from .atomic import deferred_interrupts
-
-    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
-        import trimesh
-        from trimesh.exchange.load import mesh_loaders
-
-    if ext in mesh_loaders:
-        with open(path, "rb") as f:
-            kw = mesh_loaders[ext](f, file_type=ext)
-        geoms = [g for g in (kw.get("geometry") or {}).values() if isinstance(g, dict)] \
-            if isinstance(kw, dict) and "geometry" in kw else [kw]
-        # a scene (GLB, or an OBJ split by material) is taken raw only when no node
-        # moves its geometry; the graph is a deque for GLB, so it is listed first
-        graph = list(kw.get("graph") or []) if isinstance(kw, dict) else []
-        placed = all(np.allclose(e.get("matrix", np.eye(4)), np.eye(4)) for e in graph if isinstance(e, dict))
-        if geoms and placed and all(isinstance(g, dict) and "vertices" in g and "faces" in g for g in geoms):
-            vs, fs, ns, offset = [], [], [], 0
-            for g in geoms:
-                v = np.asarray(g["vertices"], dtype=np.float64)
-                vn = g.get("vertex_normals")
-                vn = np.asarray(vn, dtype=np.float64) if vn is not None else None
-                vs.append(v)
-                fs.append(_triangles(g["faces"]) + offset)
-                ns.append(vn if vn is not None and vn.shape == v.shape else None)
-                offset += len(v)
-            normals = None if any(n is None for n in ns) else np.concatenate(ns)
-            return np.concatenate(vs), np.concatenate(fs), normals, None
-    loaded = trimesh.load(str(path), force="mesh", process=False)
-    return np.asarray(loaded.vertices, np.float64), np.asarray(loaded.faces, np.int64), None, None
+def _joined(parts) -> tuple:
+    offsets = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
+    normals = None if any(p.normals is None for p in parts) else np.concatenate([p.normals for p in parts])
+    colors = None if any(p.colors is None for p in parts) else np.concatenate([p.colors for p in parts])
+    return (np.concatenate([p.vertices for p in parts]), np.concatenate([p.faces + o for p, o in zip(parts, offsets)]),
+            normals, colors)
 
 
 def _triangles(faces) -> np.ndarray:
@@ -325,87 +297,6 @@ def _triangles(faces) -> np.ndarray:
         from trimesh.geometry import triangulate_quads
         f = triangulate_quads(faces, use_fan=True)
     return np.asarray(f, dtype=np.int64).reshape(-1, 3)
-
-
-def _check_binary_stl(path: Path) -> None:
-    """A binary STL (80-byte header, uint32 count, 50 bytes a triangle) cut short says so;
-    trimesh would fall back to reading it as ASCII and find nothing."""
-    size = path.stat().st_size
-    with open(path, "rb") as f:
-        head = f.read(84)
-    if len(head) < 84 or head[:5].lower() == b"solid" and size != 84 + 50 * int.from_bytes(head[80:84], "little"):
-        return   # ASCII STL (or too short to be binary): trimesh reports its own errors
-    count = int.from_bytes(head[80:84], "little")
-    if size < 84 + 50 * count:
-        raise InputError(str(path), f"truncated binary STL: its header says {count} triangles "
-                                    f"({84 + 50 * count} bytes), the file has {size} bytes")
-
-
-class _BadFile(ValueError):
-    """A mesh file that contradicts itself: the message says where (the caller names the file and key)."""
-
-
-# the property types trimesh reads (trimesh.exchange.ply._dtypes)
-_PLY_TYPES = {b"char", b"uchar", b"short", b"ushort", b"int", b"uint", b"float", b"double", b"int8", b"uint8",
-              b"int16", b"uint16", b"int32", b"uint32", b"int64", b"uint64", b"float16", b"float32", b"float64"}
-_PLY_NOT_NUMBER = re.compile(rb"[^-+.0-9eE \t\r\n]+")
-
-
-def _check_ply(path: Path) -> None:
-    """The PLY header's own account of the file, checked before trimesh reads it (trimesh
-    answers a missing `x` with KeyError('x') and a stray word with numpy's parse error)."""
-    with open(path, "rb") as f:
-        head = f.read(PLY_HEADER_BYTES)
-        end = head.find(b"end_header")
-        if not head.startswith(b"ply") or end < 0:
-            return   # not a PLY header trimesh reads: its own error says so
-        lines = head[:end].replace(b"\r", b"").split(b"\n")
-        fmt, elements, current = None, [], None
-        for number, line in enumerate(lines, 1):
-            words = line.split()
-            if words[:1] == [b"format"] and len(words) > 1:
-                fmt = words[1]
-            elif words[:1] == [b"element"]:
-                if len(words) != 3 or not words[2].isdigit():
-                    raise _BadFile(f"PLY header line {number}: expected "
-                                                f"'element <name> <count>', got {_text(line)!r}")
-                current = (words[1], int(words[2]), [])
-                elements.append(current)
-            elif words[:1] == [b"property"] and current is not None:
-                types = words[2:4] if words[1:2] == [b"list"] else words[1:2]
-                bad = [t for t in types if t not in _PLY_TYPES]
-                if bad or len(words) != (5 if words[1:2] == [b"list"] else 3):
-                    raise _BadFile(f"PLY header line {number}: "
-                                                + (f"unknown property type {_text(bad[0])!r}" if bad
-                                                   else f"malformed property line {_text(line)!r}"))
-                current[2].append(words[-1])
-        vertex = [e for e in elements if e[0] == b"vertex"]
-        if not vertex:
-            raise _BadFile("PLY header declares no vertex element")
-        missing = [a for a in (b"x", b"y", b"z") if a not in vertex[0][2]]
-        if missing:
-            raise _BadFile(f"PLY vertex element has no {_text(missing[0])!r} property "
-                                        f"(it has {', '.join(_text(p) for p in vertex[0][2]) or 'none'})")
-        if fmt != b"ascii":
-            return
-        # the body: numbers only (len(lines) counts the end_header line: split leaves a last ""), at least as many lines as the header's elements
-        f.seek(head.index(b"\n", end) + 1 if b"\n" in head[end:] else len(head))
-        lines_read, want, last = 0, sum(e[1] for e in elements), b"\n"
-        while block := f.read(OBJ_CHUNK_BYTES):
-            word = _PLY_NOT_NUMBER.search(block)
-            if word:
-                line = len(lines) + lines_read + block.count(b"\n", 0, word.start()) + 1
-                raise _BadFile(f"PLY line {line}: {_text(word.group())[:40]!r} is not a number")
-            lines_read += block.count(b"\n")
-            last = block
-        if lines_read + (not last.endswith(b"\n")) < want:
-            counts = ", ".join(f"{e[1]} {_text(e[0])}" for e in elements)
-            raise _BadFile(f"PLY body ends after {lines_read} lines; its header declares "
-                                        f"{want} ({counts})")
-
-
-def _text(b: bytes) -> str:
-    return b.decode("utf-8", errors="replace")
 
 
 def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = False) -> np.ndarray:
@@ -454,13 +345,6 @@ def _smooth_normals(v: np.ndarray, f: np.ndarray, where: str, merge: bool = Fals
     return acc / length[:, None]
 
 
-def warn(where: str, what: str) -> None:
-    """One warning line on stderr: something repaired, the file still renders."""
-    import sys
-
-    print(f"{where}: warning: {what}".replace("\r", " ").replace("\n", " "), file=sys.stderr)
-
-
 def _color_array(colors, count: int, where: str) -> np.ndarray:
     """(V, 3) float64 in [0, 1] of (V, 3) or (V, 4) colours: floats as they are, integers / 255."""
     try:
@@ -490,19 +374,7 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
     """table: the scene file's table that names this mesh, as errors name it ([mesh], [objects][1])."""
     if path is not None:
         where = f"{scene_file}: {table}.path {path}"
-        from .obj_reader import ObjError
-        from .safe_read import check_regular
-
-        check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
-        try:
-            v, f, file_n, colors = _raw_file_arrays(path)
-        except InputError:
-            raise
-        except (ObjError, _BadFile) as e:
-            raise InputError(where, str(e)) from None
-        except Exception as e:  # trimesh raises many kinds on corrupt files
-            msg = str(e).splitlines()[0] if str(e) else type(e).__name__
-            raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
+        v, f, file_n, colors = _joined(_file_parts(path, where, scene_file, table))
     else:
         v, f, file_n = _primitive(primitive, params or {}, scene_file, table)
         v, f, colors = np.asarray(v, np.float64), np.asarray(f, np.int64), None
@@ -512,6 +384,51 @@ def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params
                                       name=path.name if path is not None else primitive,
                                       colors=colors if vertex_colors else None, table=table)
     return Mesh._of(positions, n, f, str(path or primitive), colors)
+
+
+def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
+    """parts.read_parts of a mesh file, every failure one InputError naming the file and key."""
+    from .obj_reader import ObjError
+    from .parts import FORMATS_EXTRA, BadFile, missing_module, read_parts
+    from .safe_read import check_regular
+
+    check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
+    try:
+        return read_parts(path, where)
+    except InputError:
+        raise
+    except (ObjError, BadFile) as e:
+        raise InputError(where, str(e)) from None
+    except Exception as e:  # trimesh raises many kinds on corrupt files
+        module = missing_module(e)
+        if module is not None:
+            raise InputError(where, f"reading this format needs the optional module {module}: "
+                                    f"{FORMATS_EXTRA}") from None
+        msg = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise InputError(where, f"cannot read mesh ({msg[:120]})") from None
+
+
+def file_objects(path: Path, *, normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
+                 rotate=(0.0, 0.0, 0.0), vertex_colors: bool = True, scene_file: str = "<scene>",
+                 table: str = "[mesh]") -> list:
+    """[(Mesh, base colour or None)]: a mesh file's parts, each placed by its node transform and
+    then by the table's scale, rotate and translate, as load_mesh places the whole file."""
+    import warnings
+
+    where = f"{scene_file}: {table}.path {path}"
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        parts = _file_parts(path, where, scene_file, table)
+        out = []
+        for p in parts:
+            label = where if len(parts) == 1 else f"{where} (part {p.name})"
+            positions, n, f, colors = _finish(p.vertices, p.faces, p.normals, normals=normals, translate=translate,
+                                              scale=scale, rotate=rotate, where=label, scene_file=scene_file,
+                                              merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
+                                              colors=p.colors if vertex_colors else None, table=table)
+            out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors),
+                        p.base_color))
+        return out
 
 
 def _array(a, dtype, where: str, name: str) -> np.ndarray:

@@ -94,5 +94,6 @@ def test_wrong_kinds_of_argument_name_the_function_and_keyword(scene):
         pa.compare(scene, methods=["phong"], renderer="x")
     with pytest.raises(pa.InputError, match=r"^load_scene: path: expected a file name, got 123"):
         pa.load_scene(123)
-    with pytest.raises(pa.InputError, match=r"^Mesh\.from_trimesh: tm: expected a trimesh\.Trimesh, got 'x'"):
+    with pytest.raises(pa.InputError, match=r"^Mesh\.from_trimesh: expected a trimesh\.Trimesh or "
+                                            r"trimesh\.Scene, got a builtins\.str"):
         pa.Mesh.from_trimesh("x")
