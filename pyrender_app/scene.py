@@ -610,12 +610,12 @@ def mesh_file_scene(path) -> Scene:
 def load_scene(path) -> Scene:
     """The Scene of a scene file (TOML, docs/scene-format.md), or the default scene of a mesh file
     (mesh_file_scene: any extension trimesh reads); bad input raises InputError."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
     if is_mesh_file(path):
         return mesh_file_scene(path)
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
-    if not isinstance(path, (str, os.PathLike)):
-        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)
 
 
