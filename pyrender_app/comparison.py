@@ -169,8 +169,7 @@ def report(scene: "Scene", results: dict, names, size, engine: str = DEFAULT_ENG
             "methods": {n: results[n][1] for n in names}}
 
 
-@api("pyrender_app.compare", scene="Scene", methods=(str, list, tuple, None), vectors=(str, None),
-     highlight=str, renderer=("OffscreenRenderer", None), engine=str, precision=str)
+@api("compare", methods=(str, list, tuple, None))   # unbound keywords; the values' checks are below
 def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
             highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None,
             engine: str = DEFAULT_ENGINE, precision: str = DEFAULT_PRECISION) -> dict:
@@ -184,11 +183,15 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     from .offscreen import OffscreenRenderer
 
     from .scene import require_scene
+    from .validate import show_object
 
     require_scene("compare", scene)
     Options(M.REFERENCE, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
     names = method_names(methods, vectors, highlight, engine, precision, "methods", api="compare")
     names, _ = runnable(scene, names, engine, methods is not None, "compare: methods")
+    if renderer is not None and not isinstance(renderer, OffscreenRenderer):
+        raise InputError("compare", f"renderer: expected a pyrender_app.OffscreenRenderer or None, "
+                                    f"got {show_object(renderer)}")
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:

@@ -32,7 +32,7 @@ from .arguments import api, api_class
 from .budget import check_triangles
 from .errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_objects, load_mesh, merged, mesh_keys
-from .validate import Reader, key_name, labelled, reader_for, show
+from .validate import Reader, key_name, labelled, reader_for, show, show_object
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene", "load_objects"]
@@ -249,14 +249,6 @@ def require_scene(where: str, scene) -> None:
         raise InputError(where, f"scene: expected a pyrender_app.Scene, got {show_object(scene)}{hint}")
 
 
-def show_object(v) -> str:
-    """A value for a message: a foreign object by its type (its repr may run to pages), else show()."""
-    if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
-        return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
-    return show(v)
-
-
-
 @api_class
 @dataclass(frozen=True)
 class Object:
@@ -281,6 +273,7 @@ class _Objects(tuple):
     one: bool
 
 
+@api_class
 @dataclass(frozen=True)
 class Scene:
     """One or more objects, one or more lights and a camera (the scene file's tables).
@@ -394,7 +387,9 @@ class Scene:
                         for o in self.objects)
         if self.objects.one:
             return replace(self, material=replace(self.material, **changes))
-        return replace(self, objects=objects, mesh=None, material=replace(self.material, **changes))
+        held = _Objects(objects)   # the same meshes: their merged mesh (and its upload) is kept
+        held.one, held.merged = False, self.objects.merged
+        return replace(self, objects=held, mesh=held.merged, material=replace(self.material, **changes))
 
     def with_size(self, width: int | None, height: int | None) -> "Scene":
         """The scene at another image size (None keeps the camera's; 0 is refused as any bad size)."""
@@ -565,7 +560,7 @@ def _read_mesh(file, table, base: Path, where: str) -> list:
     return [(load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where), None)]
 
 
-@api("pyrender_app.parse_scene", text=str, file=str, base=(Path, None))
+@api("parse_scene", text=str, file=str, base=(Path, None))
 def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> Scene:
     """The Scene a scene file's text describes; mesh paths are relative to `base`."""
     from .safe_read import check_toml_shape
@@ -593,9 +588,43 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
     ))
 
 
-@api("pyrender_app.load_scene", path=(str, os.PathLike))
+# A mesh file given where a scene file goes (docs/scene-format.md: a mesh file as the scene):
+# a key light from the upper left, in front, and a dimmer fill from the right; the camera frames it all.
+MESH_FILE_LIGHTS = (DirectionalLight(direction=(0.4, -0.6, -1.0), intensity=0.8),
+                    DirectionalLight(direction=(-0.7, 0.1, -0.6), intensity=0.3))
+MESH_FILE_CAMERA = Camera(position=(0.0, 0.0, 3.0), frame=True)
+
+
+def is_mesh_file(path) -> bool:
+    """Whether a path names a mesh file (an extension trimesh reads) rather than a scene file."""
+    ext = Path(path).suffix.lower().lstrip(".")
+    if ext in ("", "toml"):
+        return False
+    from .atomic import deferred_interrupts
+
+    with deferred_interrupts():   # trimesh's optional imports swallow KeyboardInterrupt
+        import trimesh
+    return ext in trimesh.available_formats()
+
+
+def mesh_file_scene(path) -> Scene:
+    """The default scene of a mesh file: its objects (its parts, with their base colours, else
+    the default material), MESH_FILE_LIGHTS and MESH_FILE_CAMERA framing every object."""
+    from .scale import unit_scaled
+
+    file = str(path)
+    objects = tuple(Object(mesh, _with_colour(Material(), color))
+                    for mesh, color in file_objects(Path(path), scene_file=file))
+    return unit_scaled(Scene(objects=objects, lights=MESH_FILE_LIGHTS, camera=MESH_FILE_CAMERA, path=file))
+
+
 def load_scene(path) -> Scene:
-    """The Scene of a scene file (TOML, docs/scene-format.md); bad input raises InputError."""
+    """The Scene of a scene file (TOML, docs/scene-format.md), or the default scene of a mesh file
+    (mesh_file_scene: any extension trimesh reads); bad input raises InputError."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
+    if is_mesh_file(path):
+        return mesh_file_scene(path)
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
 
     return parse_scene(read_scene_text(path), str(path), Path(path).parent)
