@@ -264,7 +264,7 @@ def test_row12_bad_api_arguments_name_the_call_and_the_key(tmp_path):
         (lambda: scene.with_lights(None), ["s.toml", "lights", "expected a light or a list of lights"]),
         (lambda: scene.with_camera(fov=30), ["Camera", "'fov'", "fov_y"]),
         (lambda: pa.load_scene("/tmp"), ["/tmp", "is a folder"]),
-        (lambda: pa.load_scene(None), ["load_scene", "path", "None"]),
+        (lambda: pa.load_scene(None), ["load_scene", "path", "expected a file name"]),
         (lambda: pa.Scene(mesh=one_point, lights=scene.lights, camera=pa.Camera(frame=True)),
          ["[camera].frame", "one point", "(1.0, 1.0, 1.0)"]),
         (lambda: pa.Mesh(one_point.positions, np.array([[0, 1, 2**64 - 1]], np.uint64)),
