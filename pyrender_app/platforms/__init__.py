@@ -77,6 +77,7 @@ class Context:
 
     def __init__(self, ctx, handle, lock):
         self.ctx, self.handle, self.lock = ctx, handle, lock
+        self.before = (None, None)   # the thread's contexts before make_current left this one current
 
     @contextmanager
     def current(self, what: str):
@@ -107,15 +108,19 @@ class Context:
                 lib, handle, buf = self.ctx.extra["osmesa"]
                 lib.OSMesaMakeCurrent(handle, buf, 0x1401, 1, 1)
                 return
+            if _current.egl_context() != self.handle:
+                self.before = _current.save()   # given back by let_go
             self.ctx.__enter__()
             if _current.egl_context() != self.handle:
                 raise RuntimeError(f"{what}: its GL context could not be made current on this thread "
                                    f"(it is current on another)")
 
     def let_go(self) -> None:
-        """Release the context from this thread if it is current here (before it is pooled)."""
+        """Before the context is pooled: if it is current on this thread, make current again what
+        was before `make_current` (the commands' process-wide context), else nothing."""
         if not is_osmesa(self.ctx) and _current.egl_context() == self.handle:
-            self.ctx.__exit__(None, None, None)
+            _current.restore(self.before, lambda: self.ctx.__exit__(None, None, None))
+        self.before = (None, None)
 
 
 def take_context() -> Context:

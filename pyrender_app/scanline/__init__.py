@@ -28,7 +28,8 @@ def render(scene, options=None, restart=0):
 def render_depth(scene, options=None, restart=0):
     """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis, inf where uncovered)."""
     from .engine import render_depth as _render_depth
-    return _render_depth(scene, _options(options), restart)
+    with _ONE_AT_A_TIME:
+        return _render_depth(scene, _options(options), restart)
 
 
 def render_ids(scene, options=None):
