@@ -34,11 +34,15 @@ def threading_layer() -> None:
 
 
 def _writable(folder: str) -> bool:
+    """Whether numba could write there: the folder made if missing and a file made in it."""
+    import tempfile
+
     try:
         os.makedirs(folder, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            return True
     except OSError:
         return False
-    return os.path.isdir(folder) and os.access(folder, os.W_OK | os.X_OK)
 
 
 def cache_dir() -> None:
