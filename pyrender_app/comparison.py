@@ -71,8 +71,12 @@ def method_names(methods, vectors, highlight, engine, precision, key, api: str |
     if api is not None:
         if methods is None:
             return M.engine_names(engine)
-        names = tuple(n.strip() for n in methods.split(",") if n.strip()) if isinstance(methods, str) \
-            else tuple(methods)
+        try:
+            names = tuple(n.strip() for n in methods.split(",") if n.strip()) if isinstance(methods, str) \
+                else tuple(methods)
+        except TypeError:
+            raise InputError(api, f"{key}: expected method names (a list, or a comma-separated string) or None, "
+                                  f"got {methods!r}") from None
         if not names:
             raise InputError(api, f"{key}: an empty list (give method names, or None for all)")
         for n in names:

@@ -51,6 +51,8 @@ def test_strips_and_compare_name_themselves(renderer, scene):
         pa.compare(scene, engine="vulkan")
     with pytest.raises(pa.InputError, match=r"^compare: methods: an empty list"):
         pa.compare(scene, methods=[])
+    with pytest.raises(pa.InputError, match=r"^compare: methods: expected method names .* got 3"):
+        pa.compare(scene, methods=3)
 
 
 def test_a_scene_file_name_where_a_scene_goes_points_to_load_scene(renderer):
