@@ -151,7 +151,7 @@ def scene_path(tmp_path_factory):
 def driven(display, scene_path, tmp_path_factory):
     out = tmp_path_factory.mktemp("viewer_out")
     p = subprocess.run([PYTHON, __file__, "--drive", str(scene_path), str(out)], env=run_env(DISPLAY=display),
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=360)   # with a cold numba cache it compiles
     assert p.returncode == 0, p.stderr[-3000:]
     record = json.loads((out / "record.json").read_text())
     return out, record
