@@ -50,11 +50,20 @@ def _umask() -> int:
 def atomic_path(path):
     """Yield a temp path beside `path`; on success rename it over `path`."""
     path = Path(path)
+    fd = tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp" + path.suffix,
-                                   dir=path.parent if str(path.parent) else ".")
+        # signals are held while the file is made: one arriving between mkstemp's return and
+        # the try below would leave the file behind; held, it is raised here and removes it
+        with deferred_interrupts():
+            fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp" + path.suffix,
+                                       dir=path.parent if str(path.parent) else ".")
     except OSError as e:   # a name too long, a folder that cannot be entered: name the output
         e.filename = str(path)
+        raise
+    except BaseException:   # the held signal, after the file was made
+        if tmp is not None:
+            os.close(fd)
+            os.unlink(tmp)
         raise
     try:   # from here a signal (SIGTERM while the file is set up) still removes it
         os.close(fd)
