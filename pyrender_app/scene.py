@@ -579,8 +579,10 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
 
 # A mesh file given where a scene file goes (docs/scene-format.md: a mesh file as the scene):
 # a key light from the upper left, in front, and a dimmer fill from the right; the camera frames it all.
-MESH_FILE_LIGHTS = (DirectionalLight(direction=(0.4, -0.6, -1.0), intensity=0.8),
-                    DirectionalLight(direction=(-0.7, 0.1, -0.6), intensity=0.3))
+# Their intensities sum to 0.75, so that under the default material no pixel can clip:
+# ka + 0.75 (kd + ks) = 0.05 + 0.75 * 1.2 = 0.95 < 1 even where both lights peak at once.
+MESH_FILE_LIGHTS = (DirectionalLight(direction=(0.4, -0.6, -1.0), intensity=0.55),
+                    DirectionalLight(direction=(-0.7, 0.1, -0.6), intensity=0.2))
 MESH_FILE_CAMERA = Camera(position=(0.0, 0.0, 3.0), frame=True)
 
 

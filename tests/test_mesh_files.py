@@ -216,3 +216,19 @@ def test_a_mesh_file_where_a_scene_goes_gets_the_default_scene(tmp_path):
     p = subprocess.run([*APP, "render", "missing.glb"], cwd=tmp_path, capture_output=True, text=True,
                        env=run_env(), timeout=60)
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "missing.glb" in p.stderr and "not found" in p.stderr
+
+
+def test_the_default_scene_of_a_mesh_file_does_not_clip_under_the_default_material(tmp_path):
+    """The key and fill lights sum to less than what would clip the default material: a bound
+    (every light at its peak at once) and a render of a shiny sphere both stay below 1."""
+    import trimesh
+
+    from pyrender_app.scene import MESH_FILE_LIGHTS
+
+    m = pa.Material()
+    assert m.ka + sum(l.intensity for l in MESH_FILE_LIGHTS) * (m.kd + m.ks) < 1.0
+    trimesh.creation.icosphere(subdivisions=4).export(str(tmp_path / "ball.ply"))
+    with pa.OffscreenRenderer() as r:
+        rgba = r.render(pa.load_scene(tmp_path / "ball.ply").with_size(96, 72), method="phong")
+    covered = rgba[..., 3] > 0
+    assert covered.sum() > 1000 and 0.5 < rgba[covered][:, :3].max() < 1.0
