@@ -173,7 +173,7 @@ def report(scene: "Scene", results: dict, names, size, engine: str = DEFAULT_ENG
             "methods": {n: results[n][1] for n in names}}
 
 
-@api("compare", methods=(str, list, tuple, None))   # unbound keywords; the values' checks are below
+@api("compare")   # unbound keywords; the values are checked below
 def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vectors: str | None = None,
             highlight: str = M.DEFAULT_HIGHLIGHT, renderer: "OffscreenRenderer | None" = None,
             engine: str = DEFAULT_ENGINE, precision: str = DEFAULT_PRECISION) -> dict:

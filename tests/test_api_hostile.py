@@ -259,7 +259,7 @@ def test_row12_bad_api_arguments_name_the_call_and_the_key(tmp_path):
         (lambda: r.render(scene, methd="phong"), ["OffscreenRenderer.render", "methd", "it takes scene, method"]),
         (lambda: r.render(scene, method=3), ["OffscreenRenderer.render", "method", "3"]),
         (lambda: r.render(scene, method="phogn"), ["OffscreenRenderer.render", "method", "phogn"]),
-        (lambda: pa.compare(scene, methods=3), ["compare", "methods", "got 3"]),
+        (lambda: pa.compare(scene, methods=3), ["compare", "methods", "3"]),
         (lambda: pa.Scene(mesh=scene.mesh, lights=None), ["lights", "expected a light or a list of lights"]),
         (lambda: scene.with_lights(None), ["s.toml", "lights", "expected a light or a list of lights"]),
         (lambda: scene.with_camera(fov=30), ["Camera", "'fov'", "fov_y"]),
