@@ -30,25 +30,23 @@ def _cell(text: str) -> str:
 
 
 def scanline_cell(c: dict) -> str:
+    """The scan-line engine's part of a claim: its timed ratios, its break-even span, or its counts."""
     m = c["measured"]
-    s = m.get("scanline", m.get("timed"))
     if "counted_by" in m:
-        by = m["counted_by"]
-        todo = [k for k, v in by.items() if v == NOT_MEASURED]
-        return f"counts: {len(by) - len(todo)} of {len(by)} loops counted" + ("" if not todo else "; rest not yet measured")
-    if s is None:
-        return "-"
-    if isinstance(s, dict):
-        r = s.get("ratio")
-        px = s.get("break_even_px")
-        px = f"{px:.1f}" if isinstance(px, (int, float)) else "?"
-        return f"{r['median']:.3f} ({s['engine']})" if r else f"{px} px ({s['engine']})"
-    return str(s)
+        return "counted on its loops" + ("; compiled mix beside" if m.get("compiled") else "")
+    timed = {k: v for k, v in m.items() if k == "scanline" or k.startswith("scanline_")}
+    if timed:
+        return "; ".join(f"{k.replace('scanline_', '').replace('scanline', 'pair')}: {v['ratio']['median']:.3f}"
+                         if isinstance(v, dict) else f"{k}: {v}" for k, v in timed.items())
+    t = m.get("timed")
+    if isinstance(t, dict):
+        return f"break-even {t['break_even_px']:.1f} px"
+    return "-" if t is None else str(t)
 
 
 def gpu_cell(c: dict, gpu_doc: dict | None) -> str:
     """The GPU run's GL ratios for a timing claim; '-' for a claim that times nothing."""
-    if not any(k in c["measured"] for k in ("gpu", "scanline", "timed")):
+    if "gpu" not in c["measured"]:
         return "-"
     if gpu_doc is None:
         return "not measured"

@@ -21,8 +21,8 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 LENGTHS = (256, 512, 1024, 2048, 4096, 8192, 16384)
-KINDS = {"duff_span": "duff (Eq. 3-8, 34)", "hybrid_span": "hybrid (Eq. 18-26)",
-         "reflection_span": "reflection (Eq. 28-32)"}
+KINDS = {"duff_eq34_span": "duff (Eq. 3-8, 34)", "hybrid_span": "hybrid (Eq. 18-26)",
+         "reflection_eq34_span": "reflection (Eq. 28-32)"}
 RESTART = 256
 
 

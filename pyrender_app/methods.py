@@ -3,7 +3,7 @@
 One record per method: its summary and equations, which stage lights which
 terms, what the fragment stage needs interpolated, its GLSL chunk, its
 float64 surface (pyrender_app/surfaces.py), its operation counts, the
-paper's scan-line recurrences (pyrender_app/scanline/algebra.py), the engines that
+scan-line engine's constant-L loops (LOOPS, the one table of the paper's counts), the engines that
 run it (`extra["scanline"]`: the scan-line engine's inner loop) and its default --vectors. No other module switches on a method's
 name: features are derived from the record (pyrender_app/program.py), the
 float64 twin lights the record's surface (pyrender_app/reference.py).
@@ -48,11 +48,54 @@ TERMS = ("diffuse", "specular")
 NEEDS = ("N", "H", "face_normal", "vertex_lighting")
 
 
+def _ops(adds=0, subs=0, muls=0, divs=0, sqrts=0) -> dict:
+    return {"adds": adds, "subs": subs, "muls": muls, "divs": divs, "sqrts": sqrts}
+
+
 @dataclass(frozen=True)
-class Recurrence:
-    """One of the paper's scan-line inner loops: run(N1, N2, L, n) -> (values, ops per pixel)."""
-    label: str
-    run: Callable
+class PaperLoop:
+    """One of the scan-line engine's constant-L span loops (one light, an infinite viewer):
+    the kernels.py function that runs its pixels (its setup: kernels.SETUP_OF), the
+    section that writes it, and the paper's stated per-pixel count where it states one.
+    `unstated`: operations the loop does that the paper's count leaves out."""
+    section: str
+    what: str
+    span: str
+    paper: dict | None
+    unstated: dict = field(default_factory=dict)
+
+
+# The one table of the engine's paper loops, keyed by loop id: read by the method
+# records below, by `claims`, by `methods` and by the tests.
+LOOPS = {
+    "duff-diffuse": PaperLoop("1.2", "Duff's N.L/|N| (Eq. 3-8)", "duff_diffuse_span", _ops(adds=3, divs=1, sqrts=1)),
+    "duff-blinn": PaperLoop("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", "duff_blinn_span",
+                            _ops(adds=4, muls=2, divs=1, sqrts=1)),
+    "duff-eq17": PaperLoop("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", "duff_eq17_span",
+                           _ops(adds=5, divs=2, sqrts=1)),
+    "duff-eq33": PaperLoop("4.2", "Duff + R.V by Eq. 33", "duff_eq33_span", _ops(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
+    "duff-eq34": PaperLoop("4.2", "Duff + R.V by Eq. 34: the paper's Phong (Fig. 2)", "duff_eq34_span",
+                           _ops(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
+    "hybrid-diffuse": PaperLoop("3", "hybrid's Gouraud diffuse: an interpolated intensity", "hybrid_diffuse_span",
+                                _ops(adds=1)),
+    "hybrid": PaperLoop("3", "hybrid: Gouraud diffuse (1 add) + R.V without a square root (Eq. 23-26)",
+                        "hybrid_span", _ops(adds=5, divs=1), _ops(adds=1)),    # the N.L > 0 gate's recurrence
+    "hybrid-blinn": PaperLoop("3, 4.2", "hybrid with (N.H)^2/(N.N), the exponent halved", "hybrid_blinn_span", None),
+    "reflection-diffuse": PaperLoop("4", "reflection's N'.L (Eq. 30-32)", "reflection_diffuse_span", _ops(adds=4, divs=1)),
+    "reflection-blinn": PaperLoop("4.3", "reflection + N.H by Eq. 29", "reflection_blinn_span",
+                                  _ops(adds=6, muls=2, divs=1)),
+    "reflection-eq17": PaperLoop("4.3", "reflection + the hybrid's fast R.V", "reflection_eq17_span", _ops(adds=8, divs=2)),
+    "reflection-eq34": PaperLoop("4.3", "reflection + R.V by Eq. 34", "reflection_eq34_span",
+                                 _ops(adds=6, subs=1, muls=3, divs=1)),
+    "phong-vector": PaperLoop("1.1", "N advanced as a vector, normalized per pixel (Eq. 2), R.V by Eq. 9",
+                              "phong_vector_span", None),
+    "equal-angle-diffuse": PaperLoop("-", "equal-angle normals: N'.L", "equal_angle_diffuse_span", None),
+    "equal-angle-eq34": PaperLoop("-", "equal-angle normals: N'.L and R.V", "equal_angle_span", None),
+    "equal-angle-blinn": PaperLoop("-", "equal-angle normals: N'.L and N'.H", "equal_angle_blinn_span", None),
+    "taylor-diffuse": PaperLoop("-", "Taylor series: N'.L", "taylor_diffuse_span", None),
+    "taylor-blinn": PaperLoop("-", "Taylor series: N'.L and N'.H", "taylor_span", None),
+}
+OPS = ("adds", "subs", "muls", "divs", "sqrts")
 
 
 @dataclass(frozen=True)
@@ -60,17 +103,18 @@ class ScanlineLoop:
     """How the scan-line engine (pyrender_app/scanline/) runs a method, by the names
     of pyrender_app/scanline/kernels.py (so this module imports none of it).
 
-    `kind`: the paper's scalar recurrence, used when L and V are constant
-    (directional lights, infinite viewer or ks = 0); `surface`: the vector
-    loop's N', used otherwise (F - P and E - P interpolated, Sections 5-6).
-    A method with only one of them refuses the other case."""
-    loop: str                       # the kernels function that runs its pixels (counted and timed)
-    kind: str | None                # recurrence loop id, e.g. "DUFF_LOOP"
+    `loops`: the paper's scalar recurrences by highlight (LOOPS ids), used when L
+    and V are constant (directional lights, infinite viewer or ks = 0);
+    `surface`: the vector loop's N', used otherwise (F - P and E - P interpolated,
+    Sections 5-6) and for a highlight without a loop. A method with only one of
+    them refuses the other case. `gouraud`: the vertex colours interpolated."""
+    loops: Mapping                  # "diffuse" (ks = 0) | "phong" | "blinn" -> a LOOPS id
     surface: str | None             # vector loop's N' id, e.g. "DUFF"
     modify: str = "MODIFY_NONE"     # span ends: as interpolated, normalized (F = 1) or wrapped (Fig. 3)
     prev_light: bool = False        # reflect vectors wrap the previous pixel's L' (Section 5.1)
     half_blinn_exponent: bool = False   # --highlight blinn halves n, as the GL hybrid does
     highlight: str | None = None    # a loop that computes one highlight only, whatever --highlight says
+    gouraud: bool = False
 
 
 SCANLINE = "scanline"   # the engine name records key their `extra` by
@@ -91,7 +135,6 @@ class Method:
     needs: frozenset = frozenset({"N"})   # interpolated inputs of the fragment stage (NEEDS)
     glsl: str | None = None         # the fragment chunk (glsl/methods/) defining surface_at_fragment()
     surface: Callable | None = None  # float64 twin: (N, H, n, blinn, probe) -> surface (surfaces.py)
-    recurrences: tuple = ()         # the paper's scan-line inner loops (Recurrence)
     engines: tuple = ENGINES        # engines that can run it
     extra: Mapping = field(default_factory=dict)   # an engine's own fields, by engine name
 
@@ -118,12 +161,9 @@ class Method:
         return "vertex" if "diffuse" in self.vertex_terms else "fragment"
 
 
-def _scanline(fn: str, *fixed):
-    """A recurrence of pyrender_app/scanline/algebra.py, imported when run: (N1, N2, L, n, *fixed after N2)."""
-    def run(N1, N2, L, n):
-        from .scanline import algebra
-        return getattr(algebra, fn)(N1, N2, *fixed, L, n)
-    return run
+DUFF_LOOPS = {"diffuse": "duff-diffuse", "phong": "duff-eq34", "blinn": "duff-blinn"}
+HYBRID_LOOPS = {"diffuse": "hybrid-diffuse", "phong": "hybrid", "blinn": "hybrid-blinn"}
+REFLECTION_LOOPS = {"diffuse": "reflection-diffuse", "phong": "reflection-eq34", "blinn": "reflection-blinn"}
 
 
 METHODS = (
@@ -131,13 +171,13 @@ METHODS = (
            ("Eq. 2 N' = N/sqrt(N.N)", "Eq. 9 R = 2N'(N'.L) - L"), True,
            {"adds": 11, "muls": 21, "divs": 1, "sqrts": 1}, None,
            glsl="methods/phong.glsl", surface=S.phong_surface,
-           extra={SCANLINE: ScanlineLoop("vector_span", None, "PHONG")}),
+           extra={SCANLINE: ScanlineLoop({"phong": "phong-vector"}, "PHONG")}),
     Method("gouraud", "Eq. 1 at each vertex with N_i, L_i, V_i; colours interpolated",
            ("Eq. 1 I = Kd N.L + Ks (R.V)^n at each vertex", "Eq. 9 R at each vertex"), False,
            {"adds": 0, "muls": 0, "divs": 0, "sqrts": 0},
            "1 add per pixel (an interpolated intensity, Section 3)",
            vertex_terms=TERMS, fragment_terms=(), needs=frozenset({"vertex_lighting"}),
-           extra={SCANLINE: ScanlineLoop("gouraud_span", "GOURAUD_LOOP", None)}),
+           extra={SCANLINE: ScanlineLoop({}, None, gouraud=True)}),
     Method("duff", "diff = (N.L)/sqrt(N.N); R.V by Eq. 34, one 1/sqrt shared",
            ("Eq. 5 diff = p/sqrt(q), p = N.L, q = N.N",
             "Eq. 34 R.V = (2 N.V s)(p s) - L.V, s = 1/sqrt(q) shared with Eq. 5"), True,
@@ -145,9 +185,7 @@ METHODS = (
            "diffuse (Eq. 5-8): 3 adds, 1 div, 1 sqrt; with the Eq. 34 highlight (Section 4.2): "
            "4 adds, 1 sub, 3 muls, 1 div, 1 sqrt",
            glsl="methods/duff.glsl", surface=S.duff_surface,
-           extra={SCANLINE: ScanlineLoop("duff_span", "DUFF_LOOP", "DUFF")},
-           recurrences=(Recurrence("Eq. 3-8 (diffuse)", _scanline("duff_diffuse")),
-                        Recurrence("+ Eq. 34 (highlight)", _scanline("duff_with_highlight")))),
+           extra={SCANLINE: ScanlineLoop(DUFF_LOOPS, "DUFF")}),
     Method("hybrid", "Gouraud ambient+diffuse; highlight per fragment from the unnormalized N, no sqrt",
            ("Eq. 1 ambient + diffuse at the vertices, interpolated",
             "Eq. 10 (Prop. 2.1) R.V = 2(N.L)(N.V)/(N.N) - L.V for N of any length; "
@@ -156,8 +194,7 @@ METHODS = (
            "specular (Eq. 23-26): 4 adds, 1 div; diffuse: 1 add (an interpolated intensity)",
            vertex_terms=("diffuse",), fragment_terms=("specular",), needs=frozenset({"N", "vertex_lighting"}),
            glsl="methods/hybrid.glsl", surface=S.hybrid_surface,
-           extra={SCANLINE: ScanlineLoop("hybrid_span", "HYBRID_LOOP", "HYBRID", half_blinn_exponent=True)},
-           recurrences=(Recurrence("Eq. 18-26 (highlight)", _scanline("hybrid_highlight")),)),
+           extra={SCANLINE: ScanlineLoop(HYBRID_LOOPS, "HYBRID", half_blinn_exponent=True)}),
     Method("reflection", "N' = 2H(H.n)/(H.H) - n, H = n + N interpolated; diff by Eq. 29",
            ("Eq. 28 H = n + N, interpolated as a varying", "Eq. 27 N' = 2H(H.n)/(H.H) - n",
             "Eq. 29 N'.L = 2(H.L)(H.n)/(H.H) - n.L (sharing 2(H.n)/(H.H) with Eq. 27)",
@@ -167,18 +204,17 @@ METHODS = (
            "6 adds, 1 sub, 3 muls, 1 div",
            default_vectors="reflect", needs=frozenset({"H", "face_normal"}),
            glsl="methods/reflection.glsl", surface=S.reflection_surface,
-           extra={SCANLINE: ScanlineLoop("reflection_span", "REFLECTION_LOOP", "REFLECTION")},
-           recurrences=(Recurrence("Eq. 28-32 (diffuse)", _scanline("reflection_diffuse", (0.0, 0.0, 1.0))),)),
+           extra={SCANLINE: ScanlineLoop(REFLECTION_LOOPS, "REFLECTION")}),
     Method("newton", "N' = N(3 - N.N)/2, one Newton step for 1/sqrt from 1",
            ("not in the paper: N' = N(3 - N.N)/2, one Newton step", "Eq. 9 R = 2N'(N'.L) - L"), False,
            {"adds": 12, "muls": 22, "divs": 0, "sqrts": 0}, None,
            glsl="methods/newton.glsl", surface=S.newton_surface,
-           extra={SCANLINE: ScanlineLoop("vector_span", None, "NEWTON")}),
+           extra={SCANLINE: ScanlineLoop({}, "NEWTON")}),
     Method("unnormalized", "N used as it is: the error floor of doing nothing",
            ("not in the paper: N' = N, no normalization", "Eq. 9 R = 2N'(N'.L) - L"), False,
            {"adds": 9, "muls": 15, "divs": 0, "sqrts": 0}, None,
            glsl="methods/unnormalized.glsl", surface=S.unnormalized_surface,
-           extra={SCANLINE: ScanlineLoop("vector_span", None, "UNNORMALIZED")}),
+           extra={SCANLINE: ScanlineLoop({}, "UNNORMALIZED")}),
 )
 
 
@@ -198,46 +234,46 @@ SCANLINE_ONLY = (
                    "reflection shading wrapping the previous pixel's N' instead of the face normal: "
                    "H = N'(previous pixel) + N, no face normal needed (first pixel: N/|N|)",
                    ("Section 4.1 H = N'_{n-1} + N_n", "Eq. 27 N' = 2H(H.N'_{n-1})/(H.H) - N'_{n-1}"),
-                   ScanlineLoop("vector_span", None, "REFLECTION_PREV"), S.phong_surface,
+                   ScanlineLoop({}, "REFLECTION_PREV"), S.phong_surface,
                    default_vectors="reflect"),
     _scanline_only("reflection-prevl",
                    "reflection shading whose point and spot L' wrap the previous pixel's L' instead "
                    "of S: H = L'(previous pixel) + L (first pixel: (F - P)/|F - P|); spot base S.L'",
                    ("Section 5.1 H = L'_{n-1} + L_n", "Eq. 36 with L'_{n-1} for S"),
-                   ScanlineLoop("vector_span", None, "REFLECTION", prev_light=True), S.reflection_surface,
+                   ScanlineLoop({}, "REFLECTION", prev_light=True), S.reflection_surface,
                    default_vectors="reflect"),
     _scanline_only("reflection-edges",
                    "reflection shading with the edge normals wrapped too: each span runs between "
                    "unit normals 2H(H.n)/(H.H) - n at its ends (Fig. 3)",
                    ("Fig. 3", "Eq. 27 at the span ends", "Eq. 28-32 along the span"),
-                   ScanlineLoop("reflection_span", "REFLECTION_LOOP", "REFLECTION", modify="MODIFY_WRAP"),
+                   ScanlineLoop(REFLECTION_LOOPS, "REFLECTION", modify="MODIFY_WRAP"),
                    S.reflection_surface, default_vectors="reflect"),
     _scanline_only("hybrid-f1", "hybrid with normalized edge normals, so q0 = F = 1 (Section 3)",
                    ("Section 3 'we could set F = 1'", "Eq. 18-26"),
-                   ScanlineLoop("hybrid_span", "HYBRID_LOOP", "HYBRID", modify="MODIFY_NORMALIZE",
+                   ScanlineLoop(HYBRID_LOOPS, "HYBRID", modify="MODIFY_NORMALIZE",
                                 half_blinn_exponent=True), S.hybrid_surface, vertex_diffuse=True),
     _scanline_only("duff-eq33", "Duff's diffuse with R.V = r p/q - L.V: a second division instead of "
                    "Eq. 34's multiplications", ("Eq. 3-8", "Eq. 33"),
-                   ScanlineLoop("duff_eq33_span", "EQ33_LOOP", None), S.duff_surface,
+                   ScanlineLoop({"diffuse": "duff-diffuse", "phong": "duff-eq33"}, None, highlight="phong"), S.duff_surface,
                    "4 adds, 1 sub, 1 mul, 2 divs, 1 sqrt (Section 4.2)", exact=True),
     _scanline_only("duff-eq17", "Duff's diffuse with R.V by Eq. 17's fast form u/q "
                    "(Section 4.2: 5 adds, 2 divs, 1 sqrt)", ("Eq. 3-8", "Eq. 17 via Eq. 22-26"),
-                   ScanlineLoop("duff_eq17_span", "EQ17_LOOP", None), S.duff_surface,
+                   ScanlineLoop({"diffuse": "duff-diffuse", "phong": "duff-eq17"}, None, highlight="phong"), S.duff_surface,
                    "5 adds, 2 divs, 1 sqrt (Section 4.2)", exact=True),
     _scanline_only("reflection-fastrv", "reflection diffuse with R.V by Eq. 18-26 on N = H - n "
                    "(Section 4.3: 8 adds, 2 divs)", ("Eq. 30-32", "Eq. 18-26"),
-                   ScanlineLoop("reflection_fastrv_span", "FASTRV_LOOP", None), S.reflection_surface,
+                   ScanlineLoop({"diffuse": "reflection-diffuse", "phong": "reflection-eq17"}, None, highlight="phong"), S.reflection_surface,
                    "8 adds, 2 divs (Section 4.3)"),
     _scanline_only("equal-angle",
                    "Barrera, Hast, Bengtsson 2004: unit normals at equal angles between the span's "
                    "normalized ends, dot products by the Chebyshev recurrence x' = 2cos(t) x - x_prev",
                    ("N(i+1) = 2 cos(t) N(i) - N(i-1)",),
-                   ScanlineLoop("equal_angle_span", "EQUAL_ANGLE_LOOP", None), S.phong_surface),
+                   ScanlineLoop({"diffuse": "equal-angle-diffuse", "phong": "equal-angle-eq34", "blinn": "equal-angle-blinn"}, None), S.phong_surface),
     _scanline_only("taylor",
                    "Bishop and Weimer 1986: N'.L and N'.H_b by their second-order Taylor series "
                    "(about the span's centre), 2 adds each; highlight Blinn's",
                    ("N'.L ~ f(c) + f'(c) t + f''(c) t^2/2",),
-                   ScanlineLoop("taylor_span", "TAYLOR_LOOP", None, highlight="blinn"), S.phong_surface),
+                   ScanlineLoop({"diffuse": "taylor-diffuse", "blinn": "taylor-blinn"}, None, highlight="blinn"), S.phong_surface),
 )
 
 # Light and view vectors (--vectors), shared by every method that interpolates them.
@@ -297,28 +333,29 @@ def parse_list(text: str | None, where: str = "--methods", engine: str = "gl") -
     return names
 
 
-def _measured(run) -> str:
-    """Operations per pixel, counted while the recurrence runs along an 8-pixel span."""
-    _, ops = run((0.0, 0.6, 0.8), (0.6, 0.0, 0.8), (0.0, 0.0, 1.0), 8)
-    return ", ".join(f"{ops[k]:g} {k}" for k in ("adds", "subs", "muls", "divs", "sqrts") if ops[k])
+def _fmt(ops: dict) -> str:
+    return ", ".join(f"{ops[k]:g} {k}" for k in OPS if ops.get(k)) or "0"
 
 
 def describe() -> str:
     """What `pyrender-app methods` prints: each method in registry order, then the vector equations."""
+    from .scanline.counts import span_ops
+
     lines = ["per-fragment counts: one directional light, infinite viewer, phong highlight, "
              "as our GLSL is written (rule: pyrender_app/methods.py)"]
     for i, m in enumerate(ALL, 1):
         o = m.ops
         lines.append(f"{i}. {m.name}{'  (exact)' if m.exact else ''}: {m.summary}")
-        lines.append(f"     engines: {', '.join(m.engines)}; scan-line loop: {m.scanline.loop}")
+        lines.append(f"     engines: {', '.join(m.engines)}; scan-line vector loop: {m.scanline.surface or 'none'}")
         lines.append(f"     equations: {'; '.join(m.equations)}")
         if o:
             lines.append(f"     per fragment (our GLSL): {o['adds']} adds, {o['muls']} muls, "
                          f"{o['divs']} divs, {o['sqrts']} sqrts")
         lines.append(f"     paper's count: {m.paper_ops or 'not given'}")
-        for rec in m.recurrences:
-            lines.append(f"     paper's recurrence {rec.label}, run in float64 (scanline/algebra.py): "
-                         f"{_measured(rec.run)} per pixel")
+        for key, loop in m.scanline.loops.items():
+            p = LOOPS[loop]
+            lines.append(f"     scan-line loop ({key}): {loop}, {p.what}: counted {_fmt(span_ops(p.span))} per pixel"
+                         + (f"; paper {_fmt(p.paper)}" if p.paper else ""))
         lines.append(f"     default --vectors: {m.default_vectors}")
     lines.append("light and view vectors (--vectors exact|reflect|reflect-literal): " + "; ".join(VECTOR_EQUATIONS))
     lines.append(HIGHLIGHT_EQUATIONS)

@@ -42,10 +42,9 @@ def base():
         "blinn": maths.blinn_fit(pairs=4000),
         "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
                                 samples_per_triangle=4),
-        "fp": {"counts": counts.f_minus_p_counts(), "timing": {"ratio": ratios(0.7)}},
+        "fp": {"counts": counts.f_minus_p_counts()},
         "scanline": None,
-        "counts": {"inner": counts.inner_counts(None), "setup": counts.setup_counts(),
-                   "latency_ns": {"adds": 1.0, "subs": 1.0, "muls": 1.0, "divs": 4.0, "sqrts": 6.0}},
+        "counts": {"inner": counts.inner_counts(), "setup": counts.setup_counts()},
         "machine": {"cpu": "test cpu", "cores": 2, "renderer": "test renderer", "python": "3", "system": "x"},
         "gl": {"timing": {"demo": {"scene": "demo", "size": [64, 48],
                                    "ratios": {"hybrid/phong": ratios(0.9), "reflection/duff": ratios(1.1)}}},
@@ -65,6 +64,13 @@ def verdict(claim, data):
     return r["verdict"]
 
 
+def timed(pairs, **extra):
+    """A scan-line provider's dict with these {pair: per-round ratios}."""
+    from pyrender_app.scanline.claims import pairs as loops
+    return {"engine": "e", "pairs": {p: {"ratios": r, "decided": "different", "loops": list(loops()[p])}
+                                     for p, r in pairs.items()}, **extra}
+
+
 def changed(base, path, value):
     d = copy.deepcopy(base)
     *head, last = path
@@ -82,7 +88,7 @@ def test_prop21_verdict_follows_the_measured_difference(base):
     assert verdict(C.prop21, changed(base, ["prop21", "max_abs_difference"], 1e-6)) == "fails"
 
 
-@pytest.mark.parametrize("claim, loop", [(C.duff_op_count, "duff-diffuse"), (C.hybrid_op_count, "hybrid-specular"),
+@pytest.mark.parametrize("claim, loop", [(C.duff_op_count, "duff-diffuse"), (C.hybrid_op_count, "hybrid"),
                                          (C.reflection_op_count, "reflection-diffuse")])
 def test_op_count_verdicts_follow_the_counts(base, claim, loop):
     assert verdict(claim, base) == "holds"
@@ -90,10 +96,10 @@ def test_op_count_verdicts_follow_the_counts(base, claim, loop):
     assert verdict(claim, changed(base, ["counts", "inner", loop], wrong)) == "fails"
 
 
-def test_op_counts_not_measured_are_said_so_and_do_not_vote(base):
-    r = C.reflection_op_count(base)
-    assert r["measured"]["measured"]["reflection-eq34"] == V.NOT_MEASURED
-    assert r["measured"]["measured"]["reflection-diffuse"] == counts.PAPER_LOOPS["reflection-diffuse"][2]
+def test_hybrid_gate_is_shown_and_not_charged_to_the_paper(base):
+    r = C.hybrid_op_count(base)
+    assert r["measured"]["measured"]["hybrid"]["adds"] == 6 and r["measured"]["paper"]["hybrid"]["adds"] == 5
+    assert r["measured"]["not_in_the_papers_count"] == {"hybrid": {"adds": 1}}
 
 
 def test_timing_verdicts_follow_the_ratios_and_name_the_engine(base):
@@ -102,23 +108,42 @@ def test_timing_verdicts_follow_the_ratios_and_name_the_engine(base):
     tie = changed(base, ["gl", "timing", "demo", "ratios", "hybrid/phong"], ratios(0.99, 0.97, 1.02))
     assert verdict(C.hybrid_faster_than_phong, tie) == "fails"
     # the scan-line engine plugs in: faster there, slower on GL -> conditional, naming the engine
-    engine = changed(base, ["scanline"], {"engine": "scanline float32 (test)",
-                                          "ratios": {"reflection/duff": [0.8, 0.82, 0.79, 0.81]}})
+    engine = changed(base, ["scanline"], dict(timed({"reflection/duff": [0.8, 0.82, 0.79, 0.81, 0.8, 0.81],
+                                                     "reflection/duff eq34": [1.1] * 6}),
+                                              engine="scanline float32 (test)"))
     r = C.reflection_faster_than_duff(engine)
     assert r["verdict"] == "conditional" and "scanline float32 (test)" in r["measured"]["condition"]
     assert r["measured"]["scanline"]["ratio"]["median"] == pytest.approx(0.805)
+    assert r["measured"]["scanline"]["loops"] == {"a": "reflection_diffuse_span", "b": "duff_diffuse_span"}
+    # the variant with Eq. 34 highlights is beside it and does not vote
+    assert r["measured"]["scanline_eq34"]["ratio"]["median"] == pytest.approx(1.1)
     assert C.reflection_faster_than_duff(base)["measured"]["scanline"] == V.NOT_MEASURED
     assert "gl_demo" in r["measured"] and r["measured"]["gl_demo"]["engine"].startswith("GL")
 
 
-def test_eq34_verdict_from_latencies_until_the_engine_times_it(base):
-    assert verdict(C.eq34_faster_than_eq33, base) == "conditional"
-    cheap_div = changed(base, ["counts", "latency_ns", "divs"], 1.5)
-    assert verdict(C.eq34_faster_than_eq33, cheap_div) == "fails"
-    timed = changed(base, ["scanline"], {"engine": "e", "ratios": {"eq34/eq33": [0.7, 0.72, 0.71]}})
-    assert verdict(C.eq34_faster_than_eq33, timed) == "holds"
-    slower = changed(base, ["scanline"], {"engine": "e", "ratios": {"eq34/eq33": [1.2, 1.25, 1.22]}})
-    assert verdict(C.eq34_faster_than_eq33, slower) == "fails"
+def test_hybrid_is_timed_against_the_papers_phong_with_vector_phong_beside(base):
+    data = changed(base, ["scanline"], timed({"hybrid/phong": [0.7] * 8, "hybrid/vector-phong": [0.3] * 8}))
+    m = C.hybrid_faster_than_phong(data)["measured"]
+    assert m["scanline"]["loops"]["b"] == "duff_eq34_span"
+    assert m["scanline_vector_phong"]["loops"]["b"] == "phong_vector_span"
+
+
+def test_eq34_verdict_follows_its_own_pair(base):
+    assert verdict(C.eq34_faster_than_eq33, base) == "conditional"      # not timed: the condition said
+    assert verdict(C.eq34_faster_than_eq33, changed(base, ["scanline"], timed({"eq34/eq33": [0.7, 0.72, 0.71] * 3}))) \
+        == "holds"
+    assert verdict(C.eq34_faster_than_eq33, changed(base, ["scanline"], timed({"eq34/eq33": [1.2, 1.25, 1.22] * 3}))) \
+        == "fails"
+    equal = changed(base, ["scanline"], timed({"eq34/eq33": list(np.linspace(0.995, 1.005, 30))}))
+    r = C.eq34_faster_than_eq33(equal)
+    assert r["verdict"] == "fails" and r["measured"]["outcome"] == "equal within 2%"
+
+
+def test_an_interval_from_fewer_than_6_rounds_is_not_called_95_percent():
+    assert "ci95" not in V.ratio_summary([0.9, 0.95, 1.0, 1.05, 1.1])
+    assert V.ratio_summary([0.9, 0.95, 1.0, 1.05, 1.1])["range_only"]
+    assert V.faster(V.ratio_summary([0.8, 0.82, 0.81])) == "holds"      # the range decides then
+    assert "ci95" in V.ratio_summary([1.0] * 6)
 
 
 def test_indistinguishable_verdict_follows_flip_and_max_error(base):
@@ -159,25 +184,31 @@ def test_wrap_axis_verdict_follows_the_errors(base):
 
 
 def test_f_minus_p_verdict_follows_count_and_time(base):
-    assert verdict(C.interpolate_f_minus_p, base) == "holds"
-    slow = changed(base, ["fp", "timing"], {"ratio": ratios(1.1)})
-    assert verdict(C.interpolate_f_minus_p, slow) == "conditional"
-    untimed = changed(base, ["fp", "timing"], None)
-    r = C.interpolate_f_minus_p(untimed)
-    assert r["verdict"] == "holds" and r["measured"]["timing"] == V.NOT_MEASURED
+    r = C.interpolate_f_minus_p(base)
+    assert r["verdict"] == "holds" and r["measured"]["scanline"] == V.NOT_MEASURED      # by count alone
+    fast = changed(base, ["scanline"], timed({"fp/p-then-subtract": [0.7] * 8}))
+    assert verdict(C.interpolate_f_minus_p, fast) == "holds"
+    slow = changed(base, ["scanline"], timed({"fp/p-then-subtract": [1.1] * 8}))
+    r = C.interpolate_f_minus_p(slow)
+    # an interval wholly above 1 reads slower, not "within the spread"
+    assert r["verdict"] == "conditional" and "slower" in r["measured"]["condition"]
 
 
-def test_break_even_verdict_follows_costs(base):
+def test_break_even_verdict_weighs_the_span_lengths(base):
     r = C.break_even_span(base)
-    # latency model: extra setup (6 adds + 3 subs + 17 muls) * 1 ns over a saving of sqrt - add = 5 ns
-    assert r["measured"]["latency_model"]["break_even_px"] == pytest.approx(26 / 5)
-    assert r["verdict"] == "conditional"
-    free_sqrt = changed(base, ["counts", "latency_ns", "sqrts"], 1.0)
-    assert verdict(C.break_even_span, free_sqrt) == "fails"
-    timed = changed(base, ["scanline"], {"engine": "e", "span_ns": {"duff": {"setup": 50, "pixel": 10},
-                                                                  "reflection": {"setup": 60, "pixel": 5}}})
-    r = C.break_even_span(timed)
-    assert r["measured"]["timed"]["break_even_px"] == pytest.approx(2.0)
+    assert r["verdict"] == "conditional" and r["measured"]["timed"] == V.NOT_MEASURED
+    be = {"rounds": [4.0, 5.0, 6.0, 5.0, 5.0, 5.0], "costs": {}}
+    long = changed(base, ["scanline"], {"engine": "e", "break_even": be,
+                                        "span_lengths": {"demo": [50] * 9 + [2], "1080p": [100] * 10}})
+    r = C.break_even_span(long)
+    assert r["measured"]["timed"]["break_even_px"] == pytest.approx(5.0)
+    assert r["measured"]["pixels_on_spans_that_pay_back"]["demo"] == pytest.approx(450 / 452)
+    assert r["verdict"] == "holds"
+    short = changed(long, ["scanline", "span_lengths"], {"demo": [3] * 10 + [40], "1080p": [100] * 10})
+    r = C.break_even_span(short)
+    assert r["verdict"] == "conditional" and "demo" in r["measured"]["condition"]
+    never = changed(long, ["scanline", "break_even", "rounds"], [math.inf] * 6)
+    assert verdict(C.break_even_span, never) == "fails"
 
 
 def test_every_claim_is_in_the_catalogue_once(base):
@@ -254,17 +285,17 @@ def test_wrap_error_matches_the_closed_form_and_the_hard_case():
 
 
 def test_counts_of_f_minus_p_and_of_span_setup_by_hand():
-    assert counts.our_recurrences()["hybrid-diffuse"] == {"adds": 1, "subs": 0, "muls": 0, "divs": 0, "sqrts": 0}
+    assert counts.inner_counts()["hybrid-diffuse"] == {"adds": 1, "subs": 0, "muls": 0, "divs": 0, "sqrts": 0}
     c = counts.f_minus_p_counts()
     assert sum(c["interpolate_F_minus_P"].values()) == 3 and sum(c["interpolate_P_then_subtract"].values()) == 6
     s = counts.setup_counts()
-    # Duff: k = (N2 - N1) * (1/n): 3 sub, 1 div, 3 mul; A, B: 2 dots; C, D, E: 3 dots + 1 mul;
+    # Duff (m, k from the attribute planes): A, B: 2 dots; C, D, E: 3 dots + 1 mul (D = 2k.m);
     # dq0 = C + D: 1 add; d2q = 2C: 1 mul.  A dot is 3 mul + 2 add.
-    assert s["duff-diffuse"] == {"adds": 4 + 6 + 1, "subs": 3, "muls": 3 + 6 + 10 + 1, "divs": 1, "sqrts": 0}
-    # reflection: k: 3 sub 1 div 3 mul; 4 dots; A, B, C: 7 mul 1 add; D, E, F: 3 dots + 1 mul;
-    # A - GD etc.: 3 mul 3 sub; dp0, d2p, dq0, d2q: 2 add 2 mul
-    assert s["reflection-diffuse"] == {"adds": 8 + 1 + 6 + 2, "subs": 6, "muls": 3 + 12 + 7 + 10 + 3 + 2,
-                                       "divs": 1, "sqrts": 0}
+    assert s["duff-diffuse"] == {"adds": 4 + 6 + 1, "subs": 0, "muls": 6 + 10 + 1, "divs": 0, "sqrts": 0}
+    # reflection: A1, B1, A2, B2: 4 dots; A, B, C (Eq. 30): 7 mul 1 add; D, E, F: 3 dots + 1 mul;
+    # G = n.L: 1 dot; A - GD, C - GF, (B - GE): 3 mul 3 sub; dp0 = a + b: 1 add; d2p, d2q: 2 mul; dq0: 1 add
+    assert s["reflection-diffuse"] == {"adds": 8 + 1 + 6 + 2 + 1 + 1, "subs": 3,
+                                       "muls": 12 + 7 + 10 + 3 + 3 + 2, "divs": 0, "sqrts": 0}
 
 
 def test_ratio_summary_confidence_interval_of_the_median():
@@ -273,14 +304,16 @@ def test_ratio_summary_confidence_interval_of_the_median():
     assert V.faster(r) == "tie"
     assert V.faster(V.ratio_summary(np.linspace(0.80, 1.02, 31))) == "holds"
     assert V.faster(V.ratio_summary(np.linspace(0.99, 1.30, 31))) == "fails"
-    assert V.ratio_summary([0.5])["ci95"] == [0.5, 0.5]
+    assert "ci95" not in V.ratio_summary([0.5]) and V.interval(V.ratio_summary([0.5])) == [0.5, 0.5]
 
 
 def test_break_even_rule():
     assert V.break_even(20.0, 4.0) == 5.0
     assert V.break_even(20.0, 0.0) == math.inf
-    assert V.break_even_verdict(math.inf, 10)[0] == "fails"
-    assert V.break_even_verdict(0.5, 10)[0] == "holds"
+    assert V.break_even_verdict(math.inf, {"demo": 1.0})[0] == "fails"
+    assert V.break_even_verdict(3.0, {"demo": 0.95, "1080p": 0.99})[0] == "holds"
+    assert V.break_even_verdict(3.0, {"demo": 0.5, "1080p": 0.4})[0] == "fails"
+    assert V.pays_back(10, [5, 10, 20]) == pytest.approx(30 / 35)
 
 
 def test_mean_span_counts_runs_of_one_triangle():
@@ -293,16 +326,15 @@ def test_mean_span_counts_runs_of_one_triangle():
 
 def test_provider_absent_means_not_measured_and_present_means_used(monkeypatch):
     import pyrender_app.scanline as S
-    if not hasattr(S, "measure_for_claims"):
-        assert provider.measure_scanline() is None
-    counted = dict(counts.PAPER_LOOPS["reflection-eq34"][2])
     monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {
-        "engine": "fake", "op_counts": {"reflection-eq34": counted}}, raising=False)
+        "engine": "fake", "pairs": {"eq34/eq33": {"ratios": [0.7] * 6, "decided": "different"}}}, raising=False)
     got = provider.measure_scanline(3)
     assert got["engine"] == "fake"
-    assert counts.inner_counts(got)["reflection-eq34"] == counted
     monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {"ratio": {}}, raising=False)
     with pytest.raises(ValueError, match="unknown keys"):
+        provider.measure_scanline(3)
+    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {"pairs": {"x/y": {}}}, raising=False)
+    with pytest.raises(ValueError, match="unknown pair"):
         provider.measure_scanline(3)
 
 
@@ -361,7 +393,7 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     assert "`test renderer`" in t and "test cpu" in t
     rows = [r for r in t.splitlines() if r.startswith("| `")]
     assert len(rows) == len(IDS)
-    timed = [r for r in rows if "faster" in r.split("|")[1]]
+    timed = [r for r in rows if r.startswith(("| `reflection-faster-than-duff`", "| `hybrid-faster-than-phong`"))]
     assert timed and all(r.rstrip(" |").endswith("not measured") for r in timed)
     gpu = copy.deepcopy(doc)
     with pytest.raises(SystemExit, match="software rasterizer"):
@@ -428,18 +460,19 @@ def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
     """What the scan-line engine returns (provider.py's contract) reaches every claim."""
     import pyrender_app.scanline as S
 
-    rounds = [0.8, 0.82, 0.79, 0.81, 0.8]
+    rounds = [0.8, 0.82, 0.79, 0.81, 0.8, 0.8]
     full = {"engine": "scanline float32 (fake)",
-            "op_counts": {k: dict(v[2]) for k, v in counts.PAPER_LOOPS.items()},
-            "ratios": {p: rounds for p in provider.PAIRS},
-            "ns_per_pixel": {"phong": 10.0, "reflection": 8.0},
-            "span_ns": {"duff": {"setup": 40.0, "pixel": 10.0}, "reflection": {"setup": 60.0, "pixel": 8.0}},
+            "pairs": {p: {"ratios": rounds, "decided": "different"} for p in provider.PAIRS},
+            "rounds": 6, "ns_per_pixel": {"hybrid_span": 2.0},
+            "break_even": {"rounds": [10.0] * 6, "costs": {}},
+            "operations": {"mul latency": [1.0] * 6, "div latency": [3.0] * 6,
+                           "mul throughput": [0.2] * 6, "div throughput": [1.0] * 6},
+            "span_lengths": {"demo": [20] * 10},
             "accuracy": {"phong": {"flip_mean": 0.0, "max_abs_error": 0.0},
                          "reflection": {"flip_mean": 0.01, "max_abs_error": 0.01}}}
     monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: full, raising=False)
     data = copy.deepcopy(base)
     data["scanline"] = provider.measure_scanline(5)
-    data["counts"]["inner"] = counts.inner_counts(data["scanline"])
     records = {r["id"]: r for r in C.evaluate(data)}
     assert V.NOT_MEASURED not in json.dumps({k: r["measured"] for k, r in records.items()})
     for claim in ("reflection-faster-than-duff", "hybrid-faster-than-phong", "eq34-faster-than-eq33",
@@ -447,7 +480,6 @@ def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
         assert records[claim]["measured"]["scanline"]["engine"] == "scanline float32 (fake)"
     assert records["eq34-faster-than-eq33"]["verdict"] == "holds"
     assert records["break-even-span"]["measured"]["timed"]["break_even_px"] == pytest.approx(10.0)
-    assert records["duff-op-count"]["measured"]["counted_by"]["duff-eq33"] == "scan-line engine"
 
 
 def test_without_numba_the_scanline_parts_are_not_measured(monkeypatch):

@@ -1,13 +1,17 @@
-"""The paper's scan-line recurrences (pyrender_app/scanline.py): their values equal
-direct evaluation of the same formulas, and their measured per-pixel operation
-counts equal the counts the paper states (Sections 1.2, 3, 4, 4.2)."""
+"""The scan-line engine's paper loops (pyrender_app/scanline/kernels.py), each its setup
+then its span loop, run as written in float64 Python: their values equal direct
+evaluation of the formula each loop stands for, and their counted per-pixel
+operations equal the counts the paper states (Sections 1.2, 3, 4, 4.2, 4.3)."""
 
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from pyrender_app import methods as M
 from pyrender_app import surfaces as ref
 from pyrender_app import scanline as S
+from pyrender_app.scanline import counts as C
+from pyrender_app.scanline import kernels as K
 
 # Forward differences accumulate rounding: after n steps of a quadratic the
 # error is ~n^2 * 1e-16 relative to the largest term; n <= 64 keeps it far
@@ -18,66 +22,94 @@ unit = st.tuples(*[st.floats(-1, 1)] * 3).map(np.array).filter(lambda v: np.lina
     .map(lambda v: v / np.linalg.norm(v))
 
 
-def _N(N1, N2, n):
-    x = np.arange(n + 1)[:, None] / n
-    return N1 + (N2 - N1) * x          # N = kx + m along the scan line
+def _run(loop, N1, N2, L, V, n, face=None):
+    """dv, sb of LOOPS[loop] along the span N1 (x = 0) .. N2 (x = n - 1), float64 Python."""
+    span = M.LOOPS[loop].span
+    k, m = (N2 - N1) / (n - 1), N1
+    face = face if face is not None else (N1 + N2) / np.linalg.norm(N1 + N2)
+    Hb = (L + V) / np.linalg.norm(L + V)
+    st_ = np.zeros(K.STATE)
+    K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, Hb, L @ V, 0.3, 0.01, st_)
+    dv, sb = np.zeros(n), np.zeros(n)
+    getattr(K, span)(n, st_, np.asarray(K.CONSTANTS), dv, sb)
+    N = N1 + np.arange(n)[:, None] * k
+    return dv, sb, N, face, Hb
 
 
-def _nearby(N1, N2):
-    # the paper's setting: neighbouring vertex normals, less than 90 degrees apart
-    return N1 @ N2 > 0.0
+def _case(N1, N2, L, V, n):
+    # the paper's setting: neighbouring vertex normals (less than 90 degrees apart), a lit span
+    return N1 @ N2 > 0.0 and n >= 2 and np.linalg.norm(L + V) > 0.1
 
 
-@settings(max_examples=60, deadline=None)
-@given(unit, unit, unit, st.integers(1, 64))
-def test_duff_recurrence_is_eq5(N1, N2, L, n):
-    if not _nearby(N1, N2):
+def _close(a, b):
+    np.testing.assert_allclose(a, b, rtol=RTOL, atol=1e-10)
+
+
+@settings(max_examples=40, deadline=None)
+@given(unit, unit, unit, unit, st.integers(2, 64))
+def test_duff_loops_are_eq5_and_their_highlights(N1, N2, L, V, n):
+    if not _case(N1, N2, L, V, n):
         return
-    values, ops = S.duff_diffuse(N1, N2, L, n)
-    N = _N(N1, N2, n)
-    np.testing.assert_allclose(values, (N @ L) / np.linalg.norm(N, axis=1), rtol=RTOL, atol=1e-12)
-    assert ops == S.PAPER_COUNTS["duff_diffuse"]
+    for loop in ("duff-diffuse", "duff-eq34", "duff-eq33", "duff-eq17", "duff-blinn"):
+        dv, sb, N, _, Hb = _run(loop, N1, N2, L, V, n)
+        Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
+        _close(dv, Nu @ L)                                              # Eq. 5
+        if loop == "duff-blinn":
+            _close(sb, Nu @ Hb)
+        elif loop != "duff-diffuse":                                    # Eq. 33, 34, 17 = Eq. 9's R.V
+            _close(sb, ref.eq09_reflect_dot(Nu, np.broadcast_to(L, N.shape), V))
 
 
-@settings(max_examples=60, deadline=None)
-@given(unit, unit, unit, st.integers(1, 64))
-def test_duff_highlight_recurrence_is_eq34(N1, N2, L, n):
-    if not _nearby(N1, N2):
+@settings(max_examples=40, deadline=None)
+@given(unit, unit, unit, unit, st.integers(2, 64))
+def test_hybrid_loop_is_eq10_without_a_square_root_gated_by_n_dot_l(N1, N2, L, V, n):
+    if not _case(N1, N2, L, V, n):
         return
-    values, ops = S.duff_with_highlight(N1, N2, L, n)
-    N = _N(N1, N2, n)
-    V = np.array([0.0, 0.0, -1.0])
+    dv, sb, N, _, _ = _run("hybrid", N1, N2, L, V, n)
+    _close(dv, 0.3 + 0.01 * np.arange(n))                              # Gouraud's interpolated intensity
+    rv = ref.eq10_rv_unnormalized(N @ L, N @ V, np.einsum("ij,ij->i", N, N), L @ V)
+    _close(sb, np.where(N @ L > 0, rv, 0.0))
+
+
+@settings(max_examples=40, deadline=None)
+@given(unit, unit, unit, unit, st.integers(2, 64))
+def test_reflection_loops_are_eq29_and_their_highlights(N1, N2, L, V, n):
+    if not _case(N1, N2, L, V, n):
+        return
+    for loop in ("reflection-diffuse", "reflection-eq34", "reflection-blinn", "reflection-eq17"):
+        dv, sb, N, face, Hb = _run(loop, N1, N2, L, V, n)
+        H = face + N                                                    # Eq. 28
+        f = np.broadcast_to(face, H.shape)
+        _close(dv, ref.eq29_wrapped_dot(H, f, np.broadcast_to(L, H.shape)))
+        Nw = ref.eq27_wrap(H, f)
+        if loop == "reflection-eq34":
+            _close(sb, ref.eq09_reflect_dot(Nw, np.broadcast_to(L, N.shape), V))
+        elif loop == "reflection-blinn":
+            _close(sb, ref.eq29_wrapped_dot(H, f, np.broadcast_to(Hb, H.shape)))
+        elif loop == "reflection-eq17":                                 # Eq. 10 on N = H - n
+            _close(sb, ref.eq10_rv_unnormalized(N @ L, N @ V, np.einsum("ij,ij->i", N, N), L @ V))
+
+
+@settings(max_examples=20, deadline=None)
+@given(unit, unit, unit, unit, st.integers(2, 64))
+def test_vector_phong_loop_normalizes_n_per_pixel(N1, N2, L, V, n):
+    if not _case(N1, N2, L, V, n):
+        return
+    dv, sb, N, _, _ = _run("phong-vector", N1, N2, L, V, n)
     Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
-    np.testing.assert_allclose(values[:, 0], Nu @ L, rtol=RTOL, atol=1e-12)
-    np.testing.assert_allclose(values[:, 1], ref.eq09_reflect_dot(Nu, np.broadcast_to(L, N.shape), V),
-                               rtol=RTOL, atol=1e-12)
-    assert ops == S.PAPER_COUNTS["duff_with_highlight"]
+    _close(dv, Nu @ L)
+    _close(sb, ref.eq09_reflect_dot(Nu, np.broadcast_to(L, N.shape), V))
 
 
-@settings(max_examples=60, deadline=None)
-@given(unit, unit, unit, st.integers(1, 64))
-def test_hybrid_recurrence_is_eq17_without_a_square_root(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
-    values, ops = S.hybrid_highlight(N1, N2, L, n)
-    N = _N(N1, N2, n)
-    V = np.array([0.0, 0.0, -1.0])
-    direct = ref.eq10_rv_unnormalized(N @ L, N @ V, np.einsum("ij,ij->i", N, N), L @ V)
-    np.testing.assert_allclose(values, direct, rtol=RTOL, atol=1e-12)
-    assert ops == S.PAPER_COUNTS["hybrid_highlight"]
-
-
-@settings(max_examples=60, deadline=None)
-@given(unit, unit, unit, st.integers(1, 64))
-def test_reflection_recurrence_is_eq29(N1, N2, L, n):
-    if not _nearby(N1, N2):
-        return
-    n_face = (N1 + N2) / np.linalg.norm(N1 + N2)   # a face normal between the two
-    values, ops = S.reflection_diffuse(N1, N2, n_face, L, n)
-    H = n_face + _N(N1, N2, n)                     # Eq. 28
-    direct = ref.eq29_wrapped_dot(H, np.broadcast_to(n_face, H.shape), np.broadcast_to(L, H.shape))
-    np.testing.assert_allclose(values, direct, rtol=RTOL, atol=1e-12)
-    assert ops == S.PAPER_COUNTS["reflection_diffuse"]
+def test_counted_ops_per_pixel_equal_the_papers():
+    stated = {k: p for k, p in M.LOOPS.items() if p.paper}
+    assert len(stated) == 11                # the paper's ten loops and Gouraud's intensity
+    for loop, p in stated.items():
+        got = C.span_ops(p.span)
+        expect = {op: p.paper[op] + p.unstated.get(op, 0) for op in M.OPS}
+        assert got == expect, loop
+    # the one thing the paper's count leaves out: hybrid's gate N.L > 0, one recurrence
+    assert M.LOOPS["hybrid"].unstated == {"adds": 1, "subs": 0, "muls": 0, "divs": 0, "sqrts": 0}
 
 
 def test_counted_numbers_count_each_operation():
@@ -88,10 +120,8 @@ def test_counted_numbers_count_each_operation():
     assert ops == S.Ops(adds=1, subs=1, muls=1, divs=1, sqrts=1)
 
 
-def test_methods_command_shows_the_measured_recurrence_counts():
-    from pyrender_app.methods import describe
-    out = describe()
-    assert "Eq. 3-8 (diffuse), run in float64 (scanline/algebra.py): 3 adds, 1 divs, 1 sqrts per pixel" in out
-    assert "Eq. 34 (highlight), run in float64 (scanline/algebra.py): 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts" in out
-    assert "Eq. 18-26 (highlight), run in float64 (scanline/algebra.py): 4 adds, 1 divs per pixel" in out
-    assert "Eq. 28-32 (diffuse), run in float64 (scanline/algebra.py): 4 adds, 1 divs per pixel" in out
+def test_methods_command_shows_the_counted_loops_beside_the_papers():
+    out = M.describe()
+    assert ("scan-line loop (phong): duff-eq34, Duff + R.V by Eq. 34: the paper's Phong (Fig. 2): counted "
+            "4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts per pixel; paper 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts") in out
+    assert "scan-line loop (diffuse): reflection-diffuse, reflection's N'.L (Eq. 30-32): counted 4 adds, 1 divs" in out

@@ -1,7 +1,8 @@
-"""The engine's inner loops (pyrender_app/scanline/kernels.py), counted while they run:
-per-pixel operations equal the paper's ten stated counts, the counted code is
-the compiled code, float32 state stays float32 when compiled, and float32
-drift along a span stays within the bound docs/benchmarks.md states."""
+"""The engine's inner loops (pyrender_app/scanline/kernels.py) as compiled: the
+counted code is the compiled code; each timed pair's compiled pixel loops differ
+in their instruction mix exactly as the paper's counts differ; float32 state
+stays float32 when compiled; float32 drift along a span stays within the bound
+docs/benchmarks.md states."""
 
 from __future__ import annotations
 
@@ -10,61 +11,97 @@ import re
 import numpy as np
 import pytest
 
+from pyrender_app import methods as M
 from pyrender_app.scanline import counts as C
 from pyrender_app.scanline import kernels as K
 
+# the timed pairs of `claims` (pyrender_app/scanline/claims.py PAIRS): loop a, loop b
+PAIRS = {
+    "reflection-faster-than-duff": ("reflection-diffuse", "duff-diffuse"),
+    "reflection-faster-than-duff (Eq. 34)": ("reflection-eq34", "duff-eq34"),
+    "hybrid-faster-than-phong": ("hybrid", "duff-eq34"),
+    "eq34-faster-than-eq33": ("duff-eq34", "duff-eq33"),
+}
+IR_OP = {"adds": "fadd", "subs": "fsub", "muls": "fmul", "divs": "fdiv", "sqrts": "sqrt"}
 
-@pytest.mark.parametrize("what,loop,spec,blinn,stated", C.PAPER_STATED, ids=[p[0] for p in C.PAPER_STATED])
-def test_counted_ops_per_pixel_equal_the_papers(what, loop, spec, blinn, stated):
-    got = C.ops_per_pixel(loop, spec, blinn)
-    if loop is K.hybrid_span:
-        # The paper's 4 adds + 1 div (Eq. 23-26) and 1 add (the interpolated diffuse
-        # intensity) leave out the gate "spec only where N.L > 0" (docs/scene-format.md,
-        # the lighting formula), which needs N.L itself: one more recurrence, 1 add. Without it the counts are the paper's.
-        assert got == C.full(dict(stated, adds=stated["adds"] + 1))
-    else:
-        assert got == C.full(stated)
+
+def _mix(loop):
+    from pyrender_app.scanline import mix
+    return mix.per_pixel(M.LOOPS[loop].span, 1 if loop.endswith("diffuse") else 2)
+
+
+@pytest.mark.parametrize("claim", list(PAIRS))
+def test_compiled_pairs_differ_as_the_papers_counts_differ(claim):
+    # LLVM's optimized IR of the float32 pixel loops (mix.py): fadd, fsub, fmul, fdiv
+    # and square roots per pixel. Each loop's mix is its counted operations (no test
+    # or branch added by the compiler: error_model="numpy"), and a pair differs by
+    # exactly the paper's difference (hybrid's gate is the same add on both sides'
+    # counted and compiled loops, so it is added to the paper's side)
+    a, b = PAIRS[claim]
+    mix = {x: _mix(x) for x in (a, b)}
+    for x in (a, b):
+        counted = C.span_ops(M.LOOPS[x].span)
+        assert {op: mix[x][IR_OP[op]] for op in C.OPS} == counted, x
+    paper = {x: {op: M.LOOPS[x].paper[op] + M.LOOPS[x].unstated.get(op, 0) for op in C.OPS} for x in (a, b)}
+    for op in C.OPS:
+        assert mix[a][IR_OP[op]] - mix[b][IR_OP[op]] == paper[a][op] - paper[b][op], (claim, op)
+
+
+def test_the_wrap_pair_and_the_vector_phong_pair_differ_where_their_loops_say():
+    # hybrid against N normalized per pixel: the square root and the vector work go
+    mix = {x: _mix(x) for x in ("hybrid", "phong-vector")}
+    assert mix["phong-vector"]["sqrt"] == 1 and mix["hybrid"]["sqrt"] == 0
+    assert mix["phong-vector"]["fmul"] - mix["hybrid"]["fmul"] == 14
+
+
+def test_python_default_error_model_would_add_a_test_per_division():
+    # why FLAGS picks error_model="numpy": under numba's default every division gets a
+    # zero-divisor compare and branch, which the paper's C loops do not have
+    import numba
+    from pyrender_app.scanline import mix
+    src = K.duff_eq33_span
+    flags = dict(K.FLAGS, cache=False, error_model="python")
+    f = numba.njit(**flags)(src)
+    st = np.zeros(K.STATE, np.float32)
+    st[2] = 1.0
+    z = np.zeros(8, np.float32)
+    f(8, st, np.asarray(K.CONSTANTS, np.float32), z, z.copy())
+    body = [ls for name, ls in mix._functions(f.inspect_llvm(f.signatures[0])).items()
+            if "duff_eq33_span" in name and "cpython" not in name][0]
+    loop = "\n".join(ln for ls in mix._loop_blocks(body).values() for ln in ls)
+    assert len(re.findall(r"= fcmp ", loop)) > _mix("duff-eq33")["fcmp"]
 
 
 def test_counting_runs_the_code_numba_compiles():
     # the counted function is the compiled one's own code object, with sqrt rebound
-    from pyrender_app.scanline import raster as R
-    for name in ("duff_span", "reflection_span", "hybrid_span"):
-        compiled = getattr(R, name)
-        assert compiled.py_func.__code__ is getattr(K, name).__code__
-        assert K.counting(getattr(K, name)).__code__ is compiled.py_func.__code__
+    for span in ("duff_eq34_span", "reflection_eq34_span", "hybrid_span"):
+        compiled = K.jit(getattr(K, span))
+        assert compiled.py_func.__code__ is getattr(K, span).__code__
+        assert K.counting(getattr(K, span)).__code__ is compiled.py_func.__code__
+        setup = K.SETUP_OF[span]
+        assert K.jit(setup).py_func.__code__ is K.counting(setup).__code__ is setup.__code__
 
 
 def test_counted_and_compiled_loops_compute_the_same_values():
     from pyrender_app.scanline import drift as D
-    from pyrender_app.scanline import raster as R
     n = 32
-    st = D._state("reflection_span", D.N1 + D.N1, (D.N2 - D.N1) / (n - 1), D.N1, np.float64)
-    args = [a.copy() if isinstance(a, np.ndarray) else a for a in st]   # the loops advance arrays in place
-    outs = [np.zeros((n, 1)) for _ in range(3)]
-    R.reflection_span(n, 1, True, False, *st, *outs)
-    _, counted = K.count_ops(K.reflection_span, n, (True, False, *args))
-    for a, b in zip(outs, counted):
-        np.testing.assert_allclose(a, np.vectorize(lambda v: float(v))(b), rtol=0, atol=1e-15)
+    for span in ("reflection_eq34_span", "duff_eq34_span", "hybrid_span"):
+        dv, sb = D.run_span(span, n, np.float64)
+        m, k, face, L, V, H, LV, i0, di = C.span_inputs(n)
+        st = np.zeros(K.STATE)
+        K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, H, LV, i0, di, st)
+        _, cdv, csb = K.count_span(getattr(K, span), n, st)
+        np.testing.assert_allclose(dv, [float(v) for v in cdv], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(sb, [float(v) for v in csb], rtol=0, atol=1e-15)
 
 
-def _ir(kind, blinn):
-    import numba
-
-    from pyrender_app.scanline import drift as D
-    f = getattr(K, kind)
-    fresh = numba.njit(f)               # not cached: a cached function has no IR to inspect
-    st = D._state(kind, D.N1, (D.N2 - D.N1) / 63, D.N1, np.float32)
-    fresh(64, 1, True, blinn, *st, *[np.zeros((64, 1), np.float32) for _ in range(3)])
-    return fresh.inspect_llvm(fresh.signatures[0])
-
-
-@pytest.mark.parametrize("kind", ["duff_span", "hybrid_span", "reflection_span"])
-def test_float32_state_compiles_to_float32_arithmetic(kind):
+@pytest.mark.parametrize("loop", ["duff-eq34", "hybrid", "reflection-eq34", "phong-vector"])
+def test_float32_state_compiles_to_float32_arithmetic(loop):
     # numba promotes float32 with a Python float literal to float64; the loops take
     # their constants from an array of the state's dtype, so none may appear
-    ir = _ir(kind, blinn=False)
-    assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 10
+    from pyrender_app.scanline import mix
+    ir = mix.ir_of(M.LOOPS[loop].span)
+    assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 4
     assert not re.findall(r"f(add|sub|mul|div) double ", ir)
     assert "fpext" not in ir
 
@@ -72,7 +109,7 @@ def test_float32_state_compiles_to_float32_arithmetic(kind):
 # docs/benchmarks.md (float32 drift): on a 4096-px span through a highlight peak,
 # max |f32 - f64| of N'.L and R.V stays below 2e-4 without restarts; restarting
 # every 256 px keeps spans of any length below 2e-5.
-@pytest.mark.parametrize("kind", ["duff_span", "hybrid_span", "reflection_span"])
+@pytest.mark.parametrize("kind", ["duff_eq34_span", "hybrid_span", "reflection_eq34_span"])
 def test_float32_drift_within_the_documented_bound(kind):
     from pyrender_app.scanline import drift as D
     long = D.drift(kind, 4096, shininess=())
@@ -95,7 +132,6 @@ def test_vector_loop_normalizes_once_per_pixel_and_the_wraps_not_at_all():
 
 def test_float32_vector_loop_compiles_to_float32_arithmetic():
     # the loop of point/spot lights and a local viewer: powf and sqrtf, never double
-    import numba
     c = np.asarray(K.CONSTANTS, np.float32)
 
     def f32(*v, shape=None):
@@ -108,8 +144,8 @@ def test_float32_vector_loop_compiles_to_float32_arithmetic():
             f32(1, 1, 1, shape=(1, 3)), z13, np.ones(1, np.int64), f32(0, 0, 1, shape=(1, 3)),
             f32(0, 0, 1, shape=(1, 3)), f32(1.0), f32(8.0), f32(1, 0.1, 0.1, shape=(1, 3)), True, False,
             True, f32(1, 1, 1, shape=(1, 3)), f32(0.5, 0.5), f32(0, 0))      # psub on: its adds too
-    fresh = numba.njit(K.vector_span)
-    fresh(16, *args, *[np.zeros((16, 2), np.float32) for _ in range(4)])
+    fresh = K.jit(K.vector_span, cache=False)
+    fresh(16, *args, *[np.zeros((2, 16), np.float32) for _ in range(3)])
     ir = fresh.inspect_llvm(fresh.signatures[0])
     assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 50
     assert not re.findall(r"f(add|sub|mul|div) double ", ir) and "fpext" not in ir

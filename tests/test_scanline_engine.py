@@ -248,9 +248,10 @@ def test_registry_records_the_scanline_only_methods_and_their_loops():
     for m in M.SCANLINE_ONLY:
         assert m.engines == ("scanline",) and m.summary and m.equations
     for m in M.ALL:
-        assert callable(getattr(K, m.scanline.loop))
+        for loop in m.scanline.loops.values():  # every loop the record names has its kernels
+            assert callable(getattr(K, M.LOOPS[loop].span)) and M.LOOPS[loop].span in K.SETUP_OF
         lp = E.loop_of(m)                     # every id the record names exists in kernels.py
-        assert lp.kind is not None or lp.surface is not None, m.name
+        assert lp.spans or lp.surface is not None or lp.gouraud, m.name
     # the GL engine refuses a scan-line-only method with the engine it needs
     with pytest.raises(InputError, match="--engine scanline"):
         Options("duff-eq33").validate()

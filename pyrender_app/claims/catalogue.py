@@ -6,10 +6,13 @@ feeding crafted data flips the verdict. Thresholds are named here once.
 
 from __future__ import annotations
 
+import numpy as np
+
 from .. import methods as M
 
 from . import record as V
-from .counts import CLAIM_LOOPS, PAPER_LOOPS, cost
+from .counts import CLAIM_LOOPS
+from .provider import PAIRS
 from .record import NOT_MEASURED, record
 
 PROP21_TOLERANCE = 1e-12          # float64: |Eq. 10 - Eq. 9| is rounding only
@@ -41,16 +44,21 @@ def prop21(data):
 def _op_count(claim, data, statement, section):
     inner = data["counts"]["inner"]
     loops = CLAIM_LOOPS[claim]
-    measured = {k: inner.get(k) for k in loops}
-    m = {"paper": {k: PAPER_LOOPS[k][2] for k in loops},
-         "measured": {k: v if v is not None else NOT_MEASURED for k, v in measured.items()},
-         "counted_by": {k: NOT_MEASURED if measured[k] is None else "scan-line engine"
-                        if k in _scanline(data, "op_counts") else "counted recurrence (scanline/algebra.py, claims/counts.py)"
-                        for k in loops}}
-    return record(claim, section, statement, V.counts_match(measured, {k: PAPER_LOOPS[k][2] for k in loops}), m,
+    paper = {k: M.LOOPS[k].paper for k in loops}
+    unstated = {k: M.LOOPS[k].unstated for k in loops if M.LOOPS[k].unstated}
+    measured = {k: inner[k] for k in loops}
+    # an operation the paper's count leaves out (hybrid's gate) is shown, and taken off before comparing
+    compared = {k: {op: v[op] - unstated.get(k, {}).get(op, 0) for op in v} for k, v in measured.items()}
+    m = {"paper": paper, "measured": measured, "counted_by": "the scan-line engine's own loops (scanline/counts.py)"}
+    if unstated:
+        m["not_in_the_papers_count"] = {k: {op: x for op, x in v.items() if x} for k, v in unstated.items()}
+    mix = _scanline(data, "mix")
+    if mix:
+        m["compiled"] = {k: mix[k] for k in loops if k in mix}
+    return record(claim, section, statement, V.counts_match(compared, paper), m,
                   "operations counted per pixel while each inner loop runs (each +, -, *, /, sqrt on a "
-                  "counting number), over an 8-pixel span; loops not yet run by a counting engine "
-                  "are listed as not yet measured and do not vote.")
+                  "counting number), over a 16-pixel span; 'compiled': the same loop's fadd, fsub, fmul, "
+                  "fdiv and square roots per pixel in its optimized LLVM IR (float32).")
 
 
 def duff_op_count(data):
@@ -62,7 +70,7 @@ def duff_op_count(data):
 
 def hybrid_op_count(data):
     return _op_count("hybrid-op-count", data, "Hybrid shading's specular R.V costs 4 additions and "
-                     "1 division per pixel, no square root (plus 1 addition for the Gouraud diffuse).", "3")
+                     "1 division per pixel, no square root, plus 1 addition for the Gouraud diffuse.", "3")
 
 
 def reflection_op_count(data):
@@ -71,69 +79,83 @@ def reflection_op_count(data):
                      "Eq. 34 6 add 1 sub 3 mul 1 div.", "4, 4.3")
 
 
-def _faster(claim, data, pair, statement, section):
+def _timed(data, pair):
+    """The scan-line engine's record of a timed pair, or NOT_MEASURED."""
+    p = _scanline(data, "pairs").get(pair)
+    if not p:
+        return NOT_MEASURED
+    return {"engine": _engine(data), "what": dict(zip(("a", "b"), PAIRS[pair])),
+            "loops": dict(zip(("a", "b"), p.get("loops") or ("?", "?"))), "ratio": V.ratio_summary(p["ratios"]),
+            "decided": p.get("decided") or f"undecided after {len(p['ratios'])} rounds"}
+
+
+TIMING_HOW = ("scan-line engine: time(a)/time(b) of the two compiled span loops per interleaved round "
+              "(one thread, warm, each over the same 131072-pixel span, state set up by its own setup "
+              "outside the timed region), sampled in batches until the 95% interval of the median ratio "
+              "excludes 1 or lies within 1 +- 2% (at most 400 rounds); ")
+GL_HOW = ("GL: time of whole frames per interleaved round (bench's harness: warm-up, order rotated, "
+          "ctx.finish() + perf_counter). ")
+RULE_HOW = ("Faster: the interval wholly below 1; slower: wholly above; equal: within 1 +- 2%.")
+
+
+def _faster(claim, data, pair, statement, section, variants=()):
     per, m = {}, {}
     for label, t in data["gl"]["timing"].items():
+        if pair not in t["ratios"]:
+            continue
         r = t["ratios"][pair]
         per[f"GL ({label})"] = V.faster(r)
         m[f"gl_{label}"] = {"engine": f"GL, {data['machine']['renderer']}", "ratio": r,
                             "scene": t["scene"], "size": t["size"]}
-    ratios = _scanline(data, "ratios")
-    if pair in ratios:
-        r = V.ratio_summary(ratios[pair])
-        per[_engine(data)] = V.faster(r)
-        m["scanline"] = {"engine": _engine(data), "ratio": r}
-    else:
-        m["scanline"] = NOT_MEASURED
+    m["scanline"] = _timed(data, pair)
+    if isinstance(m["scanline"], dict):
+        per[_engine(data)] = V.faster(m["scanline"]["ratio"])
+    for key, vpair in variants:
+        m[key] = _timed(data, vpair)
     m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
-    m["outcome_by_engine"] = {e: ("faster" if v == "holds" else "slower" if v == "fails" else
-                                  "within the spread") for e, v in per.items()}
-    return record(claim, section, statement, V.across_engines(per), m,
-                  f"time({pair.replace('/', ') / time(')}) per interleaved round (bench's harness: "
-                  "warm-up, order rotated each round, ctx.finish() + perf_counter); median with its "
-                  "95% confidence interval, quartiles and range. Faster means the whole confidence "
-                  "interval of the median is below 1.")
+    m["outcome_by_engine"] = {e: V.OUTCOME[v] for e, v in per.items()}
+    how = TIMING_HOW + GL_HOW + RULE_HOW + (" The variants beside 'scanline' are reported, not voted." if variants else "")
+    return record(claim, section, statement, V.across_engines(per), m, how)
 
 
 def reflection_faster_than_duff(data):
     return _faster("reflection-faster-than-duff", data, "reflection/duff",
-                   "Reflection shading is faster than Duff's method in the inner loop (it trades the "
-                   "square root for 1 addition), at the price of more setup per scan line.", "4")
+                   "Reflection shading is faster than Duff's method in the inner loop: it trades the square "
+                   "root for 1 addition (4 add 1 div against 3 add 1 div 1 sqrt), at the price of more setup "
+                   "per scan line.", "4", (("scanline_eq34", "reflection/duff eq34"),))
 
 
 def hybrid_faster_than_phong(data):
     return _faster("hybrid-faster-than-phong", data, "hybrid/phong",
-                   "Hybrid shading (Gouraud diffuse, square-root-free specular) is a very fast "
-                   "method, faster than Phong shading.", "3, 7")
+                   "Hybrid shading (Gouraud diffuse, square-root-free specular: 5 add 1 div) is a very fast "
+                   "method, faster than the paper's Phong shading (Duff's method with Eq. 34 highlights: "
+                   "4 add 1 sub 3 mul 1 div 1 sqrt).", "3, 7", (("scanline_vector_phong", "hybrid/vector-phong"),))
+
+
+def _single(claim, data, pair, statement, section, untimed):
+    """A claim timed on the scan-line engine only."""
+    m = {"scanline": _timed(data, pair)}
+    if not isinstance(m["scanline"], dict):
+        return record(claim, section, statement, ("conditional", untimed), m, TIMING_HOW + RULE_HOW)
+    t = V.faster(m["scanline"]["ratio"])
+    verdict = {"holds": ("holds", None), "fails": ("fails", None), "equal": ("fails", None),
+               "tie": ("conditional", f"undecided: {m['scanline']['decided']}")}[t]
+    m["outcome"] = V.OUTCOME[t]
+    return m, verdict
 
 
 def eq34_faster_than_eq33(data):
     statement = ("R.V by Eq. 34 (1 division, 3 multiplications) is probably faster than by Eq. 33 "
                  "(2 divisions, 1 multiplication), since a multiplication is many times faster than a "
                  "division.")
-    how = ("scan-line engine: per-round ratio of the two loops' ns per pixel; until it runs, this "
-           "CPU's float32 latencies of a division and a multiplication (numba dependent chains) "
-           "decide only the condition.")
-    ratios = _scanline(data, "ratios")
-    m = {"paper": {k: PAPER_LOOPS[k][2] for k in (M.DUFF_EQ33.name, "duff-eq34")}}
-    if "eq34/eq33" in ratios:
-        r = V.ratio_summary(ratios["eq34/eq33"])
-        m["scanline"] = {"engine": _engine(data), "ratio": r}
-        v = V.faster(r)
-        return record("eq34-faster-than-eq33", "4.2", statement, (v if v != "tie" else "fails", None), m, how)
-    m["scanline"] = NOT_MEASURED
-    lat = data["counts"].get("latency_ns")
-    if lat is None:
-        m["latency_ns"] = NOT_MEASURED
-        return record("eq34-faster-than-eq33", "4.2", statement,
-                      ("conditional", "holds where a division costs more than two multiplications; "
-                       "neither the loops nor the operations were timed here"), m, how)
-    m["latency_ns"] = {"divs": lat["divs"], "muls": lat["muls"]}
-    if lat["divs"] > 2 * lat["muls"]:
-        cond = (f"a division costs more than two multiplications, as on this CPU (div {lat['divs']:.2f} ns, "
-                f"mul {lat['muls']:.2f} ns); the loops themselves are not yet timed")
-        return record("eq34-faster-than-eq33", "4.2", statement, ("conditional", cond), m, how)
-    return record("eq34-faster-than-eq33", "4.2", statement, ("fails", None), m, how)
+    got = _single("eq34-faster-than-eq33", data, "eq34/eq33", statement, "4.2",
+                  "holds where a division costs more than two multiplications; the loops were not timed here")
+    if isinstance(got, dict):
+        return got
+    m, verdict = got
+    m["paper"] = {k: M.LOOPS[k].paper for k in ("duff-eq33", "duff-eq34")}
+    return record("eq34-faster-than-eq33", "4.2", statement, verdict, m,
+                  TIMING_HOW + RULE_HOW + " The two loops are Duff's with the same state; only the highlight line differs.")
 
 
 def reflection_indistinguishable(data):
@@ -210,55 +232,49 @@ def wrap_axis_fails(data):
 def interpolate_f_minus_p(data):
     f = data["fp"]
     ops_a, ops_b = f["counts"]["interpolate_F_minus_P"], f["counts"]["interpolate_P_then_subtract"]
-    timed = _scanline(data, "ratios").get("fp/p-then-subtract")
-    m = {"counts_per_pixel": f["counts"], "scanline": NOT_MEASURED}
-    if timed is not None:
-        t = V.ratio_summary(timed)
-        m["timing"] = m["scanline"] = {"engine": _engine(data), "ratio": t}
-    elif f.get("timing"):
-        t = f["timing"]["ratio"]
-        m["timing"] = {"engine": "numba float32 span loop on this CPU (not the scan-line engine)", **f["timing"]}
-    else:
-        t, m["timing"] = None, NOT_MEASURED
+    m = {"counts_per_pixel": f["counts"], "scanline": _timed(data, "fp/p-then-subtract")}
+    t = m["scanline"]["ratio"] if isinstance(m["scanline"], dict) else None
     return record("interpolate-f-minus-p", "5",
                   "Interpolating F - P directly is faster than interpolating P and then subtracting it from F.",
                   V.cheaper(ops_a, ops_b, t), m,
-                  "operations counted per pixel while each recurrence runs; time: the two span loops "
-                  "(2e5 pixels, writing the vector out) per interleaved round, ratio median and spread.")
+                  "operations counted per pixel while each recurrence runs; time: the engine's vector loop "
+                  "with one point light, F - P advanced against F - P formed from the advanced P. "
+                  + TIMING_HOW + RULE_HOW)
 
 
 def break_even_span(data):
     c = data["counts"]
-    setup, inner, lat = c["setup"], c["inner"], c.get("latency_ns")
-    m = {"setup_ops_per_span": setup, "inner_ops_per_pixel": {k: inner[k] for k in ("duff-diffuse", "reflection-diffuse")},
-         "typical_span_px": data["gl"]["accuracy"]["cases"]["demo"]["mean_span_px"]}
-    span_ns = _scanline(data, "span_ns")
-    how = ("setup operations counted as one span's setup runs (Eq. 3-8 against Eq. 30-32); break-even "
-           "length = extra setup cost / saving per pixel. Time: the scan-line engine's setup and per-pixel "
-           "ns where it gives them; else a latency model (this CPU's float32 add, mul, div, sqrt in numba "
-           "dependent chains) weighting the counts.")
-    if {M.DUFF.name, M.REFLECTION.name} <= set(span_ns):
-        d, r = span_ns[M.DUFF.name], span_ns[M.REFLECTION.name]
-        px = V.break_even(r["setup"] - d["setup"], d["pixel"] - r["pixel"])
-        m["timed"] = {"engine": _engine(data), "span_ns": span_ns, "break_even_px": px}
-    elif lat is not None:
-        extra = cost(setup["reflection-diffuse"], lat) - cost(setup["duff-diffuse"], lat)
-        saving = cost(inner["duff-diffuse"], lat) - cost(inner["reflection-diffuse"], lat)
-        px = V.break_even(extra, saving)
-        m["latency_model"] = {"latency_ns": lat, "extra_setup_ns": extra, "saving_per_pixel_ns": saving,
-                              "break_even_px": px}
+    setup, inner = c["setup"], c["inner"]
+    a, b = "duff-diffuse", "reflection-diffuse"
+    m = {"setup_ops_per_span": setup, "inner_ops_per_pixel": {k: inner[k] for k in (a, b)},
+         "counted_equal_cost_px": V.break_even(sum(setup[b].values()) - sum(setup[a].values()),
+                                               sum(inner[a].values()) - sum(inner[b].values()))}
+    be = _scanline(data, "break_even")
+    how = ("setup and loop counted on the code the raster runs (each loop's setup function, Eq. 3-4 "
+           "against Eq. 30-32); time: setup + loop per span over spans of 1-256 pixels, fitted per round "
+           "by t(n) = setup + pixel n; break-even = extra setup / saving per pixel, per round (median, "
+           "95% interval). The verdict weighs it against the lengths of the spans the engine draws on the "
+           "demo and at 1080p: the share of pixels on spans that pay back (holds at >= 90% on every scene).")
+    if not be:
         m["timed"] = NOT_MEASURED
-    else:
-        m["timed"] = NOT_MEASURED
-        px = float("nan")
-    counted_equal_cost = V.break_even(sum(setup["reflection-diffuse"].values()) - sum(setup["duff-diffuse"].values()),
-                                      sum(inner["duff-diffuse"].values()) - sum(inner["reflection-diffuse"].values()))
-    m["break_even_px_every_op_equal"] = counted_equal_cost
-    verdict = (V.break_even_verdict(px, m["typical_span_px"]) if px == px
-               else ("conditional", "pays back only where a square root costs more than an addition; not timed"))
-    return record("break-even-span", "4",
-                  "Reflection shading is faster in the inner loop but requires a bit more computation in the "
-                  "setup for each scan line: a long enough span pays the setup back.", verdict, m, how)
+        return record("break-even-span", "4", BREAK_EVEN_STATEMENT,
+                      ("conditional", "pays back only where a square root costs more than an addition; not timed"),
+                      m, how)
+    rounds = [x for x in be["rounds"] if x == x]
+    finite = [x for x in rounds if x != float("inf")]
+    px = float(np.median(rounds)) if rounds else float("inf")
+    lengths = _scanline(data, "span_lengths")
+    fractions = {label: V.pays_back(px, ls) for label, ls in lengths.items()}
+    m["timed"] = {"engine": _engine(data), "break_even_px": px,
+                  "break_even": V.ratio_summary(finite) if len(finite) == len(rounds) and finite else None,
+                  "costs_ns": be["costs"]}
+    m["pixels_on_spans_that_pay_back"] = fractions
+    m["span_length_median_px"] = {label: float(np.median(ls)) if ls else 0.0 for label, ls in lengths.items()}
+    return record("break-even-span", "4", BREAK_EVEN_STATEMENT, V.break_even_verdict(px, fractions), m, how)
+
+
+BREAK_EVEN_STATEMENT = ("Reflection shading is faster in the inner loop but requires a bit more computation in "
+                        "the setup for each scan line: a long enough span pays the setup back.")
 
 
 CLAIMS = (prop21, duff_op_count, hybrid_op_count, reflection_op_count, reflection_faster_than_duff,
@@ -275,28 +291,25 @@ def _fmt_counts(c):
 
 
 def _ratio(r):
-    return (f"{r['median']:.3f} (95% CI {r['ci95'][0]:.3f}-{r['ci95'][1]:.3f}, IQR {r['q25']:.3f}-{r['q75']:.3f}, "
-            f"n={r['rounds']})")
+    ci = r.get("ci95")
+    spread = f"95% CI {ci[0]:.3f}-{ci[1]:.3f}" if ci else f"range {r['min']:.3f}-{r['max']:.3f}"
+    return f"{r['median']:.3f} ({spread}, n={r['rounds']})"
 
 
 def _s_counts(m):
-    done = [k for k, v in m["measured"].items() if v != NOT_MEASURED]
-    todo = [k for k, v in m["measured"].items() if v == NOT_MEASURED]
-    text = "; ".join(f"{k}: {_fmt_counts(m['measured'][k])} (paper {_fmt_counts(m['paper'][k])})" for k in done)
-    return text + (f"; not yet measured: {', '.join(todo)}" if todo else "")
+    return "; ".join(f"{k}: {_fmt_counts(v)} (paper {_fmt_counts(m['paper'][k])})" for k, v in m["measured"].items())
+
+
+def _s_timed(m, key="scanline", label="scan-line"):
+    t = m.get(key)
+    return f"{label} {_ratio(t['ratio'])}" if isinstance(t, dict) else f"{label}: not measured"
 
 
 def _s_faster(m):
-    gl = [f"{k[3:]}: {_ratio(v['ratio'])}" for k, v in m.items() if k.startswith("gl_")]
-    return "GL time ratio " + "; ".join(gl)
-
-
-def _s_eq34(m):
-    if isinstance(m["scanline"], dict):
-        return f"scan-line time ratio {_ratio(m['scanline']['ratio'])}"
-    lat = m["latency_ns"]
-    return ("loops not yet timed; " + (f"float32 latency div {lat['divs']:.2f} ns, mul {lat['muls']:.2f} ns"
-                                       if isinstance(lat, dict) else "latencies not measured"))
+    parts = [_s_timed(m)] + [_s_timed(m, k, k.replace("scanline_", "scan-line, ")) for k in m
+                             if k.startswith("scanline_")]
+    parts += [f"GL {k[3:]} {_ratio(v['ratio'])}" for k, v in m.items() if k.startswith("gl_")]
+    return "; ".join(parts)
 
 
 def _s_indist(m):
@@ -329,23 +342,19 @@ def _s_wrap(m):
 
 def _s_fp(m):
     c = m["counts_per_pixel"]
-    t = m["timing"]
-    timed = f"; time ratio {_ratio(t['ratio'])} ({t['engine']})" if isinstance(t, dict) else "; not timed"
     return (f"{sum(c['interpolate_F_minus_P'].values()):g} vs {sum(c['interpolate_P_then_subtract'].values()):g} "
-            f"operations per pixel{timed}")
+            f"operations per pixel; " + _s_timed(m))
 
 
 def _s_break_even(m):
     s = m["setup_ops_per_span"]
     text = (f"setup {sum(s['reflection-diffuse'].values())} vs {sum(s['duff-diffuse'].values())} operations "
             f"per span")
-    if isinstance(m.get("timed"), dict):
-        return text + f"; timed: {m['timed']['break_even_px']:.1f} px"
-    lm = m.get("latency_model")
-    if lm:
-        text += (f"; latency model: {lm['extra_setup_ns']:.1f} ns extra setup / {lm['saving_per_pixel_ns']:.2f} "
-                 f"ns saved per pixel = {lm['break_even_px']:.1f} px")
-    return text + f"; mean span {m['typical_span_px']:.0f} px"
+    t = m.get("timed")
+    if isinstance(t, dict):
+        shares = ", ".join(f"{k} {100 * v:.0f}%" for k, v in m["pixels_on_spans_that_pay_back"].items())
+        return text + f"; timed break-even {t['break_even_px']:.1f} px; pixels on spans that pay back: {shares}"
+    return text + "; not timed"
 
 
 SUMMARIES = {
@@ -353,7 +362,7 @@ SUMMARIES = {
                           f"length {m['normal_lengths'][0]:.0e}-{m['normal_lengths'][1]:.0e}",
     "duff-op-count": _s_counts, "hybrid-op-count": _s_counts, "reflection-op-count": _s_counts,
     "reflection-faster-than-duff": _s_faster, "hybrid-faster-than-phong": _s_faster,
-    "eq34-faster-than-eq33": _s_eq34, "reflection-indistinguishable": _s_indist,
+    "eq34-faster-than-eq33": _s_timed, "reflection-indistinguishable": _s_indist,
     "spot-narrower-eq37": _s_spot, "blinn-needs-higher-exponent": _s_blinn, "wrap-axis-fails": _s_wrap,
     "interpolate-f-minus-p": _s_fp, "break-even-span": _s_break_even,
 }

@@ -56,11 +56,9 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     demo = scenes.demo()
     data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position)
     data["fp"] = {"counts": f_minus_p_counts()}
-    step("scan-line engine (provider)")
-    # its loops time F - P and the operations; without numba they are not measured
-    data["fp"]["timing"] = None
-    data["scanline"] = measure_scanline(repeats)
-    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(), "latency_ns": None}
+    step("scan-line engine: timed loop pairs, span costs")
+    data["scanline"] = measure_scanline(repeats)        # None without numba: its parts are then not measured
+    data["counts"] = {"inner": inner_counts(), "setup": setup_counts()}
 
     ctx = create_context()
     data["machine"] = {"cpu": cpu_name(), "cores": _cores(), "renderer": renderer_string(ctx),

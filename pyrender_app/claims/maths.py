@@ -169,3 +169,127 @@ def wrap_axis(mesh, L, eye, samples_per_triangle: int = 16, seed: int = 3) -> di
                      "worst": {"angle_N_axis_deg": float(angle[i]),
                                "normal_length": float(np.linalg.norm(N[i])), "H_length": float(np.linalg.norm(axis[i] + N[i]))}}
     return out
+
+
+# --- Section 5.1: Eq. 36 as S + L nears 0 --------------------------------------
+
+WRAP_LENGTHS = (0.9, 0.99, 1.1)      # |L| of F - P scaled per triangle: near 1, never exactly
+
+
+def wrap_near_opposite(lengths=WRAP_LENGTHS, samples: int = 2001) -> dict:
+    """The angle error of L' (Eq. 36, L wrapped about S) against L/|L| for L at angle psi from S,
+    |L| in `lengths`, as a function of ||S + L||: psi from 0 to 179.99 degrees."""
+    psi = np.radians(np.linspace(0.0, 179.99, samples))
+    rows = {}
+    for length in lengths:
+        err = wrap_error_deg(psi, length)
+        sl = np.sqrt(1.0 + length * length + 2.0 * length * np.cos(psi))
+        rows[str(length)] = {"S_plus_L": sl.tolist(), "error_deg": err.tolist()}
+    return {"lengths": list(lengths), "curves": rows}
+
+
+# --- Sections 4.1, 5.1: wrapping the previous vector ------------------------------
+
+def _angle_deg(a, b):
+    c = dot(a, b) / np.maximum(np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1), 1e-300)
+    return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def _wrap_previous(X):
+    """Eq. 27 along a span with the previous pixel's unit result as the axis; the first axis
+    is X[0]/|X[0]| (as the engine's setup normalizes it)."""
+    out = np.empty_like(X)
+    axis = X[0] / np.linalg.norm(X[0])
+    for i, x in enumerate(X):
+        axis = eq27_wrap(axis + x, axis)
+        out[i] = axis
+    return out
+
+
+def previous_vector(pixels: int = 400, seed: int = 4) -> dict:
+    """Spans on which a fixed wrap axis fails, wrapped about the fixed axis and about the
+    previous pixel's vector: (light) L = F - P sweeping from 120 to 179 degrees off the spot
+    axis S (Section 5.1: S + L near 0), |L| from 0.9 to 1.1; (normal) N sweeping to nearly
+    opposite the light vector L used as the axis (Section 4.1's bad choice), |N| 0.9 to 1."""
+    S = np.array([0.0, 0.0, 1.0])
+    psi = np.radians(np.linspace(120.0, 179.0, pixels))
+    length = np.linspace(0.9, 1.1, pixels)
+    Lv = length[:, None] * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], -1)
+    fixed = eq27_wrap(S + Lv, np.broadcast_to(S, Lv.shape))
+    prev = _wrap_previous(Lv)
+    out = {"light": {"fixed_axis": "S (Eq. 36)", "max_error_fixed_deg": float(_angle_deg(fixed, Lv).max()),
+                     "max_error_previous_deg": float(_angle_deg(prev, Lv).max())}}
+    L = np.array([0.0, 0.0, 1.0])
+    psi = np.radians(np.linspace(100.0, 178.0, pixels))
+    length = np.linspace(1.0, 0.9, pixels)
+    N = length[:, None] * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], -1)
+    fixed = eq27_wrap(L + N, np.broadcast_to(L, N.shape))
+    prev = _wrap_previous(N)
+    out["normal"] = {"fixed_axis": "L (Section 4.1)", "max_error_fixed_deg": float(_angle_deg(fixed, N).max()),
+                     "max_error_previous_deg": float(_angle_deg(prev, N).max())}
+    out["pixels"] = pixels
+    return out
+
+
+# --- Section 6: the wrap axis of V ---------------------------------------------
+
+def view_axis(mesh, eye, target, up, samples_per_triangle: int = 8, seed: int = 5) -> dict:
+    """Eq. 38's error (angle of V' to V/|V|) over the mesh's front-facing points, V = E - P
+    scaled per triangle to about unit length (k = 1/|E - c|, as the engine's reflect mode),
+    for constant axes v: the view direction normalize(E - T) (the paper's [0, 0, -1]), it
+    turned by 30 and 60 degrees toward `up`, and `up` itself; and per triangle normalize(E - c)."""
+    rng = np.random.default_rng(seed)
+    b = rng.dirichlet((1.0, 1.0, 1.0), size=(len(mesh.faces), samples_per_triangle))
+    P = np.einsum("fsi,fij->fsj", b, mesh.positions[mesh.faces])
+    c = mesh.positions[mesh.faces].mean(axis=1)
+    eye = np.asarray(eye, float)
+    k = 1.0 / np.linalg.norm(eye - c, axis=1)
+    V = (eye - P) * k[:, None, None]
+    front = dot(np.repeat(mesh.face_normals(), samples_per_triangle, axis=0).reshape(V.shape), V) > 0
+    v = (eye - np.asarray(target, float))
+    v /= np.linalg.norm(v)
+    u = np.asarray(up, float) - v * (np.asarray(up, float) @ v)
+    u /= np.linalg.norm(u)
+    axes = {f"view direction turned {a} deg": np.cos(np.radians(a)) * v + np.sin(np.radians(a)) * u
+            for a in (0, 30, 60, 90)}
+    out = {}
+    for name, axis in axes.items():
+        err = _angle_deg(eq27_wrap(axis + V, np.broadcast_to(axis, V.shape)), V)[front]
+        out[name] = {"max_error_deg": float(err.max()), "mean_error_deg": float(err.mean())}
+    per = np.broadcast_to(((eye - c) * k[:, None])[:, None, :], V.shape)
+    err = _angle_deg(eq27_wrap(per + V, per), V)[front]
+    out["per triangle normalize(E - c)"] = {"max_error_deg": float(err.max()), "mean_error_deg": float(err.mean())}
+    return {"samples": int(front.sum()), "axes": out}
+
+
+# --- Section 3: F = 1 with normalized edge normals ------------------------------
+
+def f1_normalized_edges(spans: int = 300, n: int = 24, seed: int = 6) -> dict:
+    """Hybrid's R.V (Eq. 23-26, the engine's own setup and loop in float64) with q0 = F
+    replaced by 1, against the loop as set up (F = m.m): on spans between unit edge normals
+    (normalized edges) and on spans that start at an interpolated, shorter normal."""
+    from ..scanline import kernels as K
+
+    rng = np.random.default_rng(seed)
+    c = np.asarray(K.CONSTANTS)
+    out = {}
+    for label, shrink in (("normalized edges", 1.0), ("interpolated edges", None)):
+        worst_f, worst = 0.0, 0.0
+        for _ in range(spans):
+            N1, N2 = unit_vectors(rng, 2)
+            N2 = N1 + 0.5 * (N2 - N1)
+            N2 /= np.linalg.norm(N2)
+            s1 = shrink if shrink else rng.uniform(0.85, 0.99)
+            m, k = N1 * s1, (N2 - N1 * s1) / (n - 1)
+            L, V = unit_vectors(rng, 2)
+            st = np.zeros(K.STATE)
+            K.hybrid_setup(n, m, k, None, L, V, None, L @ V, 0.0, 0.0, st)
+            worst_f = max(worst_f, abs(st[7] - 1.0))
+            a, b = np.zeros(n), np.zeros(n)
+            K.hybrid_span(n, st.copy(), c, np.zeros(n), a)
+            st1 = st.copy()
+            st1[7] = 1.0                                         # q0 = F = 1
+            K.hybrid_span(n, st1, c, np.zeros(n), b)
+            worst = max(worst, float(np.abs(a - b).max()))
+        out[label] = {"max_abs_F_minus_1": float(worst_f), "max_abs_rv_change": worst}
+    return {"spans": spans, "pixels": n, **out}

@@ -119,27 +119,34 @@ def wrap_plot(wrap: dict) -> str:
     return _png(fig)
 
 
+def _loop_of(name: str) -> str | None:
+    """The span loop the scan-line engine runs for a method in the timing scene's setting."""
+    loop = M.get(name).scanline.loops.get(M.DEFAULT_HIGHLIGHT)
+    return M.LOOPS[loop].span if loop else None
+
+
 def error_time_plot(data: dict) -> str:
+    # points named in a legend, not annotated: close points (duff, duff-eq33) cannot overprint their names
     fig, (a, b) = _figure()
     t = data["gl"]["timing"]["demo"]["relative_to_phong"]
     acc = data["gl"]["accuracy"]["cases"]["demo"]["methods"]
-    for i, name in enumerate(t):
-        flip = acc[name]["flip_mean"] if name in acc else 0.0     # phong is the reference
-        a.scatter([t[name]], [flip], label=name)
-        a.annotate(name, (t[name], flip), textcoords="offset points", xytext=(4, 4 + 9 * (i % 2)), fontsize=8)
+    for name in t:
+        a.scatter([t[name]], [acc[name]["flip_mean"] if name in acc else 0.0], label=name)   # phong: the reference
+    a.legend(fontsize=8)
     a.set_xlabel("time relative to phong (GL engine, demo)")
     a.set_ylabel("mean FLIP against float64 phong")
     a.set_title(f"GL: {data['machine']['renderer']}", fontsize=9)
     engine = data.get("scanline") or {}
-    s, s_acc = engine.get("ns_per_pixel"), engine.get("accuracy", {})
-    if s and s_acc:
-        for name in s.keys() & s_acc.keys():
-            b.scatter([s[name]], [s_acc[name]["flip_mean"]])
-            b.annotate(name, (s[name], s_acc[name]["flip_mean"]), fontsize=8)
-        b.set_xlabel("ns per pixel (scan-line engine)")
+    s, s_acc = engine.get("ns_per_pixel") or {}, engine.get("accuracy") or {}
+    shown = [(n, s[_loop_of(n)], s_acc[n]["flip_mean"]) for n in s_acc if _loop_of(n) in s]
+    if shown:
+        for name, ns, flip in shown:
+            b.scatter([ns], [flip], label=f"{name} ({_loop_of(name)})")
+        b.legend(fontsize=8)
+        b.set_xlabel("ns per pixel of the inner loop alone (scan-line engine, 1 thread)")
         b.set_ylabel("mean FLIP against float64 phong")
     else:
-        b.text(0.5, 0.5, "scan-line engine:\nnot yet measured", ha="center", va="center", transform=b.transAxes)
+        b.text(0.5, 0.5, "scan-line engine:\nnot measured", ha="center", va="center", transform=b.transAxes)
         b.set_xticks([])
         b.set_yticks([])
     b.set_title("scan-line engine")
@@ -179,11 +186,13 @@ def html(doc: dict, data: dict) -> str:
              f"GL renderer <code>{H.escape(m['renderer'])}</code>; scan-line engine: "
              f"{H.escape(doc['engines']['scanline'])}; GPU: {H.escape(doc['engines']['gpu'])}. {doc['date']}, "
              f"{doc['seconds']} s.</p>",
-             "<table><tr><th>claim</th><th>section</th><th>verdict</th><th>statement</th></tr>"]
+             "<table><tr><th>claim</th><th>section</th><th>verdict</th><th>why: the condition, or the "
+             "numbers behind it</th></tr>"]
     for c in doc["claims"]:
+        why = c["measured"].get("condition") or c["measured"].get("summary", "")
         parts.append(f"<tr><td><a href='#{c['id']}'>{c['id']}</a></td><td>{c['section']}</td><td><span class=v "
                      f"style='background:{COLOURS[c['verdict']]}'>{c['verdict']}</span></td>"
-                     f"<td>{H.escape(c['statement'])}</td></tr>")
+                     f"<td>{H.escape(why)}</td></tr>")
     parts.append("</table>")
     for c in doc["claims"]:
         cond = c["measured"].get("condition")

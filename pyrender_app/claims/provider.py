@@ -8,29 +8,35 @@ and returns a dict with (every key optional; a claim whose numbers are absent
 reports its scan-line part as "not yet measured", it never guesses them):
 
     "engine":       str, e.g. "scanline float32 (numba), <CPU name>"
-    "op_counts":    {loop id of counts.PAPER_LOOPS: {"adds", "subs", "muls", "divs", "sqrts"}}
-                    per pixel, counted while the engine's loop runs
-    "ratios":       {pair: [per-round time ratio a/b, ...]} for the pairs in PAIRS,
-                    each ratio the inner-loop ns_per_pixel of a over b in the same
-                    round, rounds interleaved (as bench does)
-    "ns_per_pixel": {method: median ns per shaded pixel}
-    "span_ns":      {"duff" | "reflection": {"setup": ns per span, "pixel": ns per pixel}}
+    "mix":          {loop id of methods.LOOPS: {"fadd", "fsub", "fmul", "fdiv", "sqrt", ...}}
+                    per pixel of the compiled pixel loop (scanline/mix.py)
+    "pairs":        {pair of PAIRS: {"ratios": [time(a)/time(b) per interleaved round],
+                                     "decided": "different" | "equivalent" | None,
+                                     "loops": [the timed function a, b]}}
+    "rounds":       rounds the pairs took to decide
+    "ns_per_pixel": {loop: median ns per pixel}
+    "break_even":   {"rounds": [span length where reflection's setup pays back, per round],
+                     "costs": {loop: {"setup_ns", "pixel_ns", "span_ns"}}}
+    "operations":   {"mul latency" | "div latency" | "mul throughput" | "div throughput": [ns per round]}
+    "span_lengths": {scene label: [length of every span the engine draws]}
     "accuracy":     {method: {"flip_mean", "max_abs_error"}} of the engine's own images
                     against the float64 evaluation of phong (the error-vs-time plot)
 """
 
 from __future__ import annotations
 
-from .. import methods as M
-
 # pair -> (what a is, what b is): time(a) / time(b), < 1 when a is faster
 PAIRS = {
-    "reflection/duff": ("reflection's inner loop (Eq. 30-32 + Eq. 34)", "Duff's (Eq. 3-8 + Eq. 34)"),
-    "hybrid/phong": ("hybrid (Eq. 23-26, Gouraud diffuse)", M.PHONG.name),
+    "reflection/duff": ("reflection's diffuse loop (Eq. 30-32)", "Duff's (Eq. 3-8)"),
+    "reflection/duff eq34": ("reflection + Eq. 34 (Section 4.3)", "Duff + Eq. 34 (Section 4.2)"),
+    "hybrid/phong": ("hybrid (Eq. 23-26, Gouraud diffuse)", "the paper's Phong: Duff + Eq. 34"),
+    "hybrid/vector-phong": ("hybrid (Eq. 23-26, Gouraud diffuse)", "N normalized per pixel (Eq. 2, 9)"),
     "eq34/eq33": ("Duff + Eq. 34", "Duff + Eq. 33"),
+    "nh/rv": ("Duff + Blinn's N.H", "Duff + Eq. 34's R.V"),
     "fp/p-then-subtract": ("F - P interpolated", "P interpolated, then F - P"),
+    "wrap/normalize": ("L' wrapped about S (Eq. 36)", "L = (F - P)/|F - P| (Eq. 35)"),
 }
-KEYS = ("engine", "op_counts", "ratios", "ns_per_pixel", "span_ns", "accuracy")
+KEYS = ("engine", "mix", "pairs", "rounds", "ns_per_pixel", "break_even", "operations", "span_lengths", "accuracy")
 
 
 def check(data: dict) -> dict:
@@ -38,9 +44,9 @@ def check(data: dict) -> dict:
     unknown = set(data) - set(KEYS)
     if unknown:
         raise ValueError(f"measure_for_claims: unknown keys {sorted(unknown)} (expected {KEYS})")
-    for pair in data.get("ratios", {}):
+    for pair in data.get("pairs", {}):
         if pair not in PAIRS:
-            raise ValueError(f"measure_for_claims: unknown ratio {pair!r} (expected {sorted(PAIRS)})")
+            raise ValueError(f"measure_for_claims: unknown pair {pair!r} (expected {sorted(PAIRS)})")
     return data
 
 

@@ -30,30 +30,50 @@ def record(id: str, section: str, statement: str, verdict: tuple, measured: dict
             "measured": measured, "how": how}
 
 
+MIN_CI_ROUNDS = 6        # below this the order statistics give less than 95%: no "ci95" then
+EQUIVALENCE = 0.02       # a ratio whose interval lies within 1 +- 2% shows no difference
+
+
 def ratio_summary(ratios) -> dict:
     """Per-round ratios -> median, quartiles, min, max, rounds (the spread quoted with a ratio),
     and ci95: a distribution-free 95% confidence interval of the median (order statistics
-    j, k = n/2 -+ 1.96 sqrt(n)/2, the normal approximation of the sign test)."""
+    j, k = n/2 -+ 1.96 sqrt(n)/2, the normal approximation of the sign test), given only
+    from MIN_CI_ROUNDS rounds on (below, the interval used is the range, and says so)."""
     r = sorted(float(x) for x in ratios)
     if not r:
         raise ValueError("no ratios")
     n = len(r)
     q = statistics.quantiles(r, n=4, method="inclusive") if n > 1 else [r[0]] * 3
-    half = 1.96 * math.sqrt(n) / 2
-    j, k = max(1, math.floor(n / 2 - half)), min(n, math.ceil(1 + n / 2 + half))
-    return {"median": statistics.median(r), "q25": q[0], "q75": q[2], "min": r[0], "max": r[-1],
-            "ci95": [r[j - 1], r[k - 1]], "rounds": n}
+    out = {"median": statistics.median(r), "q25": q[0], "q75": q[2], "min": r[0], "max": r[-1], "rounds": n}
+    if n >= MIN_CI_ROUNDS:
+        half = 1.96 * math.sqrt(n) / 2
+        j, k = max(1, math.floor(n / 2 - half)), min(n, math.ceil(1 + n / 2 + half))
+        out["ci95"] = [r[j - 1], r[k - 1]]
+    else:
+        out["range_only"] = f"fewer than {MIN_CI_ROUNDS} rounds: the interval is the range, not a 95% interval"
+    return out
 
 
-def faster(summary: dict) -> str:
-    """'holds' when the median ratio is below 1 with 95% confidence (ci95 wholly below 1),
-    'fails' when it is above 1 with that confidence, else 'tie' (within the spread)."""
-    lo, hi = summary["ci95"]
+def interval(summary: dict) -> list:
+    """The interval a rule reads: ci95, or the range where the rounds were too few for one."""
+    return summary.get("ci95") or [summary["min"], summary["max"]]
+
+
+def faster(summary: dict, equivalence: float = EQUIVALENCE) -> str:
+    """'holds' when the ratio is below 1 with 95% confidence (the interval wholly below 1),
+    'fails' when above 1 with that confidence, 'equal' when the interval lies within
+    1 +- equivalence (no difference that large), else 'tie' (undecided)."""
+    lo, hi = interval(summary)
     if hi < 1.0:
         return "holds"
     if lo > 1.0:
         return "fails"
+    if 1.0 - equivalence <= lo and hi <= 1.0 + equivalence:
+        return "equal"
     return "tie"
+
+
+OUTCOME = {"holds": "faster", "fails": "slower", "equal": "equal within 2%", "tie": "undecided"}
 
 
 def across_engines(per_engine: dict) -> tuple:
@@ -70,8 +90,7 @@ def across_engines(per_engine: dict) -> tuple:
         return "holds", None
     if not good:
         return "fails", None
-    word = {"fails": "slower", "tie": "within the spread"}
-    bad = [f"{e} ({word.get(done[e], done[e])})" for e in done if e not in good]
+    bad = [f"{e} ({OUTCOME.get(done[e], done[e])})" for e in done if e not in good]
     return "conditional", f"holds on {', '.join(good)}; not on {', '.join(bad)}"
 
 
@@ -135,7 +154,7 @@ def cheaper(ops_a: dict, ops_b: dict, time_ratio: dict | None) -> tuple:
         return "holds", None
     if not by_count and t != "holds":
         return "fails", None
-    return "conditional", ("fewer operations, but not faster within the spread" if by_count
+    return "conditional", (f"fewer operations, but {OUTCOME[t]} in time" if by_count
                            else "faster, though not fewer operations")
 
 
@@ -160,10 +179,28 @@ def break_even(setup_extra: float, saving_per_pixel: float) -> float:
     return max(0.0, setup_extra / saving_per_pixel)
 
 
-def break_even_verdict(span_px: float, typical_span_px: float) -> tuple:
+PAYS_BACK = 0.9          # "a long enough span pays back": on at least 90% of the pixels drawn
+
+
+def pays_back(span_px: float, lengths) -> float:
+    """Fraction of the pixels that lie on spans of at least span_px pixels."""
+    lengths = [int(x) for x in lengths]
+    total = sum(lengths)
+    return sum(x for x in lengths if x >= span_px) / total if total else 0.0
+
+
+def break_even_verdict(span_px: float, fractions: dict) -> tuple:
+    """fractions: {scene: share of its pixels on spans that pay the setup back}. holds when
+    every scene's share is at least PAYS_BACK, fails when the loop saves nothing or no scene
+    reaches it, else conditional naming the scenes."""
     if span_px == float("inf"):
         return "fails", None
-    if span_px <= 1.0:
+    if not fractions:
+        return "conditional", f"pays back on spans of {span_px:.1f} pixels or more; no span lengths measured"
+    good = [s for s, f in fractions.items() if f >= PAYS_BACK]
+    text = ", ".join(f"{s}: {100 * f:.0f}% of pixels" for s, f in fractions.items())
+    if len(good) == len(fractions):
         return "holds", None
-    return "conditional", (f"pays back only on spans longer than {span_px:.1f} pixels "
-                           f"(a typical span here: {typical_span_px:.0f} pixels)")
+    if not good:
+        return "fails", None
+    return "conditional", f"pays back on spans of {span_px:.1f} px or more: {text} (holds where >= {100 * PAYS_BACK:.0f}%)"

@@ -2,12 +2,9 @@
 
 Importing this package does not import numba: `render`, `render_ids`,
 `timings` load the compiled engine (engine.py) on first use, so the GL path
-never pays for it. The counted float64 recurrences of algebra.py and the
-Counted numbers stay importable from here.
+never pays for it. The Counted numbers (counted.py) stay importable from here.
 """
 
-from .algebra import (PAPER_COUNTS, _quadratic_ratio, _run, _span, duff_diffuse,  # noqa: F401
-                      duff_with_highlight, hybrid_highlight, reflection_diffuse)
 from .counted import Counted, Ops, csqrt  # noqa: F401
 
 
@@ -38,7 +35,7 @@ def runs(scene, method: str) -> bool:
     from .. import methods as M
     from .adapter import constant_vectors
     sl = M.get(method).scanline
-    return sl.surface is not None or sl.kind == "GOURAUD_LOOP" or constant_vectors(scene)
+    return sl.surface is not None or sl.gouraud or constant_vectors(scene)
 
 
 def _options(options):

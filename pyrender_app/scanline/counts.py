@@ -1,9 +1,11 @@
-"""Operations per pixel of the engine's own inner loops, counted while they run.
+"""Operations per pixel and per span setup of the engine's own loops, counted while they run.
 
-`ops_per_pixel(loop, ...)` runs the kernels.py function (the code numba
-compiles for the engine) on Counted numbers for one directional light and an
-infinite viewer, the paper's setting. The state values are arbitrary: the
-count depends only on the path the loop takes (spec, blinn).
+`span_ops(span)` runs the kernels.py span loop (the code numba compiles for the
+engine) on Counted numbers; `setup_ops(span)` runs the setup that the raster,
+the drift study and the loop timer call before it, on Counted inputs. The
+paper's setting: one directional light, an infinite viewer. The values are a
+span of drift.py's (any span would do: a count depends only on the code, which
+has no data-dependent arithmetic).
 """
 
 from __future__ import annotations
@@ -12,59 +14,41 @@ import numpy as np
 
 from . import kernels as K
 
-
-def _a(*v):
-    return np.array(v, float)
-
-
-def _args(loop, spec, blinn):
-    c = np.asarray(K.CONSTANTS, float)
-    one = _a(0.9)
-    if loop is K.duff_span:
-        return (spec, blinn, c, one, _a(0.01), 1.0, 0.01, 0.001, 0.5, 0.01, _a(0.8), _a(0.01), _a(0.2))
-    if loop is K.duff_eq33_span:
-        return (c, one, _a(0.01), 1.0, 0.01, 0.001, 0.5, 0.01, _a(0.2))
-    if loop is K.duff_eq17_span:
-        return (c, one, _a(0.01), 1.0, 0.01, 0.001, _a(0.5), _a(0.01), _a(0.001))
-    if loop is K.hybrid_span:
-        return (spec, blinn, c, one, _a(0.01), _a(0.5), _a(0.01), _a(0.5), _a(0.01), _a(0.001),
-                1.0, 0.01, 0.001)
-    if loop is K.reflection_span:
-        return (spec, blinn, c, one, _a(0.01), _a(0.001), 4.0, 0.01, 0.001, 1.0, 0.01, 0.001,
-                _a(1.0), _a(0.01), _a(0.001), _a(0.2))
-    if loop is K.reflection_fastrv_span:
-        return (c, one, _a(0.01), _a(0.001), 4.0, 0.01, 0.001, _a(0.5), _a(0.01), _a(0.001),
-                1.0, 0.01, 0.001)
-    if loop is K.equal_angle_span:
-        return (spec, blinn, c, 1.99, one, _a(0.89), 1.0, 0.99, _a(0.8), _a(0.79), _a(0.2))
-    if loop is K.taylor_span:
-        return (spec, one, _a(0.01), _a(0.001), _a(0.8), _a(0.01), _a(0.001))
-    raise ValueError(loop)
-
-
-def ops_per_pixel(loop, spec=True, blinn=False, n=16) -> dict:
-    """{adds, subs, muls, divs, sqrts} per pixel of `loop` over an n-pixel span, one light."""
-    ops, _ = K.count_ops(loop, n, _args(loop, spec, blinn))
-    return ops
-
-
-# The paper's ten stated counts: (what, loop, spec, blinn, stated), Sections 1.2, 3, 4, 4.2, 4.3.
-PAPER_STATED = (
-    ("Duff diffuse (Eq. 3-8)", K.duff_span, False, False, dict(adds=3, divs=1, sqrts=1)),
-    ("Duff + Eq. 34", K.duff_span, True, False, dict(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
-    ("Duff + Blinn (N.H)", K.duff_span, True, True, dict(adds=4, muls=2, divs=1, sqrts=1)),
-    ("Eq. 17 + Duff", K.duff_eq17_span, True, False, dict(adds=5, divs=2, sqrts=1)),
-    ("Eq. 33", K.duff_eq33_span, True, False, dict(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
-    ("hybrid highlight (Eq. 18-26) + diffuse", K.hybrid_span, True, False, dict(adds=5, divs=1)),
-    ("reflection diffuse (Eq. 28-32)", K.reflection_span, False, False, dict(adds=4, divs=1)),
-    ("reflection + Blinn", K.reflection_span, True, True, dict(adds=6, muls=2, divs=1)),
-    ("reflection + fast R.V", K.reflection_fastrv_span, True, False, dict(adds=8, divs=2)),
-    ("reflection + Eq. 34", K.reflection_span, True, False, dict(adds=6, subs=1, muls=3, divs=1)),
-)
+OPS = ("adds", "subs", "muls", "divs", "sqrts")
 
 
 def full(d: dict) -> dict:
-    return {k: d.get(k, 0) for k in ("adds", "subs", "muls", "divs", "sqrts")}
+    return {k: d.get(k, 0) for k in OPS}
+
+
+def span_inputs(n: int = 16):
+    """(m, k, face, L, V, Hb, LV, i0, di) of drift.py's span over n pixels, float64."""
+    from . import drift as D
+    kN = (D.N2 - D.N1) / (n - 1)
+    face = D.FACE
+    H = (D.L + D.V) / np.linalg.norm(D.L + D.V)
+    return D.N1, kN, face, D.L, D.V, H, float(D.L @ D.V), D.I0, D.DI / (n - 1)
+
+
+def _m(span, m, face):
+    """A reflection loop's slot holds H = n + N (Eq. 28)."""
+    return m + face if span.startswith("reflection") else m
+
+
+def setup_ops(span: str, n: int = 16) -> dict:
+    """Operations the setup of kernels.`span` takes for one span (m and k given)."""
+    m, k, face, L, V, H, LV, i0, di = span_inputs(n)
+    ops, _ = K.count_setup(K.SETUP_OF[span], n, _m(span, m, face), k, face, L, V, H, LV, i0, di)
+    return full(ops)
+
+
+def span_ops(span: str, n: int = 16) -> dict:
+    """Operations per pixel of kernels.`span` over an n-pixel span, one light."""
+    m, k, face, L, V, H, LV, i0, di = span_inputs(n)
+    st = np.zeros(K.STATE)
+    K.SETUP_OF[span](n, _m(span, m, face), k, face, L, V, H, LV, i0, di, st)
+    ops, _, _ = K.count_span(getattr(K, span), n, st)
+    return full(ops)
 
 
 def vector_ops_per_pixel(surface, spec=True, blinn=False, n=16) -> dict:
@@ -72,11 +56,10 @@ def vector_ops_per_pixel(surface, spec=True, blinn=False, n=16) -> dict:
     here one directional light and an infinite viewer, so only N' and the dot
     products are counted) for the surface id (kernels.PHONG, ...)."""
     c = np.asarray(K.CONSTANTS, float)
+    a = lambda *v: np.array(v, float)  # noqa: E731
     z13, z3 = np.zeros((1, 3)), np.zeros(1)
-    N, dN = _a(0.1, 0.2, 0.9), _a(0.01, -0.01, 0.0)
-    nf = _a(0.0, 0.0, 1.0)
-    args = (surface, spec, blinn, False, False, c, N, dN, nf, _a(0.0, 0.0, 1.0), _a(0, 0, 0.0),
-            _a(0, 0, 0.0), 1, np.array([[0.3, 0.4, 0.866]]), 0, z13, z13, np.zeros(1, np.int64), z13,
-            z13, z3, z3, z13, False, False, False, z13, _a(0.5), _a(0.01))
-    ops, _ = K.count_ops(K.vector_span, n, args, outputs=4, pass_nl=False)
-    return ops
+    args = (surface, spec, blinn, False, False, c, a(0.1, 0.2, 0.9), a(0.01, -0.01, 0.0), a(0.0, 0.0, 1.0),
+            a(0.0, 0.0, 1.0), a(0, 0, 0.0), a(0, 0, 0.0), 1, np.array([[0.3, 0.4, 0.866]]), 0, z13, z13,
+            np.zeros(1, np.int64), z13, z13, z3, z3, z13, False, False, False, z13, a(0.5), a(0.01))
+    ops, _ = K.count_ops(K.vector_span, n, args)
+    return full(ops)

@@ -41,10 +41,12 @@ POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combi
 
 @dataclass(frozen=True)
 class Loop:
-    """A record's ScanlineLoop with kernels.py's ids resolved."""
+    """A record's ScanlineLoop with kernels.py's ids resolved: spans maps a highlight key
+    ("diffuse", "phong", "blinn") to the position of its loop in kernels.SPANS."""
     highlight: str | None
-    kind: int | None
+    spans: dict
     surface: int | None
+    gouraud: bool
     modify: int
     prev_light: bool
     half_blinn_exponent: bool
@@ -52,8 +54,9 @@ class Loop:
 
 def loop_of(record: M.Method) -> Loop:
     sl = M.require_engine(record.name, M.SCANLINE).scanline
-    ident = lambda name: None if name is None else getattr(K, name)  # noqa: E731
-    return Loop(sl.highlight, ident(sl.kind), ident(sl.surface), getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
+    spans = {key: K.SPAN_ID[M.LOOPS[loop].span] for key, loop in sl.loops.items()}
+    return Loop(sl.highlight, spans, None if sl.surface is None else getattr(K, sl.surface), sl.gouraud,
+                getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
 
 
 def clip_near(d):
@@ -147,14 +150,15 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     spec = sa.ks > 0
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
-    gouraud = lp.kind == K.GOURAUD_LOOP
-    use_rec = lp.kind is not None and (gouraud or (npos == 0 and not local))
+    gouraud = lp.gouraud
+    span = lp.spans.get(("blinn" if blinn else "phong") if spec else "diffuse")
+    use_rec = gouraud or (span is not None and npos == 0 and not local)
     if not use_rec and lp.surface is None:
         raise InputError("--method", f"{method} {CONSTANT_L_ONLY}")
-    kind = lp.kind if use_rec else K.VECTOR_LOOP
+    kind = K.GOURAUD_LOOP if gouraud else K.PAPER_LOOP if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
-    reflect_slot = kind == K.REFLECTION_LOOP or kind == K.FASTRV_LOOP or \
-        (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
+    span_name = K.SPANS[span][1].__name__ if kind == K.PAPER_LOOP else ""
+    reflect_slot = span_name.startswith("reflection") or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
 
@@ -202,7 +206,8 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             FPs.append(kj[:, None, None] * (lt.F[j] - P))
             tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
         add("FP", np.concatenate(FPs, axis=-1))
-    if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
+    hybrid = lp.surface == K.HYBRID
+    if hybrid:
         diff, _, _ = _vertex_lights(sa, P, N, blinn)
         add("IDF", diff)
     if gouraud:
@@ -249,7 +254,9 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(18, np.int64)
+    cfg = np.zeros(20, np.int64)
+    cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
+    cfg[R.C_HYBRID] = hybrid
     cfg[R.C_PREVL] = lp.prev_light and wrapv
     cfg[R.C_RESTART] = int(restart)
     cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn

@@ -28,42 +28,33 @@ from numba import prange  # noqa: E402
 
 from . import kernels as K  # noqa: E402
 
-duff_span = K.jit(K.duff_span)
-duff_eq33_span = K.jit(K.duff_eq33_span)
-duff_eq17_span = K.jit(K.duff_eq17_span)
-hybrid_span = K.jit(K.hybrid_span)
-reflection_span = K.jit(K.reflection_span)
-reflection_fastrv_span = K.jit(K.reflection_fastrv_span)
-equal_angle_span = K.jit(K.equal_angle_span)
-taylor_span = K.jit(K.taylor_span)
 vector_span = K.jit(K.vector_span)
 gouraud_span = K.jit(K.gouraud_span)
+for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
+    globals()[_setup.__name__] = K.jit(_setup, inline=True)
+    globals()[_span.__name__] = K.jit(_span, inline=True)
+# run_paper_loop's branches are numbered in this order
+RUN_ORDER = ("duff_diffuse_span", "duff_eq34_span", "duff_eq33_span", "duff_blinn_span", "duff_eq17_span",
+             "hybrid_diffuse_span", "hybrid_span", "hybrid_blinn_span", "reflection_diffuse_span",
+             "reflection_eq34_span", "reflection_blinn_span", "reflection_eq17_span", "phong_vector_span",
+             "equal_angle_diffuse_span", "equal_angle_span", "equal_angle_blinn_span", "taylor_diffuse_span",
+             "taylor_span")
+assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
 
 # cfg indices (engine.py fills them)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
-    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL = range(18)
-VECTOR, DUFF, EQ33, EQ17, HYBRID, REFLECTION, FASTRV, EQUAL_ANGLE, TAYLOR, GOURAUD = (
-    K.VECTOR_LOOP, K.DUFF_LOOP, K.EQ33_LOOP, K.EQ17_LOOP, K.HYBRID_LOOP, K.REFLECTION_LOOP,
-    K.FASTRV_LOOP, K.EQUAL_ANGLE_LOOP, K.TAYLOR_LOOP, K.GOURAUD_LOOP)
+    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_SPAN, C_HYBRID = range(20)
+VECTOR, GOURAUD, PAPER = K.VECTOR_LOOP, K.GOURAUD_LOOP, K.PAPER_LOOP
 MODIFY_NONE, MODIFY_NORMALIZE, MODIFY_WRAP = K.MODIFY_NONE, K.MODIFY_NORMALIZE, K.MODIFY_WRAP
 
-jit = numba.njit(cache=True, nogil=True)
-
+jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+# inlined into its caller: a call per span would pass array views, whose reference counts
+# (atomic increments and decrements) cost more than a short span's setup
+inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 @jit
 def _dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@jit
-def _quad(kA, mA, kB, mB, sc, G, kk, km, mm, out, i):
-    """u(x) = sc (kA x + mA)(kB x + mB) - G (kk x^2 + 2 km x + mm) (Eq. 20-22, 30-32):
-    u0, du0 = a + b, d2u = 2a into out[0:3, i]."""
-    a = sc * kA * kB - G * kk
-    b = sc * (kA * mB + kB * mA) - G * 2.0 * km
-    out[0, i] = sc * mA * mB - G * mm
-    out[1, i] = a + b
-    out[2, i] = 2.0 * a
 
 
 @jit
@@ -93,269 +84,205 @@ def _modify_ends(m, k, n, face, how):
         k[:] = 0.0
 
 
-@jit
-def _slerp_pair(N1, N2, n):
-    """Equal-angle steps from unit N1 toward unit N2: (2 cos t, N at x = -1)."""
-    if n <= 1:
-        return 2.0, N1.copy()
-    cosT = min(max(_dot(N1, N2), -1.0), 1.0)
-    T = math.acos(cosT)
-    t = T / (n - 1)
-    if T < 1e-9:
-        return 2.0, N1.copy()
-    N_1 = (math.sin(T - t) * N1 + math.sin(t) * N2) / math.sin(T)
-    cc = 2.0 * math.cos(t)
-    return cc, cc * N1 - N_1
-
-
-@jit
-def _taylor(mA, kA, m, k, xc, out, i):
-    """Second-order Taylor series of (N.A)/|N| about x = xc, N = m + k x, as
-    forward differences from x = 0 into out[0:3, i]."""
-    b = mA + kA * xc
-    Nc = m + k * xc
-    Q = max(_dot(Nc, Nc), 1e-30)
-    Q1 = 2.0 * _dot(k, Nc)
-    Q2 = 2.0 * _dot(k, k)
-    r = 1.0 / math.sqrt(Q)
-    f0 = b * r
-    f1 = kA * r - 0.5 * b * r ** 3 * Q1
-    f2 = -kA * r ** 3 * Q1 + 0.75 * b * r ** 5 * Q1 * Q1 - 0.5 * b * r ** 3 * Q2
-    out[0, i] = f0 - f1 * xc + 0.5 * f2 * xc * xc
-    out[1, i] = f1 + 0.5 * f2 * (1.0 - 2.0 * xc)
-    out[2, i] = f2
+@inline
+def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels):
+    """Setup and span loop number s of kernels.SPANS (pixels False: the setup alone)."""
+    if s == 0:
+        duff_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            duff_diffuse_span(n, st, c, dv, sb)
+    elif s == 1:
+        duff_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            duff_eq34_span(n, st, c, dv, sb)
+    elif s == 2:
+        duff_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            duff_eq33_span(n, st, c, dv, sb)
+    elif s == 3:
+        duff_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            duff_blinn_span(n, st, c, dv, sb)
+    elif s == 4:
+        duff_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            duff_eq17_span(n, st, c, dv, sb)
+    elif s == 5:
+        hybrid_diffuse_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            hybrid_diffuse_span(n, st, c, dv, sb)
+    elif s == 6:
+        hybrid_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            hybrid_span(n, st, c, dv, sb)
+    elif s == 7:
+        hybrid_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            hybrid_blinn_span(n, st, c, dv, sb)
+    elif s == 8:
+        reflection_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            reflection_diffuse_span(n, st, c, dv, sb)
+    elif s == 9:
+        reflection_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            reflection_eq34_span(n, st, c, dv, sb)
+    elif s == 10:
+        reflection_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            reflection_blinn_span(n, st, c, dv, sb)
+    elif s == 11:
+        reflection_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            reflection_eq17_span(n, st, c, dv, sb)
+    elif s == 12:
+        phong_vector_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            phong_vector_span(n, st, c, dv, sb)
+    elif s == 13:
+        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            equal_angle_diffuse_span(n, st, c, dv, sb)
+    elif s == 14:
+        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            equal_angle_span(n, st, c, dv, sb)
+    elif s == 15:
+        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            equal_angle_blinn_span(n, st, c, dv, sb)
+    elif s == 16:
+        taylor_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            taylor_diffuse_span(n, st, c, dv, sb)
+    elif s == 17:
+        taylor_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
+        if pixels:
+            taylor_span(n, st, c, dv, sb)
 
 
 @jit
 def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-               st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb):
-    """Set up the span's recurrences from m (attributes at its first pixel) and k
-    (their step per pixel), then run its inner loop."""
+               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb):
+    """Set up the span from m (attributes at its first pixel) and k (their step per
+    pixel), then run its inner loop: the paper's (one per light), Gouraud's, or the
+    vector loop."""
     kind = cfg[C_KIND]
-    spec = cfg[C_SPEC] != 0
-    blinn = cfg[C_BLINN] != 0
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
     nl = ndir + npos
+    pixels = cfg[C_MODE] < 2
     oN = cfg[C_OFF_N]
     face = tc[t, 0:3]
     mN = m[oN:oN + 3]
     kN = k[oN:oN + 3]
     if cfg[C_MODIFY] != MODIFY_NONE:
-        if kind == REFLECTION or cfg[C_SURFACE] == K.REFLECTION:
+        if cfg[C_SURFACE] == K.REFLECTION:
             Nm = mN - face                      # the slot holds H = n + N (Eq. 28)
             _modify_ends(Nm, kN, n, face, cfg[C_MODIFY])
             mN[:] = Nm + face
         else:
             _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
+    if kind == PAPER:
+        oI = cfg[C_OFF_IDF]                     # hybrid's vertex intensities (others: unused)
+        for j in range(nl):
+            run_paper_loop(cfg[C_SPAN], n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
+                           st, c, dv[j], sb[j], pixels)
+        return
     if kind == GOURAUD:
         o = cfg[C_OFF_RGB]
-        st[0, 0:3] = m[o:o + 3]
-        st[1, 0:3] = k[o:o + 3]
-        if cfg[C_MODE] < 2:
-            gouraud_span(n, st[0], st[1], rgb)
+        vs[0, 0:3] = m[o:o + 3]
+        vs[1, 0:3] = k[o:o + 3]
+        if pixels:
+            gouraud_span(n, vs[0], vs[1], rgb)
         return
-    if kind == VECTOR:
-        oE = cfg[C_OFF_EP]
-        oF = cfg[C_OFF_FP]
-        prevl = cfg[C_PREVL] != 0
-        for j in range(npos):
-            for a in range(3):
-                FPs[j, a] = m[oF + 3 * j + a]
-                dFPs[j, a] = k[oF + 3 * j + a]
-                axis[j, a] = tc[t, 3 + 4 * j + a]
-            kpos[j] = tc[t, 6 + 4 * j]
-            if prevl:                                          # L'_{-1} = (F - P)/|F - P|
-                axis[j, 0:3] = _unit(m[oF + 3 * j:oF + 3 * j + 3].copy())
-        st[0, 0:3] = mN
-        st[1, 0:3] = kN
-        if cfg[C_SURFACE] == K.REFLECTION_PREV:
-            st[2, 0:3] = _unit(mN)
-        else:
-            st[2, 0:3] = face
-        if cfg[C_LOCAL] != 0:
-            st[3, 0:3] = m[oE:oE + 3]
-            st[4, 0:3] = k[oE:oE + 3]
-        if cfg[C_SURFACE] == K.HYBRID:
-            oI = cfg[C_OFF_IDF]
-            st[5, 0:nl] = m[oI:oI + nl]
-            st[6, 0:nl] = k[oI:oI + nl]
-        if cfg[C_MODE] < 2:
-            vector_span(n, cfg[C_SURFACE], spec, blinn, cfg[C_WRAPV] != 0, cfg[C_LOCAL] != 0, c,
-                        st[0], st[1], st[2], vdir, st[3], st[4], ndir, Ldir, npos, FPs, dFPs,
-                        spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, False, FPs, st[5], st[6],
-                        dv, gv, sb, fac)
-        return
-    # the paper's recurrences: directional lights, an infinite viewer (V = vdir)
-    kk = _dot(kN, kN)
-    km = _dot(kN, mN)
-    mm = _dot(mN, mN)
-    q0 = mm
-    dq0 = kk + 2.0 * km
-    d2q = 2.0 * kk
-    if kind == DUFF or kind == EQ33 or kind == EQ17:
-        for j in range(nl):
-            st[0, j] = _dot(mN, Ldir[j])                       # Eq. 3: B
-            st[1, j] = _dot(kN, Ldir[j])                       # A
-            st[2, j] = _dot(mN, Hb[j])
-            st[3, j] = _dot(kN, Hb[j])
-            _quad(_dot(kN, Ldir[j]), _dot(mN, Ldir[j]), _dot(kN, vdir), _dot(mN, vdir),
-                  2.0, LV[j], kk, km, mm, st3, j)
-        r0 = 2.0 * _dot(mN, vdir)                              # r = 2N.V (Eq. 33, 34)
-        dr = 2.0 * _dot(kN, vdir)
-        st[8, 0] = q0
-        st[8, 1] = dq0
-        st[8, 2] = d2q
-        st[8, 3] = r0
-        st[8, 4] = dr
-        if cfg[C_MODE] >= 2:
-            return
-        if kind == DUFF:
-            duff_span(n, nl, spec, blinn, c, st[0], st[1], st[8, 0], st[8, 1], st[8, 2],
-                      st[8, 3], st[8, 4], st[2], st[3], LV, dv, gv, sb)
-        elif kind == EQ33:
-            duff_eq33_span(n, nl, c, st[0], st[1], st[8, 0], st[8, 1], st[8, 2], st[8, 3],
-                           st[8, 4], LV, dv, gv, sb)
-        else:
-            duff_eq17_span(n, nl, c, st[0], st[1], st[8, 0], st[8, 1], st[8, 2],
-                           st3[0], st3[1], st3[2], dv, gv, sb)
-        return
-    if kind == HYBRID:
-        oI = cfg[C_OFF_IDF]
-        for j in range(nl):
-            st[0, j] = m[oI + j]
-            st[1, j] = k[oI + j]
-            st[2, j] = _dot(mN, Ldir[j])                       # the gate's N.L
-            st[3, j] = _dot(kN, Ldir[j])
-            if blinn:
-                st3[0, j] = _dot(mN, Hb[j])
-                st3[1, j] = _dot(kN, Hb[j])
-                st3[2, j] = 0.0
-            else:                                              # Eq. 22, any V
-                _quad(_dot(kN, Ldir[j]), _dot(mN, Ldir[j]), _dot(kN, vdir), _dot(mN, vdir),
-                      2.0, LV[j], kk, km, mm, st3, j)
-        st[8, 0] = q0
-        st[8, 1] = dq0
-        st[8, 2] = d2q
-        if cfg[C_MODE] >= 2:
-            return
-        hybrid_span(n, nl, spec, blinn, c, st[0], st[1], st[2], st[3], st3[0], st3[1], st3[2],
-                    st[8, 0], st[8, 1], st[8, 2], dv, gv, sb)
-        return
-    if kind == REFLECTION or kind == FASTRV:
-        kn = _dot(kN, face)
-        mn = _dot(mN, face)
-        for j in range(nl):                                    # Eq. 30-32, n.L folded in
-            _quad(_dot(kN, Ldir[j]), _dot(mN, Ldir[j]), kn, mn, 2.0, _dot(face, Ldir[j]),
-                  kk, km, mm, st, j)
-            _quad(_dot(kN, Hb[j]), _dot(mN, Hb[j]), kn, mn, 2.0, _dot(face, Hb[j]),
-                  kk, km, mm, st3, j)
-        _quad(_dot(kN, vdir), _dot(mN, vdir), kn, mn, 2.0, _dot(face, vdir), kk, km, mm, st[8:11], 0)
+    oE = cfg[C_OFF_EP]
+    oF = cfg[C_OFF_FP]
+    prevl = cfg[C_PREVL] != 0
+    for j in range(npos):
         for a in range(3):
-            st[8 + a, 0] *= 2.0                                # r = 2 N'.V q
-        st[11, 0] = q0
-        st[11, 1] = dq0
-        st[11, 2] = d2q
-        if kind == FASTRV:
-            Nm = mN - face                                     # N = H - n
-            nkm = _dot(kN, Nm)
-            nmm = _dot(Nm, Nm)
-            for j in range(nl):
-                _quad(_dot(kN, Ldir[j]), _dot(Nm, Ldir[j]), _dot(kN, vdir), _dot(Nm, vdir),
-                      2.0, LV[j], kk, nkm, nmm, st3, j)
-            st[11, 3] = nmm
-            st[11, 4] = kk + 2.0 * nkm
-            st[11, 5] = 2.0 * kk
-        if cfg[C_MODE] >= 2:
-            return
-        if kind == REFLECTION:
-            reflection_span(n, nl, spec, blinn, c, st[0], st[1], st[2], st[11, 0], st[11, 1],
-                            st[11, 2], st[8, 0], st[9, 0], st[10, 0], st3[0], st3[1], st3[2],
-                            LV, dv, gv, sb)
-        else:
-            reflection_fastrv_span(n, nl, c, st[0], st[1], st[2], st[11, 0], st[11, 1], st[11, 2],
-                                   st3[0], st3[1], st3[2], st[11, 3], st[11, 4], st[11, 5],
-                                   dv, gv, sb)
-        return
-    if kind == EQUAL_ANGLE:
-        N1 = _unit(mN)
-        N2 = _unit(mN + kN * (n - 1))
-        cc, Nm1 = _slerp_pair(N1, N2, n)
-        for j in range(nl):
-            st[0, j] = _dot(N1, Ldir[j])
-            st[1, j] = _dot(Nm1, Ldir[j])
-            st[2, j] = _dot(N1, Hb[j])
-            st[3, j] = _dot(Nm1, Hb[j])
-        st[8, 0] = cc
-        st[8, 1] = 2.0 * _dot(N1, vdir)
-        st[8, 2] = 2.0 * _dot(Nm1, vdir)
-        if cfg[C_MODE] >= 2:
-            return
-        equal_angle_span(n, nl, spec, blinn, c, st[8, 0], st[0], st[1], st[8, 1], st[8, 2],
-                         st[2], st[3], LV, dv, gv, sb)
-        return
-    if kind == TAYLOR:
-        xc = 0.5 * (n - 1)
-        for j in range(nl):
-            _taylor(_dot(mN, Ldir[j]), _dot(kN, Ldir[j]), mN, kN, xc, st, j)
-            _taylor(_dot(mN, Hb[j]), _dot(kN, Hb[j]), mN, kN, xc, st3, j)
-        if cfg[C_MODE] >= 2:
-            return
-        taylor_span(n, nl, spec, st[0], st[1], st[2], st3[0], st3[1], st3[2], dv, gv, sb)
+            FPs[j, a] = m[oF + 3 * j + a]
+            dFPs[j, a] = k[oF + 3 * j + a]
+            axis[j, a] = tc[t, 3 + 4 * j + a]
+        kpos[j] = tc[t, 6 + 4 * j]
+        if prevl:                                              # L'_{-1} = (F - P)/|F - P|
+            axis[j, 0:3] = _unit(m[oF + 3 * j:oF + 3 * j + 3].copy())
+    vs[0, 0:3] = mN
+    vs[1, 0:3] = kN
+    if cfg[C_SURFACE] == K.REFLECTION_PREV:
+        vs[2, 0:3] = _unit(mN)
+    else:
+        vs[2, 0:3] = face
+    if cfg[C_LOCAL] != 0:
+        vs[3, 0:3] = m[oE:oE + 3]
+        vs[4, 0:3] = k[oE:oE + 3]
+    if cfg[C_SURFACE] == K.HYBRID:
+        oI = cfg[C_OFF_IDF]
+        vs[5, 0:nl] = m[oI:oI + nl]
+        vs[6, 0:nl] = k[oI:oI + nl]
+    if pixels:
+        vector_span(n, cfg[C_SURFACE], cfg[C_SPEC] != 0, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
+                    cfg[C_LOCAL] != 0, c, vs[0], vs[1], vs[2], vdir, vs[3], vs[4], ndir, Ldir, npos, FPs,
+                    dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, False, FPs, vs[5], vs[6],
+                    dv, sb, fac)
 
 
 @jit
-def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb):
+def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0).
     A base b with b^n < 1e-12 adds nothing (c[8] = 1e-12^(1/n)): below float32's
-    resolution of any lit pixel, and pow skipped on most of the frame."""
+    resolution of any lit pixel, and pow skipped on most of the frame. Hybrid's dv is
+    its interpolated intensity (already lit and clamped) and its sb comes gated."""
     one = c[0]
     zero = c[7]
-    cut = c[8]      # bases below it give pow < 1e-12: skipped (powf is most of this loop's time)
-    kind = cfg[C_KIND]
+    cut = c[8]
+    if cfg[C_KIND] == GOURAUD:
+        for i in range(n):
+            row[x0 + i, 0] = rgb[i, 0]
+            row[x0 + i, 1] = rgb[i, 1]
+            row[x0 + i, 2] = rgb[i, 2]
+            row[x0 + i, 3] = one
+        return
     spec = cfg[C_SPEC] != 0
-    hybrid = kind == HYBRID or (kind == VECTOR and cfg[C_SURFACE] == K.HYBRID)
-    nl = cfg[C_NDIR] + cfg[C_NPOS]
+    hybrid = cfg[C_HYBRID] != 0
     for i in range(n):
-        if kind == GOURAUD:
-            cr = rgb[i, 0]
-            cg = rgb[i, 1]
-            cb = rgb[i, 2]
-        else:
-            cr = amb[0]
-            cg = amb[1]
-            cb = amb[2]
-            for j in range(nl):
-                f = fac[i, j]
-                if hybrid:
-                    d = dv[i, j]
-                else:
-                    d = dv[i, j]
-                    if d < zero:
-                        d = zero
-                    d = d * f
-                wr = kdC[0] * d
-                wg = kdC[1] * d
-                wb = kdC[2] * d
-                if spec and gv[i, j] > zero and sb[i, j] > cut:
-                    b = sb[i, j]
-                    if b > one:
-                        b = one
-                    s = math.pow(b, shin) * f
-                    wr += ksCs[0] * s
-                    wg += ksCs[1] * s
-                    wb += ksCs[2] * s
-                cr += rad[j, 0] * wr
-                cg += rad[j, 1] * wg
-                cb += rad[j, 2] * wb
-        row[x0 + i, 0] = cr
-        row[x0 + i, 1] = cg
-        row[x0 + i, 2] = cb
+        row[x0 + i, 0] = amb[0]
+        row[x0 + i, 1] = amb[1]
+        row[x0 + i, 2] = amb[2]
         row[x0 + i, 3] = one
+    for j in range(cfg[C_NDIR] + cfg[C_NPOS]):
+        dj = dv[j]
+        sj = sb[j]
+        fj = fac[j]
+        r0 = rad[j, 0]
+        r1 = rad[j, 1]
+        r2 = rad[j, 2]
+        for i in range(n):
+            f = fj[i]
+            d = dj[i]
+            lit = hybrid or d > zero
+            if not hybrid:
+                if d < zero:
+                    d = zero
+                d = d * f
+            wr = kdC[0] * d
+            wg = kdC[1] * d
+            wb = kdC[2] * d
+            if spec and lit and sj[i] > cut:
+                b = sj[i]
+                if b > one:
+                    b = one
+                s = math.pow(b, shin) * f
+                wr += ksCs[0] * s
+                wg += ksCs[1] * s
+                wb += ksCs[2] * s
+            row[x0 + i, 0] += r0 * wr
+            row[x0 + i, 1] += r1 * wg
+            row[x0 + i, 2] += r2 * wb
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
            Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, amb, kdC, ksCs, shin, out, ids, counts):
     """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
@@ -371,16 +298,15 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         depth = np.empty(W, np.float64)
         m = np.empty(A, np.float64)
         k = np.empty(A, np.float64)
-        st = np.zeros((12, max(nlb, 6)), c.dtype)
-        st3 = np.zeros((3, nlb), c.dtype)
+        st = np.zeros(K.STATE, c.dtype)
+        vs = np.zeros((7, max(nlb, 3)), c.dtype)
         FPs = np.zeros((npos, 3), c.dtype)
         dFPs = np.zeros((npos, 3), c.dtype)
         axis = np.zeros((npos, 3), c.dtype)
         kpos = np.zeros(npos, c.dtype)
-        dv = np.zeros((W, nlb), c.dtype)
-        gv = np.zeros((W, nlb), c.dtype)
-        sb = np.zeros((W, nlb), c.dtype)
-        fac = np.ones((W, nlb), c.dtype)
+        dv = np.zeros((nlb, W), c.dtype)
+        sb = np.zeros((nlb, W), c.dtype)
+        fac = np.ones((nlb, W), c.dtype)
         rgb = np.zeros((W, 3), c.dtype)
         spans = 0
         pixels = 0
@@ -430,11 +356,29 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
                     k[a] = ap[t, a, 1]
                 shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, st3, FPs, dFPs, axis, kpos, dv, gv, sb, fac, rgb)
+                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb)
                 if mode == 0:
-                    combine(cfg, n, out[y], x, c, amb, kdC, ksCs, rad, shin, dv, gv, sb, fac, rgb)
+                    combine(cfg, n, out[y], x, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb)
                 spans += 1
                 pixels += n
                 x = x1
         counts[b, 0] = spans
         counts[b, 1] = pixels
+
+
+_DUFF_DIFFUSE, _REFLECTION_DIFFUSE = K.SPAN_ID["duff_diffuse_span"], K.SPAN_ID["reflection_diffuse_span"]
+BREAK_EVEN_SPANS = ("duff_diffuse_span", "reflection_diffuse_span")
+
+
+@jit
+def repeat_spans(s, count, n, Ms, k, face, L, V, Hb, LV, c, st, dv, sb):
+    """count spans of n pixels through paper loop s (one of BREAK_EVEN_SPANS), span j
+    starting at N = Ms[j]: setup and loop as the raster runs them, for the loop timer's
+    break-even span. Each loop's repeat names its loop by a constant, so the other
+    loops' branches are pruned: no per-span dispatch is timed, which both would pay alike."""
+    if s == _DUFF_DIFFUSE:
+        for j in range(count):
+            run_paper_loop(_DUFF_DIFFUSE, n, Ms[j], k, face, L, V, Hb, LV, 0.0, 0.0, st, c, dv, sb, True)
+    elif s == _REFLECTION_DIFFUSE:
+        for j in range(count):
+            run_paper_loop(_REFLECTION_DIFFUSE, n, Ms[j], k, face, L, V, Hb, LV, 0.0, 0.0, st, c, dv, sb, True)
