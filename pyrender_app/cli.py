@@ -54,6 +54,16 @@ def _positive(text: str) -> int:
     return v
 
 
+def _color(text: str) -> tuple:
+    try:
+        c = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        c = ()
+    if len(c) != 3 or not all(0.0 <= x <= 1.0 for x in c):
+        raise argparse.ArgumentTypeError(f"expected R,G,B: 3 numbers in [0, 1], got {text!r}")
+    return c
+
+
 SCENE_HELP = "scene file (TOML; docs/scene-format.md)"
 VECTORS_HELP = ("light/view vectors: exact (default; reflection: reflect), reflect "
                 "(Eq. 36-38, scaled per triangle) or reflect-literal (the paper's unscaled F - P)")
@@ -71,10 +81,12 @@ def _engine_options(p):
                         f"only with --engine {M.SCANLINE} (GL shades in float32)")
 
 
-def _shading_options(p, method_default=M.REFERENCE):
-    p.add_argument("--method", default=method_default, choices=M.ALL_NAMES, metavar="M",
-                   help=f"one of {', '.join(M.NAMES)}; with --engine {M.SCANLINE} also "
-                        f"{', '.join(m.name for m in M.SCANLINE_ONLY)} (default {method_default})")
+def _shading_options(p, method_default=M.REFERENCE, scanline_only=True):
+    """scanline_only=False: the methods both engines run (the viewer's keys 1-7)."""
+    also = (f"; with --engine {M.SCANLINE} also {', '.join(m.name for m in M.SCANLINE_ONLY)}"
+            if scanline_only else ", on either engine")
+    p.add_argument("--method", default=method_default, choices=M.ALL_NAMES if scanline_only else M.NAMES,
+                   metavar="M", help=f"one of {', '.join(M.NAMES)}{also} (default {method_default})")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
     p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
 
@@ -95,6 +107,8 @@ def _many_methods_options(p):
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Shading without normalization (Hast, Barrera, Bengtsson 2001), "
                                        "rendered headless and measured against float64.")
+    p.add_argument("--version", action="version", version=f"{PROG} {_version()}",
+                   help="print the version (the package's) and exit")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND",
                            help="one of the commands below; `pyrender-app COMMAND --help` lists its options")
 
@@ -106,6 +120,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--height", type=_size, help=HEIGHT_HELP)
     r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
+    r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
+                                   "view axis, inf where uncovered")
+    r.add_argument("--srgb", action="store_true",
+                   help="store the PNG's RGB sRGB-encoded (default: linear, as the raw values clamped)")
+    r.add_argument("--background", type=_color, metavar="R,G,B",
+                   help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
+                        "opaque (default: transparent)")
 
     c = sub.add_parser("compare", help="every method against float64 phong: report.json, pictures, index.html")
     _many_methods_options(c)
@@ -127,7 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     v = sub.add_parser("view", help="interactive window (keys: h)")
     v.add_argument("scene", help=SCENE_HELP)
-    _shading_options(v)
+    _shading_options(v, scanline_only=False)
+    _engine_options(v)
     v.add_argument("--width", type=_size, help="window width in pixels (default: the scene camera's)")
     v.add_argument("--height", type=_size, help="window height in pixels (default: the scene camera's)")
     v.add_argument("--frames", type=_positive, help="draw N frames, then exit")
@@ -141,6 +163,11 @@ def build_parser() -> argparse.ArgumentParser:
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
     cl.add_argument("--repeats", type=_positive, default=31, help="timed rounds per timing (default 31)")
     return p
+
+
+def _version() -> str:
+    from . import version
+    return version()
 
 
 def _command(name: str):

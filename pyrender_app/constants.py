@@ -14,7 +14,7 @@ MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
 # Coordinates (translate, positions, target, mesh vertices after scale and
 # translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
 # past 1e8 a vertex cannot be placed to better than ~8 units and squared
-# lengths approach float32's range in Eq. 27-38. README: design choices.
+# lengths approach float32's range in Eq. 27-38. docs/design.md: coordinate range.
 MAX_COORD = 1e8
 MAX_COEFF = 1e6           # colours, ka, kd, ks: radiance stays far from float32 overflow
 MAX_INTENSITY = 1e6       # a light's intensity, for the same reason
@@ -31,9 +31,15 @@ MIN_SECTIONS = 3          # cylinder/torus/uv-sphere sections around a circle
 MAX_SECTIONS = 4096       # sections and plane/box counts along one side
 MIN_PARALLEL_SINE = 1e-6  # camera up closer than this to the view direction is parallel
 MAX_ROTATE_DEGREES = 360.0   # [mesh] rotate: each angle within one turn either way
+MAX_OBJECTS = 4096        # objects of a scene: rows of the material table texture (GL 3.3 allows 1024 x 4096+)
 # [camera] frame = true: the camera stands back this much beyond where the mesh's
 # bounding sphere touches the narrower side of the view, so the silhouette keeps a margin
 FRAME_MARGIN = 1.05
+# an orthographic camera framing a mesh stands this many bounding radii from its centre:
+# outside the sphere, with near and far bracketing it (the picture does not depend on it)
+ORTHO_FRAME_DISTANCE = 3.0
+MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
+MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
 UBER_DIRECTIONAL_LIGHTS = 4

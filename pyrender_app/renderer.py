@@ -16,30 +16,42 @@ are camera-relative (P - E, in float64 then float32).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import moderngl
 import numpy as np
 
+from . import camera as cam_math
 from .constants import ALWAYS_LINKING_POSITIONAL_LIGHTS, MAX_SIZE
 from .depth import fitted_camera
 from .errors import InputError
 from .options import Options
-from .program import describe, gbuffer_program
+from .program import describe, gbuffer_program, material_table
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal")                  # per vertex, or per corner when de-indexed
+ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo")   # per vertex, or per corner when de-indexed
+WIDTHS = {"a_material": 1}                               # components of each attribute (3 unless named)
+MATERIAL_TEXTURE = "u_materials"                         # a scene of several materials: their table
 TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl_VertexID / 3
 CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
 FIRST_TEXTURE_UNIT = 8   # above the units the viewer's own programs bind
 
+DESCRIPTIONS_KEPT = 8    # (scene, options) descriptions a renderer keeps: a loop over methods stays cached
 CORNER_CHUNK = 1 << 18   # triangles per piece: float64 temporaries stay ~20 MB whatever the mesh
 TRIANGLE_TEXTURE_WIDTH = 1 << 12   # texels a row; divides CORNER_CHUNK, so a piece is whole rows
 
 
 def vertex_values(scene, name: str) -> np.ndarray:
-    """float32 (V, 3) of one attribute: P - E (rounded once from float64) or N."""
+    """float32 (V, 3) of one attribute: P - E (rounded once from float64), N, C (vertex colours),
+    or (V, 1) the vertex's row of the material table."""
     mesh = scene.mesh
     if name == "a_position":
         return (mesh.positions - np.asarray(scene.camera.position, np.float64)).astype("f4")
+    if name == "a_material":
+        counts = [len(o.mesh.positions) for o in scene.objects]
+        return np.repeat(np.asarray(scene.object_material, "f4"), counts)[:, None]
+    if name == "a_albedo":
+        return scene.vertex_albedo().astype("f4")
     return mesh.normals.astype("f4")
 
 
@@ -61,7 +73,13 @@ def corner_arrays(scene) -> dict:
     """The de-indexed layout whole, as numpy: per-corner float32 (3F, 3) attributes
     and per-triangle float32 (F, 3) values (tests; the renderer builds it in pieces)."""
     corners = scene.mesh.faces.ravel()
-    return {**{a: vertex_values(scene, a)[corners] for a in ATTRIBUTES}, **triangle_pieces(scene)}
+    return {**{a: vertex_values(scene, a)[corners] for a in scene_attributes(scene)}, **triangle_pieces(scene)}
+
+
+def scene_attributes(scene) -> tuple:
+    """The ATTRIBUTES this scene has: a material row only for several materials, C only with vertex colours."""
+    return tuple(a for a in ATTRIBUTES if not (a == "a_material" and len(scene.materials) == 1
+                                               or a == "a_albedo" and scene.mesh.colors is None))
 
 
 class Geometry:
@@ -76,12 +94,28 @@ class Geometry:
         self._corner = {}     # name -> buffer (3F, 3) float32
         self._texture = {}    # name -> texture of F float32 RGB texels
         self._index = None
+        self._materials = None   # the material table's texture (several materials)
 
     def release(self):
-        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index]:
+        for o in [*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index,
+                  self._materials]:
             if o is not None:
                 o.release()
-        self._vertex, self._corner, self._texture, self._index = {}, {}, {}, None
+        self._vertex, self._corner, self._texture, self._index, self._materials = {}, {}, {}, None, None
+
+    def material_texture(self):
+        """The material table: 3 RGBA float32 texels a material, a row each (program.material_table)."""
+        if self._materials is None:
+            self._materials = self.ctx.texture((3, len(self.scene.materials)), 4, dtype="f4")
+            self._materials.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._materials.write(material_table(self.scene))
+        return self._materials
+
+    def write_materials(self, scene) -> None:
+        """The same objects with other material values (as many): the table written again."""
+        self.scene = replace(self.scene, objects=scene.objects, mesh=scene.mesh, material=scene.material)
+        if self._materials is not None:
+            self._materials.write(material_table(scene))
 
     def move(self, scene) -> None:
         """Same mesh, new eye: write the eye-relative objects again, in place."""
@@ -111,15 +145,16 @@ class Geometry:
     def corner_buffer(self, name):
         buf = self._corner.get(name)
         if buf is None:
-            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * 3 * 4, 4))
+            buf = self._corner[name] = self.ctx.buffer(reserve=max(self.count * 3 * WIDTHS.get(name, 3) * 4, 4))
             self._write_corners(name, buf)
         return buf
 
     def _write_corners(self, name, buf, values=None):
         values = vertex_values(self.scene, name) if values is None else values
         faces = self.scene.mesh.faces
+        width = values.shape[1]
         for s in range(0, self.count, CORNER_CHUNK):
-            buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * 3 * 4)
+            buf.write(values[faces[s:s + CORNER_CHUNK].ravel()], offset=s * 3 * width * 4)
 
     def textures(self, names) -> list:
         """The per-triangle textures of `names`, the missing ones built in one pass."""
@@ -165,17 +200,6 @@ def set_uniforms(prog, values: dict) -> None:
             member.value = v
 
 
-def _flip_rows(a: np.ndarray, chunk: int = 64) -> None:
-    """Reverse the rows of `a` in place, through a temporary of `chunk` rows."""
-    h = a.shape[0]
-    for top in range(0, h // 2, chunk):
-        n = min(chunk, h // 2 - top)
-        bottom = a[h - top - n:h - top]
-        saved = a[top:top + n].copy()
-        a[top:top + n] = bottom[::-1]
-        bottom[...] = saved[::-1]
-
-
 def _check_size(ctx, w, h):
     limit = min(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", MAX_SIZE), ctx.info.get("GL_MAX_TEXTURE_SIZE", MAX_SIZE))
     if w > limit or h > limit:
@@ -195,11 +219,13 @@ class Renderer:
         self.uploads = 0            # times the mesh (or a new eye) was taken on: tests count them
         self._geometry = None       # Geometry of the current mesh and eye
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
+        self._described = {}        # (id(scene), options) -> (scene, description): the last few
         self.fbo = self._color = self._depth = None
 
     def release(self):
         self._release_geometry()
         self._release_target()
+        self._described = {}
 
     def _release_geometry(self):
         for vao, _ in self._vaos.values():
@@ -231,9 +257,12 @@ class Renderer:
                                                      f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
         g = self._geometry
-        if g is not None and g.scene.mesh is scene.mesh and g.scene.camera.position == scene.camera.position:
+        same = g is not None and g.scene.mesh is scene.mesh and g.scene.material_key() == scene.material_key()
+        if same and g.scene.materials != scene.materials:   # other values, same layout: the table in place
+            g.write_materials(scene)
+        if same and g.scene.camera.position == scene.camera.position:
             return
-        if g is not None and g.scene.mesh is scene.mesh:
+        if same:
             # same mesh, new eye: positions are stored camera-relative (P - E); a
             # moving camera (the viewer) keeps its own near/far where the fit fails
             g.move(scene)
@@ -271,12 +300,16 @@ class Renderer:
             g = self._geometry
             textures = [t for t in TRIANGLE_TEXTURES if t in prog]
             names = [a for a in ATTRIBUTES if a in prog]
+            fmt = {a: f"{WIDTHS.get(a, 3)}f" for a in names}
             if corner_ids or textures:
-                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), "3f", a) for a in names])
+                vao = self.ctx.vertex_array(prog, [(g.corner_buffer(a), fmt[a], a) for a in names])
             else:
-                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), "3f", a) for a in names],
+                vao = self.ctx.vertex_array(prog, [(g.vertex_buffer(a), fmt[a], a) for a in names],
                                             index_buffer=g.index_buffer(), index_element_size=4)
-            units = list(zip(g.textures(textures), range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
+            bound = g.textures(textures)
+            if MATERIAL_TEXTURE in prog:
+                textures, bound = [*textures, MATERIAL_TEXTURE], [*bound, g.material_texture()]
+            units = list(zip(bound, range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
             for t, (_, unit) in zip(textures, units):
                 prog[t].value = unit
             entry = self._vaos[prog.glo] = (vao, units)
@@ -285,12 +318,30 @@ class Renderer:
     def _prepare(self, scene, description):
         self.use(scene)
         prog = self._compile(scene, description)
-        set_uniforms(prog, description.uniforms)
+        # a program's uniforms stay set until another description writes them (the cache is
+        # shared, so the last writer is kept beside the programs): a repeated call sets none
+        if self.programs.uniforms_from.get(prog.glo) is not description:
+            set_uniforms(prog, description.uniforms)
+            self.programs.uniforms_from[prog.glo] = description
         return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
 
     def prepare(self, scene, options: Options = Options()):
         """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
-        return self._prepare(scene, describe(scene, options))
+        return self._prepare(scene, self._describe(scene, options))
+
+    def _describe(self, scene, options: Options):
+        """describe(scene, options), kept for the last few (scene, options): scenes are immutable,
+        so the same scene object asked again (a render loop) gets the same description without
+        the projection, light rows and defines being formed again."""
+        key = (id(scene), options)
+        hit = self._described.get(key)
+        if hit is not None and hit[0] is scene:
+            return hit[1]
+        description = describe(scene, options)
+        if len(self._described) >= DESCRIPTIONS_KEPT:
+            self._described.pop(next(iter(self._described)))
+        self._described[key] = (scene, description)   # the scene kept alive: its id stays its own
+        return description
 
     # -- drawing ------------------------------------------------------------
     def _begin(self, fbo):
@@ -298,7 +349,7 @@ class Renderer:
         fbo.use()
         ctx.viewport = (0, 0, *self.size)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.front_face = "ccw"
+        ctx.front_face = "cw"   # counter-clockwise as seen: the y-mirrored projection reverses the winding
         ctx.cull_face = "back"
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
@@ -319,18 +370,26 @@ class Renderer:
         for top in range(0, h, rows):
             n = min(rows, h - top)
             strip = np.empty((n, w, 4), np.float32)
-            # GL's row 0 is the bottom: image rows top..top+n-1 are GL rows h-top-n..h-top-1
-            self.fbo.read_into(strip, viewport=(0, h - top - n, w, n), components=4, dtype="f4")
-            yield top, strip[::-1]
+            # the target holds the image's rows top first (program.ROWS_TOP_FIRST)
+            self.fbo.read_into(strip, viewport=(0, top, w, n), components=4, dtype="f4")
+            yield top, strip
 
     def read(self) -> np.ndarray:
         w, h = self.size
-        # one read straight into the result, flipped in place: one (H, W, 4) array
-        # instead of bytes + a flipped copy (1080p: 33 MB each, and ~2 ms faster)
+        # one read straight into the result, already top row first (program.ROWS_TOP_FIRST):
+        # no flip, which at 1080p cost ~5 ms of a ~50 ms call
         data = np.empty((h, w, 4), np.float32)
         self.fbo.read_into(data, components=4, dtype="f4")
-        _flip_rows(data)  # GL's row 0 is the bottom; the raw layout's is the top
         return data
+
+    def read_depth(self, scene) -> np.ndarray:
+        """float32 (H, W): the eye-space distance along the view axis of what the target
+        holds, inf where nothing was drawn, row 0 at the top: the depth buffer inverted
+        through the near and far the draw used (fitted, depth.py)."""
+        w, h = self.size
+        d = np.frombuffer(self.fbo.read(components=1, attachment=-1, dtype="f4"), np.float32).reshape(h, w)
+        return cam_math.view_distance(2.0 * d.astype(np.float64) - 1.0, fitted_camera(scene, strict=False),
+                                      d < 1.0)
 
     def draw_scene(self, scene, options: Options = Options()) -> None:
         """Draw (scene, options) into the target (self.fbo), not read back."""

@@ -5,11 +5,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from optional import shared_mesh
+
 from pyrender_app import constants, obj_reader
 from pyrender_app.mesh import _raw_file_arrays
 from pyrender_app.obj_reader import ObjError, read_plain_obj
 
-SPOT = Path("/work/shared/meshes/spot.obj")
+SPOT = shared_mesh("spot.obj")
 
 
 def trimesh_arrays(path):
@@ -77,7 +79,7 @@ def test_other_files_are_left_to_trimesh(tmp_path, name):
     assert read_plain_obj(p) is None
 
 
-@pytest.mark.skipif(not SPOT.exists(), reason="the shared spot.obj is not on this machine")
+@pytest.mark.usefixtures("shared_spot")
 def test_spot_reads_as_trimesh_reads_it():
     """A real model: v/vt faces, a material library, UV seams unmerged."""
     mine = read_plain_obj(SPOT)
@@ -157,8 +159,8 @@ def test_relative_indices_count_back_from_the_lines_before_them(tmp_path, monkey
     (tmp_path / "rel.obj").write_text(rel)
     (tmp_path / "abs.obj").write_text(absolute)
     assert (read_plain_obj(tmp_path / "rel.obj") is None) == (sides == 4)   # quads: trimesh's path
-    v, f, n = _raw_file_arrays(tmp_path / "rel.obj")
-    assert_same((v, f, n), _raw_file_arrays(tmp_path / "abs.obj"))
+    v, f, n, _ = _raw_file_arrays(tmp_path / "rel.obj")
+    assert_same((v, f, n), _raw_file_arrays(tmp_path / "abs.obj")[:3])
     # a quad splits as trimesh splits it, (0, 1, 2) and (2, 3, 0): every first half, then every second
     halves = [[0, 1, 2]] if sides == 3 else [[0, 1, 2], [2, 3, 0]]
     fans = [c[h] for h in halves for c in corners]

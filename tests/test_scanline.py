@@ -4,7 +4,7 @@ evaluation of the formula each loop stands for, and their counted per-pixel
 operations equal the counts the paper states (Sections 1.2, 3, 4, 4.2, 4.3)."""
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pyrender_app import methods as M
@@ -48,8 +48,7 @@ def _close(a, b):
 @settings(max_examples=40, deadline=None)
 @given(unit, unit, unit, unit, st.integers(2, 64))
 def test_duff_loops_are_eq5_and_their_highlights(N1, N2, L, V, n):
-    if not _case(N1, N2, L, V, n):
-        return
+    assume(_case(N1, N2, L, V, n))
     for loop in ("duff-diffuse", "duff-eq34", "duff-eq33", "duff-eq17", "duff-blinn"):
         dv, sb, N, _, Hb = _run(loop, N1, N2, L, V, n)
         Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
@@ -63,8 +62,7 @@ def test_duff_loops_are_eq5_and_their_highlights(N1, N2, L, V, n):
 @settings(max_examples=40, deadline=None)
 @given(unit, unit, unit, unit, st.integers(2, 64))
 def test_hybrid_loop_is_eq10_without_a_square_root_gated_by_n_dot_l(N1, N2, L, V, n):
-    if not _case(N1, N2, L, V, n):
-        return
+    assume(_case(N1, N2, L, V, n))
     dv, sb, N, _, _ = _run("hybrid", N1, N2, L, V, n)
     _close(dv, 0.3 + 0.01 * np.arange(n))                              # Gouraud's interpolated intensity
     rv = ref.eq10_rv_unnormalized(N @ L, N @ V, np.einsum("ij,ij->i", N, N), L @ V)
@@ -74,8 +72,7 @@ def test_hybrid_loop_is_eq10_without_a_square_root_gated_by_n_dot_l(N1, N2, L, V
 @settings(max_examples=40, deadline=None)
 @given(unit, unit, unit, unit, st.integers(2, 64))
 def test_reflection_loops_are_eq29_and_their_highlights(N1, N2, L, V, n):
-    if not _case(N1, N2, L, V, n):
-        return
+    assume(_case(N1, N2, L, V, n))
     for loop in ("reflection-diffuse", "reflection-eq34", "reflection-blinn", "reflection-eq17"):
         dv, sb, N, face, Hb = _run(loop, N1, N2, L, V, n)
         H = face + N                                                    # Eq. 28
@@ -93,8 +90,7 @@ def test_reflection_loops_are_eq29_and_their_highlights(N1, N2, L, V, n):
 @settings(max_examples=20, deadline=None)
 @given(unit, unit, unit, unit, st.integers(2, 64))
 def test_vector_phong_loop_normalizes_n_per_pixel(N1, N2, L, V, n):
-    if not _case(N1, N2, L, V, n):
-        return
+    assume(_case(N1, N2, L, V, n))
     dv, sb, N, _, _ = _run("phong-vector", N1, N2, L, V, n)
     Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
     _close(dv, Nu @ L)

@@ -24,12 +24,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .. import camera as cam_math
 from ..constants import FLOAT64_TINY, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
 from ..errors import InputError
 from . import kernels as K
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
 from .. import methods as M
+from ..depth import fitted_camera
 from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
@@ -89,8 +91,9 @@ def _unit_rows(v):
     return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), FLOAT64_TINY))[..., None]
 
 
-def _vertex_lights(sa, P, N, blinn):
-    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors."""
+def _vertex_lights(sa, P, N, blinn, mat):
+    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors;
+    mat: each triangle's material."""
     L_all, f_all = [], []
     for L in sa.lights.dir_L:
         L_all.append(np.broadcast_to(L, P.shape))
@@ -118,7 +121,8 @@ def _vertex_lights(sa, P, N, blinn):
         else:
             base = 2.0 * np.einsum("...i,...i->...", N, V) * NL - np.einsum("...i,...i->...", L, V)
         diff.append(np.maximum(NL, 0.0) * f)
-        s = np.where(NL > 0.0, np.clip(base, 1e-30, 1.0) ** sa.shininess, 0.0) if sa.ks > 0 else 0.0 * NL
+        shin, ks = sa.shininess[mat][:, None], sa.ks[mat][:, None]
+        s = np.where((NL > 0.0) & (ks > 0), np.clip(base, 1e-30, 1.0) ** shin, 0.0)
         spec.append(s * f)
     rad = np.concatenate([sa.lights.dir_rad, lt.rad]).reshape(-1, 3)
     return np.stack(diff, -1) if diff else np.zeros(P.shape[:-1] + (0,)), \
@@ -147,7 +151,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     W, H = sa.width, sa.height
     ndir, npos = len(lt.dir_L), len(lt.F)
     nl = ndir + npos
-    spec = sa.ks > 0
+    spec = bool(np.any(sa.ks > 0))
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
     gouraud = lp.gouraud
@@ -182,6 +186,8 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     N = sa.normals[f[keep]]
     n = sa.face_normals[keep]
     cen = P.mean(axis=1)
+    mat = sa.face_material[keep]                               # each triangle's material
+    albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
 
     # --- per-corner attributes -------------------------------------------------
     cols, offs = [], {}
@@ -208,13 +214,16 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
         add("FP", np.concatenate(FPs, axis=-1))
     hybrid = lp.surface == K.HYBRID
     if hybrid:
-        diff, _, _ = _vertex_lights(sa, P, N, blinn)
+        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
         add("IDF", diff)
     if gouraud:
-        diff, specv, rad = _vertex_lights(sa, P, N, blinn)
-        colr = sa.ka * sa.color + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd * sa.color) \
-            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks * sa.specular_color)
+        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
+        C = sa.color[mat][:, None] if albedo is None else albedo
+        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
+            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
         add("RGB", colr)
+    elif albedo is not None:
+        add("ALB", albedo)                                     # C, interpolated as the other attributes
     corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
     corner = np.einsum("tij,tjk->tik", Wc, corner)
     # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
@@ -254,8 +263,9 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(20, np.int64)
+    cfg = np.zeros(22, np.int64)
     cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
+    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP else -1
     cfg[R.C_HYBRID] = hybrid
     cfg[R.C_PREVL] = lp.prev_light and wrapv
     cfg[R.C_RESTART] = int(restart)
@@ -267,16 +277,20 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     cfg[R.C_OFF_FP] = offs.get("FP", 0)
     cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
     cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
+    cfg[R.C_OFF_ALB] = offs.get("ALB", 0)   # > 0 when present: N comes first
     cfg[R.C_MODIFY] = lp.modify
     cfg[R.C_SURFACE] = surface
     shin = sa.shininess * (0.5 if (blinn and lp.half_blinn_exponent) else 1.0)
     cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
-    pow_cut = POW_FLOOR ** (1.0 / shin) if shin > 0 else 0.0
+    pow_cut = np.where(shin > 0, POW_FLOOR ** (1.0 / np.maximum(shin, FLOAT64_TINY)), 0.0)
+    table = np.concatenate([sa.ka[:, None] * sa.color, sa.kd[:, None] * sa.color, sa.ks[:, None] * sa.specular_color,
+                            shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None]],
+                           axis=1)   # raster.M_*
     args = (W, H, ROWS_PER_BLOCK, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
-            cast(K.CONSTANTS + (pow_cut,)), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
+            cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
             cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
             cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
-            cast(sa.ka * sa.color), cast(sa.kd * sa.color), cast(sa.ks * sa.specular_color), dt(shin))
+            cast(table), np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64))
     return Frame(args, (H, W), dt, keep)
 
 
@@ -300,6 +314,20 @@ def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> n
     restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
     out, _, _ = run(prepare(scene, options, restart))
     return out.astype(np.float32, copy=False)
+
+
+def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0):
+    """(float32 rgba as render, float32 (H, W) eye-space distance along the view axis, inf
+    where uncovered): the visible triangle's NDC z plane at each pixel centre, in float64,
+    inverted through the projection (camera.view_distance)."""
+    frame = prepare(scene, options, restart)
+    out, ids, _ = run(frame)
+    org, zp = frame.args[4], frame.args[5]
+    rows, cols = np.nonzero(ids >= 0)
+    t = ids[rows, cols]
+    z = np.ones(frame.shape)
+    z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
+    return out.astype(np.float32, copy=False), cam_math.view_distance(z, fitted_camera(scene), ids >= 0)
 
 
 def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):

@@ -43,7 +43,10 @@ assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
 
 # cfg indices (engine.py fills them)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
-    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_SPAN, C_HYBRID = range(20)
+    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB, C_SPAN, \
+    C_HYBRID, C_SPAN_DIFFUSE = range(22)
+# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut 1e-12^(1/n), ka, kd, ks
+M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS = 0, 3, 6, 9, 10, 11, 12, 13
 VECTOR, GOURAUD, PAPER = K.VECTOR_LOOP, K.GOURAUD_LOOP, K.PAPER_LOOP
 MODIFY_NONE, MODIFY_NORMALIZE, MODIFY_WRAP = K.MODIFY_NONE, K.MODIFY_NORMALIZE, K.MODIFY_WRAP
 
@@ -163,10 +166,11 @@ def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels
 
 @jit
 def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb):
+               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, spec_t):
     """Set up the span from m (attributes at its first pixel) and k (their step per
     pixel), then run its inner loop: the paper's (one per light), Gouraud's, or the
-    vector loop."""
+    vector loop. spec_t: the triangle's material has a highlight (ks > 0): as a GL
+    program of that material alone, none is computed (the method's diffuse loop)."""
     kind = cfg[C_KIND]
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
@@ -185,8 +189,11 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
             _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
     if kind == PAPER:
         oI = cfg[C_OFF_IDF]                     # hybrid's vertex intensities (others: unused)
+        s = cfg[C_SPAN]
+        if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
+            s = cfg[C_SPAN_DIFFUSE]
         for j in range(nl):
-            run_paper_loop(cfg[C_SPAN], n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
+            run_paper_loop(s, n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
                            st, c, dv[j], sb[j], pixels)
         return
     if kind == GOURAUD:
@@ -220,23 +227,26 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         oI = cfg[C_OFF_IDF]
         vs[5, 0:nl] = m[oI:oI + nl]
         vs[6, 0:nl] = k[oI:oI + nl]
+    spec = cfg[C_SPEC] != 0 and spec_t
     if pixels:
-        vector_span(n, cfg[C_SURFACE], cfg[C_SPEC] != 0, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
+        vector_span(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
                     cfg[C_LOCAL] != 0, c, vs[0], vs[1], vs[2], vdir, vs[3], vs[4], ndir, Ldir, npos, FPs,
                     dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, False, FPs, vs[5], vs[6],
                     dv, sb, fac)
 
 
 @jit
-def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb):
+def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
-    radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0).
-    A base b with b^n < 1e-12 adds nothing (c[8] = 1e-12^(1/n)): below float32's
-    resolution of any lit pixel, and pow skipped on most of the frame. Hybrid's dv is
-    its interpolated intensity (already lit and clamped) and its sb comes gated."""
+    radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
+    with the triangle's row `mat` of the material table (M_* above). A base b with
+    b^n < 1e-12 adds nothing (mat[M_CUT] = 1e-12^(1/n)): below float32's resolution of
+    any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
+    interpolated intensity (already lit and clamped) and its sb comes gated.
+    cfg[C_OFF_ALB] > 0: C is the span's interpolated vertex colour, m + k i at pixel i
+    (from float64, as the setup, rounded into alb: the state's dtype)."""
     one = c[0]
     zero = c[7]
-    cut = c[8]
     if cfg[C_KIND] == GOURAUD:
         for i in range(n):
             row[x0 + i, 0] = rgb[i, 0]
@@ -244,13 +254,30 @@ def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb):
             row[x0 + i, 2] = rgb[i, 2]
             row[x0 + i, 3] = one
         return
-    spec = cfg[C_SPEC] != 0
+    cut = mat[M_CUT]      # bases below it give pow < 1e-12: skipped (powf is most of this loop's time)
+    shin = mat[M_SHIN]
+    spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
     hybrid = cfg[C_HYBRID] != 0
-    for i in range(n):
-        row[x0 + i, 0] = amb[0]
-        row[x0 + i, 1] = amb[1]
-        row[x0 + i, 2] = amb[2]
-        row[x0 + i, 3] = one
+    oa = cfg[C_OFF_ALB]
+    if oa > 0:
+        ka = mat[M_KA]
+        for i in range(n):
+            for a in range(3):
+                alb[i, a] = m[oa + a] + k[oa + a] * i
+            row[x0 + i, 0] = ka * alb[i, 0]
+            row[x0 + i, 1] = ka * alb[i, 1]
+            row[x0 + i, 2] = ka * alb[i, 2]
+            row[x0 + i, 3] = one
+    else:
+        for i in range(n):
+            row[x0 + i, 0] = mat[M_AMB]
+            row[x0 + i, 1] = mat[M_AMB + 1]
+            row[x0 + i, 2] = mat[M_AMB + 2]
+            row[x0 + i, 3] = one
+    kd = mat[M_KD]
+    dr = mat[M_KDC]
+    dg = mat[M_KDC + 1]
+    db = mat[M_KDC + 2]
     for j in range(cfg[C_NDIR] + cfg[C_NPOS]):
         dj = dv[j]
         sj = sb[j]
@@ -266,17 +293,21 @@ def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb):
                 if d < zero:
                     d = zero
                 d = d * f
-            wr = kdC[0] * d
-            wg = kdC[1] * d
-            wb = kdC[2] * d
+            if oa > 0:
+                dr = kd * alb[i, 0]
+                dg = kd * alb[i, 1]
+                db = kd * alb[i, 2]
+            wr = dr * d
+            wg = dg * d
+            wb = db * d
             if spec and lit and sj[i] > cut:
                 b = sj[i]
                 if b > one:
                     b = one
                 s = math.pow(b, shin) * f
-                wr += ksCs[0] * s
-                wg += ksCs[1] * s
-                wb += ksCs[2] * s
+                wr += mat[M_KSCS] * s
+                wg += mat[M_KSCS + 1] * s
+                wb += mat[M_KSCS + 2] * s
             row[x0 + i, 0] += r0 * wr
             row[x0 + i, 1] += r1 * wg
             row[x0 + i, 2] += r2 * wb
@@ -284,9 +315,10 @@ def combine(cfg, n, row, x0, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb):
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
-           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, amb, kdC, ksCs, shin, out, ids, counts):
+           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, out, ids, counts):
     """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
-    visible triangle (-1: none); counts[block] = (spans, pixels) shaded."""
+    visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
+    material table (M, 13), tmat: each triangle's row of it."""
     nblocks = len(bin_start) - 1
     A = ap.shape[1]
     nl = cfg[C_NDIR] + cfg[C_NPOS]
@@ -308,6 +340,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         sb = np.zeros((nlb, W), c.dtype)
         fac = np.ones((nlb, W), c.dtype)
         rgb = np.zeros((W, 3), c.dtype)
+        alb = np.zeros((W, 3), c.dtype)
         spans = 0
         pixels = 0
         for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
@@ -356,9 +389,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
                     k[a] = ap[t, a, 1]
                 shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb)
+                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, mat[tmat[t], M_KS] > 0)
                 if mode == 0:
-                    combine(cfg, n, out[y], x, c, amb, kdC, ksCs, rad, shin, dv, sb, fac, rgb)
+                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb)
                 spans += 1
                 pixels += n
                 x = x1

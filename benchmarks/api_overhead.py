@@ -1,0 +1,176 @@
+"""The Python API's per-call cost against a bare moderngl program drawing the same triangles.
+
+    .venv/bin/python benchmarks/api_overhead.py [--rounds 15 --frames 40] [--write-docs]
+
+One process, one GL context. "api" is `pa.OffscreenRenderer.render(scene,
+method="phong")`, the whole call: argument checks, uniforms, draw, float32 RGBA
+readback with row 0 at the top. "bare" is what a hand-written moderngl program
+does for the same picture: the same compiled GLSL (the renderer's own program
+source for this scene, compiled again as its own program), the same vertex
+buffers, uniforms set once outside the loop, and per frame only clear + draw +
+`read_into` a float32 (H, W, 4) array, row order as GL gives it. Both wait for
+the GL (the readback). Timed with time.perf_counter, warmed up, in interleaved
+rounds alternating which goes first; reported: the medians and the per-round
+ratio api / bare (median, min, max), at 320x240 and 1920x1080, spot.obj (5856
+triangles), one directional light.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from core import DOCS, fmt, machine, spread  # noqa: E402
+
+import moderngl  # noqa: E402
+
+import pyrender_app as pa  # noqa: E402
+from pyrender_app.options import Options  # noqa: E402
+from pyrender_app.platforms import renderer_string  # noqa: E402
+from pyrender_app.program import describe  # noqa: E402
+from pyrender_app.renderer import set_uniforms  # noqa: E402
+from pyrender_app.shaders import sources  # noqa: E402
+
+SPOT = Path("/work/shared/meshes/spot.obj")
+SIZES = ((320, 240), (1920, 1080))
+SECTION = "## Per-call cost against a bare moderngl program"
+START, END = "<!-- overhead numbers: benchmarks/api_overhead.py -->", "<!-- end of overhead numbers -->"
+
+SCENE = """
+[mesh]
+path = "{mesh}"
+normals = "smooth"
+[[lights]]
+type = "directional"
+direction = [-1.0, -0.4, -2.0]
+[camera]
+frame = true
+position = [1.0, 0.4, 2.0]
+width = {w}
+height = {h}
+"""
+
+
+class Bare:
+    """The same triangles and lighting through moderngl alone."""
+
+    def __init__(self, r: pa.OffscreenRenderer, scene):
+        gl = r.renderer
+        ctx = self.ctx = gl.ctx
+        d = describe(r.unit_scene(scene), Options("phong"))
+        src = sources(d.defines, d.vertex, d.fragment, d.chunks)
+        self.prog = ctx.program(vertex_shader=src[0], fragment_shader=src[1])
+        uniforms = dict(d.uniforms)
+        # GL's own orientation (the renderer mirrors y so its readback is top row first):
+        # ROWS_TOP_FIRST undone, exactly (a sign), so the default counter-clockwise culling holds
+        uniforms["u_view_proj"] = uniforms["u_view_proj"] * np.array([1, -1, 1, 1], "f4")
+        set_uniforms(self.prog, uniforms)
+        geo = gl._geometry
+        names = [a for a in ("a_position", "a_normal") if a in self.prog]
+        self.vao = ctx.vertex_array(self.prog, [(geo.vertex_buffer(a), "3f", a) for a in names],
+                                    index_buffer=geo.index_buffer(), index_element_size=4)
+        w, h = self.size = scene.camera.width, scene.camera.height
+        self.fbo = ctx.framebuffer([ctx.renderbuffer((w, h), 4, dtype="f4")], ctx.depth_renderbuffer((w, h)))
+
+    def render(self) -> np.ndarray:
+        ctx = self.ctx
+        self.fbo.use()
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.front_face = "ccw"   # the renderer, interleaved, leaves its own (clockwise: mirrored y)
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.vao.render(moderngl.TRIANGLES)
+        out = np.empty((self.size[1], self.size[0], 4), np.float32)
+        self.fbo.read_into(out, components=4, dtype="f4")
+        return out
+
+
+def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
+    path = tmp / f"spot-{w}x{h}.toml"
+    path.write_text(SCENE.format(mesh=SPOT, w=w, h=h))
+    scene = pa.load_scene(path)
+    r = pa.OffscreenRenderer()
+    ours = r.render(scene, method="phong")
+    bare = Bare(r, scene)
+    theirs = bare.render()
+    # the same picture: the bare program's rows are GL's (bottom first). Mirrored, the
+    # rasterizer interpolates from the other side: values agree to float32 rounding (< 1e-4)
+    theirs = theirs[::-1]
+    same_cover = np.mean((ours[..., 3] > 0.5) == (theirs[..., 3] > 0.5))
+    both = (ours[..., 3] > 0.5) & (theirs[..., 3] > 0.5)
+    assert same_cover > 0.999 and np.abs(ours - theirs)[both].max() < 1e-4, "the bare program draws another picture"
+    runs = {"api": lambda: r.render(scene, method="phong"), "bare": bare.render}
+    for f in runs.values():
+        for _ in range(5):
+            f()
+    times = {k: [] for k in runs}
+    ratios = []
+    for i in range(rounds):
+        this = {}
+        for name in (list(runs) if i % 2 == 0 else list(runs)[::-1]):
+            ts = []
+            for _ in range(frames):
+                t = time.perf_counter()
+                runs[name]()
+                ts.append(1000 * (time.perf_counter() - t))
+            this[name] = statistics.median(ts)
+            times[name].extend(ts)
+        ratios.append(this["api"] / this["bare"])
+    info = {"renderer": renderer_string(r.renderer.ctx), "triangles": len(scene.mesh.faces)}
+    r.release()
+    return {"times": {k: spread(v) for k, v in times.items()}, "ratio": spread(ratios), "info": info}
+
+
+def report(res: dict) -> str:
+    lines = [f"Measured {res['date']} with `benchmarks/api_overhead.py` on {res['machine']};",
+             f"renderer `{res['renderer']}`; load average before: {res['load']} (a shared, busy machine:",
+             "the per-round ratio, both measured side by side, is what counts).",
+             f"spot.obj ({res['triangles']} triangles), phong, one directional light, `[camera] frame`; "
+             f"{res['rounds']} interleaved rounds of {res['frames']} calls.", "",
+             "| size | `pa.OffscreenRenderer.render` | bare moderngl | api / bare, per round | goal |",
+             "| --- | --- | --- | --- | --- |"]
+    for size, m in res["sizes"].items():
+        lines.append(f"| {size} | {fmt(m['times']['api'], 'ms', 3)} | {fmt(m['times']['bare'], 'ms', 3)} | "
+                     f"{fmt(m['ratio'], 'x', 3)} | <= 1.1x |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--rounds", type=int, default=15)
+    p.add_argument("--frames", type=int, default=40)
+    p.add_argument("--write-docs", action="store_true")
+    a = p.parse_args(argv)
+    import tempfile
+
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    res = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+           "machine": machine(), "load": load, "rounds": a.rounds, "frames": a.frames, "sizes": {}}
+    with tempfile.TemporaryDirectory() as tmp:
+        for w, h in SIZES:
+            m = res["sizes"][f"{w}x{h}"] = measure(w, h, a.rounds, a.frames if w < 1000 else max(a.frames // 8, 3),
+                                                   Path(tmp))
+            res["renderer"], res["triangles"] = m["info"]["renderer"], m["info"]["triangles"]
+    text = report(res)
+    print(text)
+    if a.write_docs:
+        doc = DOCS.read_text()
+        block = f"{START}\n{text}\n{END}"
+        if START in doc:
+            doc = doc.split(START)[0] + block + doc.split(END, 1)[1]
+        else:
+            doc = doc.rstrip() + f"\n\n{SECTION}\n\n{block}\n"
+        DOCS.write_text(doc)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
