@@ -16,7 +16,9 @@ from pyrender_app.claims import counts, maths, provider, record as V, scenes
 
 IDS = ("prop-2.1", "duff-op-count", "hybrid-op-count", "reflection-op-count", "reflection-faster-than-duff",
        "hybrid-faster-than-phong", "eq34-faster-than-eq33", "reflection-indistinguishable", "spot-narrower-eq37",
-       "blinn-needs-higher-exponent", "interpolate-f-minus-p", "wrap-axis-fails", "break-even-span")
+       "blinn-needs-higher-exponent", "interpolate-f-minus-p", "wrap-axis-fails", "break-even-span",
+       "wrap-faster-than-normalize", "eq34-equals-eq17", "nh-advantage-small", "previous-vector-avoids-failure",
+       "wrap-fails-near-opposite", "view-axis-best", "f1-normalized-edges", "division-slower-than-multiplication")
 
 
 def ratios(median, lo=None, hi=None):
@@ -43,6 +45,12 @@ def base():
         "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
                                 samples_per_triangle=4),
         "fp": {"counts": counts.f_minus_p_counts()},
+        "near_opposite": maths.wrap_near_opposite(samples=801),
+        "previous": maths.previous_vector(pixels=100),
+        "view_axis": maths.view_axis(demo.mesh, demo.camera.position, demo.camera.target, demo.camera.up,
+                                     samples_per_triangle=2),
+        "f1": maths.f1_normalized_edges(spans=20),
+        "eq34_eq17": maths.eq34_equals_eq17(spans=10),
         "scanline": None,
         "counts": {"inner": counts.inner_counts(), "setup": counts.setup_counts()},
         "machine": {"cpu": "test cpu", "cores": 2, "renderer": "test renderer", "python": "3", "system": "x"},
@@ -112,7 +120,8 @@ def test_timing_verdicts_follow_the_ratios_and_name_the_engine(base):
                                                      "reflection/duff eq34": [1.1] * 6}),
                                               engine="scanline float32 (test)"))
     r = C.reflection_faster_than_duff(engine)
-    assert r["verdict"] == "conditional" and "scanline float32 (test)" in r["measured"]["condition"]
+    assert r["verdict"] == "conditional" and "holds on scan-line engine" in r["measured"]["condition"]
+    assert r["measured"]["scanline"]["engine"] == "scanline float32 (test)"
     assert r["measured"]["scanline"]["ratio"]["median"] == pytest.approx(0.805)
     assert r["measured"]["scanline"]["loops"] == {"a": "reflection_diffuse_span", "b": "duff_diffuse_span"}
     # the variant with Eq. 34 highlights is beside it and does not vote
@@ -209,6 +218,83 @@ def test_break_even_verdict_weighs_the_span_lengths(base):
     assert r["verdict"] == "conditional" and "demo" in r["measured"]["condition"]
     never = changed(long, ["scanline", "break_even", "rounds"], [math.inf] * 6)
     assert verdict(C.break_even_span, never) == "fails"
+
+
+def test_wrap_faster_verdict_follows_both_engines(base):
+    assert verdict(C.wrap_faster_than_normalize, base) == "conditional"             # nothing timed
+    both = changed(base, ["scanline"], timed({"wrap/normalize": [0.8] * 8}))
+    both["gl"]["vectors"] = {"scene": "demo", "size": [64, 48], "ratio": ratios(0.9)}
+    assert verdict(C.wrap_faster_than_normalize, both) == "holds"
+    both["gl"]["vectors"]["ratio"] = ratios(1.1)
+    r = C.wrap_faster_than_normalize(both)
+    assert r["verdict"] == "conditional" and "GL (demo) (slower)" in r["measured"]["condition"]
+
+
+def test_eq34_equals_eq17_verdict_follows_the_difference(base):
+    assert verdict(C.eq34_equals_eq17, base) == "holds"
+    assert base["eq34_eq17"]["max_abs_difference"]["eq34_vs_eq17"] < 1e-12
+    bad = changed(base, ["eq34_eq17", "max_abs_difference", "eq34_vs_eq17"], 1e-3)
+    assert verdict(C.eq34_equals_eq17, bad) == "fails"
+
+
+def test_nh_advantage_verdict_follows_counts_and_time(base):
+    assert verdict(C.nh_advantage_small, base) == "conditional"                     # by count, untimed
+    assert C.nh_advantage_small(base)["measured"]["counts_eq34_minus_nh"] == {
+        "adds": 0, "subs": 1, "muls": 1, "divs": 0, "sqrts": 0}                       # the paper's 1 sub 1 mul
+    assert verdict(C.nh_advantage_small, changed(base, ["scanline"], timed({"nh/rv": [0.97] * 8}))) == "holds"
+    assert verdict(C.nh_advantage_small, changed(base, ["scanline"], timed({"nh/rv": [0.6] * 8}))) == "fails"
+    wrong = dict(base["counts"]["inner"]["duff-blinn"], muls=0)
+    assert verdict(C.nh_advantage_small, changed(base, ["counts", "inner", "duff-blinn"], wrong)) == "fails"
+
+
+def test_previous_vector_verdict_follows_the_errors(base):
+    assert verdict(C.previous_vector_avoids_failure, base) == "holds"
+    assert verdict(C.previous_vector_avoids_failure,
+                   changed(base, ["previous", "light", "max_error_previous_deg"], 5.0)) == "fails"
+    fine = copy.deepcopy(base)
+    for k in ("light", "normal"):
+        fine["previous"][k]["max_error_fixed_deg"] = 0.1
+    assert verdict(C.previous_vector_avoids_failure, fine) == "conditional"
+
+
+def test_wrap_near_opposite_verdict_follows_the_curve(base):
+    assert verdict(C.wrap_fails_near_opposite, base) == "holds"
+    flat = copy.deepcopy(base)
+    for c in flat["near_opposite"]["curves"].values():
+        c["error_deg"] = [0.1] * len(c["error_deg"])
+    assert verdict(C.wrap_fails_near_opposite, flat) == "fails"
+
+
+def test_view_axis_verdict_follows_the_errors(base):
+    r = C.view_axis_best(base)
+    assert r["verdict"] == "conditional" and "per triangle" in r["measured"]["condition"]
+    worse = changed(base, ["view_axis", "axes", "per triangle normalize(E - c)", "max_error_deg"], 99.0)
+    assert verdict(C.view_axis_best, worse) == "holds"
+    beaten = changed(base, ["view_axis", "axes", "view direction turned 30 deg", "max_error_deg"], 1e-6)
+    assert verdict(C.view_axis_best, beaten) == "fails"
+
+
+def test_f1_verdict_follows_f(base):
+    assert verdict(C.f1_normalized_edges, base) == "holds"
+    assert base["f1"]["interpolated edges"]["max_abs_rv_change"] > 1e-3      # F = 1 matters off unit edges
+    assert verdict(C.f1_normalized_edges, changed(base, ["f1", "normalized edges", "max_abs_F_minus_1"], 0.1)) \
+        == "fails"
+
+
+def test_division_verdict_follows_the_latencies(base):
+    assert verdict(C.division_slower_than_multiplication, base) == "conditional"    # untimed
+    ops = {"mul latency": [1.0] * 8, "div latency": [3.0] * 8, "mul throughput": [0.2] * 8, "div throughput": [1.0] * 8}
+    assert verdict(C.division_slower_than_multiplication, changed(base, ["scanline"], {"operations": ops})) == "holds"
+    same = dict(ops, **{"div latency": [0.9] * 8})
+    assert verdict(C.division_slower_than_multiplication, changed(base, ["scanline"], {"operations": same})) == "fails"
+    some = dict(ops, **{"div latency": [1.5] * 8})
+    assert verdict(C.division_slower_than_multiplication, changed(base, ["scanline"], {"operations": some})) \
+        == "conditional"
+
+
+def test_blinn_condition_says_where_the_reasoning_holds(base):
+    r = C.blinn_needs_higher_exponent(base)
+    assert "plane of incidence" in r["measured"]["condition"] and "low elevations" in r["measured"]["condition"]
 
 
 def test_every_claim_is_in_the_catalogue_once(base):

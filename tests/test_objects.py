@@ -51,7 +51,7 @@ def _cases():
             yield engine, name, "directional", "infinite"
             rec = M.get(name)
             constant_only = engine == M.SCANLINE and rec.scanline is not None and rec.scanline.surface is None \
-                and rec.scanline.kind != "GOURAUD_LOOP"
+                and not rec.scanline.gouraud
             if not constant_only:
                 yield engine, name, "positional", "local"
 

@@ -59,7 +59,8 @@ def test_methods_lists_every_method_with_its_engines(capsys):
     text = capsys.readouterr().out
     for m in M.ALL:
         block = text.split(f". {m.name}", 1)[1].split("\n", 2)[1]
-        assert block.strip() == f"engines: {', '.join(m.engines)}; scan-line loop: {m.scanline.loop}", m.name
+        assert block.strip() == f"engines: {', '.join(m.engines)}; scan-line vector loop: {m.scanline.surface or 'none'}", \
+            m.name
     assert set(M.engine_names("gl")) == set(M.NAMES)
     assert set(M.engine_names("scanline")) == set(M.ALL_NAMES)
 

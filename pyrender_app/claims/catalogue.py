@@ -109,7 +109,7 @@ def _faster(claim, data, pair, statement, section, variants=()):
                             "scene": t["scene"], "size": t["size"]}
     m["scanline"] = _timed(data, pair)
     if isinstance(m["scanline"], dict):
-        per[_engine(data)] = V.faster(m["scanline"]["ratio"])
+        per["scan-line engine"] = V.faster(m["scanline"]["ratio"])
     for key, vpair in variants:
         m[key] = _timed(data, vpair)
     m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
@@ -153,7 +153,7 @@ def eq34_faster_than_eq33(data):
     if isinstance(got, dict):
         return got
     m, verdict = got
-    m["paper"] = {k: M.LOOPS[k].paper for k in ("duff-eq33", "duff-eq34")}
+    m["paper"] = {k: M.LOOPS[k].paper for k in (M.DUFF_EQ33.name, "duff-eq34")}
     return record("eq34-faster-than-eq33", "4.2", statement, verdict, m,
                   TIMING_HOW + RULE_HOW + " The two loops are Duff's with the same state; only the highlight line differs.")
 
@@ -203,11 +203,22 @@ def blinn_needs_higher_exponent(data):
          "max_angle_excess_deg": b["max_angle_excess_deg"],
          "angle_excess_fraction_in_highlight": b.get("excess_fraction_in_highlight")}
     mean_factor = sum(factors.values()) / len(factors)
+    verdict = V.higher_exponent(mean_factor, b["max_angle_excess_deg"])
+    if verdict[0] == "conditional":
+        plane = m["in_plane_factor_by_n"]
+        frac = b.get("excess_fraction_in_highlight")
+        verdict = ("conditional",
+                   f"holds in the plane of incidence, where angle(N, H) is half angle(R, V) and m/n = "
+                   f"{min(plane.values()):.2f}-{max(plane.values()):.2f}; over the hemisphere m/n is still "
+                   f"{min(factors.values()):.2f}-{max(factors.values()):.2f}, but the 'always smaller angle' fails "
+                   f"away from the plane at low elevations of L and V (angle(N, H) exceeds angle(R, V) by up to "
+                   f"{b['max_angle_excess_deg']:.0f} deg"
+                   + (f"; {100 * frac:.0f}% of the samples where the highlight shows)" if frac is not None else ")"))
     return record("blinn-needs-higher-exponent", "4.2",
                   "N.H is greater than R.V, so Blinn's highlight must be raised to a higher power to "
                   "produce the same result, since the angle between N and H is always smaller than the "
                   "angle between R and V.",
-                  V.higher_exponent(mean_factor, b["max_angle_excess_deg"]), m,
+                  verdict, m,
                   "numpy float64: L and V uniform in solid angle over N's hemisphere; for each n, the m "
                   "minimizing the mean squared difference of (N.H)^m and max(R.V, 0)^n (bounded scalar "
                   "search on log m, scipy); in_plane: the same fit with L, V and N coplanar (the "
@@ -277,9 +288,176 @@ BREAK_EVEN_STATEMENT = ("Reflection shading is faster in the inner loop but requ
                         "the setup for each scan line: a long enough span pays the setup back.")
 
 
+EQ_TOLERANCE = 1e-9             # float64 over 32-pixel spans: forward differences' rounding, far below 1e-9
+SMALL_ADVANTAGE = 0.10          # "not that great": N.H's loop saves less than 10% of Eq. 34's time
+MUCH_SLOWER = 2.0               # "much longer": a division at least twice a multiplication
+NEAR_OPPOSITE = (1.0, 0.15)     # ||S + L|| where Eq. 36 is fine, and where it is "in trouble"
+TROUBLE_DEG = 45.0
+
+
+def wrap_faster_than_normalize(data):
+    statement = ("Wrapping L about S (Eq. 36) and V about v (Eq. 38) is faster than normalizing F - P and "
+                 "E - P per pixel (Sections 5.1, 6).")
+    per, m = {}, {"scanline": _timed(data, "wrap/normalize")}
+    if isinstance(m["scanline"], dict):
+        per["scan-line engine"] = V.faster(m["scanline"]["ratio"])
+    g = data["gl"].get("vectors")
+    if g:
+        m["gl_demo"] = {"engine": f"GL, {data['machine']['renderer']}", "ratio": g["ratio"], "scene": g["scene"],
+                        "size": g["size"], "pair": "phong --vectors reflect / exact (point light, local viewer)"}
+        per["GL (demo)"] = V.faster(g["ratio"])
+    m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
+    m["outcome_by_engine"] = {e: V.OUTCOME[v] for e, v in per.items()}
+    verdict = V.across_engines(per) if per else ("conditional", "not timed here")
+    return record("wrap-faster-than-normalize", "5.1, 6", statement, verdict, m,
+                  "scan-line engine: its vector loop with one point light, L' by Eq. 36 against L = (F - P)/|F - P| "
+                  "(Eq. 35), the same loop otherwise; " + TIMING_HOW + GL_HOW + RULE_HOW)
+
+
+def eq34_equals_eq17(data):
+    e = data["eq34_eq17"]
+    worst = e["max_abs_difference"]
+    ok = max(worst.values()) <= EQ_TOLERANCE
+    return record("eq34-equals-eq17", "4.2, 7",
+                  "Eq. 34 (I_s = L_z - r s p s, s = 1/sqrt(q)) gives the same expression as Eq. 17, since "
+                  "ss = 1/q: both forms of the reflection equation end up the same.",
+                  ("holds", None) if ok else ("fails", None), dict(e, tolerance=EQ_TOLERANCE),
+                  "the engine's Duff + Eq. 34, Duff + Eq. 17 (u/q) and Duff + Eq. 33 loops, each with its own "
+                  "setup, run in float64 along random 32-pixel spans (random unit N1, L, V; N2 halfway to "
+                  "another): the largest |difference| of their R.V; holds at or under the tolerance.")
+
+
+def nh_advantage_small(data):
+    inner = data["counts"]["inner"]
+    diff = {op: inner["duff-eq34"][op] - inner["duff-blinn"][op] for op in M.OPS}
+    m = {"counts_eq34_minus_nh": diff, "paper": {"subs": 1, "muls": 1}, "scanline": _timed(data, "nh/rv"),
+         "small_advantage": SMALL_ADVANTAGE}
+    counts_ok = diff == {"adds": 0, "subs": 1, "muls": 1, "divs": 0, "sqrts": 0}
+    statement = ("With Eq. 34, R.V costs only 1 subtraction and 1 multiplication more than N.H, so the advantage "
+                 "of N.H is not that great.")
+    how = ("counted: the engine's Duff + Eq. 34 loop less its Duff + Blinn loop; time: time(N.H loop) / "
+           f"time(Eq. 34 loop); small: N.H saves less than {100 * SMALL_ADVANTAGE:.0f}% (the whole interval "
+           "above 0.9). " + TIMING_HOW)
+    t = m["scanline"]
+    if not counts_ok:
+        return record("nh-advantage-small", "4.2", statement, ("fails", None), m, how)
+    if not isinstance(t, dict):
+        return record("nh-advantage-small", "4.2", statement,
+                      ("conditional", "by count (1 sub, 1 mul); not timed here"), m, how)
+    lo, hi = V.interval(t["ratio"])
+    if lo > 1.0 - SMALL_ADVANTAGE:
+        return record("nh-advantage-small", "4.2", statement, ("holds", None), m, how)
+    if hi < 1.0 - SMALL_ADVANTAGE:
+        return record("nh-advantage-small", "4.2", statement, ("fails", None), m, how)
+    return record("nh-advantage-small", "4.2", statement,
+                  ("conditional", f"by count; in time N.H saves {100 * (1 - t['ratio']['median']):.0f}%, "
+                                  f"its interval reaching past {100 * SMALL_ADVANTAGE:.0f}%"), m, how)
+
+
+def previous_vector_avoids_failure(data):
+    p = data["previous"]
+    cases = {k: p[k] for k in ("light", "normal")}
+    fixed_fails = all(c["max_error_fixed_deg"] > WRAP_LIMIT_DEG for c in cases.values())
+    prev_ok = all(c["max_error_previous_deg"] <= WRAP_LIMIT_DEG for c in cases.values())
+    verdict = ("holds", None) if fixed_fails and prev_ok else ("fails", None) if fixed_fails else \
+        ("conditional", "the fixed axis did not fail on these spans: nothing to avoid")
+    return record("previous-vector-avoids-failure", "4.1, 5.1",
+                  "Wrapping about the previous pixel's vector (H = N'_{n-1} + N_n, H = L'_{n-1} + L_n) gets "
+                  "around the failure of a fixed axis whose sum with the vector nears 0.",
+                  verdict, dict(p, limit_deg=WRAP_LIMIT_DEG),
+                  "numpy float64, Eq. 27 along a 400-pixel span: L = F - P sweeping from 120 to 179 degrees "
+                  "off S, |L| 0.9-1.1, wrapped about S (Eq. 36) and about the previous L'; N sweeping to 178 "
+                  "degrees off L, wrapped about L and about the previous N' (first axis: the vector "
+                  "normalized, as the engine's setup); error: the angle to the exact unit vector. Holds when the "
+                  "fixed axis exceeds the limit and the previous vector stays within it.")
+
+
+def wrap_fails_near_opposite(data):
+    w = data["near_opposite"]
+    good_at, bad_at = NEAR_OPPOSITE
+    rows = {}
+    for length, c in w["curves"].items():
+        sl, err = np.asarray(c["S_plus_L"]), np.asarray(c["error_deg"])
+        rows[length] = {f"{x:g}": float(err[np.argmin(np.abs(sl - x))]) for x in (1.5, 1.0, 0.5, 0.2, 0.1, 0.05)}
+        rows[length][f"worst at <= {bad_at:g}"] = float(err[sl <= bad_at].max())
+    trouble = all(r[f"worst at <= {bad_at:g}"] > TROUBLE_DEG for r in rows.values())
+    grows = all(r["1"] < r["0.5"] < r["0.2"] for r in rows.values())
+    m = {"error_deg_by_S_plus_L": rows, "trouble_deg": TROUBLE_DEG, "lengths": w["lengths"]}
+    return record("wrap-fails-near-opposite", "5.1",
+                  "Eq. 36 (L wrapped about S, H = S + L) is in trouble whenever S + L is close to 0.",
+                  ("holds", None) if trouble and grows else ("fails", None), m,
+                  "numpy float64: L at angle psi from S with |L| 0.9, 0.99, 1.1 (F - P scaled near unit "
+                  "length), psi up to 179.99 degrees; the error of Eq. 36's L' (angle to L/|L|) against "
+                  f"||S + L||. Holds when the error grows as ||S + L|| falls and exceeds {TROUBLE_DEG:g} "
+                  f"degrees at ||S + L|| <= {bad_at:g} for every length.")
+
+
+def view_axis_best(data):
+    v = data["view_axis"]
+    axes = v["axes"]
+    paper = "view direction turned 0 deg"
+    constant = {k: a for k, a in axes.items() if k.startswith("view direction")}
+    best_constant = min(constant, key=lambda k: constant[k]["max_error_deg"])
+    per = "per triangle normalize(E - c)"
+    m = dict(v, paper_axis=paper)
+    if best_constant != paper:
+        verdict = ("fails", None)
+    elif axes[per]["max_error_deg"] < axes[paper]["max_error_deg"]:
+        verdict = ("conditional", f"best of the constant axes (max {axes[paper]['max_error_deg']:.2f} deg); an "
+                                  f"axis per triangle, normalize(E - c), does better ({axes[per]['max_error_deg']:.3f} "
+                                  "deg) at one normalization per triangle")
+    else:
+        verdict = ("holds", None)
+    return record("view-axis-best", "6",
+                  "v = [0, 0, -1], the middle of the view field, is the best choice of axis to wrap V about (Eq. 38).",
+                  verdict, m,
+                  "numpy float64 on the demo's front faces: V = E - P scaled per triangle (k = 1/|E - c|, the "
+                  "engine's reflect mode) wrapped by Eq. 38 about the view direction normalize(E - T) (the "
+                  "paper's [0, 0, -1] in eye space), about it turned 30, 60 and 90 degrees, and about "
+                  "normalize(E - c) per triangle; error: the angle to V/|V|; best: the smallest maximum.")
+
+
+def f1_normalized_edges(data):
+    f = data["f1"]
+    norm, raw = f["normalized edges"], f["interpolated edges"]
+    holds = norm["max_abs_F_minus_1"] <= EQ_TOLERANCE and norm["max_abs_rv_change"] <= EQ_TOLERANCE
+    return record("f1-normalized-edges", "3",
+                  "With normalized normals on the edges, F = m.m = 1 in Eq. 21 and q0 can be set to 1.",
+                  ("holds", None) if holds else ("fails", None), dict(f, tolerance=EQ_TOLERANCE),
+                  "the engine's hybrid setup and loop in float64 on random 24-pixel spans: F = m.m as set up, "
+                  "and R.V with q0 replaced by 1, on spans from unit edge normals and (for contrast) from "
+                  "interpolated ones 1-15% short; holds when with unit edges F = 1 and R.V is unchanged to the "
+                  "tolerance.")
+
+
+def division_slower_than_multiplication(data):
+    ops = _scanline(data, "operations")
+    statement = "A division takes much longer time than a multiplication (Section 4.2)."
+    how = ("float32 in numba (the engine's compile flags), interleaved rounds: a dependent chain x = x * a "
+           "against x = x / a (latency), and 8 independent chains of each (throughput); ratio div/mul per round. "
+           f"Much longer: the whole interval of the latency ratio at or above {MUCH_SLOWER:g}.")
+    if not ops:
+        return record("division-slower-than-multiplication", "4.2", statement,
+                      ("conditional", "not timed here (no numba)"), {"scanline": NOT_MEASURED}, how)
+    m = {k: V.ratio_summary(v) for k, v in ops.items()}
+    lat = V.ratio_summary([d / x for d, x in zip(ops["div latency"], ops["mul latency"])])
+    thr = V.ratio_summary([d / x for d, x in zip(ops["div throughput"], ops["mul throughput"])])
+    m = {"ns": m, "latency_ratio": lat, "throughput_ratio": thr, "much": MUCH_SLOWER}
+    lo, hi = V.interval(lat)
+    if lo >= MUCH_SLOWER:
+        verdict = ("holds", None)
+    elif hi <= 1.0:
+        verdict = ("fails", None)
+    else:
+        verdict = ("conditional", f"a division is slower, {lat['median']:.1f}x a multiplication, not {MUCH_SLOWER:g}x")
+    return record("division-slower-than-multiplication", "4.2", statement, verdict, m, how)
+
+
 CLAIMS = (prop21, duff_op_count, hybrid_op_count, reflection_op_count, reflection_faster_than_duff,
           hybrid_faster_than_phong, eq34_faster_than_eq33, reflection_indistinguishable, spot_narrower_eq37,
-          blinn_needs_higher_exponent, interpolate_f_minus_p, wrap_axis_fails, break_even_span)
+          blinn_needs_higher_exponent, interpolate_f_minus_p, wrap_axis_fails, break_even_span,
+          wrap_faster_than_normalize, eq34_equals_eq17, nh_advantage_small, previous_vector_avoids_failure,
+          wrap_fails_near_opposite, view_axis_best, f1_normalized_edges, division_slower_than_multiplication)
 
 
 # --- one line of numbers per claim (measured["summary"]: README table, page) ------
@@ -365,6 +543,25 @@ SUMMARIES = {
     "eq34-faster-than-eq33": _s_timed, "reflection-indistinguishable": _s_indist,
     "spot-narrower-eq37": _s_spot, "blinn-needs-higher-exponent": _s_blinn, "wrap-axis-fails": _s_wrap,
     "interpolate-f-minus-p": _s_fp, "break-even-span": _s_break_even,
+    "wrap-faster-than-normalize": _s_faster,
+    "eq34-equals-eq17": lambda m: "max |Eq. 34 - Eq. 17| = {eq34_vs_eq17:.1e}, |Eq. 34 - Eq. 33| = {eq34_vs_eq33:.1e}"
+                                  .format(**m["max_abs_difference"]) + f" over {m['spans']} spans (float64)",
+    "nh-advantage-small": lambda m: f"Eq. 34 - N.H: {_fmt_counts(m['counts_eq34_minus_nh'])} per pixel; " + _s_timed(m),
+    "previous-vector-avoids-failure": lambda m: "; ".join(
+        f"{k}: fixed axis {m[k]['fixed_axis']} max {m[k]['max_error_fixed_deg']:.0f} deg, previous vector "
+        f"{m[k]['max_error_previous_deg']:.3f} deg" for k in ("light", "normal")),
+    "wrap-fails-near-opposite": lambda m: "; ".join(
+        f"|L| {k}: " + ", ".join(f"{v:.1f} deg at {x}" for x, v in r.items() if x in ("1", "0.2"))
+        + f", {r['worst at <= 0.15']:.0f} deg at <= 0.15"
+        for k, r in m["error_deg_by_S_plus_L"].items()) + " (||S + L||)",
+    "view-axis-best": lambda m: "; ".join(f"{k}: max {a['max_error_deg']:.2f} deg" for k, a in m["axes"].items()),
+    "f1-normalized-edges": lambda m: (f"unit edges: |F - 1| <= {m['normalized edges']['max_abs_F_minus_1']:.0e}, R.V "
+                                      f"change {m['normalized edges']['max_abs_rv_change']:.0e}; interpolated edges: "
+                                      f"R.V change {m['interpolated edges']['max_abs_rv_change']:.2f}"),
+    "division-slower-than-multiplication": lambda m: (
+        "not timed" if "ns" not in m else
+        f"float32 latency div/mul {_ratio(m['latency_ratio'])}, throughput {_ratio(m['throughput_ratio'])}; "
+        f"div {m['ns']['div latency']['median']:.2f} ns, mul {m['ns']['mul latency']['median']:.2f} ns"),
 }
 
 

@@ -56,6 +56,11 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     demo = scenes.demo()
     data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position)
     data["fp"] = {"counts": f_minus_p_counts()}
+    data["near_opposite"] = maths.wrap_near_opposite()
+    data["previous"] = maths.previous_vector()
+    data["view_axis"] = maths.view_axis(demo.mesh, demo.camera.position, demo.camera.target, demo.camera.up)
+    data["f1"] = maths.f1_normalized_edges()
+    data["eq34_eq17"] = maths.eq34_equals_eq17()
     step("scan-line engine: timed loop pairs, span costs")
     data["scanline"] = measure_scanline(repeats)        # None without numba: its parts are then not measured
     data["counts"] = {"inner": inner_counts(), "setup": setup_counts()}
@@ -68,6 +73,7 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     data["gl"]["timing"]["fullscreen 960x540"] = gl.timing(ctx, scenes.fullscreen(), repeats)
     step("GL timing: demo")
     data["gl"]["timing"]["demo"] = gl.timing(ctx, demo, repeats)
+    data["gl"]["vectors"] = gl.vector_timing(ctx, demo, repeats)
     step("GL accuracy: demo, 1280-triangle blob")
     data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(
         ctx, demo, (M.REFLECTION.name, M.DUFF.name, M.HYBRID.name, M.GOURAUD.name))

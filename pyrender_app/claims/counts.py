@@ -11,8 +11,8 @@ from .. import methods as M
 OPS = M.OPS
 
 CLAIM_LOOPS = {
-    "duff-op-count": ("duff-diffuse", "duff-blinn", "duff-eq17", "duff-eq33", "duff-eq34"),
-    "hybrid-op-count": ("hybrid", "hybrid-diffuse"),
+    "duff-op-count": ("duff-diffuse", "duff-blinn", M.DUFF_EQ17.name, M.DUFF_EQ33.name, "duff-eq34"),
+    "hybrid-op-count": (M.HYBRID.name, "hybrid-diffuse"),
     "reflection-op-count": ("reflection-diffuse", "reflection-blinn", "reflection-eq17", "reflection-eq34"),
 }
 BREAK_EVEN_LOOPS = ("duff-diffuse", "reflection-diffuse")     # the trade of Section 4: sqrt for 1 add

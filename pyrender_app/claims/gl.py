@@ -9,7 +9,7 @@ import numpy as np
 
 from ..bench import frames_for, paired_ratio, summary, time_variants
 from ..options import Options
-from .record import ratio_summary
+from .record import faster, ratio_summary
 
 TIMED = (M.PHONG.name, M.DUFF.name, M.HYBRID.name, M.REFLECTION.name, M.GOURAUD.name)
 PAIRS = {"hybrid/phong": (M.HYBRID.name, M.PHONG.name), "reflection/duff": (M.REFLECTION.name, M.DUFF.name)}
@@ -24,6 +24,11 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
         variants = {n: (r, r.prepare(scene, Options(n))[1]) for n in TIMED}
         frames = frames_for(r, variants[M.PHONG.name][1])
         samples = time_variants(variants, repeats, frames, advance)
+        for _ in range(EXTRA_BATCHES):                  # sample on while a pair's interval decides nothing
+            if all(faster(_pair(samples, a, b)) != "tie" for a, b in PAIRS.values()):
+                break
+            more = time_variants(variants, repeats, frames)
+            samples = {n: samples[n] + more[n] for n in samples}
         tri, _ = r.gbuffer(scene)
     finally:
         r.release()
@@ -32,8 +37,35 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
             "covered_fraction": float((tri >= 0).mean()), "frames_per_sample": frames,
             "methods": {n: summary(samples[n]) for n in TIMED},
             "relative_to_phong": {n: paired_ratio(samples[n], samples[M.PHONG.name]) for n in TIMED},
-            "ratios": {p: ratio_summary([x / y for x, y in zip(samples[a], samples[b])])
-                       for p, (a, b) in PAIRS.items()}}
+            "ratios": {p: _pair(samples, a, b) for p, (a, b) in PAIRS.items()}}
+
+
+EXTRA_BATCHES = 3
+
+
+def _pair(samples, a, b):
+    return ratio_summary([x / y for x, y in zip(samples[a], samples[b])])
+
+
+def vector_timing(ctx, scene, repeats: int) -> dict:
+    """Phong with L and V normalized per fragment (Eq. 35) against wrapped (Eq. 36, 38),
+    interleaved: the ratio reflect / exact of each round."""
+    from ..renderer import Renderer
+
+    r = Renderer(ctx)
+    try:
+        variants = {v: (r, r.prepare(scene, Options(M.PHONG.name, vectors=v))[1]) for v in ("exact", "reflect")}
+        frames = frames_for(r, variants["exact"][1])
+        samples = time_variants(variants, repeats, frames)
+        for _ in range(EXTRA_BATCHES):
+            if faster(_pair(samples, "reflect", "exact")) != "tie":
+                break
+            more = time_variants(variants, repeats, frames)
+            samples = {n: samples[n] + more[n] for n in samples}
+    finally:
+        r.release()
+    return {"scene": scene.path, "size": list(r.size),
+            "ratio": _pair(samples, "reflect", "exact")}
 
 
 def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:

@@ -293,3 +293,33 @@ def f1_normalized_edges(spans: int = 300, n: int = 24, seed: int = 6) -> dict:
             worst = max(worst, float(np.abs(a - b).max()))
         out[label] = {"max_abs_F_minus_1": float(worst_f), "max_abs_rv_change": worst}
     return {"spans": spans, "pixels": n, **out}
+
+
+# --- Sections 4.2, 7: Eq. 34 and Eq. 17 are the same expression --------------------
+
+EQ_LOOPS = ("duff_eq34_span", "duff_eq17_span", "duff_eq33_span")
+
+
+def eq34_equals_eq17(spans: int = 200, n: int = 32, seed: int = 7) -> dict:
+    """R.V along random spans by the engine's three Duff highlight loops (its setups and loops,
+    float64 Python): Eq. 34 (r s p s - L.V), Eq. 17's fast form (u/q) and Eq. 33 (r p/q - L.V).
+    Since ss = 1/q they are one expression; the largest differences are rounding."""
+    from ..scanline import kernels as K
+
+    rng = np.random.default_rng(seed)
+    c = np.asarray(K.CONSTANTS)
+    worst = {"eq34_vs_eq17": 0.0, "eq34_vs_eq33": 0.0}
+    for _ in range(spans):
+        N1, N2, L, V = unit_vectors(rng, 4)
+        N2 = N1 + 0.5 * (N2 - N1)
+        m, k = N1, (N2 - N1) / (n - 1)
+        out = {}
+        for span in EQ_LOOPS:
+            st = np.zeros(K.STATE)
+            K.SETUP_OF[span](n, m, k, None, L, V, None, L @ V, 0.0, 0.0, st)
+            sb = np.zeros(n)
+            getattr(K, span)(n, st, c, np.zeros(n), sb)
+            out[span] = sb
+        worst["eq34_vs_eq17"] = max(worst["eq34_vs_eq17"], float(np.abs(out[EQ_LOOPS[0]] - out[EQ_LOOPS[1]]).max()))
+        worst["eq34_vs_eq33"] = max(worst["eq34_vs_eq33"], float(np.abs(out[EQ_LOOPS[0]] - out[EQ_LOOPS[2]]).max()))
+    return {"spans": spans, "pixels": n, "max_abs_difference": worst}

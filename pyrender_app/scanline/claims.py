@@ -54,9 +54,9 @@ def pairs() -> dict:
     return {
         "reflection/duff": (s("reflection-diffuse"), s("duff-diffuse")),
         "reflection/duff eq34": (s("reflection-eq34"), s("duff-eq34")),
-        "hybrid/phong": (s("hybrid"), s("duff-eq34")),
-        "hybrid/vector-phong": (s("hybrid"), s("phong-vector")),
-        "eq34/eq33": (s("duff-eq34"), s("duff-eq33")),
+        "hybrid/phong": (s(M.HYBRID.name), s("duff-eq34")),
+        "hybrid/vector-phong": (s(M.HYBRID.name), s("phong-vector")),
+        "eq34/eq33": (s("duff-eq34"), s(M.DUFF_EQ33.name)),
         "nh/rv": (s("duff-blinn"), s("duff-eq34")),
         "fp/p-then-subtract": (FP_LOOP, PSUB_LOOP),
         "wrap/normalize": (WRAP_LOOP, NORMALIZE_LOOP),

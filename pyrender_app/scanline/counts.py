@@ -32,7 +32,7 @@ def span_inputs(n: int = 16):
 
 def _m(span, m, face):
     """A reflection loop's slot holds H = n + N (Eq. 28)."""
-    return m + face if span.startswith("reflection") else m
+    return m + face if span.startswith("reflection_") else m
 
 
 def setup_ops(span: str, n: int = 16) -> dict:

@@ -36,7 +36,7 @@ def run_span(span, n, dt, restart=0):
     st = np.zeros(K.STATE, dt)
     step = restart or n
     for x0 in range(0, n, step):
-        m = N1 + kN * x0 + (FACE if span.startswith("reflection") else 0.0)
+        m = N1 + kN * x0 + (FACE if span.startswith("reflection_") else 0.0)
         cnt = min(step, n - x0)
         setup(cnt, m, kN, FACE, L, V, HB, float(L @ V), I0 + di * x0, di, st)
         loop(cnt, st, c, dv[x0:], sb[x0:])

@@ -19,7 +19,10 @@ plane (NDC z > 1) is discarded.
 from __future__ import annotations
 
 import math
+import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -155,14 +158,14 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
     gouraud = lp.gouraud
-    span = lp.spans.get(("blinn" if blinn else "phong") if spec else "diffuse")
+    span = lp.spans.get(highlight if spec else "diffuse")       # a highlight name, or ks = 0
     use_rec = gouraud or (span is not None and npos == 0 and not local)
     if not use_rec and lp.surface is None:
         raise InputError("--method", f"{method} {CONSTANT_L_ONLY}")
     kind = K.GOURAUD_LOOP if gouraud else K.PAPER_LOOP if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
     span_name = K.SPANS[span][1].__name__ if kind == K.PAPER_LOOP else ""
-    reflect_slot = span_name.startswith("reflection") or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
+    reflect_slot = span_name.startswith("reflection_") or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
 
@@ -305,8 +308,33 @@ def run(frame: Frame, mode: int = 0):
     cfg = args[10].copy()
     cfg[R.C_MODE] = mode
     args[10] = cfg
-    R.raster(*args, out, ids, counts)
+    with _compile_notice(frame.dtype):
+        R.raster(*args, out, ids, counts)
     return out, ids, counts
+
+
+COMPILE_NOTICE_AFTER_S = 1.0    # loading the cached engine takes well under this; compiling, a minute
+COMPILE_ESTIMATE_S = 60         # the raster's compile per precision on the 2-core VM (docs/benchmarks.md)
+_READY = set()
+
+
+@contextmanager
+def _compile_notice(dtype):
+    """One stderr line while the first frame of a precision compiles (numba is silent for ~a minute);
+    nothing when the cached engine loads at once."""
+    if dtype in _READY:
+        yield
+        return
+    name = np.dtype(dtype).name
+    timer = threading.Timer(COMPILE_NOTICE_AFTER_S, lambda: print(
+        f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s", file=sys.stderr, flush=True))
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+    _READY.add(dtype)
 
 
 def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:

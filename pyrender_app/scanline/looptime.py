@@ -37,7 +37,7 @@ NORMALIZE_LOOP, WRAP_LOOP = "vector_span: L = (F - P)/|F - P| (Eq. 35)", "vector
 def _paper_args(span, n, dt):
     m, k, face, L, V, H, LV, i0, di = _inputs(n)
     st = np.zeros(K.STATE, dt)
-    K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, H, LV, i0, di, st)
+    K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
     return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), 2
 
 
@@ -161,7 +161,7 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
         m, k, face, L, V, H, LV, i0, di = _inputs(max(n, 2))
         Ms = m + 1e-3 * rng.standard_normal((count, 3))
         for s in spans:
-            Mx = Ms + face if s.startswith("reflection") else Ms
+            Mx = Ms + face if s.startswith("reflection_") else Ms
             jobs.append((s, n, count, np.ascontiguousarray(Mx), k))
     args = lambda s, n, count, Mx, k: (K.SPAN_ID[s], count, n, Mx, k, D.FACE, D.L.astype(dt), D.V.astype(dt),  # noqa: E731
                                         D.HB.astype(dt), dt(D.L @ D.V), c, np.zeros(K.STATE, dt),

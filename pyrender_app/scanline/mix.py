@@ -69,7 +69,7 @@ def ir_of(span: str, dtype=np.float32) -> str:
     n = 64
     m, k, face, L, V, H, LV, i0, di = span_inputs(n)
     st = np.zeros(K.STATE, dtype)
-    K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, H, LV, i0, di, st)
+    K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
     f(n, st, np.asarray(K.CONSTANTS, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
     return f.inspect_llvm(f.signatures[0])
 
