@@ -61,7 +61,10 @@ def table(doc: dict, gpu_doc: dict | None = None) -> str:
     if gpu_doc is not None and not is_gpu(gpu_doc["machine"]["renderer"]):
         raise SystemExit(f"--gpu: renderer {gpu_doc['machine']['renderer']!r} is a software rasterizer, not a GPU")
     head = (f"Measured {doc['date']} by `pyrender-app claims` ({doc['seconds']:.0f} s) on {m['cpu']}, "
-            f"{m['cores']} cores, {m['system']}, Python {m['python']}; GL engine: `{m['renderer']}` "
+            f"{m['cores']} cores, {m['system']}, Python {m['python']}"
+            + (f", load average {m['load_average'][0]} at the start and {m['load_average'][1]} at the end"
+               if m.get("load_average") else "")
+            + f"; GL engine: `{m['renderer']}` "
             f"{'' if is_gpu(m['renderer']) else '(a software rasterizer on the CPU, not a GPU)'}; "
             f"scan-line engine: {doc['engines']['scanline']}. "
             f"Regenerate: `pyrender-app claims --out out/claims && python benchmarks/claims_table.py "

@@ -48,6 +48,7 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     from ..platforms import create_context, renderer_string
 
     data = {}
+    load = _load()
     step("Prop. 2.1, Eq. 37 spot, Blinn fit (numpy)")
     data["prop21"] = maths.prop21()
     data["spot"] = maths.spot()
@@ -82,9 +83,15 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     for k in REFINEMENT_LEVELS:
         step(f"GL accuracy: icosphere({k})")
         data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))
+    data["machine"]["load_average"] = [load, _load()]     # at the start and the end: a busy machine says so
     r = data["machine"]["renderer"]
     data["gpu"] = f"the GL timings here are this GPU's: {r}" if is_gpu(r) else None
     return data
+
+
+def _load():
+    import os
+    return round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None
 
 
 def _cores() -> int:

@@ -31,8 +31,8 @@ from . import kernels as K  # noqa: E402
 vector_span = K.jit(K.vector_span)
 gouraud_span = K.jit(K.gouraud_span)
 for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
-    globals()[_setup.__name__] = K.jit(_setup, inline=True)
-    globals()[_span.__name__] = K.jit(_span, inline=True)
+    globals()[_setup.__name__] = K.jit(_setup)
+    globals()[_span.__name__] = K.jit(_span)
 # run_paper_loop's branches are numbered in this order
 RUN_ORDER = ("duff_diffuse_span", "duff_eq34_span", "duff_eq33_span", "duff_blinn_span", "duff_eq17_span",
              "hybrid_diffuse_span", "hybrid_span", "hybrid_blinn_span", "reflection_diffuse_span",
@@ -51,8 +51,9 @@ VECTOR, GOURAUD, PAPER = K.VECTOR_LOOP, K.GOURAUD_LOOP, K.PAPER_LOOP
 MODIFY_NONE, MODIFY_NORMALIZE, MODIFY_WRAP = K.MODIFY_NONE, K.MODIFY_NORMALIZE, K.MODIFY_WRAP
 
 jit = numba.njit(cache=True, nogil=True, error_model="numpy")
-# inlined into its caller: a call per span would pass array views, whose reference counts
-# (atomic increments and decrements) cost more than a short span's setup
+# the span dispatch is inlined into its caller, so a caller that names its loop by a constant
+# (repeat_spans) keeps that branch alone; the setups and loops it calls are compiled once each
+# (inlining them all into the raster doubled its compile time)
 inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 @jit
