@@ -59,7 +59,8 @@ def test_methods_lists_every_method_with_its_engines(capsys):
     text = capsys.readouterr().out
     for m in M.ALL:
         block = text.split(f". {m.name}", 1)[1].split("\n", 2)[1]
-        assert block.strip() == f"engines: {', '.join(m.engines)}; scan-line loop: {m.scanline.loop}", m.name
+        assert block.strip() == f"engines: {', '.join(m.engines)}; scan-line vector loop: {m.scanline.surface or 'none'}", \
+            m.name
     assert set(M.engine_names("gl")) == set(M.NAMES)
     assert set(M.engine_names("scanline")) == set(M.ALL_NAMES)
 
@@ -104,16 +105,21 @@ def test_render_gl_does_not_import_numba(scene, tmp_path):
     assert out.stdout.split()[-2:] == ["0", "False"]
 
 
-def test_measure_for_claims_counts_and_times_the_engine_s_loops():
-    from pyrender_app.claims import counts, provider
+def test_measure_for_claims_times_the_engine_s_loops_in_pairs():
+    from pyrender_app.claims import provider, scenes
     from pyrender_app.scanline import claims as SC
-    got = provider.check(SC.measure(repeats=3, size=(64, 48)))
-    # every paper loop counted on the engine's code equals the paper's count
-    assert set(got["op_counts"]) == set(counts.PAPER_LOOPS)
-    for k, (_, _, stated) in counts.PAPER_LOOPS.items():
-        assert got["op_counts"][k] == counts._c(**stated), k
-    assert set(got["ratios"]) == set(provider.PAIRS) and all(len(v) >= 3 and min(v) > 0 for v in got["ratios"].values())
-    assert all(v > 0 for v in got["ns_per_pixel"].values())
+    from pyrender_app.scanline import counts as C
+    got = provider.check(SC.measure(repeats=3, size=(64, 48), span_scenes={"demo 64x48": scenes.demo().with_size(64, 48)}))
+    # the compiled mix of every paper loop is its counted operations
+    ir = {"adds": "fadd", "subs": "fsub", "muls": "fmul", "divs": "fdiv", "sqrts": "sqrt"}
+    for loop, mix in got["mix"].items():
+        assert {op: mix[ir[op]] for op in ir} == C.span_ops(M.LOOPS[loop].span), loop
+    assert set(got["pairs"]) == set(provider.PAIRS)
+    for p in got["pairs"].values():       # at least 6 rounds: enough for a 95% interval of the median
+        assert len(p["ratios"]) >= 6 and min(p["ratios"]) > 0 and len(p["loops"]) == 2
+    assert len(got["break_even"]["rounds"]) >= 6
+    assert set(got["operations"]) == {"mul latency", "div latency", "mul throughput", "div throughput"}
+    assert sum(got["span_lengths"]["demo 64x48"]) > 100
     assert got["accuracy"][M.PHONG.name]["max_abs_error"] < 1e-4 < got["accuracy"][M.HYBRID.name]["max_abs_error"]
 
 
@@ -124,8 +130,15 @@ def test_p_then_subtract_mode_of_the_vector_loop_gives_the_same_light_vectors():
     out = {}
     for lp in (T.FP_LOOP, T.PSUB_LOOP):
         fn, head, st, k = T._args(lp, 512, np.float64)
-        out[lp] = [np.zeros((512, 1)) for _ in range(k)]
+        out[lp] = [np.zeros((1, 512)) for _ in range(k)]
         fn(*head, *T._fresh(st), *out[lp])
     for a, b in zip(out[T.FP_LOOP], out[T.PSUB_LOOP]):
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
     assert np.ptp(out[T.FP_LOOP][0]) > 1e-4            # N'.L varies along the span: not a vacuous match
+    out = {}
+    for lp in (T.NORMALIZE_LOOP, T.WRAP_LOOP):           # Eq. 36 against Eq. 35: close, not equal
+        fn, head, st, k = T._args(lp, 512, np.float64)
+        out[lp] = [np.zeros((1, 512)) for _ in range(k)]
+        fn(*head, *T._fresh(st), *out[lp])
+    d = np.abs(out[T.NORMALIZE_LOOP][0] - out[T.WRAP_LOOP][0]).max()
+    assert 1e-9 < d < 0.05

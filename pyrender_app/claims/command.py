@@ -48,6 +48,7 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     from ..platforms import create_context, renderer_string
 
     data = {}
+    load = _load()
     step("Prop. 2.1, Eq. 37 spot, Blinn fit (numpy)")
     data["prop21"] = maths.prop21()
     data["spot"] = maths.spot()
@@ -56,11 +57,14 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     demo = scenes.demo()
     data["wrap"] = maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position)
     data["fp"] = {"counts": f_minus_p_counts()}
-    step("scan-line engine (provider)")
-    # its loops time F - P and the operations; without numba they are not measured
-    data["fp"]["timing"] = None
-    data["scanline"] = measure_scanline(repeats)
-    data["counts"] = {"inner": inner_counts(data["scanline"]), "setup": setup_counts(), "latency_ns": None}
+    data["near_opposite"] = maths.wrap_near_opposite()
+    data["previous"] = maths.previous_vector()
+    data["view_axis"] = maths.view_axis(demo.mesh, demo.camera.position, demo.camera.target, demo.camera.up)
+    data["f1"] = maths.f1_normalized_edges()
+    data["eq34_eq17"] = maths.eq34_equals_eq17()
+    step("scan-line engine: timed loop pairs, span costs")
+    data["scanline"] = measure_scanline(repeats)        # None without numba: its parts are then not measured
+    data["counts"] = {"inner": inner_counts(), "setup": setup_counts()}
 
     ctx = create_context()
     data["machine"] = {"cpu": cpu_name(), "cores": _cores(), "renderer": renderer_string(ctx),
@@ -70,6 +74,7 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     data["gl"]["timing"]["fullscreen 960x540"] = gl.timing(ctx, scenes.fullscreen(), repeats)
     step("GL timing: demo")
     data["gl"]["timing"]["demo"] = gl.timing(ctx, demo, repeats)
+    data["gl"]["vectors"] = gl.vector_timing(ctx, demo, repeats)
     step("GL accuracy: demo, 1280-triangle blob")
     data["gl"]["accuracy"]["cases"]["demo"] = gl.accuracy(
         ctx, demo, (M.REFLECTION.name, M.DUFF.name, M.HYBRID.name, M.GOURAUD.name))
@@ -78,9 +83,15 @@ def measure(repeats: int = REPEATS, progress=None) -> dict:
     for k in REFINEMENT_LEVELS:
         step(f"GL accuracy: icosphere({k})")
         data["gl"]["accuracy"]["refinement"].append(gl.accuracy(ctx, scenes.refined(k)))
+    data["machine"]["load_average"] = [load, _load()]     # at the start and the end: a busy machine says so
     r = data["machine"]["renderer"]
     data["gpu"] = f"the GL timings here are this GPU's: {r}" if is_gpu(r) else None
     return data
+
+
+def _load():
+    import os
+    return round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None
 
 
 def _cores() -> int:

@@ -19,7 +19,10 @@ plane (NDC z > 1) is discarded.
 from __future__ import annotations
 
 import math
+import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -36,10 +39,10 @@ from ..options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
+POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
 TRIANGLE_CHUNK = 1 << 18    # triangles per piece of the screen-space stage (screen_triangles)
 MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: ~64 MB each array (row_bins)
 CULL_MARGIN = 1e-6          # pixels: a box this near a pixel centre is kept (the edges' rounding)
-POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
 EQUAL_ANGLE_TOLERANCE = 1e-3   # the highlight error an equal-angle piece may reach (equal_angle_restart)
 EQUAL_ANGLE_MAX_PIECE = 256    # at shininess ~1 the recurrence needs few restarts
 FLOAT32_EPS = 2.0 ** -24       # float32's unit roundoff
@@ -49,10 +52,12 @@ FLOAT32_EPS = 2.0 ** -24       # float32's unit roundoff
 
 @dataclass(frozen=True)
 class Loop:
-    """A record's ScanlineLoop with kernels.py's ids resolved."""
+    """A record's ScanlineLoop with kernels.py's ids resolved: spans maps a highlight key
+    ("diffuse", "phong", "blinn") to the position of its loop in kernels.SPANS."""
     highlight: str | None
-    kind: int | None
+    spans: dict
     surface: int | None
+    gouraud: bool
     modify: int
     prev_light: bool
     half_blinn_exponent: bool
@@ -60,8 +65,9 @@ class Loop:
 
 def loop_of(record: M.Method) -> Loop:
     sl = M.require_engine(record.name, M.SCANLINE).scanline
-    ident = lambda name: None if name is None else getattr(K, name)  # noqa: E731
-    return Loop(sl.highlight, ident(sl.kind), ident(sl.surface), getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
+    spans = {key: K.SPAN_ID[M.LOOPS[loop].span] for key, loop in sl.loops.items()}
+    return Loop(sl.highlight, spans, None if sl.surface is None else getattr(K, sl.surface), sl.gouraud,
+                getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
 
 
 def clip_near(d):
@@ -221,14 +227,15 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     spec = bool(np.any(sa.ks > 0))
     blinn = highlight == "blinn" and spec
     local = sa.local_viewer and spec
-    gouraud = lp.kind == K.GOURAUD_LOOP
-    use_rec = lp.kind is not None and (gouraud or (npos == 0 and not local))
+    gouraud = lp.gouraud
+    span = lp.spans.get(highlight if spec else "diffuse")       # a highlight name, or ks = 0
+    use_rec = gouraud or (span is not None and npos == 0 and not local)
     if not use_rec and lp.surface is None:
         raise InputError("--method", f"{method} {CONSTANT_L_ONLY}")
-    kind = lp.kind if use_rec else K.VECTOR_LOOP
+    kind = K.GOURAUD_LOOP if gouraud else K.PAPER_LOOP if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
-    reflect_slot = kind == K.REFLECTION_LOOP or kind == K.FASTRV_LOOP or \
-        (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
+    span_name = K.SPANS[span][1].__name__ if kind == K.PAPER_LOOP else ""
+    reflect_slot = span_name.startswith("reflection_") or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
 
@@ -236,85 +243,71 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     f = sa.faces
     keep, Wc, ndc = screen_triangles(sa, W, H)
     T = len(keep)
+    sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
+    sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
+    xy = np.ascontiguousarray(np.stack([sx, sy], -1))
+    # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
+    # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
+    P = sa.positions[f[keep]]
+    N = sa.normals[f[keep]]
+    n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
+    cen = P.mean(axis=1)
+    mat = sa.face_material[keep]                               # each triangle's material
+    albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
 
-    def attributes(keep, Wc, ndc):
-        """Screen positions, attribute and depth planes, per-triangle constants of these triangles."""
-        T = len(keep)
-        sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
-        sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
-        xy = np.ascontiguousarray(np.stack([sx, sy], -1))
-        # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
-        # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
-        P = sa.positions[f[keep]]
-        N = sa.normals[f[keep]]
-        n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
-        cen = P.mean(axis=1)
-        mat = sa.face_material[keep]                               # each triangle's material
-        albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
+    # --- per-corner attributes -------------------------------------------------
+    cols, offs = [], {}
 
-        # --- per-corner attributes -------------------------------------------------
-        cols, offs = [], {}
+    def add(name, a):
+        offs[name] = sum(c.shape[-1] for c in cols)
+        cols.append(a if a.ndim == 3 else a[..., None])
 
-        def add(name, a):
-            offs[name] = sum(c.shape[-1] for c in cols)
-            cols.append(a if a.ndim == 3 else a[..., None])
+    add("N", (N + n[:, None, :]) if reflect_slot else N)
+    fragment_lit = not gouraud
+    if fragment_lit and local and kind == K.VECTOR_LOOP:
+        kE = np.ones(T) if (not wrapv or literal) else \
+            1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
+        add("EP", -P * kE[:, None, None])
+    tconst = [n]
+    if kind == K.VECTOR_LOOP and npos:
+        FPs = []
+        for j in range(npos):
+            Fc = lt.F[j] - cen
+            d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
+            kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
+            FPs.append(kj[:, None, None] * (lt.F[j] - P))
+            tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
+        add("FP", np.concatenate(FPs, axis=-1))
+    hybrid = lp.surface == K.HYBRID
+    if hybrid:
+        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
+        add("IDF", diff)
+    if gouraud:
+        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
+        C = sa.color[mat][:, None] if albedo is None else albedo
+        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
+            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
+        add("RGB", colr)
+    elif albedo is not None:
+        add("ALB", albedo)                                     # C, interpolated as the other attributes
+    corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
+    corner = np.einsum("tij,tjk->tik", Wc, corner)
+    # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
+    d1 = xy[:, 1] - xy[:, 0]
+    d2 = xy[:, 2] - xy[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    det = np.where(det != 0, det, 1.0)
 
-        add("N", (N + n[:, None, :]) if reflect_slot else N)
-        fragment_lit = not gouraud
-        if fragment_lit and local and kind == K.VECTOR_LOOP:
-            kE = np.ones(T) if (not wrapv or literal) else \
-                1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
-            add("EP", -P * kE[:, None, None])
-        tconst = [n]
-        if kind == K.VECTOR_LOOP and npos:
-            FPs = []
-            for j in range(npos):
-                Fc = lt.F[j] - cen
-                d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
-                kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
-                FPs.append(kj[:, None, None] * (lt.F[j] - P))
-                tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
-            add("FP", np.concatenate(FPs, axis=-1))
-        if lp.surface == K.HYBRID or lp.kind == K.HYBRID_LOOP:
-            diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
-            add("IDF", diff)
-        if gouraud:
-            diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
-            C = sa.color[mat][:, None] if albedo is None else albedo
-            colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
-                + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
-            add("RGB", colr)
-        elif albedo is not None:
-            add("ALB", albedo)                                     # C, interpolated as the other attributes
-        corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
-        corner = np.einsum("tij,tjk->tik", Wc, corner)
-        # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
-        d1 = xy[:, 1] - xy[:, 0]
-        d2 = xy[:, 2] - xy[:, 0]
-        det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-        det = np.where(det != 0, det, 1.0)
+    def planes(a):                                             # a: (T, 3, A)
+        a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
+        ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
+        ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
+        return np.stack([a[:, 0], ax, ay], -1)
 
-        def planes(a):                                             # a: (T, 3, A)
-            a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
-            ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
-            ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
-            return np.stack([a[:, 0], ax, ay], -1)
-
-        ap = np.ascontiguousarray(planes(corner))
-        zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
-        org = np.ascontiguousarray(xy[:, 0])
-        tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
-        return xy, org, zp, ap, tc, mat, offs
-
-    # in pieces, so the float64 temporaries (~1.4 KB a triangle) stay ~350 MB whatever is drawn
-    pieces = [attributes(keep[s0:s0 + TRIANGLE_CHUNK], Wc[s0:s0 + TRIANGLE_CHUNK], ndc[s0:s0 + TRIANGLE_CHUNK])
-              for s0 in range(0, max(T, 1), TRIANGLE_CHUNK)]
-    del Wc, ndc
-    offs = pieces[0][6]
-    xy, org, zp, ap, tc, mat = (np.ascontiguousarray(np.concatenate([p[i] for p in pieces]))
-                                if len(pieces) > 1 else pieces[0][i] for i in range(6))
-    del pieces
-    sy = xy[..., 1]
+    ap = np.ascontiguousarray(planes(corner))
+    zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
+    org = np.ascontiguousarray(xy[:, 0])
+    tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
 
     # --- row bins, triangles in index order (GL's draw order for depth ties) ----
     rows_per_block, bin_start, bin_items = row_bins(sy, H)
@@ -326,9 +319,12 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(19, np.int64)
+    cfg = np.zeros(22, np.int64)
+    cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
+    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP else -1
+    cfg[R.C_HYBRID] = hybrid
     cfg[R.C_PREVL] = lp.prev_light and wrapv
-    if restart == 0 and kind == K.EQUAL_ANGLE_LOOP:
+    if restart == 0 and span_name.startswith("equal_angle"):
         restart = equal_angle_restart(float(np.max(sa.shininess)))   # the shiniest material's
     cfg[R.C_RESTART] = int(restart)
     cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
@@ -378,8 +374,33 @@ def run(frame: Frame, mode: int = 0):
     cfg = args[10].copy()
     cfg[R.C_MODE] = mode
     args[10] = cfg
-    R.raster(*args, out, ids, counts)
+    with _compile_notice(frame.dtype):
+        R.raster(*args, out, ids, counts)
     return out, ids, counts
+
+
+COMPILE_NOTICE_AFTER_S = 1.0    # loading the cached engine takes well under this; compiling, a minute
+COMPILE_ESTIMATE_S = 60         # the raster's compile per precision on the 2-core VM (docs/benchmarks.md)
+_READY = set()
+
+
+@contextmanager
+def _compile_notice(dtype):
+    """One stderr line while the first frame of a precision compiles (numba is silent for ~a minute);
+    nothing when the cached engine loads at once."""
+    if dtype in _READY:
+        yield
+        return
+    name = np.dtype(dtype).name
+    timer = threading.Timer(COMPILE_NOTICE_AFTER_S, lambda: print(
+        f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s", file=sys.stderr, flush=True))
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+    _READY.add(dtype)
 
 
 def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:
