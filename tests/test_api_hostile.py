@@ -356,22 +356,12 @@ def test_row13_bench_of_an_off_screen_mesh_reports_null_not_numbers(tmp_path):
 CLAIMS = f"""
 import sys
 sys.path.insert(0, {str(REPO / "tests")!r})
-from test_claims import accuracy_case, ratios
+import test_claims
 from pyrender_app import cli
-from pyrender_app.claims import command, counts, maths, scenes
-demo = scenes.demo()
-data = {{"prop21": maths.prop21(samples=200), "spot": maths.spot(samples=401), "blinn": maths.blinn_fit(pairs=400),
-        "wrap": maths.wrap_axis(demo.mesh, [-x for x in demo.lights[0].direction], demo.camera.position,
-                                samples_per_triangle=2),
-        "fp": {{"counts": counts.f_minus_p_counts(), "timing": None}}, "scanline": None,
-        "counts": {{"inner": counts.inner_counts(None), "setup": counts.setup_counts(), "latency_ns": None}},
-        "machine": {{"cpu": "test", "cores": 2, "renderer": "test", "python": "3", "system": "x"}},
-        "gl": {{"timing": {{"demo": {{"scene": "demo", "size": [64, 48],
-                                   "relative_to_phong": {{"phong": 1.0, "reflection": 1.1}},
-                                   "ratios": {{"hybrid/phong": ratios(0.9), "reflection/duff": ratios(1.1)}}}}}},
-               "accuracy": {{"cases": {{"demo": accuracy_case(400, 0.013, 0.015)}}, "refinement": []}}}},
-        "gpu": None}}
-command.measure = lambda repeats, step: data     # crafted measurements: the writing is under test
+from pyrender_app.claims import command
+data = test_claims.base.__wrapped__()            # test_claims' crafted measurements: the writing is under test
+data["gl"]["timing"]["demo"]["relative_to_phong"] = {{"phong": 1.0, "reflection": 1.1}}   # the page's plot
+command.measure = lambda repeats, step: data
 sys.exit(cli.main(["claims", "--out", sys.argv[1]]))
 """
 
