@@ -206,29 +206,24 @@ def _wrap_previous(X):
     return out
 
 
-def previous_vector(pixels: int = 400, seed: int = 4) -> dict:
+def _sweep(label, degrees, lengths, pixels):
+    """A vector X turning away from the axis z (angles `degrees`, lengths `lengths`, both
+    linear along the span) wrapped about z and about the previous pixel's X': max errors."""
+    axis = np.array([0.0, 0.0, 1.0])
+    psi = np.radians(np.linspace(*degrees, pixels))
+    X = np.linspace(*lengths, pixels)[:, None] * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], -1)
+    fixed = eq27_wrap(axis + X, np.broadcast_to(axis, X.shape))
+    return {"fixed_axis": label, "max_error_fixed_deg": float(_angle_deg(fixed, X).max()),
+            "max_error_previous_deg": float(_angle_deg(_wrap_previous(X), X).max())}
+
+
+def previous_vector(pixels: int = 400) -> dict:
     """Spans on which a fixed wrap axis fails, wrapped about the fixed axis and about the
     previous pixel's vector: (light) L = F - P sweeping from 120 to 179 degrees off the spot
     axis S (Section 5.1: S + L near 0), |L| from 0.9 to 1.1; (normal) N sweeping to nearly
-    opposite the light vector L used as the axis (Section 4.1's bad choice), |N| 0.9 to 1."""
-    S = np.array([0.0, 0.0, 1.0])
-    psi = np.radians(np.linspace(120.0, 179.0, pixels))
-    length = np.linspace(0.9, 1.1, pixels)
-    Lv = length[:, None] * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], -1)
-    fixed = eq27_wrap(S + Lv, np.broadcast_to(S, Lv.shape))
-    prev = _wrap_previous(Lv)
-    out = {"light": {"fixed_axis": "S (Eq. 36)", "max_error_fixed_deg": float(_angle_deg(fixed, Lv).max()),
-                     "max_error_previous_deg": float(_angle_deg(prev, Lv).max())}}
-    L = np.array([0.0, 0.0, 1.0])
-    psi = np.radians(np.linspace(100.0, 178.0, pixels))
-    length = np.linspace(1.0, 0.9, pixels)
-    N = length[:, None] * np.stack([np.sin(psi), np.zeros_like(psi), np.cos(psi)], -1)
-    fixed = eq27_wrap(L + N, np.broadcast_to(L, N.shape))
-    prev = _wrap_previous(N)
-    out["normal"] = {"fixed_axis": "L (Section 4.1)", "max_error_fixed_deg": float(_angle_deg(fixed, N).max()),
-                     "max_error_previous_deg": float(_angle_deg(prev, N).max())}
-    out["pixels"] = pixels
-    return out
+    opposite the light vector L used as the axis (Section 4.1's bad choice), |N| 1 to 0.9."""
+    return {"light": _sweep("S (Eq. 36)", (120.0, 179.0), (0.9, 1.1), pixels),
+            "normal": _sweep("L (Section 4.1)", (100.0, 178.0), (1.0, 0.9), pixels), "pixels": pixels}
 
 
 # --- Section 6: the wrap axis of V ---------------------------------------------

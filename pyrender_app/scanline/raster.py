@@ -6,8 +6,10 @@ centre, half-open on the right and bottom: each centre belongs to one
 triangle of a shared edge); depth (NDC z, affine in screen space) keeps the
 nearest, the first drawn on ties, as GL's `<`. Then each run of pixels of one
 triangle is one span: its attributes are evaluated at the first pixel centre
-from their screen-space planes (float64), rounded to the state's dtype, and
-the method's inner loop (kernels.py) advances them by forward differences.
+from their screen-space planes (float64), the loop's setup (kernels.py) forms
+its recurrence's start values from them in float64 and stores them in the
+state's dtype, and the loop advances them by forward differences: the paper's
+loops once per light (the constant-L case), else the vector loop.
 
 `cfg[C_RESTART]` = K > 0 cuts runs into spans of at most K pixels, each set
 up afresh from float64: the remedy for float32 drift on long spans (drift.py).
