@@ -134,7 +134,6 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
     pixels only one covers counted on their own), and the pixels whose coverage differs from its
     own reference's (docs/scene-format.md: report.json)."""
     from . import metrics
-    from .engines import draw
     from .reference import reference_image
 
     ref_options = reference_options(highlight)
@@ -152,7 +151,7 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
             if ids_seen is None or not (ids_seen == ids).all():   # same raster: evaluated once
                 ref, ids_seen = screen_reference(scene, ref_options, ids), ids
         else:
-            img = draw(renderer, scene, options)
+            img = renderer.render(scene, options)
         entry, diff, emap = metrics.evaluate(ref, img)
         if engine == M.SCANLINE:
             entry["coverage_mismatch_pixels"] = metrics.coverage_mismatch(ref, img)
