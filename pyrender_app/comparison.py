@@ -133,10 +133,9 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
     own reference's (docs/scene-format.md: report.json)."""
     from . import metrics
     from .budget import check_compare
-    from .engines import draw
+    from .reference import reference_image
 
     check_compare(scene)   # the one frame-budget check of compare, pa.compare and bench
-    from .reference import reference_image
 
     ref_options = reference_options(highlight)
     gl_ref = ref = reference_image(renderer, scene, ref_options)
@@ -153,7 +152,7 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
             if ids_seen is None or not (ids_seen == ids).all():   # same raster: evaluated once
                 ref, ids_seen = screen_reference(scene, ref_options, ids), ids
         else:
-            img = draw(renderer, scene, options)
+            img = renderer.render(scene, options)
         entry, diff, emap = metrics.evaluate(ref, img)
         if engine == M.SCANLINE:
             entry["coverage_mismatch_pixels"] = metrics.coverage_mismatch(ref, img)
