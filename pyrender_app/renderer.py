@@ -231,7 +231,7 @@ class Renderer:
     def release(self):
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
         self.objects.release()
-        self._vaos, self._geometry, self.size = {}, None, None
+        self._vaos, self._geometry = {}, None   # size kept: callers read it after release
         self.fbo = self._color = self._depth = None
         self._described = {}
         if self.programs.objects is self.objects:
@@ -256,7 +256,7 @@ class Renderer:
             # [near, far], or depths no buffer resolves, is InputError (exit 2)
             fitted_camera(scene)
         w, h = scene.camera.width, scene.camera.height
-        if self.size != (w, h):
+        if self.size != (w, h) or self.fbo is None:   # a new size, or the target released
             _check_size(self.ctx, w, h)
             self._release_target()
             try:
