@@ -292,6 +292,14 @@ def test_division_verdict_follows_the_latencies(base):
         == "conditional"
 
 
+def test_wrap_axis_shows_v_s_case_as_h_nears_zero(base):
+    rows = base["wrap"]["view_near_zero_H"]
+    assert rows[0]["H_length"] > rows[-1]["H_length"] and rows[-1]["H_length"] < 0.06
+    errors = [r["error_deg"] for r in rows]
+    assert errors == sorted(errors) and errors[-1] > 90 > 20 > errors[0]     # grows as |H| falls; lost near 0
+    assert "|H| -> 0" in C.evaluate(base)[[c.__name__ for c in C.CLAIMS].index("wrap_axis_fails")]["measured"]["summary"]
+
+
 def test_blinn_condition_says_where_the_reasoning_holds(base):
     r = C.blinn_needs_higher_exponent(base)
     assert "plane of incidence" in r["measured"]["condition"] and "low elevations" in r["measured"]["condition"]

@@ -515,7 +515,10 @@ def _s_wrap(m):
     f, l, v = m["face_normal"], m["light"], m["view"]
     return (f"max error of N' with axis n {f['max_error_deg']:.2f} deg, L {l['max_error_deg']:.0f} deg "
             f"(|H| = {l['worst']['H_length']:.3f} there; {l['leaking_samples']} of {m['samples']} samples lit "
-            f"from behind), V {v['max_error_deg']:.0f} deg (|H| = {v['worst']['H_length']:.3f})")
+            f"from behind), V {v['max_error_deg']:.0f} deg (|H| = {v['worst']['H_length']:.3f})"
+            + ("; V as the axis as |H| -> 0: " + ", ".join(f"{r['error_deg']:.0f} deg at |H| {r['H_length']:.2f}"
+                                                        for r in m["view_near_zero_H"][::2])
+               if m.get("view_near_zero_H") else ""))
 
 
 def _s_fp(m):

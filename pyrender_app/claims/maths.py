@@ -157,6 +157,13 @@ def wrap_axis(mesh, L, eye, samples_per_triangle: int = 16, seed: int = 3) -> di
     N, n, L, V = N[front], n[front], L[front], V[front]
     Nu = N / np.linalg.norm(N, axis=1, keepdims=True)
     out = {"samples": len(N), "min_normal_length": float(np.linalg.norm(N, axis=1).min())}
+    # V's case as H = V + N nears 0 (N nearly opposite V: a silhouette seen from behind its
+    # normal), which the demo's visible triangles do not reach: |N| = 0.95, N turning to V's opposite
+    psi = np.radians(np.linspace(150.0, 179.9, 300))
+    h = np.sqrt(1.0 + 0.95 ** 2 + 2.0 * 0.95 * np.cos(psi))
+    e = wrap_error_deg(psi, 0.95)
+    out["view_near_zero_H"] = [{"H_length": float(h[i]), "error_deg": float(e[i])}
+                               for i in (0, 100, 200, 250, 280, 299)]
     for name, axis in (("face_normal", n), ("light", L), ("view", V)):
         Nw = eq27_wrap(axis + N, axis)
         err = np.degrees(np.arccos(np.clip(dot(Nw, Nu), -1.0, 1.0)))
