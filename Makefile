@@ -17,7 +17,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 # The main job: the demo scene rendered with every GL method (named by the registry,
-# pyrender_app/methods.py) into out/, the comparison report against float64 Phong
+# pyrender_app/shading/methods.py) into out/, the comparison report against float64 Phong
 # (out/compare/index.html), and the scan-line engine's comparison of every method it
 # runs on this scene, its own methods included (out/compare-scanline/).
 # DEMO_SIZE: the size the README's method table is measured at (benchmarks/method_pictures.py),
@@ -26,7 +26,7 @@ DEMO_SIZE := --width 320 --height 240
 
 demo: setup
 	mkdir -p out
-	for m in $$($(PY) -c 'from pyrender_app.methods import NAMES; print(*NAMES)'); do \
+	for m in $$($(PY) -c 'from pyrender_app.shading.methods import NAMES; print(*NAMES)'); do \
 		$(APP) render assets/demo.toml $(DEMO_SIZE) --method $$m --output out/demo-$$m.png || exit 1; done
 	$(APP) compare assets/demo.toml $(DEMO_SIZE) --out out/compare
 	$(APP) compare assets/demo.toml $(DEMO_SIZE) --engine scanline --out out/compare-scanline

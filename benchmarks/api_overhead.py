@@ -35,13 +35,13 @@ from core import DOCS, fmt, machine, spread  # noqa: E402
 import moderngl  # noqa: E402
 
 import pyrender_app as pa  # noqa: E402
-from pyrender_app.camera import view_projection  # noqa: E402
-from pyrender_app.depth import fitted_camera  # noqa: E402
-from pyrender_app.options import Options  # noqa: E402
-from pyrender_app.platforms import renderer_string  # noqa: E402
-from pyrender_app.program import describe  # noqa: E402
-from pyrender_app.renderer import set_uniforms  # noqa: E402
-from pyrender_app.shaders import sources  # noqa: E402
+from pyrender_app.scene.camera import view_projection  # noqa: E402
+from pyrender_app.scene.depth import fitted_camera  # noqa: E402
+from pyrender_app.shading.options import Options  # noqa: E402
+from pyrender_app.gl.platforms import renderer_string  # noqa: E402
+from pyrender_app.gl.program import describe  # noqa: E402
+from pyrender_app.gl.renderer import set_uniforms  # noqa: E402
+from pyrender_app.gl.shaders import sources  # noqa: E402
 
 SIZES = ((320, 240), (1920, 1080))
 SECTION = "## Per-call cost against a bare moderngl program"

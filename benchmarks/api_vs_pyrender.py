@@ -51,7 +51,7 @@ height = {h}
 OURS = r"""
 import json, sys, time
 import pyrender_app as pa
-from pyrender_app.platforms import renderer_string
+from pyrender_app.gl.platforms import renderer_string
 scene = pa.load_scene(sys.argv[1])
 r = pa.OffscreenRenderer()
 img = r.render(scene, method="phong")          # warm-up: context, program, upload

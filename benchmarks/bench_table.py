@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from pyrender_app import methods as M  # noqa: E402
+from pyrender_app.shading import methods as M  # noqa: E402
 
 
 def ops(name: str) -> str:

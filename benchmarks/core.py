@@ -48,11 +48,11 @@ def mark(name):
     marks[name] = time.perf_counter()
 import numpy
 from pyrender_app import cli
-from pyrender_app.options import Options
-from pyrender_app.images import write_png
-from pyrender_app.platforms import create_context
-from pyrender_app.renderer import Renderer
-from pyrender_app.scene import load_scene
+from pyrender_app.shading.options import Options
+from pyrender_app.output.images import write_png
+from pyrender_app.gl.platforms import create_context
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.scene.scene import load_scene
 mark("imports")
 scene = load_scene(sys.argv[1])
 mark("scene + mesh")
@@ -75,10 +75,10 @@ print(json.dumps(out))
 
 OURS_WORKER = r"""
 import json, sys, time
-from pyrender_app.options import Options
-from pyrender_app.platforms import create_context, renderer_string
-from pyrender_app.renderer import Renderer
-from pyrender_app.scene import load_scene
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.platforms import create_context, renderer_string
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.scene.scene import load_scene
 ctx = create_context()
 scene = load_scene(sys.argv[1])
 r = Renderer(ctx)

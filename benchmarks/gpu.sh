@@ -42,7 +42,7 @@ echo "EGL vendor file: ${__EGL_VENDOR_LIBRARY_FILENAMES:-none found, glvnd defau
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || echo "nvidia-smi: not available"
 
 "$PY" - <<'PY' || exit 3
-from pyrender_app.platforms import create_context, renderer_string, gl_version_string
+from pyrender_app.gl.platforms import create_context, renderer_string, gl_version_string
 ctx = create_context()
 r = renderer_string(ctx)
 print("GL_RENDERER:", r, "|", "GL_VERSION:", gl_version_string(ctx))
@@ -82,7 +82,7 @@ fi
 echo
 "$PY" - "$RESULTS"/gpu-*.json <<'PY'
 import json, sys
-from pyrender_app.bench import table
+from pyrender_app.analysis.bench import table
 for f in sys.argv[1:]:
     print(f"--- {f}")
     print(table(json.load(open(f))))

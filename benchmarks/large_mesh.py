@@ -32,7 +32,8 @@ W, H = 1280, 720
 OURS = r"""
 import json, sys, time
 t0 = time.perf_counter()
-from pyrender_app import cli, mesh
+from pyrender_app import cli
+from pyrender_app.scene import mesh
 stamp = {}
 raw = mesh._raw_file_arrays
 def timed(path):
@@ -157,7 +158,7 @@ def main():
             cache = []
             if args.after_parse:
                 sys.path.insert(0, str(REPO))
-                from pyrender_app.mesh import _raw_file_arrays
+                from pyrender_app.scene.mesh import _raw_file_arrays
                 v, f, n = _raw_file_arrays(obj)
                 np_save = __import__("numpy").savez
                 np_save(d / "arrays.npz", v=v, f=f, n=n)

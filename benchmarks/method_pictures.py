@@ -7,7 +7,7 @@ renderer draws (RGB clamped to [0, 1], 8-bit, no gamma, alpha = coverage, as
 `render` writes it, shown on the background grey), and its difference from the float64 evaluation of
 phong (reference.py), max over the three clamped channels, shown as a heat
 map from 0 (black) to DIFF_SCALE (and above: white-yellow). Prints the
-markdown table of max abs error, RMSE and mean FLIP (pyrender_app.metrics,
+markdown table of max abs error, RMSE and mean FLIP (pyrender_app.analysis.metrics,
 the same as `compare`'s report.json) that the README shows.
 """
 
@@ -22,14 +22,15 @@ import numpy as np
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from pyrender_app import metrics, reference  # noqa: E402
-from pyrender_app import report as R  # noqa: E402
-from pyrender_app.options import Options  # noqa: E402
-from pyrender_app.images import write_png  # noqa: E402
-from pyrender_app.methods import METHODS  # noqa: E402
-from pyrender_app.platforms import create_context, renderer_string  # noqa: E402
-from pyrender_app.renderer import Renderer  # noqa: E402
-from pyrender_app.scene import load_scene  # noqa: E402
+from pyrender_app.analysis import metrics
+from pyrender_app.shading import reference  # noqa: E402
+from pyrender_app.output import report as R  # noqa: E402
+from pyrender_app.shading.options import Options  # noqa: E402
+from pyrender_app.output.images import write_png  # noqa: E402
+from pyrender_app.shading.methods import METHODS  # noqa: E402
+from pyrender_app.gl.platforms import create_context, renderer_string  # noqa: E402
+from pyrender_app.gl.renderer import Renderer  # noqa: E402
+from pyrender_app.scene.scene import load_scene  # noqa: E402
 
 DIFF_SCALE = 0.05          # |error| that maps to the top of the colour map
 COLORMAP = "inferno"

@@ -25,7 +25,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 def scenes(count: int, width: int, height: int):
     import pyrender_app as pa
-    from pyrender_app.mesh import load_mesh, merged
+    from pyrender_app.scene.mesh import load_mesh, merged
 
     side = int(round(count ** 0.5))
     lights = (pa.DirectionalLight(direction=(0.3, -0.6, -1.0)), pa.PointLight(position=(0.0, 4.0, 6.0)))
@@ -56,9 +56,9 @@ def main() -> None:
     ap.add_argument("--json", type=Path)
     args = ap.parse_args()
 
-    from pyrender_app.options import Options
-    from pyrender_app.platforms import create_context
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.platforms import create_context
+    from pyrender_app.gl.renderer import Renderer
 
     many, one = scenes(args.objects, args.width, args.height)
     ctx = create_context()

@@ -32,17 +32,17 @@ SCENE = REPO / "assets" / "bench_fullscreen.toml"
 CHILD = """
 import resource, sys, time
 t0 = time.perf_counter()
-from pyrender_app.scene import load_scene
+from pyrender_app.scene.scene import load_scene
 scene = load_scene({scene!r}).with_size({w}, {h})
 engine = {engine!r}
 if engine == "gl":
-    from pyrender_app.platforms import create_context
-    from pyrender_app.renderer import Renderer
-    from pyrender_app.options import Options
+    from pyrender_app.gl.platforms import create_context
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.shading.options import Options
     img = Renderer(create_context()).render(scene, Options({method!r}))
 else:
     from pyrender_app import scanline
-    from pyrender_app.options import Options
+    from pyrender_app.shading.options import Options
     img = scanline.render(scene, Options({method!r}, engine="scanline"))
 t1 = time.perf_counter()
 print(t1 - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "numba" in sys.modules)
@@ -82,11 +82,11 @@ def main(argv=None):
         memory = {"scanline": rss_s, "gl": rss_g, "gl_imports_numba": numba_in_gl}
         print(f"peak RSS: scanline {rss_s:.0f} MiB, GL {rss_g:.0f} MiB (GL process imported numba: {numba_in_gl})")
 
-    from pyrender_app.options import Options
-    from pyrender_app.platforms import create_context
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.platforms import create_context
+    from pyrender_app.gl.renderer import Renderer
     from pyrender_app.scanline import engine as E
-    from pyrender_app.scene import load_scene
+    from pyrender_app.scene.scene import load_scene
 
     scene = load_scene(SCENE).with_size(a.width, a.height)
     ctx = create_context()

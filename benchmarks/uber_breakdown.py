@@ -12,11 +12,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from pyrender_app.options import Options
-from pyrender_app.platforms import create_context, renderer_string
-from pyrender_app.program import describe, scene_uniforms
-from pyrender_app.renderer import Renderer, set_uniforms
-from pyrender_app.scene import load_scene
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.platforms import create_context, renderer_string
+from pyrender_app.gl.program import describe, scene_uniforms
+from pyrender_app.gl.renderer import Renderer, set_uniforms
+from pyrender_app.scene.scene import load_scene
 
 LOOPS = {"#define DIR_COUNT u_dir_count": "#define DIR_COUNT 1",
          "#define POINT_COUNT u_point_count": "#define POINT_COUNT 0",

@@ -22,22 +22,21 @@ from typing import TYPE_CHECKING
 
 # public name -> the module that defines it (one concept per module)
 _API = {
-    "load_scene": "scene", "parse_scene": "scene", "Scene": "scene", "Material": "scene",
-    "DirectionalLight": "scene", "PointLight": "scene", "SpotLight": "scene", "Camera": "scene",
-    "Object": "scene", "load_objects": "scene", "Mesh": "mesh", "OffscreenRenderer": "offscreen", "compare": "comparison",
+    "load_scene": "scene.scene", "parse_scene": "scene.scene", "Scene": "scene.scene", "Material": "scene.scene",
+    "DirectionalLight": "scene.scene", "PointLight": "scene.scene", "SpotLight": "scene.scene", "Camera": "scene.scene",
+    "Object": "scene.scene", "load_objects": "scene.scene", "Mesh": "scene.mesh", "OffscreenRenderer": "offscreen", "compare": "analysis.comparison",
     "InputError": "errors", "NoOpenGLError": "errors",
-    "save_png": "pictures", "to_pil": "pictures", "show": "pictures",
+    "save_png": "output.pictures", "to_pil": "output.pictures", "show": "output.pictures",
 }
 __all__ = sorted(_API)
 
 if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imports lazily
-    from .comparison import compare
+    from .analysis.comparison import compare
     from .errors import InputError, NoOpenGLError
-    from .mesh import Mesh
+    from .scene.mesh import Mesh
     from .offscreen import OffscreenRenderer
-    from .pictures import save_png, show, to_pil
-    from .scene import (Camera, DirectionalLight, Material, Object, PointLight, Scene, SpotLight, load_objects,
-                        load_scene, parse_scene)
+    from .output.pictures import save_png, show, to_pil
+    from .scene.scene import Camera, DirectionalLight, Material, Object, PointLight, Scene, SpotLight, load_objects, load_scene, parse_scene
 
 
 def version() -> str:

@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import methods as M
+from .shading import methods as M
 from .errors import InputError, NoOpenGLError
 from .constants import MAX_COUNT, MAX_REPEATS, MAX_SIZE
-from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
+from .shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
 from .pipes import quiet_when_closed
 
 PROG = "pyrender-app"

@@ -2,8 +2,8 @@
 
 The validator and loader read their ranges from here; the GLSL reads the
 guard floors and the viewer's error block as #defines that the preprocessor
-(pyrender_app/shaders.py) writes from GLSL_DEFINES, so the float32 programs
-and their float64 twin (pyrender_app/reference.py) cannot drift apart.
+(pyrender_app/gl/shaders.py) writes from GLSL_DEFINES, so the float32 programs
+and their float64 twin (pyrender_app/shading/reference.py) cannot drift apart.
 docs/scene-format.md gives each limit's user-facing range.
 """
 

@@ -15,17 +15,17 @@ from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
 
-from . import methods as M
-from .arguments import api
-from .budget import check_render
+from .shading import methods as M
+from .scene.arguments import api
+from .scene.budget import check_render
 from .errors import InputError
-from .options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
-from .scene import require_scene
-from .validate import show
+from .shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
+from .scene.scene import require_scene
+from .scene.validate import show
 
 if TYPE_CHECKING:
-    from .renderer import Renderer
-    from .scene import Scene
+    from .gl.renderer import Renderer
+    from .scene.scene import Scene
 
 
 
@@ -59,8 +59,8 @@ class OffscreenRenderer:
     def gl(self) -> "Iterator[Renderer]":
         """The GL Renderer (programs, buffers, target) with this renderer's context current
         for the block; both made on first use."""
-        from .platforms import take_context
-        from .renderer import Renderer
+        from .gl.platforms import take_context
+        from .gl.renderer import Renderer
 
         if self._context is None:
             self._context = take_context()
@@ -74,8 +74,8 @@ class OffscreenRenderer:
         """The GL Renderer for low-level use (reference.reference_image(r.renderer, ...), its counts),
         with this renderer's context made current on the calling thread and left current there;
         `with r.gl() as gl:` is the same but gives the caller's context back afterwards."""
-        from .platforms import take_context
-        from .renderer import Renderer
+        from .gl.platforms import take_context
+        from .gl.renderer import Renderer
 
         if self._context is None:
             self._context = take_context()
@@ -87,7 +87,7 @@ class OffscreenRenderer:
     def release(self) -> None:
         """Free every GL object this renderer made (programs too) and hand its context back."""
         from .errors import GLForkError
-        from .platforms import give_back
+        from .gl.platforms import give_back
 
         context, gl = self._context, self._gl
         self._context = self._gl = None
@@ -106,7 +106,7 @@ class OffscreenRenderer:
         """The scene as the renderer shades it: rescaled by a power of two where it is far from unit
         size (docs/scene-format.md), as the scene loader does; the same object for the same scene."""
         if self._last[0] is not scene:
-            from .scale import unit_factor, unit_scaled
+            from .scene.scale import unit_factor, unit_scaled
 
             self._last, self._factor = (scene, unit_scaled(scene)), unit_factor(scene)
         return self._last[1]
@@ -128,7 +128,7 @@ class OffscreenRenderer:
         options = self._options("render", scene, method, vectors, highlight, engine, precision)
         if not isinstance(depth, (bool, np.bool_)):
             raise InputError("OffscreenRenderer.render", f"depth: expected True or False, got {show(depth)}")
-        check_render(scene, options.engine)
+        check_render(scene, options.engine == M.SCANLINE)
         unit = self.unit_scene(scene)
         if options.engine == M.SCANLINE:
             if not depth:
@@ -152,7 +152,7 @@ class OffscreenRenderer:
         """As render, as (top row, float32 (n, width, 4) strip) pairs top first: a large image is
         never held whole beside the GL's (the command line streams these to its files)."""
         options = self._options("strips", scene, method, vectors, highlight, engine, precision)
-        check_render(scene, options.engine)   # the command line's render passes here too
+        check_render(scene, options.engine == M.SCANLINE)   # the command line's render passes here too
         if options.engine == M.SCANLINE:
             img = self._scanline(self.unit_scene(scene), options)
             return ((top, img[top:top + rows]) for top in range(0, len(img), rows))

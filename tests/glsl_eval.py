@@ -1,6 +1,6 @@
 """Evaluate GLSL functions from glsl/ on a batch of inputs (transform feedback).
 
-The chunks are the real ones, preprocessed by pyrender_app.shaders.preprocess
+The chunks are the real ones, preprocessed by pyrender_app.gl.shaders.preprocess
 exactly as the renderer's programs are, so a property test of, say, Eq. 27
 tests the code the fragment shader runs, in float32 on this GL.
 
@@ -17,7 +17,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from pyrender_app.shaders import GLSL_VERSION, preprocess
+from pyrender_app.gl.shaders import GLSL_VERSION, preprocess
 
 _WIDTH = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 

@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import APP, MINIMAL_SCENE, scene_toml
+from helpers import APP, MINIMAL_SCENE, scene_toml
 from optional import shared_mesh
 
 import pyrender_app as pa
-from pyrender_app import methods as M
-from pyrender_app.scene import parse_scene
+from pyrender_app.shading import methods as M
+from pyrender_app.scene.scene import parse_scene
 
 SPOT = shared_mesh("spot.obj")   # a real downloaded model (Y-up, facing +z)
 needs_spot = pytest.mark.usefixtures("shared_spot")
@@ -39,7 +39,7 @@ def _toml_error(table: str, keys: dict) -> pa.InputError:
 
 
 def _ico():
-    from pyrender_app.primitives import icosphere
+    from pyrender_app.scene.primitives import icosphere
     return icosphere(subdivisions=1, radius=1.0)
 
 
@@ -158,7 +158,7 @@ def test_another_method_uploads_nothing_and_a_moved_camera_compiles_nothing():
 
 def test_engines_and_precisions():
     from pyrender_app import scanline
-    from pyrender_app.options import Options
+    from pyrender_app.shading.options import Options
 
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     r = pa.OffscreenRenderer()

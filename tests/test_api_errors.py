@@ -8,8 +8,8 @@ import pytest
 import trimesh
 
 import pyrender_app as pa
-from conftest import MINIMAL_SCENE
-from pyrender_app.scene import parse_scene
+from helpers import MINIMAL_SCENE
+from pyrender_app.scene.scene import parse_scene
 
 LIGHT = pa.DirectionalLight(direction=(0.0, -1.0, -1.0))
 

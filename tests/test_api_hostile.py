@@ -16,17 +16,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import MINIMAL_SCENE, PYTHON, REPO, run_env
+from helpers import MINIMAL_SCENE, PYTHON, REPO, run_env
 from test_hostile import GIB, _limits, listing, one_line_error, run
 
 import pyrender_app as pa
-from pyrender_app.scene import parse_scene
+from pyrender_app.scene.scene import parse_scene
 
 PRELUDE = textwrap.dedent(f"""
     import json, sys, threading
     import numpy as np
     import pyrender_app as pa
-    from pyrender_app.scene import parse_scene
+    from pyrender_app.scene.scene import parse_scene
     SCENE = parse_scene({MINIMAL_SCENE!r}, "s.toml")
     def rss_mb():
         return int(open("/proc/self/statm").read().split()[1]) * 4096 / 2**20
@@ -47,7 +47,7 @@ def script(body: str, cwd, *args, mem=3 * GIB, timeout=120, env=None, defs=""):
 
 # --- 1: a renderer frees everything it made ----------------------------------------
 
-def test_row1_renderers_made_and_closed_many_times_stay_flat(tmp_path):
+def test_renderers_made_and_closed_many_times_stay_flat(tmp_path):
     out = script("""
         def loop(n, close=True):
             kept = []
@@ -81,7 +81,7 @@ def test_row1_renderers_made_and_closed_many_times_stay_flat(tmp_path):
 
 # --- 3 and 14: threads, and the caller's own GL context -------------------------------
 
-def test_row3_a_renderer_works_from_any_thread(tmp_path):
+def test_a_renderer_works_from_any_thread(tmp_path):
     out = script("""
         with pa.OffscreenRenderer() as r:
             ref = r.render(SCENE, method="phong")             # control: made and used in one thread
@@ -108,10 +108,10 @@ def test_row3_a_renderer_works_from_any_thread(tmp_path):
     assert len(out["equal"]) == 8 and all(out["equal"].values()), out
 
 
-def test_row14_the_callers_own_context_is_left_current_and_untouched(tmp_path):
+def test_the_callers_own_context_is_left_current_and_untouched(tmp_path):
     out = script("""
         import moderngl
-        from pyrender_app.platforms.current import egl_context
+        from pyrender_app.gl.platforms.current import egl_context
         with pa.OffscreenRenderer() as r:
             ref = r.render(SCENE, method="phong")
         r = pa.OffscreenRenderer()
@@ -136,7 +136,7 @@ def test_row14_the_callers_own_context_is_left_current_and_untouched(tmp_path):
 
 # --- 2: fork ---------------------------------------------------------------------------
 
-def test_row2_fork_children_render_or_say_why_in_one_line(tmp_path):
+def test_fork_children_render_or_say_why_in_one_line(tmp_path):
     out = script("""
         res = {}
         with mp.get_context("fork").Pool(2) as p:            # control: GL not started yet in the parent
@@ -174,7 +174,7 @@ def test_row2_fork_children_render_or_say_why_in_one_line(tmp_path):
 
 @pytest.mark.parametrize("changes", [{"near": 50.0, "far": 60.0}, {"position": (0.0, 0.0, 0.9), "near": 1e-7}],
                          ids=["mesh outside near..far", "near 1e-7 crossing the mesh"])
-def test_row6_a_camera_change_is_judged_alike_on_a_used_renderer(changes):
+def test_a_camera_change_is_judged_alike_on_a_used_renderer(changes):
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     bad = scene.with_camera(**changes)
     with pa.OffscreenRenderer() as fresh, pytest.raises(pa.InputError) as first:   # control: a fresh renderer
@@ -197,7 +197,7 @@ def _triangle_scene(normals):
 
 
 @pytest.mark.parametrize("length", [1e200, 1e-200, 1e300, 1e-305])
-def test_row7_huge_and_tiny_normals_are_normalized(length):
+def test_huge_and_tiny_normals_are_normalized(length):
     n = np.array([[0.2, 0.1, 1.0], [-0.1, 0.2, 1.0], [0.0, -0.2, 1.0]])
     unit = n / np.linalg.norm(n, axis=1, keepdims=True)
     with pa.OffscreenRenderer() as r:
@@ -210,7 +210,7 @@ def test_row7_huge_and_tiny_normals_are_normalized(length):
     assert np.allclose(_triangle_scene(n * length).mesh.normals, unit, atol=1e-15, rtol=0)
 
 
-def test_row7_only_a_true_zero_normal_is_refused(tmp_path):
+def test_only_a_true_zero_normal_is_refused(tmp_path):
     obj = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 {}\nf 1//1 2//1 3//1\n"
     scene = ('[mesh]\npath = "m.obj"\n[[lights]]\ntype = "directional"\ndirection = [0.3, -0.2, -1.0]\n'
              '[camera]\nwidth = 32\nheight = 32\n')
@@ -232,7 +232,7 @@ def test_row7_only_a_true_zero_normal_is_refused(tmp_path):
 @pytest.mark.parametrize("call", ["r.render(SCENE.with_size(16384, 16384), engine='scanline')",
                                   "r.render(SCENE.with_size(16384, 16384))",
                                   "pa.compare(SCENE.with_size(4096, 4096))"])
-def test_row11_the_api_passes_the_command_lines_budget_check(tmp_path, call):
+def test_the_api_passes_the_command_lines_budget_check(tmp_path, call):
     out = script(f"""
         r = pa.OffscreenRenderer()
         ok = float(r.render(SCENE.with_size(640, 480))[..., 3].sum())       # control: a normal size
@@ -249,7 +249,7 @@ def test_row11_the_api_passes_the_command_lines_budget_check(tmp_path, call):
 
 # --- 12: every bad API argument is one InputError naming the call and the key ------------
 
-def test_row12_bad_api_arguments_name_the_call_and_the_key(tmp_path):
+def test_bad_api_arguments_name_the_call_and_the_key(tmp_path):
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     r = pa.OffscreenRenderer()
     assert r.render(scene)[..., 3].sum() > 500                    # control
@@ -278,7 +278,7 @@ def test_row12_bad_api_arguments_name_the_call_and_the_key(tmp_path):
     r.release()
 
 
-def test_row12_a_tiny_mesh_scale_names_the_users_camera(tmp_path):
+def test_a_tiny_mesh_scale_names_the_users_camera(tmp_path):
     text = (REPO / "assets" / "demo.toml").read_text()
     (tmp_path / "s.toml").write_text(text)
     assert run(["render", "s.toml", "--output", "o.png"], tmp_path).returncode == 0   # control
@@ -293,20 +293,20 @@ def test_row12_a_tiny_mesh_scale_names_the_users_camera(tmp_path):
 
 # --- 15: the smaller ones -----------------------------------------------------------------
 
-def test_row15_a_zero_size_is_refused():
+def test_a_zero_size_is_refused():
     scene = parse_scene(MINIMAL_SCENE, "s.toml")
     assert scene.with_size(None, 32).camera.width == 64          # control: None keeps the camera's
     with pytest.raises(pa.InputError, match=r"\[camera\].width: 0 is out of range"):
         scene.with_size(0, 0)
 
 
-def test_row15_repeats_have_a_stated_maximum(tmp_path):
+def test_repeats_have_a_stated_maximum(tmp_path):
     p = run(["claims", "--out", "c", "--repeats", "1" + "0" * 23], tmp_path, timeout=30)
     one_line_error(p, "--repeats", "at most 1000")
     assert not (tmp_path / "c").exists()
 
 
-def test_row15_a_released_mesh_is_not_kept_by_the_depth_memo():
+def test_a_released_mesh_is_not_kept_by_the_depth_memo():
     import gc
     import weakref
 
@@ -319,7 +319,7 @@ def test_row15_a_released_mesh_is_not_kept_by_the_depth_memo():
     assert alive() is None
 
 
-def test_row15_a_1e300_mesh_is_its_input_error_alone():
+def test_a_1e300_mesh_is_its_input_error_alone():
     import warnings
 
     v = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
@@ -333,7 +333,7 @@ def test_row15_a_1e300_mesh_is_its_input_error_alone():
 
 # --- 13: nothing measured is null, with a note ----------------------------------------------
 
-def test_row13_bench_of_an_off_screen_mesh_reports_null_not_numbers(tmp_path):
+def test_bench_of_an_off_screen_mesh_reports_null_not_numbers(tmp_path):
     results = {}
     for name, x in (("on", 0.0), ("off", 20.0)):          # control first: the mesh in view
         (tmp_path / f"{name}.toml").write_text(
@@ -366,7 +366,7 @@ sys.exit(cli.main(["claims", "--out", sys.argv[1]]))
 """
 
 
-def test_row10_claims_files_are_replaced_together_or_not_at_all(tmp_path):
+def test_claims_files_are_replaced_together_or_not_at_all(tmp_path):
     out = tmp_path / "c"
     p = run([str(out)], tmp_path, script=CLAIMS, timeout=120)           # control: both written
     assert p.returncode == 0, p.stderr
@@ -401,7 +401,7 @@ def _seeded_cache(tmp_path) -> tuple:
     return folder, where
 
 
-def test_row9_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
+def test_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
     from pyrender_app.scanline import cache
 
     folder, where = _seeded_cache(tmp_path)
@@ -417,7 +417,7 @@ def test_row9_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
     assert sorted(p.name for p in cache.cache_files([folder])) == sorted(set(files) - set(removed))
 
 
-def test_row9_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
+def test_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
     folder, where = _seeded_cache(tmp_path)
     body = """
         img = pa.OffscreenRenderer().render(SCENE, engine="scanline")
@@ -437,7 +437,7 @@ def test_row9_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
     assert runs[1].stderr.strip() == ""                                  # said once: the damage is gone
 
 
-def test_row9_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeypatch, tmp_path, capsys):
+def test_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeypatch, tmp_path, capsys):
     import os
 
     from pyrender_app.scanline import cache
@@ -467,7 +467,7 @@ def _narrow(fov_y):
 
 
 @pytest.mark.parametrize("engine", ["gl", "scanline"])
-def test_row8_a_plane_past_the_narrowest_view_fills_it(engine):
+def test_a_plane_past_the_narrowest_view_fills_it(engine):
     from pyrender_app.constants import MIN_FOV_Y
 
     with pa.OffscreenRenderer() as r:
@@ -478,7 +478,7 @@ def test_row8_a_plane_past_the_narrowest_view_fills_it(engine):
     np.testing.assert_allclose(narrow[..., :3], wide[..., :3], atol=2e-6, rtol=0)
 
 
-def test_row8_below_the_narrowest_view_is_one_range_error():
+def test_below_the_narrowest_view_is_one_range_error():
     from pyrender_app.constants import MIN_FOV_Y
 
     with pytest.raises(pa.InputError, match=r"p.toml: \[camera\].fov_y: 1e-05 is out of range \[0.0001, 180\)"):
@@ -493,8 +493,8 @@ SHINY_SPHERE = ('[mesh]\nprimitive = "icosphere"\nsubdivisions = 3\n[material]\n
 
 
 @pytest.mark.parametrize("shininess", [40.0, 200.0])
-def test_row5_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
-    from pyrender_app.options import Options
+def test_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
+    from pyrender_app.shading.options import Options
     from pyrender_app.scanline import engine as E
 
     scene = parse_scene(SHINY_SPHERE.replace("200.0", repr(shininess)), "s.toml")
@@ -536,7 +536,7 @@ def _clip_near_loop(d):
     return src[order], np.concatenate(weights, axis=0)[order]
 
 
-def test_row4_the_vectorized_near_clip_is_the_loop_it_replaced():
+def test_the_vectorized_near_clip_is_the_loop_it_replaced():
     from pyrender_app.scanline.engine import clip_near
 
     d = np.random.default_rng(4).normal(size=(5000, 3))
@@ -549,7 +549,7 @@ def test_row4_the_vectorized_near_clip_is_the_loop_it_replaced():
     assert np.array_equal(src, ref_src) and np.array_equal(w, ref_w)
 
 
-def test_row4_row_bins_stay_within_their_budget_and_hold_every_triangle_in_order():
+def test_row_bins_stay_within_their_budget_and_hold_every_triangle_in_order():
     from pyrender_app.scanline import engine as E
 
     rng = np.random.default_rng(5)
@@ -570,8 +570,8 @@ def test_row4_row_bins_stay_within_their_budget_and_hold_every_triangle_in_order
 
 
 @pytest.mark.parametrize("method", ["phong", "duff", "gouraud"])
-def test_row4_pieces_of_any_size_give_the_same_picture(monkeypatch, method):
-    from pyrender_app.options import Options
+def test_pieces_of_any_size_give_the_same_picture(monkeypatch, method):
+    from pyrender_app.shading.options import Options
     from pyrender_app.scanline import engine as E
 
     scene = pa.load_scene(REPO / "assets" / "demo.toml").with_size(96, 72)
@@ -582,7 +582,7 @@ def test_row4_pieces_of_any_size_give_the_same_picture(monkeypatch, method):
     assert np.array_equal(E.render(scene, options), whole)
 
 
-def test_row4_tall_slivers_bin_within_the_memory_limit(tmp_path):
+def test_tall_slivers_bin_within_the_memory_limit(tmp_path):
     out = script("""
         n = 100_000
         x = np.linspace(-0.15, 0.15, n)

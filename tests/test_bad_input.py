@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import APP, PYTHON, run_env
+from helpers import APP, PYTHON, run_env
 from pyrender_app.cli import main
 
 KEEP = b"\x89PNG existing output: must survive\n"

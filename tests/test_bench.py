@@ -6,12 +6,13 @@ No timing assertions: speed is measured in benchmarks, not in unit tests.
 import json
 
 import pytest
-from conftest import write_scene
+from helpers import write_scene
 from PIL import Image
 from test_compare import SCENE
 
-from pyrender_app import bench, cli
-from pyrender_app import methods as M
+from pyrender_app.analysis import bench
+from pyrender_app import cli
+from pyrender_app.shading import methods as M
 
 REQUIRED_KEYS = {"renderer", "gl_version", "width", "height", "repeats", "methods"}
 METHOD_KEYS = {"median_ms", "min_ms", "max_ms", "relative_to_phong", "max_abs_error", "flip_mean"}
@@ -29,7 +30,7 @@ def benched(tmp_path_factory):
 
 def test_bench_schema(ctx, benched):
     out, b = benched
-    from pyrender_app.platforms import gl_version_string, renderer_string
+    from pyrender_app.gl.platforms import gl_version_string, renderer_string
 
     assert REQUIRED_KEYS <= set(b)
     assert b["renderer"] == renderer_string(ctx) and b["gl_version"] == gl_version_string(ctx)
@@ -101,9 +102,9 @@ def test_bench_bad_input_exits_2(tmp_path, capsys):
 
 def test_overdraw_layers_shade_the_same_picture(ctx, tmp_path):
     """Layers after the first pass the <= depth test: more fragments, the same image."""
-    from pyrender_app.options import Options
-    from pyrender_app.renderer import Renderer
-    from pyrender_app.scene import load_scene
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.scene.scene import load_scene
 
     s = load_scene(write_scene(tmp_path, SCENE))
     r = Renderer(ctx)

@@ -9,7 +9,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from conftest import APP, REPO, run_env
+from helpers import APP, REPO, run_env
 
 from pyrender_app.claims import catalogue as C
 from pyrender_app.claims import counts, maths, provider, record as V, scenes
@@ -74,7 +74,7 @@ def verdict(claim, data):
 
 def timed(pairs, **extra):
     """A scan-line provider's dict with these {pair: per-round ratios}."""
-    from pyrender_app.scanline.claims import pairs as loops
+    from pyrender_app.claims.scanline import pairs as loops
     return {"engine": "e", "pairs": {p: {"ratios": r, "decided": "different", "loops": list(loops()[p])}
                                      for p, r in pairs.items()}, **extra}
 
@@ -419,21 +419,21 @@ def test_mean_span_counts_runs_of_one_triangle():
 # --- the scan-line engine's measurements plug in --------------------------------------
 
 def test_provider_absent_means_not_measured_and_present_means_used(monkeypatch):
-    import pyrender_app.scanline as S
-    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {
+    import pyrender_app.claims.scanline as S
+    monkeypatch.setattr(S, "measure", lambda repeats, precision: {
         "engine": "fake", "pairs": {"eq34/eq33": {"ratios": [0.7] * 6, "decided": "different"}}}, raising=False)
     got = provider.measure_scanline(3)
     assert got["engine"] == "fake"
-    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {"ratio": {}}, raising=False)
+    monkeypatch.setattr(S, "measure", lambda repeats, precision: {"ratio": {}}, raising=False)
     with pytest.raises(ValueError, match="unknown keys"):
         provider.measure_scanline(3)
-    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: {"pairs": {"x/y": {}}}, raising=False)
+    monkeypatch.setattr(S, "measure", lambda repeats, precision: {"pairs": {"x/y": {}}}, raising=False)
     with pytest.raises(ValueError, match="unknown pair"):
         provider.measure_scanline(3)
 
 
 def test_demo_scene_is_the_asset():
-    from pyrender_app.scene import load_scene
+    from pyrender_app.scene.scene import load_scene
     a, b = load_scene(REPO / "assets" / "demo.toml"), scenes.demo()
     assert (a.material, a.lights, a.camera) == (b.material, b.lights, b.camera)
     np.testing.assert_array_equal(a.mesh.positions, b.mesh.positions)
@@ -529,7 +529,7 @@ def test_reflection_on_a_real_model_of_the_papers_size(ctx, shared_spot):
     import trimesh
 
     from pyrender_app.claims import gl
-    from pyrender_app.mesh import mesh_from_arrays
+    from pyrender_app.scene.mesh import mesh_from_arrays
 
     m = trimesh.load(shared_spot, force="mesh")
     v, f = _cluster(np.asarray(m.vertices), np.asarray(m.faces), 18)
@@ -545,7 +545,7 @@ def test_reflection_on_a_real_model_of_the_papers_size(ctx, shared_spot):
 
 def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
     """What the scan-line engine returns (provider.py's contract) reaches every claim."""
-    import pyrender_app.scanline as S
+    import pyrender_app.claims.scanline as S
 
     rounds = [0.8, 0.82, 0.79, 0.81, 0.8, 0.8]
     full = {"engine": "scanline float32 (fake)",
@@ -557,7 +557,7 @@ def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
             "span_lengths": {"demo": [20] * 10},
             "accuracy": {"phong": {"flip_mean": 0.0, "max_abs_error": 0.0},
                          "reflection": {"flip_mean": 0.01, "max_abs_error": 0.01}}}
-    monkeypatch.setattr(S, "measure_for_claims", lambda repeats, precision: full, raising=False)
+    monkeypatch.setattr(S, "measure", lambda repeats, precision: full, raising=False)
     data = copy.deepcopy(base)
     data["scanline"] = provider.measure_scanline(5)
     records = {r["id"]: r for r in C.evaluate(data)}

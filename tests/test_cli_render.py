@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import APP, PYTHON, run_env, write_scene
+from helpers import APP, PYTHON, run_env, write_scene
 from pyrender_app import cli
-from pyrender_app import methods as M
+from pyrender_app.shading import methods as M
 
 # A plane in the upper half of the view only (the camera at z = 3 sees
 # |y| < 3 tan 22.5 = 1.24 at z = 0): row 0 must be where it shows.
@@ -155,10 +155,10 @@ def test_bad_render_options_exit_2_without_output(tmp_path, capsys, argv):
 
 def test_streamed_files_equal_the_in_process_render(ctx, tmp_path):
     # the CLI writes raw and PNG strip by strip (64 rows): 150 rows end on a partial strip
-    from pyrender_app.options import Options
-    from pyrender_app.images import to_rgba8
-    from pyrender_app.renderer import Renderer
-    from pyrender_app.scene import load_scene
+    from pyrender_app.shading.options import Options
+    from pyrender_app.output.images import to_rgba8
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.scene.scene import load_scene
 
     raw, png, _ = render(tmp_path, UPPER.replace("ks = 1.0", "ks = 0.3"), "--width", "70", "--height", "150",
                          "--method", "gouraud")

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from conftest import APP, MINIMAL_SCENE, run_env, write_scene
+from helpers import APP, MINIMAL_SCENE, run_env, write_scene
 
 
 def _closed_stdout(args, cwd):

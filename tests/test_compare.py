@@ -5,11 +5,11 @@ import subprocess
 
 import numpy as np
 import pytest
-from conftest import APP, run_env, write_scene
+from helpers import APP, run_env, write_scene
 from PIL import Image
 
 from pyrender_app import cli
-from pyrender_app import methods as M
+from pyrender_app.shading import methods as M
 
 # A coarse sphere (80 triangles) so interpolated normals are far from unit length,
 # a point light and a local viewer so L and V vary per fragment. 48x36 pixels.
@@ -62,9 +62,9 @@ def test_report_schema(compared):
 
 def test_report_numbers_tell_exact_from_approximate(ctx, compared):
     scene, out, r = compared
-    from pyrender_app.reference import reference_image
-    from pyrender_app.renderer import Renderer
-    from pyrender_app.scene import load_scene
+    from pyrender_app.shading.reference import reference_image
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.scene.scene import load_scene
 
     s = load_scene(scene)
     renderer = Renderer(ctx)
@@ -85,7 +85,7 @@ def test_report_numbers_tell_exact_from_approximate(ctx, compared):
     assert ms["unnormalized"]["rmse"] > ms["newton"]["rmse"]   # one Newton step helps
     # the report's numbers are of this method against the independent float64 Phong
     ref = np.clip(reference_image(renderer, s)[..., :3], 0, 1)
-    from pyrender_app.options import Options
+    from pyrender_app.shading.options import Options
     img = np.clip(renderer.render(s, Options("newton"))[..., :3], 0, 1)
     cov = tri >= 0
     assert ms["newton"]["max_abs_error"] == pytest.approx(np.abs(ref - img)[cov].max(), rel=1e-6)

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import pyrender_app as pa
-from pyrender_app.camera import look_at_rotation
-from pyrender_app.mesh import load_mesh
+from pyrender_app.scene.camera import look_at_rotation
+from pyrender_app.scene.mesh import load_mesh
 
 W, H = 48, 36
 ENGINES = ("gl", "scanline")

@@ -1,7 +1,7 @@
 """Every hard case x every method stays finite, and stays close to
 its own float64 formula wherever that formula is well conditioned.
 
-One sweep (pyrender_app.stress.sweep) renders every case with every method,
+One sweep (pyrender_app.analysis.stress.sweep) renders every case with every method,
 vector mode and highlight, guarded and unguarded; the tests read its rows.
 Expected values are the float64 twins in reference.py, never GPU output.
 """
@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pyrender_app import hardcases as HC
-from pyrender_app import methods as M
-from pyrender_app import stress
-from pyrender_app.options import Options
-from pyrender_app.program import describe
-from pyrender_app.renderer import Renderer
+from pyrender_app.analysis import hardcases as HC
+from pyrender_app.shading import methods as M
+from pyrender_app.analysis import stress
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.program import describe
+from pyrender_app.gl.renderer import Renderer
 
 GLSL_GUARDS = Path(__file__).resolve().parent.parent / "glsl" / "common" / "guards.glsl"
 
@@ -75,7 +75,7 @@ def test_catalogue_scenes_are_small_and_what_they_claim():
     at = HC.BY_NAME["point_light_at_centroid"].scene()
     assert any(np.array_equal(c, at.lights[0].position) for c in at.mesh.centroids())
     back = HC.BY_NAME["backlight"].scene()
-    from pyrender_app.camera import view_direction
+    from pyrender_app.scene.camera import view_direction
     assert np.array_equal(back.lights[0].toward_light, -view_direction(back.camera))   # L = -V exactly
     degenerate = HC.BY_NAME["degenerate_triangles"].scene()
     t = degenerate.mesh.triangles

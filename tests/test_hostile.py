@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import APP, PYTHON, REPO, run_env
+from helpers import APP, PYTHON, REPO, run_env
 from test_viewer_window import display  # noqa: F401  (the Xvfb fixture)
 
 LIGHT = '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n'
@@ -67,7 +67,7 @@ def write(folder: Path, name: str, text: str) -> Path:
 
 # --- 1, 2, 16: the scene file ------------------------------------------------
 
-def test_row1_dotted_key_of_30000_parts_is_refused_before_tomllib(tmp_path):
+def test_dotted_key_of_30000_parts_is_refused_before_tomllib(tmp_path):
     write(tmp_path, "s.toml", "[material]\nq." + "a." * 30000 + "a = 1\n" + LIGHT)
     t0 = time.perf_counter()
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path, mem=1 * GIB, timeout=30)
@@ -76,7 +76,7 @@ def test_row1_dotted_key_of_30000_parts_is_refused_before_tomllib(tmp_path):
 
 
 @pytest.mark.parametrize("kind", ["dev_zero", "fifo", "100MB"])
-def test_row2_scene_path_that_is_a_device_fifo_or_huge_file(tmp_path, kind):
+def test_scene_path_that_is_a_device_fifo_or_huge_file(tmp_path, kind):
     if kind == "dev_zero":
         scene, words = "/dev/zero", ("character device",)
     elif kind == "fifo":
@@ -91,16 +91,16 @@ def test_row2_scene_path_that_is_a_device_fifo_or_huge_file(tmp_path, kind):
     assert not (tmp_path / "o.png").exists()
 
 
-def test_row16_scene_with_a_utf8_bom_renders(tmp_path):
+def test_scene_with_a_utf8_bom_renders(tmp_path):
     (tmp_path / "s.toml").write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "o.png").stat().st_size > 0
 
 
-def test_row1_a_1mib_scene_of_ordinary_keys_parses_fast():
+def test_a_1mib_scene_of_ordinary_keys_parses_fast():
     """The shape check is linear: a file at the size cap of many short dotted keys."""
-    from pyrender_app.safe_read import check_toml_shape
+    from pyrender_app.scene.safe_read import check_toml_shape
 
     text = "".join(f"a{i}.b.c = {i}\n" for i in range(70000))[: 1 << 20]
     t0 = time.perf_counter()
@@ -112,15 +112,15 @@ def test_row1_a_1mib_scene_of_ordinary_keys_parses_fast():
 
 @pytest.mark.parametrize("prim,key", [("plane", "count"), ("uv_sphere", "count"),
                                       ("torus", "major_sections/minor_sections")])
-def test_row3_huge_primitives_are_refused_before_allocating(tmp_path, prim, key):
+def test_huge_primitives_are_refused_before_allocating(tmp_path, prim, key):
     extra = "count = [4096, 4096]" if prim != "torus" else "major_sections = 4096\nminor_sections = 4096"
     write(tmp_path, "s.toml", f'[mesh]\nprimitive = "{prim}"\n{extra}\n' + LIGHT + CAMERA)
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path, mem=1 * GIB, timeout=30)
     one_line_error(p, "s.toml", f"[mesh].{key}", "budget of 5000000")
 
 
-def test_row3_triangle_count_matches_what_the_primitives_build():
-    from pyrender_app import primitives as prim
+def test_triangle_count_matches_what_the_primitives_build():
+    from pyrender_app.scene import primitives as prim
 
     assert len(prim.plane((2, 2), (7, 5))[1]) == prim.triangle_count("plane", {"count": (7, 5)})[0]
     assert len(prim.uv_sphere(1.0, (9, 13))[1]) == prim.triangle_count("uv_sphere", {"count": (9, 13)})[0]
@@ -132,7 +132,7 @@ def test_row3_triangle_count_matches_what_the_primitives_build():
 @pytest.mark.parametrize("args", [["compare", "s.toml", "--out", "cmp", "--width", "8192", "--height", "8192"],
                                   ["render", "s.toml", "--output", "o.png", "--width", "16384",
                                    "--height", "16384"]])
-def test_row4_frames_past_the_memory_budget_are_refused(tmp_path, args):
+def test_frames_past_the_memory_budget_are_refused(tmp_path, args):
     write(tmp_path, "s.toml", GOOD)
     p = run(args, tmp_path, mem=2 * GIB, timeout=60)
     one_line_error(p, "--width/--height", "budget of 4 GiB")
@@ -151,7 +151,7 @@ FULL_DISK = [
 
 
 @pytest.mark.parametrize("args,path", FULL_DISK, ids=["render-raw", "compare", "bench"])
-def test_row5_full_disk_is_one_line_and_leaves_nothing(tmp_path, args, path):
+def test_full_disk_is_one_line_and_leaves_nothing(tmp_path, args, path):
     write(tmp_path, "s.toml", GOOD.replace("width = 32\nheight = 24", "width = 64\nheight = 48"))
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "keep.txt").write_text("the user's file\n")
@@ -163,7 +163,7 @@ def test_row5_full_disk_is_one_line_and_leaves_nothing(tmp_path, args, path):
     assert sorted(os.listdir(tmp_path)) == sorted(["s.toml", "out"])
 
 
-def test_row5_view_screenshot_on_a_full_disk(display, tmp_path):
+def test_view_screenshot_on_a_full_disk(display, tmp_path):
     write(tmp_path, "s.toml", GOOD)
     p = run(["view", "s.toml", "--frames", "2", "--screenshot", "shot.png", "--width", "256", "--height", "256"],
             tmp_path, fsize=4096,
@@ -172,7 +172,7 @@ def test_row5_view_screenshot_on_a_full_disk(display, tmp_path):
     assert os.listdir(tmp_path) == ["s.toml"]
 
 
-def test_row5_stress_full_disk_leaves_no_pictures(tmp_path):
+def test_stress_full_disk_leaves_no_pictures(tmp_path):
     """40 kB a file: the hard cases' scratch meshes (26 kB) and the pictures fit,
     stress.json (~60 kB) does not; the pictures already written must not stay."""
     (tmp_path / "scratch").mkdir()
@@ -184,7 +184,7 @@ def test_row5_stress_full_disk_leaves_no_pictures(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["scratch", "st"]
 
 
-def test_row5_name_too_long_and_proc_are_one_line(tmp_path):
+def test_name_too_long_and_proc_are_one_line(tmp_path):
     write(tmp_path, "s.toml", GOOD)
     long = "a" * 300 + ".png"
     one_line_error(run(["render", "s.toml", "--output", long], tmp_path), long[:40], "too long")
@@ -193,7 +193,7 @@ def test_row5_name_too_long_and_proc_are_one_line(tmp_path):
     assert "error" in line
 
 
-def test_row5_folder_the_user_cannot_enter(tmp_path):
+def test_folder_the_user_cannot_enter(tmp_path):
     """Root enters every folder, so EACCES is what the kernel would answer a user:
     `tempfile.mkstemp` in the output folder fails with it (in a subprocess)."""
     write(tmp_path, "s.toml", GOOD)
@@ -208,7 +208,7 @@ def test_row5_folder_the_user_cannot_enter(tmp_path):
     assert os.listdir(tmp_path / "locked") == []
 
 
-def test_row5_stdout_on_dev_full(tmp_path):
+def test_stdout_on_dev_full(tmp_path):
     with open("/dev/full", "w") as full:
         p = run(["methods"], tmp_path, stdout=full)
     one_line_error(p, "<stdout>", "No space left on device")
@@ -218,7 +218,8 @@ def test_row5_stdout_on_dev_full(tmp_path):
 
 SLOW_RAW = """
 import sys, time
-from pyrender_app import renderer, cli
+from pyrender_app.gl import renderer
+from pyrender_app import cli
 read = renderer.Renderer.read_strips
 def slow(self, rows=64):
     for s in read(self, rows=8):
@@ -230,7 +231,7 @@ sys.exit(cli.main(sys.argv[1:]))
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT], ids=["TERM", "HUP", "INT"])
-def test_row6_signals_during_render_raw_leave_no_temp_file(tmp_path, sig):
+def test_signals_during_render_raw_leave_no_temp_file(tmp_path, sig):
     write(tmp_path, "s.toml", GOOD)
     p = subprocess.Popen([PYTHON, "-c", SLOW_RAW, "render", "s.toml", "--raw", "o.npy", "--width", "64",
                           "--height", "2048"], cwd=tmp_path, env=run_env(), stderr=subprocess.PIPE, text=True,
@@ -259,7 +260,7 @@ sys.exit(cli.main(sys.argv[1:]))
 """
 
 
-def test_row7_interrupted_compare_keeps_the_old_complete_set(tmp_path):
+def test_interrupted_compare_keeps_the_old_complete_set(tmp_path):
     write(tmp_path, "s.toml", GOOD)
     args = ["compare", "s.toml", "--out", "cmp", "--methods", "phong,duff"]
     assert run(args, tmp_path).returncode == 0
@@ -278,7 +279,7 @@ def test_row7_interrupted_compare_keeps_the_old_complete_set(tmp_path):
     assert new["reference.png"] != old["reference.png"]
 
 
-def test_row7_a_folder_with_other_files_keeps_them():
+def test_a_folder_with_other_files_keeps_them():
     from pyrender_app.atomic import staged_folder
     import tempfile
 
@@ -296,8 +297,8 @@ def test_row7_a_folder_with_other_files_keeps_them():
 # --- 8, 9: depth and scale ---------------------------------------------------
 
 def _coverage(ctx, scene):
-    from pyrender_app.options import Options
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.renderer import Renderer
 
     r = Renderer(ctx)
     img = r.render(scene, Options("phong"))
@@ -306,11 +307,11 @@ def _coverage(ctx, scene):
 
 
 def _scene(tmp_path, text):
-    from pyrender_app.scene import load_scene
+    from pyrender_app.scene.scene import load_scene
     return load_scene(write(tmp_path, "s.toml", text))
 
 
-def test_row8_tiny_near_still_draws_the_surface(ctx, tmp_path):
+def test_tiny_near_still_draws_the_surface(ctx, tmp_path):
     base = GOOD.replace("[camera]\n", "[camera]\nposition = [0.0, 0.0, 3.0]\n")
     want = _coverage(ctx, _scene(tmp_path, base))[..., 3] > 0.5
     got = _coverage(ctx, _scene(tmp_path, base.replace("[camera]\n", "[camera]\nnear = 1e-8\nfar = 100.0\n")))
@@ -318,14 +319,14 @@ def test_row8_tiny_near_still_draws_the_surface(ctx, tmp_path):
     assert np.array_equal(got[..., 3] > 0.5, want)   # the same pixels, not an empty picture
 
 
-def test_row8_far_sphere_with_default_near_is_drawn(ctx, tmp_path):
+def test_far_sphere_with_default_near_is_drawn(ctx, tmp_path):
     text = ('[mesh]\nprimitive = "icosphere"\nsubdivisions = 2\nradius = 2.5e5\n' + LIGHT +
             "[camera]\nposition = [0.0, 0.0, 1e6]\nfar = 1e7\nwidth = 32\nheight = 24\n")
     img = _coverage(ctx, _scene(tmp_path, text))
     assert (img[..., 3] > 0.5).sum() > 100
 
 
-def test_row8_unresolvable_depth_is_refused(tmp_path):
+def test_unresolvable_depth_is_refused(tmp_path):
     """Camera just above a wide plane: the plane crosses near = 1e-8, which cannot be raised."""
     text = ('[mesh]\nprimitive = "plane"\nsize = [1000.0, 1000.0]\n' + LIGHT +
             "[camera]\nposition = [0.0, -1.0, 0.01]\ntarget = [0.0, 10.0, 0.0]\nup = [0.0, 0.0, 1.0]\n"
@@ -362,11 +363,11 @@ def _scaled(s):
 
 @pytest.mark.parametrize("method", ["phong", "reflection"])
 @pytest.mark.parametrize("scale", [1e-7, 1e-18])
-def test_row9_whole_scene_scaled_renders_the_same(ctx, tmp_path, method, scale):
+def test_whole_scene_scaled_renders_the_same(ctx, tmp_path, method, scale):
     """Scaling every length leaves the picture unchanged: within 2e-3 (float32
     rounding of re-derived values; the float64 maths is exactly invariant)."""
-    from pyrender_app.options import Options
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.renderer import Renderer
 
     imgs = []
     for s in (1.0, scale):
@@ -392,21 +393,21 @@ def _mesh_scene(name):
 
 
 @pytest.mark.parametrize("body,triangles", [(CUBE, 12), (PENTAGON, 3)], ids=["quads", "pentagon"])
-def test_row10_polygons_are_triangulated_and_render(ctx, tmp_path, body, triangles):
+def test_polygons_are_triangulated_and_render(ctx, tmp_path, body, triangles):
     write(tmp_path, "m.obj", body)
     scene = _scene(tmp_path, _mesh_scene("m.obj"))
     assert scene.mesh.faces.shape == (triangles, 3)
     assert (_coverage(ctx, scene)[..., 3] > 0.5).sum() > 20
 
 
-def test_row11_latin1_comment_obj_renders(tmp_path):
+def test_latin1_comment_obj_renders(tmp_path):
     (tmp_path / "m.obj").write_bytes(b"# caf\xe9\n" + CUBE.encode())
     write(tmp_path, "s.toml", _mesh_scene("m.obj"))
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path)
     assert p.returncode == 0, p.stderr
 
 
-def test_row11_truncated_binary_stl_names_the_cause(tmp_path):
+def test_truncated_binary_stl_names_the_cause(tmp_path):
     tri = np.zeros(12, "<f4").tobytes() + b"\0\0"
     (tmp_path / "m.stl").write_bytes(b"\0" * 80 + (100).to_bytes(4, "little") + tri * 40)
     write(tmp_path, "s.toml", _mesh_scene("m.stl"))
@@ -414,14 +415,14 @@ def test_row11_truncated_binary_stl_names_the_cause(tmp_path):
                    "m.stl", "truncated binary STL", "100 triangles", "2084 bytes")
 
 
-def test_row12_a_1e300_vertex_is_exactly_one_line(tmp_path):
+def test_a_1e300_vertex_is_exactly_one_line(tmp_path):
     write(tmp_path, "m.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n")
     write(tmp_path, "s.toml", _mesh_scene("m.obj"))
     one_line_error(run(["render", "s.toml", "--output", "o.png"], tmp_path), "vertex 1")
 
 
 @pytest.mark.parametrize("kind", ["folder", "fifo", "dev_zero"])
-def test_row15_mesh_path_says_what_it_is(tmp_path, kind):
+def test_mesh_path_says_what_it_is(tmp_path, kind):
     if kind == "folder":
         (tmp_path / "m.obj").mkdir()
         path, word = "m.obj", "a folder"
@@ -437,7 +438,7 @@ def test_row15_mesh_path_says_what_it_is(tmp_path, kind):
 
 # --- 13, 14 ------------------------------------------------------------------
 
-def test_row13_output_that_is_the_input_is_refused(tmp_path):
+def test_output_that_is_the_input_is_refused(tmp_path):
     (tmp_path / "scene.png").write_text(GOOD)
     one_line_error(run(["render", "scene.png", "--output", "scene.png"], tmp_path), "scene.png", "input")
     assert (tmp_path / "scene.png").read_text() == GOOD
@@ -452,7 +453,7 @@ except BaseException:
 """
 
 
-def test_row14_ctrl_c_during_the_deferred_trimesh_import_exits_130(tmp_path):
+def test_ctrl_c_during_the_deferred_trimesh_import_exits_130(tmp_path):
     """A stand-in trimesh package that is interrupted inside its own `except BaseException`."""
     pkg = tmp_path / "fake" / "trimesh"
     (pkg / "exchange").mkdir(parents=True)
@@ -474,8 +475,8 @@ def test_triangle_pieces_equal_the_whole_mesh_float64_formula(tmp_path):
     """Per-triangle values (the face-normal and centroid textures) built in pieces, and the
     per-corner attributes, equal bit for bit the straightforward whole-mesh float64
     evaluation (np.cross, norm, mean, one rounding), degenerate triangles included."""
-    from pyrender_app import renderer as R
-    from pyrender_app.mesh import mesh_from_arrays
+    from pyrender_app.gl import renderer as R
+    from pyrender_app.scene.mesh import mesh_from_arrays
 
     rng = np.random.default_rng(7)
     v = rng.normal(size=(300, 3))
@@ -507,10 +508,10 @@ def test_indexed_and_de_indexed_layouts_draw_the_same_bits(ctx):
     """A program that reads only per-vertex attributes draws indexed; drawn from the
     de-indexed corner buffers instead (the layout reflection and the G-buffer use), the
     float32 picture is bit for bit the same, for fragment and vertex lighting."""
-    from pyrender_app import methods as M
-    from pyrender_app.options import Options
-    from pyrender_app.renderer import ATTRIBUTES, Renderer
-    from pyrender_app.scene import load_scene
+    from pyrender_app.shading import methods as M
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.renderer import ATTRIBUTES, Renderer
+    from pyrender_app.scene.scene import load_scene
 
     scene = load_scene(Path(__file__).resolve().parent.parent / "assets" / "demo.toml").with_size(96, 72)
     r = Renderer(ctx)

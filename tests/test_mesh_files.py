@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import pyrender_app as pa
-from conftest import APP, run_env, scene_toml
+from helpers import APP, run_env, scene_toml
 from pyrender_app.errors import InputError
-from pyrender_app.options import Options
-from pyrender_app.reference import reference_image
+from pyrender_app.shading.options import Options
+from pyrender_app.shading.reference import reference_image
 
 trimesh = pytest.importorskip("trimesh")
 
@@ -182,7 +182,7 @@ def test_a_missing_format_library_names_the_extra(tmp_path, monkeypatch):
 
 
 def test_the_formats_extra_is_declared_and_installed_by_make():
-    from conftest import REPO
+    from helpers import REPO
 
     try:
         import tomllib
@@ -197,7 +197,7 @@ def test_the_formats_extra_is_declared_and_installed_by_make():
 def test_a_mesh_file_where_a_scene_goes_gets_the_default_scene(tmp_path):
     """render, compare and view take a mesh file: its parts framed, the key and fill lights, the
     file's colours else the default material; --method and the rest as for a scene."""
-    from pyrender_app.scene import MESH_FILE_LIGHTS
+    from pyrender_app.scene.scene import MESH_FILE_LIGHTS
 
     scene, _, _ = _two_parts()
     scene.export(str(tmp_path / "two.glb"))
@@ -223,7 +223,7 @@ def test_the_default_scene_of_a_mesh_file_does_not_clip_under_the_default_materi
     (every light at its peak at once) and a render of a shiny sphere both stay below 1."""
     import trimesh
 
-    from pyrender_app.scene import MESH_FILE_LIGHTS
+    from pyrender_app.scene.scene import MESH_FILE_LIGHTS
 
     m = pa.Material()
     assert m.ka + sum(l.intensity for l in MESH_FILE_LIGHTS) * (m.kd + m.ks) < 1.0

@@ -1,4 +1,4 @@
-"""`pyrender-app methods`, the op counts in pyrender_app/methods.py, and what the
+"""`pyrender-app methods`, the op counts in pyrender_app/shading/methods.py, and what the
 methods' GLSL does and does not compute.
 
 The op counts are checked against the GLSL itself: a small counter below
@@ -15,12 +15,12 @@ import subprocess
 
 import pytest
 
-from conftest import APP, PYTHON, REPO, run_env, scene_toml
-from pyrender_app import methods as M
-from pyrender_app.options import Options
-from pyrender_app.program import describe
-from pyrender_app.scene import parse_scene
-from pyrender_app.shaders import glsl_dir
+from helpers import APP, PYTHON, REPO, run_env, scene_toml
+from pyrender_app.shading import methods as M
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.program import describe
+from pyrender_app.scene.scene import parse_scene
+from pyrender_app.gl.shaders import glsl_dir
 
 METHOD_ORDER = ("phong", "gouraud", "duff", "hybrid", "reflection", "newton", "unnormalized")
 

@@ -27,13 +27,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import scene_toml
+from helpers import scene_toml
 
-from pyrender_app import reference as ref
-from pyrender_app.options import Options
-from pyrender_app.methods import HIGHLIGHTS, NAMES, VECTOR_MODES
-from pyrender_app.renderer import Renderer
-from pyrender_app.scene import parse_scene
+from pyrender_app.shading import reference as ref
+from pyrender_app.shading.options import Options
+from pyrender_app.shading.methods import HIGHLIGHTS, NAMES, VECTOR_MODES
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.scene.scene import parse_scene
 
 TOL = 1e-4
 W, H = 96, 72

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from pyrender_app import metrics
+from pyrender_app.analysis import metrics
 
 
 def pair(h=24, w=32, seed=0, covered=None):

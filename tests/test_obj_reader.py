@@ -7,9 +7,10 @@ import pytest
 
 from optional import shared_mesh
 
-from pyrender_app import constants, obj_reader
-from pyrender_app.mesh import _raw_file_arrays
-from pyrender_app.obj_reader import ObjError, read_plain_obj
+from pyrender_app import constants
+from pyrender_app.scene import obj_reader
+from pyrender_app.scene.mesh import _raw_file_arrays
+from pyrender_app.scene.obj_reader import ObjError, read_plain_obj
 
 SPOT = shared_mesh("spot.obj")
 
@@ -18,7 +19,7 @@ def trimesh_arrays(path):
     """What trimesh's OBJ loader gives, taken as mesh._raw_file_arrays takes it."""
     from trimesh.exchange.obj import load_obj
 
-    from pyrender_app.mesh import _triangles
+    from pyrender_app.scene.mesh import _triangles
 
     with open(path, "rb") as f:
         kw = load_obj(f)

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import pyrender_app as pa
-from pyrender_app import methods as M
+from pyrender_app.shading import methods as M
 from pyrender_app.errors import InputError
-from pyrender_app.mesh import load_mesh
-from pyrender_app.options import Options
-from pyrender_app.program import describe
+from pyrender_app.scene.mesh import load_mesh
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.program import describe
 
 DIRECTIONAL = (pa.DirectionalLight(direction=(-0.4, -0.6, -1.0)),
                pa.DirectionalLight(direction=(0.6, 0.2, -1.0), intensity=0.5, color=(0.9, 0.9, 1.0)))
@@ -83,7 +83,7 @@ def test_objects_apart_render_as_the_union_of_each_alone(renderer, engine, metho
 def test_objects_match_the_float64_reference(renderer):
     """GL phong of three objects of three materials against the float64 evaluation of the same
     scene, which reads each triangle's material itself: float32 rounding only (1e-4)."""
-    from pyrender_app.reference import reference_image
+    from pyrender_app.shading.reference import reference_image
 
     s = _scene(_objects(), POSITIONAL, "local")
     img = renderer.render(s)

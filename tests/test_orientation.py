@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import scene_toml
+from helpers import scene_toml
 from optional import shared_mesh
 
 import pyrender_app as pa
-from pyrender_app.scene import parse_scene
+from pyrender_app.scene.scene import parse_scene
 
 SPOT = shared_mesh("spot.obj")   # Y-up, facing +z, 5856 triangles
 pytestmark = pytest.mark.usefixtures("shared_spot")

@@ -8,13 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from conftest import scene_toml
-from pyrender_app import reference as ref
+from helpers import scene_toml
+from pyrender_app.shading import reference as ref
 from pyrender_app import scanline as S
-from pyrender_app import viewer_logic as VL
+from pyrender_app.viewer import logic as VL
 from pyrender_app.errors import InputError
-from pyrender_app.options import Options
-from pyrender_app.renderer import Renderer
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.renderer import Renderer
 from test_render_reference import LIGHTS, TOL, torus_scene
 from test_scanline_engine import TOL64, screen_reference
 

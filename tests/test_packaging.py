@@ -45,7 +45,7 @@ def test_wheel_ships_every_glsl_file_without_warnings(tmp_path):
     expected = glsl_files()
     assert len(expected) > 20
     assert expected - shipped == set()
-    assert "pyrender_app/cli.py" in names and "pyrender_app/platforms/egl.py" in names
+    assert "pyrender_app/cli.py" in names and "pyrender_app/gl/platforms/egl.py" in names
 
 
 def test_license_is_an_spdx_string():

@@ -9,18 +9,18 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import REPO
+from helpers import REPO
 from pyrender_app import cli
-from pyrender_app import report as R
-from pyrender_app.images import BACKGROUND, BACKGROUND8, BACKGROUND_CSS
+from pyrender_app.output import report as R
+from pyrender_app.output.images import BACKGROUND, BACKGROUND8, BACKGROUND_CSS
 
 DEMO = REPO / "assets" / "demo.toml"
 
 
 def test_demo_is_framed_with_nothing_cut_off(ctx):
-    from pyrender_app.options import Options
-    from pyrender_app.renderer import Renderer
-    from pyrender_app.scene import load_scene
+    from pyrender_app.shading.options import Options
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.scene.scene import load_scene
 
     r = Renderer(ctx)
     covered = r.render(load_scene(DEMO), Options("phong"))[..., 3] > 0.5
@@ -42,7 +42,7 @@ def compared(tmp_path_factory):
 
 
 def test_one_background_for_uncovered_pixels(compared):
-    from pyrender_app import viewer
+    from pyrender_app.viewer import window as viewer
 
     assert viewer.BACKGROUND is BACKGROUND  # the window's clear colour is the same constant
     png = np.asarray(Image.open(compared / "gouraud.png"))
@@ -112,7 +112,7 @@ def _result(points):
     {f"m{i}": (2.0 + 0.03 * i, 0.1 * (1 + 0.05 * i), 0.05 + 0.002 * i) for i in range(7)},
 ])
 def test_error_vs_time_labels_do_not_overlap(points):
-    from pyrender_app.plots import MARKER_R_PX, figure
+    from pyrender_app.output.plots import MARKER_R_PX, figure
 
     fig = figure(_result(points))
     renderer = fig.canvas.get_renderer()

@@ -13,7 +13,7 @@ import pytest
 from PIL import Image
 
 import pyrender_app as pa
-from conftest import APP, MINIMAL_SCENE, write_scene
+from helpers import APP, MINIMAL_SCENE, write_scene
 from pyrender_app import cli
 
 

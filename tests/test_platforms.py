@@ -11,10 +11,11 @@ import subprocess
 
 import numpy as np
 
-from conftest import APP, PYTHON, run_env, write_scene
+from helpers import APP, PYTHON, run_env, write_scene
 from optional import OSMESA, require
-from pyrender_app import cli, platforms
-from pyrender_app.platforms import egl, osmesa
+from pyrender_app import cli
+from pyrender_app.gl import platforms
+from pyrender_app.gl.platforms import egl, osmesa
 
 SCENE = """
 [mesh]
@@ -83,10 +84,10 @@ def test_no_egl_driver_exits_3_in_a_real_process(tmp_path):
 RENDER = """
 import sys
 import numpy as np
-from pyrender_app.options import Options
-from pyrender_app.platforms import create_context, renderer_string
-from pyrender_app.renderer import Renderer
-from pyrender_app.scene import load_scene
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.platforms import create_context, renderer_string
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.scene.scene import load_scene
 ctx = create_context()
 print("osmesa" if "osmesa" in (getattr(ctx, "extra", None) or {}) else "egl", renderer_string(ctx))
 s = load_scene(sys.argv[1])

@@ -15,12 +15,12 @@ import moderngl
 import numpy as np
 import pytest
 
-from conftest import load_toml, scene_toml
-from pyrender_app import methods as M
-from pyrender_app.options import Options
-from pyrender_app.program import describe
-from pyrender_app.renderer import Renderer
-from pyrender_app.shaders import ProgramCache, glsl_dir
+from helpers import load_toml, scene_toml
+from pyrender_app.shading import methods as M
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.program import describe
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.gl.shaders import ProgramCache, glsl_dir
 
 DIR = '[[lights]]\ntype = "directional"\ndirection = [0.0, -1.0, -1.0]\n'
 DIR2 = '[[lights]]\ntype = "directional"\ndirection = [1.0, 0.5, -1.0]\ncolor = [0.2, 0.4, 1.0]\n'

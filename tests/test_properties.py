@@ -16,17 +16,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import scene_toml
+from helpers import scene_toml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from glsl_eval import GlslEval
-from pyrender_app import reference as ref
-from pyrender_app import surfaces as eqs
-from pyrender_app.options import Options
-from pyrender_app.renderer import Renderer
-from pyrender_app.scene import parse_scene
+from pyrender_app.shading import reference as ref
+from pyrender_app.shading import surfaces as eqs
+from pyrender_app.shading.options import Options
+from pyrender_app.gl.renderer import Renderer
+from pyrender_app.scene.scene import parse_scene
 
 F32_TOL = 2e-5
 F64_TOL = 1e-12

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import re
 
-from conftest import REPO
+from helpers import REPO
 
 from pyrender_app.cli import build_parser
 

@@ -11,10 +11,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from conftest import load_toml, scene_toml
-from pyrender_app.options import Options
-from pyrender_app.reference import edge_mask, reference_image
-from pyrender_app.renderer import Renderer
+from helpers import load_toml, scene_toml
+from pyrender_app.shading.options import Options
+from pyrender_app.shading.reference import edge_mask, reference_image
+from pyrender_app.gl.renderer import Renderer
 
 # Tolerance for GPU float32 vs float64 over covered pixels away from triangle
 # edges (edges are excluded: there the G-buffer and the shading pass may pick

@@ -15,7 +15,7 @@ import subprocess
 
 import pytest
 
-from conftest import REPO
+from helpers import REPO
 from optional import CHROMIUM, require
 from pyrender_app import cli
 

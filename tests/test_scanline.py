@@ -7,8 +7,8 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from pyrender_app import methods as M
-from pyrender_app import surfaces as ref
+from pyrender_app.shading import methods as M
+from pyrender_app.shading import surfaces as ref
 from pyrender_app import scanline as S
 from pyrender_app.scanline import counts as C
 from pyrender_app.scanline import kernels as K
@@ -117,7 +117,8 @@ def test_counted_numbers_count_each_operation():
 
 
 def test_methods_command_shows_the_counted_loops_beside_the_papers():
-    out = M.describe()
+    from pyrender_app.commands.methods import describe
+    out = describe()
     assert ("scan-line loop (phong): duff-eq34, Duff + R.V by Eq. 34: the paper's Phong (Fig. 2): counted "
             "4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts per pixel; paper 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts") in out
     assert "scan-line loop (diffuse): reflection-diffuse, reflection's N'.L (Eq. 30-32): counted 4 adds, 1 divs" in out

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import MINIMAL_SCENE, PYTHON
-from pyrender_app import methods as M
+from helpers import MINIMAL_SCENE, PYTHON
+from pyrender_app.shading import methods as M
 from pyrender_app.cli import main
 
 
@@ -105,9 +105,9 @@ def test_render_gl_does_not_import_numba(scene, tmp_path):
     assert out.stdout.split()[-2:] == ["0", "False"]
 
 
-def test_measure_for_claims_times_the_engine_s_loops_in_pairs():
+def test_the_claims_scanline_measurements_time_the_engine_s_loops_in_pairs():
     from pyrender_app.claims import provider, scenes
-    from pyrender_app.scanline import claims as SC
+    from pyrender_app.claims import scanline as SC
     from pyrender_app.scanline import counts as C
     got = provider.check(SC.measure(repeats=3, size=(64, 48), span_scenes={"demo 64x48": scenes.demo().with_size(64, 48)}))
     # the compiled mix of every paper loop is its counted operations

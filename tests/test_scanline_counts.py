@@ -11,11 +11,11 @@ import re
 import numpy as np
 import pytest
 
-from pyrender_app import methods as M
+from pyrender_app.shading import methods as M
 from pyrender_app.scanline import counts as C
 from pyrender_app.scanline import kernels as K
 
-# the timed pairs of `claims` (pyrender_app/scanline/claims.py PAIRS): loop a, loop b
+# the timed pairs of `claims` (pyrender_app/claims/scanline.py PAIRS): loop a, loop b
 PAIRS = {
     "reflection-faster-than-duff": ("reflection-diffuse", "duff-diffuse"),
     "reflection-faster-than-duff (Eq. 34)": ("reflection-eq34", "duff-eq34"),

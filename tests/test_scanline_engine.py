@@ -14,14 +14,14 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import MINIMAL_SCENE, PYTHON, load_toml
+from helpers import MINIMAL_SCENE, PYTHON, load_toml
 from test_render_reference import torus_scene
-from pyrender_app import reference as ref
+from pyrender_app.shading import reference as ref
 from pyrender_app import scanline as S
 from pyrender_app.errors import InputError
-from pyrender_app.options import Options
-from pyrender_app.mesh import mesh_from_arrays
-from pyrender_app.scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight
+from pyrender_app.shading.options import Options
+from pyrender_app.scene.mesh import mesh_from_arrays
+from pyrender_app.scene.scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight
 
 # float64 engine vs float64 reference: the engine advances its state by forward
 # differences over spans of <= 96 px; the rounding that accumulates is ~n^2 * 1e-16
@@ -149,7 +149,7 @@ def tilted_square(viewer, lights):
 
 @pytest.mark.parametrize("viewer", ["infinite", "local"])
 def test_engine_agrees_with_gl_on_a_triangle_parallel_to_the_image_plane(ctx, viewer):
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.gl.renderer import Renderer
     lights = [DirectionalLight(direction=(-0.3, -0.4, -1.0)),
               PointLight(position=(0.5, 0.4, 1.0), attenuation=(1.0, 0.2, 0.1)),
               SpotLight(position=(-0.3, 0.2, 1.5), direction=(0.2, -0.1, -1.0), exponent=5.0)]
@@ -216,9 +216,10 @@ def test_timings_run_per_sample_frames_for_each_sample(tmp_path, monkeypatch):
 
 
 def test_importing_the_gl_path_does_not_import_numba():
-    code = ("import sys; import pyrender_app.cli, pyrender_app.renderer, pyrender_app.methods, "
-            "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.options; "
-            "pyrender_app.methods.describe(); print('numba' in sys.modules)")
+    code = ("import sys; import pyrender_app.cli, pyrender_app.gl.renderer, pyrender_app.shading.methods, "
+            "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.shading.options, "
+            "pyrender_app.commands.methods; "
+            "pyrender_app.commands.methods.describe(); print('numba' in sys.modules)")
     out = subprocess.run([PYTHON, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 
@@ -239,7 +240,7 @@ def test_read_only_package_gets_a_user_cache_folder(monkeypatch, tmp_path):
 
 
 def test_registry_records_the_scanline_only_methods_and_their_loops():
-    from pyrender_app import methods as M
+    from pyrender_app.shading import methods as M
     from pyrender_app.scanline import engine as E
     from pyrender_app.scanline import kernels as K
     names = {m.name for m in M.SCANLINE_ONLY}
@@ -291,13 +292,13 @@ def test_restarting_spans_changes_only_rounding(tmp_path):
 
 
 def test_hard_cases_render_finite_with_gl_coverage(ctx, tmp_path):
-    # the stress catalogue (pyrender_app/hardcases.py): zero normals, zero H, lights on
+    # the stress catalogue (pyrender_app/analysis/hardcases.py): zero normals, zero H, lights on
     # vertices and centroids, a viewer 1e-3 above the surface (triangles cut by the near
     # plane), 1e+-4 scales, degenerate triangles. Every method, vector mode, highlight
     # and precision gives finite values, and coverage is GL's but for centres on or
     # within rounding of an edge (at most 1% of the covered pixels).
-    from pyrender_app.hardcases import CASES
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.analysis.hardcases import CASES
+    from pyrender_app.gl.renderer import Renderer
     for case in CASES:
         (tmp_path / case.name).mkdir()
         scene = case.scene(tmp_path / case.name).with_size(64, 48)

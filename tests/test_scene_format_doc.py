@@ -5,9 +5,9 @@ from __future__ import annotations
 import dataclasses
 import re
 
-from conftest import REPO
+from helpers import REPO
 
-from pyrender_app import mesh, scene
+from pyrender_app.scene import mesh, scene
 
 DOC = (REPO / "docs" / "scene-format.md").read_text()
 
@@ -42,7 +42,7 @@ def test_every_light_and_mesh_key_is_documented():
     assert scene._LIGHT_KEYS <= set(lights), scene._LIGHT_KEYS - set(lights)
     mesh_rows = _rows("[mesh]")
     assert {"path", "primitive", "normals", "translate", "scale", "rotate", "vertex_colors"} <= set(mesh_rows)
-    from pyrender_app.validate import Reader
+    from pyrender_app.scene.validate import Reader
     assert set(mesh.mesh_keys(Reader("doc", {}, "[mesh]"))) <= set(mesh_rows)   # every key the loader reads
     objects = DOC.split("## [[objects]]\n", 1)[1].split("\n## ", 1)[0]
     for key in ("[objects.material]", "MAX_OBJECTS", "pa.Object(mesh, material=None)", "frame = true"):

@@ -23,7 +23,7 @@ from hypothesis import strategies as st
 
 from pyrender_app.errors import InputError
 from pyrender_app.constants import MAX_COORD, MAX_SIZE
-from pyrender_app.scene import Scene, parse_scene
+from pyrender_app.scene.scene import Scene, parse_scene
 
 FILES = {
     "good.obj": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 2\nvn 0 0 1\nf 1//1 2//2 3//3\n",

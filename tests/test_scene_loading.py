@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import load_toml, scene_toml, write_scene
+from helpers import load_toml, scene_toml, write_scene
 from pyrender_app.errors import InputError
 
 LIGHT = """
@@ -419,7 +419,7 @@ def test_primitives_are_trimesh_creation_triangles(scene_from, table, make):
 def test_rendering_a_primitive_scene_does_not_import_trimesh_or_scipy(tmp_path):
     # trimesh imports scipy: ~60 MB and a large share of the cold start (docs/benchmarks.md)
     import subprocess
-    from conftest import PYTHON, run_env
+    from helpers import PYTHON, run_env
     scene = write_scene(tmp_path, mesh_scene('primitive = "torus"', "width = 16\nheight = 12"))
     code = ("import sys; from pyrender_app.cli import main; "
             f"s = main(['render', {str(scene)!r}, '--raw', {str(tmp_path / 'x.npy')!r}]); "
@@ -441,7 +441,7 @@ ALIAS_BASE = '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n[m
     ('primitive = "plane"\nsize = 3.0', 'primitive = "plane"\nsize = [3.0, 3.0]'),
 ])
 def test_primitive_aliases_build_the_same_mesh(alias, canonical):
-    from pyrender_app.scene import parse_scene
+    from pyrender_app.scene.scene import parse_scene
     a, b = parse_scene(ALIAS_BASE + alias).mesh, parse_scene(ALIAS_BASE + canonical).mesh
     assert a.faces.shape == b.faces.shape
     np.testing.assert_array_equal(a.positions, b.positions)
@@ -449,7 +449,7 @@ def test_primitive_aliases_build_the_same_mesh(alias, canonical):
 
 def test_alias_and_its_key_together_is_an_error():
     from pyrender_app.errors import InputError
-    from pyrender_app.scene import parse_scene
+    from pyrender_app.scene.scene import parse_scene
     with pytest.raises(InputError, match=r"\[mesh\]\.count: give count or major_sections, not both"):
         parse_scene(ALIAS_BASE + 'primitive = "torus"\ncount = [16, 8]\nmajor_sections = 4')
 

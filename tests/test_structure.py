@@ -1,18 +1,32 @@
-"""The package's shape: imports flow one way, and only the registry names a method.
+"""The package's shape: imports flow one way, layer by layer, and only the registry names a method.
 
 Read from the source with ast (nothing is imported or run), so these hold for
-code paths no other test reaches.
+code paths no other test reaches. The layers, lowest first, are the folders of
+docs/architecture.md.
 """
 
 from __future__ import annotations
 
 import ast
 
-from conftest import REPO
+from helpers import REPO
 
-from pyrender_app import methods as M
+from pyrender_app.shading import methods as M
 
 PACKAGE = REPO / "pyrender_app"
+
+# lowest first: a module may import its own layer and the ones below it, never one above
+LAYERS = (
+    ("errors", "constants", "machine", "atomic", "pipes"),   # the root's foundations
+    ("scene",),                                             # scene file -> validated Scene
+    ("shading",),                                           # the registry, options, float64 twin
+    ("gl", "scanline"),                                     # the two engines (neither imports the other)
+    ("offscreen",),                                         # the API's renderer: one engine dispatch
+    ("analysis",),                                          # metrics, compare, bench, stress
+    ("output",),                                            # pictures, pages, plots
+    ("viewer", "claims"),
+    ("commands", "cli", "__main__", "__init__"),            # the package face and the command line
+)
 
 
 def _modules() -> dict:
@@ -25,9 +39,15 @@ def _modules() -> dict:
     return out
 
 
+def _is_package(name, modules) -> bool:
+    return (PACKAGE / name.replace(".", "/") / "__init__.py").is_file()
+
+
 def _imports(name: str, tree, modules) -> set:
     """Package modules `name` imports, at any depth (lazy imports inside functions count)."""
-    package = name.split(".")[:-1] if name in modules and not _is_package(name, modules) else name.split(".")
+    package = name.split(".") if _is_package(name, modules) else name.split(".")[:-1]
+    if name == "__init__":
+        package = []
     found = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.level:
@@ -39,14 +59,18 @@ def _imports(name: str, tree, modules) -> set:
     return {m for m in found if m in modules and m != name}
 
 
-def _is_package(name, modules) -> bool:
-    return any(other.startswith(name + ".") for other in modules)
+def _layer(name: str) -> int:
+    top = name.split(".")[0]
+    for i, tops in enumerate(LAYERS):
+        if top in tops:
+            return i
+    raise AssertionError(f"pyrender_app/{name.replace('.', '/')}: in no layer of LAYERS")
 
 
 def test_the_import_graph_has_no_cycles():
     modules = _modules()
     graph = {name: _imports(name, tree, modules) for name, tree in modules.items()}
-    assert graph["program"] >= {"options", "scene", "shaders"}   # the walk sees real imports
+    assert graph["gl.program"] >= {"shading.options", "scene.scene", "gl.shaders"}   # the walk sees real imports
     state = {}
 
     def visit(node, path):
@@ -62,6 +86,24 @@ def test_the_import_graph_has_no_cycles():
         visit(name, [])
 
 
+def test_no_module_imports_a_layer_above_its_own():
+    modules = _modules()
+    for name, tree in modules.items():
+        for other in _imports(name, tree, modules):
+            assert _layer(other) <= _layer(name), f"{name} (layer {_layer(name)}) imports {other} ({_layer(other)})"
+
+
+def test_the_engines_do_not_import_each_other_and_the_registry_imports_no_engine():
+    modules = _modules()
+    for name, tree in modules.items():
+        top = name.split(".")[0]
+        tops = {m.split(".")[0] for m in _imports(name, tree, modules)}
+        if top in ("gl", "scanline"):
+            assert not tops & ({"gl", "scanline"} - {top}), name
+        if top in ("shading", "scene"):
+            assert not tops & {"gl", "scanline", "offscreen"}, name
+
+
 def test_only_the_command_line_imports_the_commands():
     modules = _modules()
     for name, tree in modules.items():
@@ -75,7 +117,7 @@ def test_only_the_command_line_imports_the_commands():
 def test_no_module_outside_the_registry_names_a_method():
     names = set(M.ALL_NAMES)
     for name, tree in _modules().items():
-        if name == "methods":
+        if name == "shading.methods":
             continue
         literals = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
-        assert not literals & names, f"pyrender_app/{name}.py names {sorted(literals & names)}"
+        assert not literals & names, f"pyrender_app/{name.replace('.', '/')}.py names {sorted(literals & names)}"

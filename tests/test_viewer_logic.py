@@ -1,4 +1,4 @@
-"""The viewer without a window: camera maths, keys and modes (viewer_logic), and
+"""The viewer without a window: camera maths, keys and modes (viewer.logic), and
 the drawing pipeline (viewer.ViewPipeline) on the headless conftest context.
 
 Pipeline pictures are compared with the float64 evaluation in reference.py.
@@ -17,13 +17,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pyrender_app import camera as cam_math
-from pyrender_app import methods as M
-from pyrender_app import viewer_logic as logic
-from pyrender_app.options import Options
-from pyrender_app.scene import Camera, DirectionalLight, PointLight, SpotLight
+from pyrender_app.scene import camera as cam_math
+from pyrender_app.shading import methods as M
+from pyrender_app.viewer import logic as logic
+from pyrender_app.shading.options import Options
+from pyrender_app.scene.scene import Camera, DirectionalLight, PointLight, SpotLight
 
-from conftest import viewer_scene
+from helpers import viewer_scene
 
 TOL8 = 1.0 / 255.0
 
@@ -260,7 +260,7 @@ SCENE = viewer_scene(96, 72)
 
 @pytest.fixture
 def pipeline(ctx, scene_from):
-    from pyrender_app.viewer import ViewPipeline
+    from pyrender_app.viewer.window import ViewPipeline
 
     p = ViewPipeline(ctx, scene_from(SCENE))
     yield p
@@ -275,7 +275,7 @@ def _target(ctx, size):
 
 def _shown(ctx, pipeline, state):
     """(H, W, 3) float in [0, 1], row 0 at the top: what the screen pass draws."""
-    from pyrender_app.viewer import read_framebuffer
+    from pyrender_app.viewer.window import read_framebuffer
 
     pipeline.render_views(state.options(), state.reference_options())
     tex, fbo = _target(ctx, pipeline.size)
@@ -288,8 +288,8 @@ def _shown(ctx, pipeline, state):
 
 def _reference(ctx, scene, options):
     """float64 clamped RGB, coverage, interior mask (no triangle edge in 3x3)."""
-    from pyrender_app.reference import edge_mask, reference_image
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.reference import edge_mask, reference_image
+    from pyrender_app.gl.renderer import Renderer
 
     r = Renderer(ctx)
     tri, bary = r.gbuffer(scene)
@@ -300,7 +300,7 @@ def _reference(ctx, scene, options):
 
 
 def test_plain_view_is_the_methods_picture(ctx, pipeline):
-    from pyrender_app.viewer import BACKGROUND
+    from pyrender_app.viewer.window import BACKGROUND
 
     for method in ("phong", "unnormalized", "gouraud"):
         state = logic.ViewerState.from_options(Options(method))
@@ -395,7 +395,7 @@ def test_camera_and_size_changes_reach_the_picture(ctx, pipeline):
 
 
 def test_help_overlay_covers_only_its_box(ctx, pipeline):
-    from pyrender_app.viewer import read_framebuffer, text_image
+    from pyrender_app.viewer.window import read_framebuffer, text_image
 
     assert len(logic.help_text().splitlines()) == len(logic.KEYS) + 5
     text = "1:phong"  # a short line, so the box leaves most of this small target alone

@@ -38,9 +38,9 @@ W, H = 160, 120
 def drive(scene_path: str, out: str) -> None:
     from dataclasses import asdict
 
-    from pyrender_app.options import Options
-    from pyrender_app.scene import load_scene
-    from pyrender_app.viewer import Viewer, open_window
+    from pyrender_app.shading.options import Options
+    from pyrender_app.scene.scene import load_scene
+    from pyrender_app.viewer.window import Viewer, open_window
 
     out = Path(out)
     scene = load_scene(scene_path)
@@ -111,7 +111,7 @@ if __name__ == "__main__" and sys.argv[1:2] == ["--drive"]:
 
 # --- the tests --------------------------------------------------------------------
 
-from conftest import APP, PYTHON, run_env, viewer_scene, write_scene  # noqa: E402
+from helpers import APP, PYTHON, run_env, viewer_scene, write_scene  # noqa: E402
 from optional import GLX, XVFB, require  # noqa: E402
 
 SCENE = viewer_scene(W, H)
@@ -163,9 +163,9 @@ def _shot(out, name):
 
 def _reference(ctx, scene, method):
     """float64 clamped RGB, coverage and interior (no triangle edge in 3x3) masks."""
-    from pyrender_app.options import Options
-    from pyrender_app.reference import edge_mask, reference_image
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.shading.reference import edge_mask, reference_image
+    from pyrender_app.gl.renderer import Renderer
 
     r = Renderer(ctx)
     tri, bary = r.gbuffer(scene)
@@ -177,12 +177,12 @@ def _reference(ctx, scene, method):
 
 @pytest.fixture(scope="module")
 def scene(scene_path):
-    from pyrender_app.scene import load_scene
+    from pyrender_app.scene.scene import load_scene
     return load_scene(scene_path)
 
 
 def _background():
-    from pyrender_app.viewer import BACKGROUND
+    from pyrender_app.viewer.window import BACKGROUND
     return np.round(np.array(BACKGROUND) * 255) / 255
 
 
@@ -217,11 +217,11 @@ def test_status_line_reports_the_error_against_phong(driven, ctx, scene):
 
 
 def test_the_scanline_engine_runs_live_with_its_median_time_and_float64_error(driven, ctx, scene):
-    from pyrender_app import metrics
+    from pyrender_app.analysis import metrics
     from pyrender_app import scanline
-    from pyrender_app.options import Options
-    from pyrender_app.reference import reference_image
-    from pyrender_app.renderer import Renderer
+    from pyrender_app.shading.options import Options
+    from pyrender_app.shading.reference import reference_image
+    from pyrender_app.gl.renderer import Renderer
 
     out, record = driven
     moving, still = record["scanline_moving"], record["scanline"]
@@ -288,7 +288,7 @@ def test_split_view_shows_phong_on_the_right(driven, ctx, scene):
 
 
 def test_mouse_orbit_zoom_and_the_screenshot_key(driven, ctx, scene):
-    from pyrender_app import viewer_logic as logic
+    from pyrender_app.viewer import logic as logic
 
     out, record = driven
     cam = record["orbit"]["camera"]

@@ -1,8 +1,8 @@
 // Guards for the denominators of the paper's formulas and for every pow base.
 // Each is one max() or clamp(), branch-free, and only matters in a hard case
-// of the stress catalogue (pyrender_app/hardcases.py). The floors are
+// of the stress catalogue (pyrender_app/analysis/hardcases.py). The floors are
 // #defines written by the preprocessor from pyrender_app/constants.py, which
-// the float64 twin (pyrender_app/reference.py) reads too.
+// the float64 twin (pyrender_app/shading/reference.py) reads too.
 //
 // UNGUARDED = 1 compiles the formulas as the paper writes them, for the stress
 // report's demonstration rows only (Options(guards=False)); never the default.

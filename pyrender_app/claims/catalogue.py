@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import methods as M
+from ..shading import methods as M
 
 from . import record as V
 from .counts import CLAIM_LOOPS

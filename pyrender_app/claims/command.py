@@ -6,7 +6,7 @@ every output is written whole or not at all (temp file, then rename).
 
 from __future__ import annotations
 
-from .. import methods as M
+from ..shading import methods as M
 
 import datetime
 import json
@@ -45,7 +45,7 @@ def _progress():
 def measure(repeats: int = REPEATS, progress=None) -> dict:
     """Every measurement the claims need: {name: numbers}. `progress(label)` marks each step."""
     step = progress or (lambda label: None)
-    from ..platforms import create_context, renderer_string
+    from ..gl.platforms import create_context, renderer_string
 
     data = {}
     load = _load()

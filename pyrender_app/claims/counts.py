@@ -6,7 +6,7 @@ ways of having F - P, counted.
 
 from __future__ import annotations
 
-from .. import methods as M
+from ..shading import methods as M
 
 OPS = M.OPS
 

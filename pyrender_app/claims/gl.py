@@ -3,12 +3,12 @@ against the float64 evaluation of Phong (compare's)."""
 
 from __future__ import annotations
 
-from .. import methods as M
+from ..shading import methods as M
 
 import numpy as np
 
-from ..bench import frames_for, paired_ratio, summary, time_variants
-from ..options import Options
+from ..analysis.bench import frames_for, paired_ratio, summary, time_variants
+from ..shading.options import Options
 from .record import faster, ratio_summary
 
 TIMED = (M.PHONG.name, M.DUFF.name, M.HYBRID.name, M.REFLECTION.name, M.GOURAUD.name)
@@ -17,7 +17,7 @@ PAIRS = {"hybrid/phong": (M.HYBRID.name, M.PHONG.name), "reflection/duff": (M.RE
 
 def timing(ctx, scene, repeats: int, advance=None) -> dict:
     """Per-round ms of each TIMED method, interleaved; paired ratios with their spread."""
-    from ..renderer import Renderer
+    from ..gl.renderer import Renderer
 
     r = Renderer(ctx)
     try:
@@ -50,7 +50,7 @@ def _pair(samples, a, b):
 def vector_timing(ctx, scene, repeats: int) -> dict:
     """Phong with L and V normalized per fragment (Eq. 35) against wrapped (Eq. 36, 38),
     interleaved: the ratio reflect / exact of each round."""
-    from ..renderer import Renderer
+    from ..gl.renderer import Renderer
 
     r = Renderer(ctx)
     try:
@@ -70,8 +70,8 @@ def vector_timing(ctx, scene, repeats: int) -> dict:
 
 def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:
     """{method: {max_abs_error, flip_mean, rmse}} against float64 phong, and span lengths."""
-    from ..comparison import accuracy as compare_accuracy
-    from ..renderer import Renderer
+    from ..analysis.comparison import accuracy as compare_accuracy
+    from ..gl.renderer import Renderer
 
     r = Renderer(ctx)
     try:

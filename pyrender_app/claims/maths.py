@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..reference import dot, eq27_wrap, eq37_spot_base
+from ..shading.reference import dot, eq27_wrap, eq37_spot_base
 
 
 def unit_vectors(rng, count: int) -> np.ndarray:

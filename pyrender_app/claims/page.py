@@ -5,7 +5,7 @@ One self-contained file (plots inline as PNG), so it is written whole or not at 
 
 from __future__ import annotations
 
-from .. import methods as M
+from ..shading import methods as M
 
 import base64
 import html as H

@@ -1,8 +1,8 @@
 """Where the scan-line engine's measurements plug in.
 
-The engine implements, in its own package, one function
+The claims' scan-line part implements one function
 
-    pyrender_app.scanline.measure_for_claims(repeats: int, precision: str = "float32") -> dict
+    pyrender_app.claims.scanline.measure(repeats: int, precision: str = "float32") -> dict
 
 and returns a dict with (every key optional; a claim whose numbers are absent
 reports its scan-line part as "not yet measured", it never guesses them):
@@ -43,18 +43,18 @@ def check(data: dict) -> dict:
     """The provider's dict, its keys checked (a wrong key is an engine bug, said plainly)."""
     unknown = set(data) - set(KEYS)
     if unknown:
-        raise ValueError(f"measure_for_claims: unknown keys {sorted(unknown)} (expected {KEYS})")
+        raise ValueError(f"claims.scanline.measure: unknown keys {sorted(unknown)} (expected {KEYS})")
     for pair in data.get("pairs", {}):
         if pair not in PAIRS:
-            raise ValueError(f"measure_for_claims: unknown pair {pair!r} (expected {sorted(PAIRS)})")
+            raise ValueError(f"claims.scanline.measure: unknown pair {pair!r} (expected {sorted(PAIRS)})")
     return data
 
 
 def measure_scanline(repeats: int = 15, precision: str = "float32") -> dict | None:
     """The engine's measurements, or None where the engine does not provide them yet."""
     try:
-        from ..scanline import measure_for_claims
         import numba  # noqa: F401  (the engine compiles with it; a GPU image may lack it)
     except ImportError:
         return None
-    return check(measure_for_claims(repeats=repeats, precision=precision))
+    from . import scanline
+    return check(scanline.measure(repeats, precision))

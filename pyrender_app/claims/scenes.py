@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..primitives import icosphere
-from ..scene import parse_scene
+from ..scene.primitives import icosphere
+from ..scene.scene import parse_scene
 
 # The built-in demo (assets/demo.toml; tests/test_claims.py holds the two equal), in parts:
 # the other scenes here take its material and lights.

@@ -1,6 +1,6 @@
 """`pyrender-app bench SCENE --out DIR`: each method timed side by side, beside its error.
 
-How it times: pyrender_app/bench.py. Writes DIR/bench.json (docs/scene-format.md:
+How it times: pyrender_app/analysis/bench.py. Writes DIR/bench.json (docs/scene-format.md:
 its layout) and DIR/error_vs_time.png.
 """
 
@@ -12,15 +12,14 @@ import statistics
 
 import numpy as np
 
-from .. import methods as M
+from ..shading import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
-from ..bench import (MAX_FRAMES, SCANLINE_SAMPLE_S, WARMUP_ROUNDS, _progress, diffuse_directional, frames_for,
-                     layers_for, paired_ratio, summary, table, time_variants)
-from ..comparison import accuracy, setup
-from ..options import Options
-from ..platforms import create_context, gl_version_string, renderer_string
-from ..plots import error_vs_time
-from ..renderer import Renderer
+from ..analysis.bench import MAX_FRAMES, SCANLINE_SAMPLE_S, WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio, summary, table, time_variants
+from ..analysis.comparison import accuracy, setup
+from ..shading.options import Options
+from ..gl.platforms import create_context, gl_version_string, renderer_string
+from ..output.plots import error_vs_time
+from ..gl.renderer import Renderer
 
 
 def run(args) -> int:

@@ -11,13 +11,13 @@ import json
 
 import numpy as np
 
-from .. import methods as M
-from .. import report as R
+from ..shading import methods as M
+from ..output import report as R
 from ..atomic import staged_folder, write_bytes, write_text
-from ..comparison import accuracy, picture_names, previous_set, report as make_report, setup
-from ..images import png_bytes, write_png
-from ..metrics import coverage, nice_scale
-from ..pages import index_html
+from ..analysis.comparison import accuracy, picture_names, previous_set, report as make_report, setup
+from ..output.images import png_bytes, write_png
+from ..analysis.metrics import coverage, nice_scale
+from ..output.pages import index_html
 from ..offscreen import OffscreenRenderer
 
 

@@ -6,13 +6,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import methods as M
+from ..shading import methods as M
 from ..atomic import check_writable
 from ..errors import InputError
-from ..images import save_raw_strips, to_rgba8, write_npy, write_png
+from ..output.images import save_raw_strips, to_rgba8, write_npy, write_png
 from ..offscreen import STRIP_ROWS, OffscreenRenderer
-from ..options import Options
-from ..scene import load_scene
+from ..shading.options import Options
+from ..scene.scene import load_scene
 
 
 def _npy_option(path, option: str, scene) -> None:

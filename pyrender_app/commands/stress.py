@@ -1,4 +1,4 @@
-"""`pyrender-app stress --out DIR`: every hard case x every method (pyrender_app/stress.py).
+"""`pyrender-app stress --out DIR`: every hard case x every method (pyrender_app/analysis/stress.py).
 
 Writes DIR/stress.json, DIR/stress.html and DIR/img/*.png. Exit status 1 when a
 guarded row has a NaN or Inf pixel, else 0: unguarded rows never change it.
@@ -11,13 +11,13 @@ import sys
 import time
 from pathlib import Path
 
-from .. import methods as M
+from ..shading import methods as M
 from ..atomic import check_out_dir, staged_folder, write_bytes, write_text
-from .. import hardcases as HC
-from ..images import png_bytes
-from ..pages import _fmt, stress_html
-from ..platforms import create_context, renderer_string
-from ..stress import _json_default, build_report, sweep
+from ..analysis import hardcases as HC
+from ..output.images import png_bytes
+from ..output.pages import _fmt, stress_html
+from ..gl.platforms import create_context, renderer_string
+from ..analysis.stress import _json_default, build_report, sweep
 
 
 def run(args) -> int:

@@ -1,4 +1,4 @@
-"""`pyrender-app view SCENE`: the interactive window (pyrender_app/viewer.py).
+"""`pyrender-app view SCENE`: the interactive window (pyrender_app/viewer/window.py).
 
 --frames N draws N frames and exits; with no display, into moderngl-window's
 headless window, so scripted captures need no X server.
@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import sys
 
-from .. import viewer_logic as logic
+from ..viewer import logic as logic
 from ..atomic import check_writable
 from ..errors import InputError, NoOpenGLError
-from ..options import Options
-from ..scene import load_scene
-from ..viewer import Viewer, open_headless_window, open_window
+from ..shading.options import Options
+from ..scene.scene import load_scene
+from ..viewer.window import Viewer, open_headless_window, open_window
 
 
 def run(args) -> int:

@@ -47,7 +47,7 @@ def timings(scene, methods, options=None, repeats=5, restart=0, per_sample=1):
 def runs(scene, method: str) -> bool:
     """Whether the engine can run the method on this scene: a method with only the
     constant-L recurrence needs constant_vectors (adapter.py); the others always run."""
-    from .. import methods as M
+    from ..shading import methods as M
     from .adapter import constant_vectors
     sl = M.get(method).scanline
     return sl.surface is not None or sl.gouraud or constant_vectors(scene)
@@ -56,12 +56,6 @@ def runs(scene, method: str) -> bool:
 def _options(options):
     from dataclasses import replace
 
-    from .. import methods as M
-    from ..options import Options
+    from ..shading import methods as M
+    from ..shading.options import Options
     return replace(options or Options(), engine=M.SCANLINE)
-
-
-def measure_for_claims(repeats, precision="float32"):
-    """The claims' scan-line measurements (pyrender_app/claims/provider.py's contract)."""
-    from .claims import measure
-    return measure(repeats, precision)

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import camera as cam_math
-from ..depth import fitted_camera
-from ..scene import SpotLight
+from ..scene import camera as cam_math
+from ..scene.depth import fitted_camera
+from ..scene.scene import SpotLight
 
 # why a method with only the constant-L recurrence is refused on a scene (constant_vectors is False)
 CONSTANT_L_ONLY = ("runs the paper's constant-L recurrences only: it needs directional lights "

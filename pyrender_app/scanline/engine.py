@@ -27,15 +27,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .. import camera as cam_math
+from ..scene import camera as cam_math
 from ..constants import FLOAT64_TINY, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
 from ..errors import InputError
 from . import kernels as K
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
-from .. import methods as M
-from ..depth import fitted_camera
-from ..options import Options
+from ..shading import methods as M
+from ..scene.depth import fitted_camera
+from ..shading.options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores

@@ -118,13 +118,12 @@ def decided(summary: dict, equivalence: float = EQUIVALENCE) -> str | None:
     return None
 
 
-def time_pairs(pairs: dict, precision: str = "float32", min_rounds=MIN_ROUNDS, max_rounds=MAX_ROUNDS,
-               summarize=None) -> dict:
+def time_pairs(pairs: dict, summarize, precision: str = "float32", min_rounds=MIN_ROUNDS,
+               max_rounds=MAX_ROUNDS) -> dict:
     """{pair: {"ratios": per-round a/b, "decided": 'different' | 'equivalent' | None}} for
     pairs {name: (loop a, loop b)}: every loop of every pair in each round, sampled in
-    batches until every pair is decided or max_rounds."""
-    from ..claims.record import ratio_summary
-    summarize = summarize or ratio_summary
+    batches until every pair is decided or max_rounds. summarize(ratios) -> {"ci95": [lo, hi], ...}
+    (the claims' ratio_summary: this package imports nothing of the claims)."""
     loops = tuple(dict.fromkeys(x for ab in pairs.values() for x in ab))
     samples = time_loops(loops, min_rounds, precision)
     while True:

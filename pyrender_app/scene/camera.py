@@ -1,0 +1,118 @@
+"""Look-at and perspective or orthographic projection (as gluLookAt /
+gluPerspective / glOrtho), in float64.
+
+Shading happens in camera-relative world coordinates: every position is
+stored as P - E (computed in float64, then rounded to float32). A mesh far from
+the origin (translated by 1e5, say) then keeps its precision near the eye,
+and F - P and E - P do not cancel catastrophically in float32.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import FLOAT64_TINY, FRAME_MARGIN, ORTHO_FRAME_DISTANCE
+
+
+def look_at_rotation(position, target, up) -> np.ndarray:
+    """3x3 rotation of gluLookAt: rows are right, up, -forward."""
+    f = np.subtract(target, position).astype(np.float64)
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    return np.array([s, u, -f])
+
+
+PROJECTIONS = ("perspective", "orthographic")
+ORTHOGRAPHIC = PROJECTIONS[1]
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    t = 1.0 / math.tan(math.radians(fov_y_deg) / 2.0)
+    return np.array([
+        [t / aspect, 0, 0, 0],
+        [0, t, 0, 0],
+        [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)],
+        [0, 0, -1, 0],
+    ], dtype=np.float64)
+
+
+def orthographic(ymag: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """glOrtho(-ymag aspect, ymag aspect, -ymag, ymag, near, far): w stays 1."""
+    return np.array([
+        [1.0 / (ymag * aspect), 0, 0, 0],
+        [0, 1.0 / ymag, 0, 0],
+        [0, 0, -2.0 / (far - near), (far + near) / (near - far)],
+        [0, 0, 0, 1],
+    ], dtype=np.float64)
+
+
+def projection(cam) -> np.ndarray:
+    aspect = cam.width / cam.height
+    if cam.projection == ORTHOGRAPHIC:
+        return orthographic(cam.ymag, aspect, cam.near, cam.far)
+    return perspective(cam.fov_y, aspect, cam.near, cam.far)
+
+
+def view_projection(cam) -> np.ndarray:
+    """Matrix taking camera-relative world positions (P - E) to clip space."""
+    view = np.eye(4)
+    view[:3, :3] = look_at_rotation(cam.position, cam.target, cam.up)
+    return projection(cam) @ view
+
+
+def view_distance(ndc_z, cam, covered) -> np.ndarray:
+    """float32 eye-space distance along the view axis (-z_eye) from NDC z in float64,
+    inf where not covered: the inverse of the projection's third and fourth rows."""
+    n, f = float(cam.near), float(cam.far)
+    ndc_z = np.asarray(ndc_z, np.float64)
+    if cam.projection == ORTHOGRAPHIC:     # ndc = (2 d - f - n) / (f - n), linear in d
+        d = 0.5 * (ndc_z * (f - n) + (f + n))
+    else:                                  # ndc = (f + n) / (f - n) - 2 f n / ((f - n) d)
+        d = 2.0 * f * n / ((f + n) - ndc_z * (f - n))
+    return np.where(covered, d, np.inf).astype(np.float32)
+
+
+def view_direction(cam) -> np.ndarray:
+    """v = normalize(E - T): V of an infinite viewer, and the wrap axis of Eq. 38."""
+    d = np.subtract(cam.position, cam.target).astype(np.float64)
+    return d / np.linalg.norm(d)
+
+
+def pixels_per_unit(cam, distance: float) -> float:
+    """Screen pixels per world unit at `distance` along the view axis (pan follows the cursor)."""
+    if cam.projection == ORTHOGRAPHIC:
+        return cam.height / (2.0 * cam.ymag)
+    return cam.height / (2.0 * distance * math.tan(math.radians(cam.fov_y) / 2.0))
+
+
+def framed(cam, centre, radius: float) -> dict:
+    """Camera keys that frame a sphere (docs/scene-format.md: [camera] frame).
+
+    The camera keeps its view direction (target - position) and up, looks at
+    the centre, and stands where the sphere fits the narrower of the vertical
+    and horizontal fields of view (a sphere of radius r seen from distance D
+    spans the half-angle asin(r / D)), FRAME_MARGIN farther; near and far
+    bracket the sphere (the renderer then fits them to the mesh). Orthographic: ymag
+    is set so the sphere fits the narrower side, FRAME_MARGIN wider, and the camera
+    stands ORTHO_FRAME_DISTANCE radii from the centre (outside the sphere).
+    """
+    forward = np.subtract(cam.target, cam.position).astype(np.float64)
+    forward /= np.linalg.norm(forward)
+    radius = max(float(radius), FLOAT64_TINY)
+    centre = np.asarray(centre, np.float64)
+    if cam.projection == ORTHOGRAPHIC:
+        distance = ORTHO_FRAME_DISTANCE * radius
+        return {"position": tuple(float(x) for x in centre - distance * forward),
+                "target": tuple(float(x) for x in centre),
+                "ymag": FRAME_MARGIN * radius / min(1.0, cam.width / cam.height),
+                "near": (distance - radius) / 2.0, "far": 2.0 * (distance + radius)}
+    half_y = math.radians(cam.fov_y) / 2.0
+    half = min(half_y, math.atan(math.tan(half_y) * cam.width / cam.height))
+    distance = FRAME_MARGIN * radius / math.sin(half)
+    return {"position": tuple(float(x) for x in centre - distance * forward),
+            "target": tuple(float(x) for x in centre),
+            "near": (distance - radius) / 2.0, "far": 2.0 * (distance + radius)}
