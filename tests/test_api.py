@@ -187,7 +187,13 @@ def test_compare_returns_report_json(tmp_path):
     assert p.returncode == 0, p.stderr
     from_cli = json.loads((tmp_path / "out" / "report.json").read_text())
     report = pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=[M.PHONG.name, M.DUFF.name])
-    assert report == {**from_cli, "scene": str(tmp_path / "s.toml")}
+    # the same keys, integers and names; floats to 1e-6 relative: two processes' renders have
+    # differed once in one pixel's last float32 bit (an rmse's 9th digit), not yet explained
+    expect = {**from_cli, "scene": str(tmp_path / "s.toml")}
+    assert {k: v for k, v in report.items() if k != "methods"} == {k: v for k, v in expect.items() if k != "methods"}
+    assert list(report["methods"]) == list(expect["methods"])
+    for name, entry in report["methods"].items():
+        assert entry == pytest.approx(expect["methods"][name], rel=1e-6, abs=1e-12), name
     assert from_cli["scene"] == "s.toml"
     with pytest.raises(pa.InputError, match="^compare: method 'nope' is unknown"):
         pa.compare(pa.load_scene(tmp_path / "s.toml"), methods=["nope"])

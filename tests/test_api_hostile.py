@@ -408,12 +408,13 @@ def test_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
     files = sorted(p.name for p in cache.cache_files([folder]))
     assert len(files) > 10 and cache.repair([folder]) == []              # control: an intact copy
     index = next(where.glob("kernels.gouraud_span*.nbi"))
-    data = next(where.glob("kernels.duff_span*.nbc"))
+    # another loop's compiled code: whichever the suite has compiled by now (not a fixed name)
+    data = next(p for p in sorted(where.glob("kernels.*.nbc")) if not p.name.startswith("kernels.gouraud_span"))
     index.write_bytes(index.read_bytes()[:20])                           # cut short
     data.write_bytes(b"\x80\x04garbage")                                 # garbled
     removed = sorted(p.name for p in cache.repair([folder]))
-    duff_index = data.name.split(".py")[0] + f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
-    assert removed == sorted({index.name, data.name, duff_index})
+    data_index = data.name.split(".py")[0] + f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
+    assert removed == sorted({index.name, data.name, data_index})
     assert sorted(p.name for p in cache.cache_files([folder])) == sorted(set(files) - set(removed))
 
 
