@@ -313,3 +313,29 @@ def test_hard_cases_render_finite_with_gl_coverage(ctx, tmp_path):
         # a symmetric fan puts pixel centres exactly on its edges: GL's tie rule and
         # the engine's half-open spans may give those to different sides
         assert ((img[..., 3] > 0) != gl).sum() <= max(4, 0.01 * gl.sum()), case.name
+
+
+def test_the_engine_called_directly_rescales_as_the_renderer_does(tmp_path):
+    """scanline.render on a scene of size ~1e-7 draws what OffscreenRenderer draws (both rescale
+    by the same power of two); without the rescale the absolute floor of |E - c|^2 in the reflect
+    mode's scale k = 1/|E - c| (1e-12) acts on a local viewer 3e-7 away and the picture changes."""
+    import dataclasses
+
+    import pyrender_app as pa
+    from pyrender_app.scene.scale import unit_factor
+
+    big = load_toml(tmp_path, MINIMAL_SCENE).with_camera(viewer="local")
+    m = big.mesh
+    small = dataclasses.replace(big, mesh=m.scaled(2.0 ** -24)).with_camera(
+        position=tuple(x * 2.0 ** -24 for x in big.camera.position), near=big.camera.near * 2.0 ** -24,
+        far=big.camera.far * 2.0 ** -24)
+    assert unit_factor(small) != 1.0
+    opts = sl("reflection", vectors="reflect")
+    direct = S.render(small, opts)
+    with pa.OffscreenRenderer() as r:
+        via = r.render(small, method="reflection", vectors="reflect", engine="scanline")
+    np.testing.assert_array_equal(direct, via)
+    np.testing.assert_array_equal(direct, S.render(big, opts))    # 2^-24 scales exactly back
+    _, z_small = S.render_depth(small, opts)
+    _, z_big = S.render_depth(big, opts)
+    np.testing.assert_array_equal(z_small, z_big * np.float32(2.0 ** -24))
