@@ -139,14 +139,14 @@ def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: 
 
     ref_options = reference_options(highlight)
     gl_ref = ref = reference_image(renderer, scene, ref_options)
+    if engine == M.SCANLINE:
+        from ..scanline import render_ids
+        from ..shading.reference import screen_reference
     ids_seen = None
     out = {}
     for name in names:
         options = Options(name, vectors, highlight, engine=engine, precision=precision)
         if engine == M.SCANLINE:
-            from ..shading.reference import screen_reference
-            from ..scanline import render_ids
-
             img, ids = render_ids(scene, options)
             img = img.astype("float32", copy=False)
             if ids_seen is None or not (ids_seen == ids).all():   # same raster: evaluated once
