@@ -91,6 +91,33 @@ def test_scene_path_that_is_a_device_fifo_or_huge_file(tmp_path, kind):
     assert not (tmp_path / "o.png").exists()
 
 
+@pytest.mark.parametrize("kind", ["folder", "fifo", "oversized"])
+@pytest.mark.parametrize("what, where", [("scene file", None), ("[mesh].path: mesh file", "s.toml")])
+def test_stat_check_and_bounded_read_refuse_with_one_message(tmp_path, kind, what, where):
+    """The mesh path (check_regular, os.stat) and the scene path (read_bounded, os.fstat of an
+    open file) share one check of kind and size: the same file gives the same line."""
+    from pyrender_app.errors import InputError
+    from pyrender_app.scene.safe_read import check_regular, read_bounded
+
+    path, limit = tmp_path / "x", 64
+    if kind == "folder":
+        path.mkdir()
+        words = "is a folder, not a regular file"
+    elif kind == "fifo":
+        os.mkfifo(path)
+        words = "is a FIFO (named pipe), not a regular file"
+    else:
+        path.write_bytes(b"#" * (limit + 1))
+        words = f"is {limit + 1} bytes, over the limit of {limit}"
+    messages = []
+    for check in (lambda: check_regular(path, what, where, limit), lambda: read_bounded(path, what, limit, where)):
+        with pytest.raises(InputError) as e:
+            check()
+        messages.append(str(e.value))
+    subject = what if where is None else f"{what} {path}"
+    assert messages[0] == messages[1] == f"{where or path}: {subject} {words}"
+
+
 def test_scene_with_a_utf8_bom_renders(tmp_path):
     (tmp_path / "s.toml").write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
     p = run(["render", "s.toml", "--output", "o.png"], tmp_path)

@@ -28,45 +28,65 @@ def file_kind(mode: int) -> str | None:
     return None if stat.S_ISREG(mode) else "not a regular file"
 
 
-def check_regular(path, what: str, where: str | None = None, limit: int | None = None) -> int:
-    """Size of `path` if it is a readable regular file within `limit`; InputError naming it otherwise."""
-    where = str(path) if where is None else where
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        raise InputError(where, f"{what} {path} not found") from None
-    except OSError as e:
-        raise InputError(where, f"cannot read {what} {path} ({e.strerror})") from None
+def _subject(path, what: str, where: str) -> str:
+    """The file as a message names it: its key and path, the path left out where `where` is it."""
+    return what if where == str(path) else f"{what} {path}"
+
+
+def _open_failed(e: OSError, path, what: str, where: str) -> InputError:
+    """The one message for a file that cannot be stat'ed or opened."""
+    subject = _subject(path, what, where)
+    if isinstance(e, FileNotFoundError):
+        return InputError(where, f"{subject} not found")
+    if isinstance(e, IsADirectoryError):
+        return InputError(where, f"{subject} is a folder, not a regular file")
+    return InputError(where, f"cannot read {subject} ({e.strerror})")
+
+
+def _check_stat(st: os.stat_result, path, what: str, where: str, limit: int | None) -> int:
+    """The one check of file kind and size, for os.stat and os.fstat alike; the size if it passes."""
+    subject = _subject(path, what, where)
     kind = file_kind(st.st_mode)
     if kind:
-        raise InputError(where, f"{what} {path} is {kind}, not a file")
+        raise InputError(where, f"{subject} is {kind}, not a regular file")
     if limit is not None and st.st_size > limit:
-        raise InputError(where, f"{what} {path} is {st.st_size} bytes, over the limit of {limit}")
+        raise InputError(where, f"{subject} is {st.st_size} bytes, over the limit of {limit}")
     return st.st_size
 
 
-def read_bounded(path, what: str, limit: int) -> bytes:
-    """The bytes of a regular file of at most `limit` bytes."""
+def check_regular(path, what: str, where: str | None = None, limit: int | None = None) -> int:
+    """Size of `path` if it is a readable regular file within `limit`; InputError naming it otherwise.
+
+    `what` names the key ("[mesh].path: mesh file"), `where` the file the message starts with
+    (the scene file; the path itself by default)."""
+    where = str(path) if where is None else where
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise _open_failed(e, path, what, where) from None
+    return _check_stat(st, path, what, where, limit)
+
+
+def read_bounded(path, what: str, limit: int, where: str | None = None) -> bytes:
+    """The bytes of a regular file of at most `limit` bytes; refused as check_regular refuses."""
+    where = str(path) if where is None else where
     try:
         # O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except FileNotFoundError:
-        raise InputError(str(path), f"{what} not found") from None
-    except IsADirectoryError:
-        raise InputError(str(path), f"is a folder, not a {what}") from None
     except OSError as e:
-        raise InputError(str(path), f"cannot read {what} ({e.strerror})") from None
-    st = os.fstat(fd)   # before fdopen, which refuses a folder with "3: Is a directory"
-    kind = file_kind(st.st_mode)
-    if kind:
+        raise _open_failed(e, path, what, where) from None
+    try:
+        # fstat of the open file, not a second stat of the name; before fdopen, which refuses
+        # a folder with "3: Is a directory"
+        _check_stat(os.fstat(fd), path, what, where, limit)
+    except InputError:
         os.close(fd)
-        raise InputError(str(path), f"is {kind}, not a {what}")
+        raise
     with os.fdopen(fd, "rb") as f:
-        if st.st_size > limit:
-            raise InputError(str(path), f"{what} is {st.st_size} bytes, over the limit of {limit}")
         data = f.read(limit + 1)   # a file that grew since fstat is still bounded
     if len(data) > limit:
-        raise InputError(str(path), f"{what} is over the limit of {limit} bytes")
+        raise InputError(where, f"{_subject(path, what, where)} grew past the limit of {limit} bytes "
+                                f"while being read")
     return data
 
 
