@@ -13,24 +13,11 @@ import numpy as np
 
 from ..scene import camera as cam_math
 from ..scene.depth import fitted_camera
-from ..scene.scene import SpotLight
+from ..shading.vertex import Lights, light_arrays
 
 # why a method with only the constant-L recurrence is refused on a scene (constant_vectors is False)
 CONSTANT_L_ONLY = ("runs the paper's constant-L recurrences only: it needs directional lights "
                    "and an infinite viewer (or ks = 0)")
-
-
-@dataclass(frozen=True)
-class Lights:
-    dir_L: np.ndarray       # (nd, 3) unit, toward the light
-    dir_rad: np.ndarray     # (nd, 3) intensity * color
-    F: np.ndarray           # (np, 3) point then spot positions, camera-relative (F - E)
-    rad: np.ndarray         # (np, 3)
-    spot: np.ndarray        # (np,) bool
-    S: np.ndarray           # (np, 3) spot axis toward the light (0 for points)
-    exponent: np.ndarray    # (np,)
-    atten: np.ndarray       # (np, 3) c0, c1, c2 (1, 0, 0 where absent)
-    atten_on: bool
 
 
 @dataclass(frozen=True)
@@ -65,25 +52,6 @@ def constant_vectors(scene) -> bool:
 def scene_arrays(scene) -> SceneArrays:
     mesh, cam, ms = scene.mesh, scene.camera, scene.materials
     eye = np.asarray(cam.position, np.float64)
-    # the classes say what they are: positional or not, a spot by its axis and exponent
-    dirs = [l for l in scene.lights if not l.positional]
-    points = [l for l in scene.lights if l.positional and not isinstance(l, SpotLight)]
-    pos = points + [l for l in scene.lights if isinstance(l, SpotLight)]
-
-    def rows(values, width=3):
-        return np.asarray(values, np.float64).reshape(len(values), width)
-
-    lights = Lights(
-        dir_L=rows([l.toward_light for l in dirs]),
-        dir_rad=rows([l.radiance for l in dirs]),
-        F=rows([np.subtract(l.position, eye) for l in pos]),
-        rad=rows([l.radiance for l in pos]),
-        spot=np.array([isinstance(l, SpotLight) for l in pos], bool),
-        S=rows([l.toward_light if isinstance(l, SpotLight) else (0.0, 0.0, 0.0) for l in pos]),
-        exponent=np.array([l.exponent if isinstance(l, SpotLight) else 0.0 for l in pos], np.float64),
-        atten=rows([l.attenuation or (1.0, 0.0, 0.0) for l in pos]),
-        atten_on=any(l.attenuation is not None for l in pos),
-    )
     return SceneArrays(
         positions=np.asarray(mesh.positions, np.float64) - eye,
         normals=np.asarray(mesh.normals, np.float64),
@@ -99,5 +67,5 @@ def scene_arrays(scene) -> SceneArrays:
         **{k: np.asarray([getattr(m, k) for m in ms], np.float64) for k in ("ka", "kd", "ks", "shininess")},
         face_material=scene.face_material().astype(np.int64),
         albedo=scene.vertex_albedo(),
-        lights=lights,
+        lights=light_arrays(scene, eye),
     )

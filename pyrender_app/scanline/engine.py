@@ -8,7 +8,7 @@ screen space along edges and spans, as a scan-line renderer of the paper's
 time interpolates them (not perspective-correct as GL). Attributes: N (or
 H = n + N, Eq. 28), E - P, each k (F - P) (Sections 5-6), hybrid's vertex
 diffuse intensities, Gouraud's vertex colours. Vertex lighting uses exact
-vectors, as the GL engine's vertex stage.
+vectors, as the GL engine's vertex stage (shading/vertex.py, shared with the float64 twin).
 
 Triangles are clipped against the near plane (z_clip >= -w) as GL clips
 them: a corner beyond it is replaced by points on the edges, each a blend of
@@ -35,6 +35,7 @@ from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
 from ..shading import methods as M
 from ..scene.depth import fitted_camera
+from ..shading import vertex
 from ..shading.options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
@@ -160,48 +161,6 @@ def row_bins(sy, H: int):
     return rpb, np.cumsum(bin_start), bin_items
 
 
-def _unit_rows(v):
-    return v / np.sqrt(np.maximum(np.einsum("...i,...i->...", v, v), FLOAT64_TINY))[..., None]
-
-
-def _vertex_lights(sa, P, N, blinn, mat):
-    """Per corner and light: (max(N.L, 0) * spot * atten, the highlight term), exact vectors;
-    mat: each triangle's material."""
-    L_all, f_all = [], []
-    for L in sa.lights.dir_L:
-        L_all.append(np.broadcast_to(L, P.shape))
-        f_all.append(np.ones(P.shape[:-1]))
-    lt = sa.lights
-    for j in range(len(lt.F)):
-        FP = lt.F[j] - P
-        d2 = np.maximum(np.einsum("...i,...i->...", FP, FP), 1e-30)
-        L = FP / np.sqrt(d2)[..., None]
-        f = np.ones(P.shape[:-1])
-        if lt.spot[j]:
-            f = np.clip(L @ lt.S[j], 1e-30, 1.0) ** lt.exponent[j]
-        if lt.atten_on:
-            d = np.einsum("...i,...i->...", FP, L)
-            c0, c1, c2 = lt.atten[j]
-            f = f / np.maximum(c0 + d * (c1 + d * c2), 1e-6)
-        L_all.append(L)
-        f_all.append(f)
-    V = _unit_rows(-P) if sa.local_viewer else np.broadcast_to(sa.view_dir, P.shape)
-    diff, spec = [], []
-    for L, f in zip(L_all, f_all):
-        NL = np.einsum("...i,...i->...", N, L)
-        if blinn:
-            base = np.einsum("...i,...i->...", N, _unit_rows(L + V))
-        else:
-            base = 2.0 * np.einsum("...i,...i->...", N, V) * NL - np.einsum("...i,...i->...", L, V)
-        diff.append(np.maximum(NL, 0.0) * f)
-        shin, ks = sa.shininess[mat][:, None], sa.ks[mat][:, None]
-        s = np.where((NL > 0.0) & (ks > 0), np.clip(base, 1e-30, 1.0) ** shin, 0.0)
-        spec.append(s * f)
-    rad = np.concatenate([sa.lights.dir_rad, lt.rad]).reshape(-1, 3)
-    return np.stack(diff, -1) if diff else np.zeros(P.shape[:-1] + (0,)), \
-        np.stack(spec, -1) if spec else np.zeros(P.shape[:-1] + (0,)), rad
-
-
 @dataclass
 class Frame:
     """Everything raster() takes, built once per (scene, method, options)."""
@@ -279,15 +238,16 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
         add("FP", np.concatenate(FPs, axis=-1))
     hybrid = lp.surface == K.HYBRID
+    if hybrid or gouraud:                                      # the vertex stage, exact vectors
+        V = vertex.corner_view(P, sa.view_dir, sa.local_viewer)
+        diff, specv = vertex.corner_lights(lt, P, N, V, blinn, sa.shininess[mat][:, None], sa.ks[mat][:, None],
+                                           specular=gouraud)
     if hybrid:
-        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
         add("IDF", diff)
     if gouraud:
-        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
         C = sa.color[mat][:, None] if albedo is None else albedo
-        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
-            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
-        add("RGB", colr)
+        add("RGB", vertex.corner_colours(diff, specv, lt.radiance, sa.ka[mat][:, None], sa.kd[mat][:, None],
+                                         sa.ks[mat][:, None], C, sa.specular_color[mat][:, None]))
     elif albedo is not None:
         add("ALB", albedo)                                     # C, interpolated as the other attributes
     corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
@@ -315,9 +275,9 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     # --- lights and material in the state's dtype -------------------------------
     v = sa.view_dir
     Ldir = lt.dir_L
-    Hb = _unit_rows(Ldir + v) if ndir else np.zeros((0, 3))
+    Hb = vertex.unit_rows(Ldir + v) if ndir else np.zeros((0, 3))
     LV = Ldir @ v if ndir else np.zeros(0)
-    rad = np.concatenate([lt.dir_rad, lt.rad]).reshape(-1, 3)
+    rad = lt.radiance
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
     cfg = np.zeros(22, np.int64)
     cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1

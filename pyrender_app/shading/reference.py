@@ -20,26 +20,10 @@ from ..scene import camera as cam_math
 from ..constants import ATTEN_FLOOR, TINY2, TINY_DIST2
 from .options import Options
 from ..scene.scene import DirectionalLight, PointLight
-from .surfaces import UnitNormal, dot, eq27_wrap, eq35_light_vector, eq37_spot_base, pow01, safe_normalize
+from .surfaces import NO_PROBE, NoProbe, dot, eq27_wrap, eq35_light_vector, eq37_spot_base, pow01, safe_normalize  # noqa: F401 (NoProbe: for R.NoProbe)
+from .vertex import corner_colours, corner_lights, corner_view, light_arrays
 
 
-class NoProbe:
-    """The probe interface: told each guarded quantity; this one ignores them."""
-
-    def squared(self, name, x, floor, scale2, where=None):
-        """A squared length x guarded by max(x, floor); scale2: its operands' size squared."""
-
-    def floor(self, name, x, floor):
-        """A denominator x guarded by max(x, floor)."""
-
-    def pow_base(self, base, exponent, where=None):
-        """A base of pow01 (clamped to [TINY, 1])."""
-
-    def gate(self, NL):
-        """N'.L, whose sign gates the highlight."""
-
-
-NO_PROBE = NoProbe()
 
 
 def _norm(v):
@@ -201,11 +185,16 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     centroid = Pc.mean(axis=1)
 
     if rec.vertex_terms:
-        # Eq. 1 at each corner with exact vectors, then interpolated with b.
+        # Eq. 1 at each corner with exact vectors (the scan-line engine's own formula), then
+        # interpolated with b
         at = mat.at_corners(np.broadcast_to(mat.C[:, None], Pc.shape) if Cc is None else Cc)
-        vc = at.ka[..., None] * at.C + _stage(scene, at, UnitNormal(Nc, blinn), Pc,
-                                              np.broadcast_to(centroid[:, None], Pc.shape),
-                                              "exact", rec.vertex_terms, probe)
+        specular = "specular" in rec.vertex_terms and mat.any_specular
+        lights = light_arrays(scene, eye)
+        V = corner_view(Pc, cam_math.view_direction(scene.camera), scene.camera.viewer == "local",
+                        probe if specular else NO_PROBE)
+        diff, spec = corner_lights(lights, Pc, Nc, V, blinn, at.n, at.ks, specular, probe)
+        kd = at.kd if "diffuse" in rec.vertex_terms else np.zeros_like(at.kd)
+        vc = corner_colours(diff, spec, lights.radiance, at.ka, kd, at.ks, at.C, at.Cs)
         color = np.einsum("ki,kij->kj", b, np.broadcast_to(vc, Pc.shape))
     if rec.fragment_terms:
         P = np.einsum("ki,kij->kj", b, Pc)

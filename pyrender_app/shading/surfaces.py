@@ -15,6 +15,25 @@ import numpy as np
 from ..constants import TINY, TINY2
 
 
+class NoProbe:
+    """The probe interface: told each guarded quantity; this one ignores them."""
+
+    def squared(self, name, x, floor, scale2, where=None):
+        """A squared length x guarded by max(x, floor); scale2: its operands' size squared."""
+
+    def floor(self, name, x, floor):
+        """A denominator x guarded by max(x, floor)."""
+
+    def pow_base(self, base, exponent, where=None):
+        """A base of pow01 (clamped to [TINY, 1])."""
+
+    def gate(self, NL):
+        """N'.L, whose sign gates the highlight."""
+
+
+NO_PROBE = NoProbe()
+
+
 def dot(a, b):
     return np.einsum("...i,...i->...", a, b)
 
