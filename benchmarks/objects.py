@@ -20,6 +20,8 @@ import statistics
 import time
 from pathlib import Path
 
+from pyrender_app.interleave import interleave
+
 REPO = Path(__file__).resolve().parent.parent
 
 
@@ -85,15 +87,16 @@ def main() -> None:
             r.draw(vao)                            # warm-up: the first draw compiles the driver's code
             ctx.finish()
             calls[k]["draw_calls"] = 0
-        times = {k: [] for k in variants}
-        for _ in range(args.rounds):              # interleaved: both variants in every round
-            for k, (r, vao) in prepared.items():
-                ctx.finish()
-                t = time.perf_counter()
-                for _ in range(args.frames):
-                    r.draw(vao)
-                ctx.finish()
-                times[k].append(1000 * (time.perf_counter() - t) / args.frames)
+        def ms(k):
+            r, vao = prepared[k]
+            ctx.finish()
+            t = time.perf_counter()
+            for _ in range(args.frames):
+                r.draw(vao)
+            ctx.finish()
+            return 1000 * (time.perf_counter() - t) / args.frames
+
+        times = interleave(prepared, args.rounds, ms)   # both variants every round, the order rotated
         ratios = [a / b for a, b in zip(times["objects"], times["one"])]
         out["methods"][method] = {
             **{k: {"median_ms": statistics.median(v), "min_ms": min(v), "max_ms": max(v)} for k, v in times.items()},

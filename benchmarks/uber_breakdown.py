@@ -8,10 +8,10 @@ made constants. Run: .venv/bin/python benchmarks/uber_breakdown.py
 """
 
 import time
-from dataclasses import replace
 
 import numpy as np
 
+from pyrender_app.interleave import interleave
 from pyrender_app.shading.options import Options
 from pyrender_app.gl.platforms import create_context, renderer_string
 from pyrender_app.gl.program import describe, scene_uniforms
@@ -50,17 +50,17 @@ def main(frames=20, rounds=12, warmup=2):
         prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
         set_uniforms(prog, scene_uniforms(s, uber=uber))
         vaos[name] = r._vao(prog)
-    times = {k: [] for k in vaos}
-    for _ in range(rounds):
-        for name, vao in vaos.items():
-            t = time.perf_counter()
-            for _ in range(frames):
-                r.draw(vao)
-            ctx.finish()
-            times[name].append((time.perf_counter() - t) / frames * 1e3)
+    def ms(name):
+        t = time.perf_counter()
+        for _ in range(frames):
+            r.draw(vaos[name])
+        ctx.finish()
+        return (time.perf_counter() - t) / frames * 1e3
+
+    times = interleave(vaos, rounds - warmup, ms, warmup=warmup)   # every variant each round, the order rotated
     print(f"{renderer_string(ctx)}, 640x480, median of {rounds - warmup} rounds x {frames} frames")
     for name, t in times.items():
-        t = np.array(t[warmup:])
+        t = np.array(t)
         print(f"{name:28s} {np.median(t):7.3f} ms  (min {t.min():.3f}, max {t.max():.3f})")
 
 

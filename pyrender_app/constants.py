@@ -59,6 +59,7 @@ TINY_DIST2 = 1e-12        # squared-distance floor of the per-triangle scale k =
 TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
 ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
 FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
+POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it (pow_cut = POW_FLOOR^(1/n))
 
 # --- counts on the command line ---------------------------------------------------
 MAX_REPEATS = 1000        # timed rounds (bench, claims): 31 take minutes; 1000 a working day

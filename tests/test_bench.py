@@ -88,6 +88,37 @@ def test_rounds_interleave_and_rotate(monkeypatch):
     assert samples["a"][0] == pytest.approx(1.0)                              # ms per frame
 
 
+def test_interleave_rotates_each_round_and_keeps_only_timed_rounds():
+    from pyrender_app.interleave import interleave
+
+    calls, ends = [], []
+    samples = interleave("abc", 4, lambda k: calls.append(k) or len(calls), warmup=2,
+                         after_round=lambda: ends.append(len(calls)))
+    rounds = ["".join(calls[i:i + 3]) for i in range(0, len(calls), 3)]
+    assert rounds == ["abc", "bca", "cab", "abc", "bca", "cab"]
+    assert samples == {"a": [8, 10, 15, 17], "b": [9, 11, 13, 18], "c": [7, 12, 14, 16]}   # warm-up not kept
+    assert ends == [9, 12, 15, 18]                                     # after each timed round only
+    interleave("abc", 2, lambda k: calls.append(k) or 0.0, samples=samples)
+    assert "".join(calls[18:]) == "bcacab"                             # the rotation goes on from round 4
+    assert {k: len(v) for k, v in samples.items()} == {"a": 6, "b": 6, "c": 6}
+
+
+def test_scanline_frame_modes_interleave_and_rotate(monkeypatch):
+    """engine.timings: every method's four modes once a round, the order rotated round by round."""
+    import numpy as np
+
+    from pyrender_app.scanline import engine as E
+
+    order = []
+    monkeypatch.setattr(E, "prepare", lambda scene, options, restart=0: options.method)
+    monkeypatch.setattr(E, "run", lambda fr, mode=0: order.append((fr, mode)) or (None, None, np.ones((2, 2), np.int64)))
+    out = E.timings(None, ["phong", "duff"], repeats=3)
+    timed = order[2:]                                                  # after one compile run per method
+    labels = [(m, mode) for m in ("phong", "duff") for mode in range(4)]
+    assert [timed[i:i + 8] for i in range(0, 24, 8)] == [labels[r:] + labels[:r] for r in range(3)]
+    assert len(out["phong"]["frame_rounds_ms"]) == 3
+
+
 def test_bench_bad_input_exits_2(tmp_path, capsys):
     scene = write_scene(tmp_path, SCENE)
     out = tmp_path / "out"

@@ -17,7 +17,7 @@ PACKAGE = REPO / "pyrender_app"
 
 # lowest first: a module may import its own layer and the ones below it, never one above
 LAYERS = (
-    ("errors", "constants", "machine", "atomic", "pipes"),   # the root's foundations
+    ("errors", "constants", "machine", "atomic", "pipes", "interleave"),   # the root's foundations
     ("scene",),                                             # scene file -> validated Scene
     ("shading",),                                           # the registry, options, float64 twin
     ("gl", "scanline"),                                     # the two engines (neither imports the other)

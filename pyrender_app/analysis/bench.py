@@ -33,10 +33,10 @@ import statistics
 import sys
 import time
 from contextlib import nullcontext
-from dataclasses import replace
 
 import moderngl
 
+from ..interleave import interleave
 from ..shading import methods as M
 
 WARMUP_ROUNDS = 2
@@ -86,21 +86,14 @@ def frames_for(renderer, vao, layers: int = 1) -> int:
 def time_variants(variants: dict, repeats: int, frames: int, advance=None, layers: int = 1) -> dict:
     """variants: {label: (renderer, vao)} -> {label: [ms per frame, one per round]}.
 
-    Interleaved: each round times every variant once, the order rotated by one
-    each round; WARMUP_ROUNDS untimed rounds first.
+    Interleaved (interleave.py): each round times every variant once, the order rotated
+    by one each round; WARMUP_ROUNDS untimed rounds first.
     """
-    labels = list(variants)
-    samples = {k: [] for k in labels}
-    for r in range(WARMUP_ROUNDS + repeats):
-        shift = r % len(labels)
-        for label in labels[shift:] + labels[:shift]:
-            renderer, vao = variants[label]
-            ms = 1000.0 * _draw_frames(renderer, vao, frames, layers) / frames
-            if r >= WARMUP_ROUNDS:
-                samples[label].append(ms)
-        if advance and r >= WARMUP_ROUNDS:
-            advance()
-    return samples
+    def ms(label):
+        renderer, vao = variants[label]
+        return 1000.0 * _draw_frames(renderer, vao, frames, layers) / frames
+
+    return interleave(variants, repeats, ms, warmup=WARMUP_ROUNDS, after_round=advance)
 
 
 def paired_ratio(xs: list, base: list) -> float:

@@ -28,8 +28,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..scene import camera as cam_math
-from ..constants import FLOAT64_TINY, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
+from ..constants import FLOAT64_TINY, POW_FLOOR, TINY_DIST2   # TINY_DIST2: the floor of |X - c|^2 for k = 1/|X - c|
 from ..errors import InputError
+from ..interleave import interleave
 from . import kernels as K
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
@@ -40,7 +41,6 @@ from ..shading.options import Options
 
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
-POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
 TRIANGLE_CHUNK = 1 << 18    # triangles per piece of the screen-space stage (screen_triangles)
 MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: ~64 MB each array (row_bins)
 CULL_MARGIN = 1e-6          # pixels: a box this near a pixel centre is kept (the edges' rounding)
@@ -397,7 +397,8 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
             per_sample=1) -> dict:
     """Per method: ns_per_pixel of the inner loop alone and setup ns per span.
 
-    Each frame runs in four modes, interleaved round by round: all, no combine
+    Each frame runs in four modes, interleaved round by round (every method's every mode
+    once a round, the order rotated: interleave.py): all, no combine
     (pow and material), no inner loop, visibility only. Inner loop = median(no
     combine) - median(no inner loop) over the shaded pixels; setup = median(no
     inner loop) - median(visibility) over the spans; frame = median(all).
@@ -407,17 +408,20 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
     frames = {m: prepare(scene, replace(options, method=m), restart) for m in methods}
     for fr in frames.values():
         run(fr)                                                # compile / load the cache
-    times = {m: {mode: [] for mode in range(4)} for m in methods}
     counts = {}
-    for _ in range(repeats):
-        for m, fr in frames.items():
-            for mode in range(4):
-                t0 = time.perf_counter()
-                for _ in range(per_sample):
-                    _, _, c = run(fr, mode)
-                times[m][mode].append((time.perf_counter() - t0) / per_sample)
-                if mode == 0:
-                    counts[m] = c.sum(axis=0)
+
+    def seconds(label):
+        m, mode = label
+        t0 = time.perf_counter()
+        for _ in range(per_sample):
+            _, _, c = run(frames[m], mode)
+        t = (time.perf_counter() - t0) / per_sample
+        if mode == 0:
+            counts[m] = c.sum(axis=0)
+        return t
+
+    samples = interleave([(m, mode) for m in frames for mode in range(4)], repeats, seconds)
+    times = {m: {mode: samples[m, mode] for mode in range(4)} for m in methods}
     out = {}
     for m in methods:
         med = {mode: float(np.median(v)) for mode, v in times[m].items()}

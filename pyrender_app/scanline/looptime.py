@@ -9,7 +9,7 @@ rasterization, span setup, pow or the material. The vector loop's variants
 run the engine's vector_span over the same span.
 
 `time_pairs` interleaves the loops of every pair round by round (the order
-rotated each round) and keeps sampling until every pair's ratio is decided
+rotated each round: interleave.py, as every timer here) and keeps sampling until every pair's ratio is decided
 (its 95% interval excludes 1, or lies within +-EQUIVALENCE of 1) or MAX_ROUNDS.
 `span_costs` times setup + loop over many spans of each length, for the
 break-even span: the same setup code that is counted.
@@ -22,6 +22,7 @@ import time
 
 import numpy as np
 
+from ..interleave import interleave
 from . import drift as D
 from . import kernels as K
 
@@ -94,17 +95,15 @@ def time_loops(loops, rounds: int, precision: str = "float32", n: int = SPAN_PX,
     outs = {lp: _outs(lp, _length(lp, n), k, dt) for lp, (_, _, _, k) in setups.items()}
     for lp, (fn, head, st, _) in setups.items():
         fn(*head, *_fresh(st), *outs[lp])                      # compile / load, touch the pages
-    samples = samples if samples is not None else {lp: [] for lp in loops}
-    order = list(loops)
-    start = len(next(iter(samples.values()))) if samples else 0
-    for r in range(start, start + rounds):
-        for lp in order[r % len(order):] + order[:r % len(order)]:
-            fn, head, st, _ = setups[lp]
-            args = _fresh(st)
-            t0 = time.perf_counter()
-            fn(*head, *args, *outs[lp])
-            samples[lp].append((time.perf_counter() - t0) / head[0] * 1e9)
-    return samples
+
+    def ns(lp):
+        fn, head, st, _ = setups[lp]
+        args = _fresh(st)                                      # restored outside the timed region
+        t0 = time.perf_counter()
+        fn(*head, *args, *outs[lp])
+        return (time.perf_counter() - t0) / head[0] * 1e9
+
+    return interleave(loops, rounds, ns, samples=samples)
 
 
 def decided(summary: dict, equivalence: float = EQUIVALENCE) -> str | None:
@@ -167,14 +166,16 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
                                         np.zeros(n, dt), np.zeros(n, dt))
     for job in jobs:
         R.repeat_spans(*args(*job))                            # compile / load
-    for r in range(rounds):
-        order = jobs[r % len(jobs):] + jobs[:r % len(jobs)]
-        for job in order:
-            s, n, count = job[:3]
-            a = args(*job)
-            t0 = time.perf_counter()
-            R.repeat_spans(*a)
-            t[s][n].append((time.perf_counter() - t0) / count * 1e9)
+
+    def ns(i):
+        a = args(*jobs[i])
+        t0 = time.perf_counter()
+        R.repeat_spans(*a)
+        return (time.perf_counter() - t0) / jobs[i][2] * 1e9
+
+    for i, v in interleave(range(len(jobs)), rounds, ns).items():
+        s, n = jobs[i][:2]
+        t[s][n] = v
     out = {}
     x = np.array(SPAN_LENGTHS, float)
     for s in spans:
@@ -209,12 +210,11 @@ def time_operations(rounds: int) -> dict:
     x, a = np.float32(1.0), np.float32(1.0000001)
     for fn, _ in fns.values():
         fn(4, x, a)
-    out = {k: [] for k in fns}
-    order = list(fns)
-    for r in range(rounds):
-        for k in order[r % len(order):] + order[:r % len(order)]:
-            fn, per = fns[k]
-            t0 = time.perf_counter()
-            fn(OP_STEPS, x, a)
-            out[k].append((time.perf_counter() - t0) / (OP_STEPS * per) * 1e9)
-    return out
+
+    def ns(k):
+        fn, per = fns[k]
+        t0 = time.perf_counter()
+        fn(OP_STEPS, x, a)
+        return (time.perf_counter() - t0) / (OP_STEPS * per) * 1e9
+
+    return interleave(fns, rounds, ns)
