@@ -56,6 +56,7 @@ def base():
         "machine": {"cpu": "test cpu", "cores": 2, "renderer": "test renderer", "python": "3", "system": "x"},
         "gl": {"timing": {"demo": {"scene": "demo", "size": [64, 48],
                                    "ratios": {"hybrid/phong": ratios(0.9), "reflection/duff": ratios(1.1)}}},
+               "vectors": {"scene": "demo", "size": [64, 48], "ratio": ratios(0.9)},   # measure() always times it
                "accuracy": {"cases": {"demo": accuracy_case(400, 0.013, 0.015),
                                       "blob": accuracy_case(1280, 0.001, 0.002)},
                             "refinement": [accuracy_case(80 * 4 ** k, 0.01 / 4 ** k, 0.01 / 2 ** k)
@@ -221,9 +222,9 @@ def test_break_even_verdict_weighs_the_span_lengths(base):
 
 
 def test_wrap_faster_verdict_follows_both_engines(base):
-    assert verdict(C.wrap_faster_than_normalize, base) == "conditional"             # nothing timed
+    assert verdict(C.wrap_faster_than_normalize, base) == "holds"                   # GL alone (no numba)
+    assert verdict(C.wrap_faster_than_normalize, changed(base, ["gl", "vectors", "ratio"], ratios(1.1))) == "fails"
     both = changed(base, ["scanline"], timed({"wrap/normalize": [0.8] * 8}))
-    both["gl"]["vectors"] = {"scene": "demo", "size": [64, 48], "ratio": ratios(0.9)}
     assert verdict(C.wrap_faster_than_normalize, both) == "holds"
     both["gl"]["vectors"]["ratio"] = ratios(1.1)
     r = C.wrap_faster_than_normalize(both)

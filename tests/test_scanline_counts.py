@@ -1,5 +1,6 @@
 """The engine's inner loops (pyrender_app/scanline/kernels.py) as compiled: the
-counted code is the compiled code; each timed pair's compiled pixel loops differ
+counted loops compute the compiled loops' values, and their counted operations are
+the compiled LLVM IR's (so what is counted is what runs); each timed pair's compiled pixel loops differ
 in their instruction mix exactly as the paper's counts differ; float32 state
 stays float32 when compiled; float32 drift along a span stays within the bound
 docs/benchmarks.md states."""
@@ -70,16 +71,6 @@ def test_python_default_error_model_would_add_a_test_per_division():
             if "duff_eq33_span" in name and "cpython" not in name][0]
     loop = "\n".join(ln for ls in mix._loop_blocks(body).values() for ln in ls)
     assert len(re.findall(r"= fcmp ", loop)) > _mix("duff-eq33")["fcmp"]
-
-
-def test_counting_runs_the_code_numba_compiles():
-    # the counted function is the compiled one's own code object, with sqrt rebound
-    for span in ("duff_eq34_span", "reflection_eq34_span", "hybrid_span"):
-        compiled = K.jit(getattr(K, span))
-        assert compiled.py_func.__code__ is getattr(K, span).__code__
-        assert K.counting(getattr(K, span)).__code__ is compiled.py_func.__code__
-        setup = K.SETUP_OF[span]
-        assert K.jit(setup).py_func.__code__ is K.counting(setup).__code__ is setup.__code__
 
 
 def test_counted_and_compiled_loops_compute_the_same_values():

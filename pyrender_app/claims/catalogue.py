@@ -301,14 +301,13 @@ def wrap_faster_than_normalize(data):
     per, m = {}, {"scanline": _timed(data, "wrap/normalize")}
     if isinstance(m["scanline"], dict):
         per["scan-line engine"] = V.faster(m["scanline"]["ratio"])
-    g = data["gl"].get("vectors")
-    if g:
-        m["gl_demo"] = {"engine": f"GL, {data['machine']['renderer']}", "ratio": g["ratio"], "scene": g["scene"],
-                        "size": g["size"], "pair": "phong --vectors reflect / exact (point light, local viewer)"}
-        per["GL (demo)"] = V.faster(g["ratio"])
+    g = data["gl"]["vectors"]                           # measure() always times the GL pair
+    m["gl_demo"] = {"engine": f"GL, {data['machine']['renderer']}", "ratio": g["ratio"], "scene": g["scene"],
+                    "size": g["size"], "pair": "phong --vectors reflect / exact (point light, local viewer)"}
+    per["GL (demo)"] = V.faster(g["ratio"])
     m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
     m["outcome_by_engine"] = {e: V.OUTCOME[v] for e, v in per.items()}
-    verdict = V.across_engines(per) if per else ("conditional", "not timed here")
+    verdict = V.across_engines(per)
     return record("wrap-faster-than-normalize", "5.1, 6", statement, verdict, m,
                   "scan-line engine: its vector loop with one point light, L' by Eq. 36 against L = (F - P)/|F - P| "
                   "(Eq. 35), the same loop otherwise; " + TIMING_HOW + GL_HOW + RULE_HOW)
