@@ -604,3 +604,42 @@ def test_tall_slivers_bin_within_the_memory_limit(tmp_path):
     # the slivers fill the middle of the view: the same fraction at either height
     assert out["covered"]["256"] > 0.5 and abs(out["covered"]["2048"] - out["covered"]["256"]) < 0.02, out
     assert out["peak_mib"] < 1024, out   # 4-row bins were 51M entries (1.6 GB) at 2048 rows
+
+
+SLIVERS = """
+    def slivers(n):   # from behind the camera (z = +1) to in front of it (z = -4): each crosses near
+        x = np.linspace(-1.0, 1.0, n)
+        v = np.empty((3 * n, 3))
+        v[0::3] = np.stack([x, np.full(n, -0.5), np.full(n, 1.0)], 1)
+        v[1::3] = np.stack([x + 2.0 / n, np.full(n, -0.5), np.full(n, -4.0)], 1)
+        v[2::3] = np.stack([x, np.full(n, -0.4), np.full(n, -4.0)], 1)
+        mesh = pa.Mesh(v, np.arange(3 * n).reshape(n, 3), normals=np.tile([0.0, 1.0, 0.0], (3 * n, 1)))
+        return pa.Scene(mesh=mesh, lights=[pa.DirectionalLight(direction=(0.2, 0.1, -1.0))],
+                        camera=pa.Camera(position=(0.0, 0.0, 0.0), target=(0.0, -0.2, -1.0), width=160,
+                                         height=120, near=0.01))
+"""
+
+
+def test_slivers_crossing_the_near_plane_are_set_up_in_bounded_pieces(tmp_path):
+    out = script("""
+        from pyrender_app.scanline import engine as E
+        r = pa.OffscreenRenderer()
+        r.render(slivers(1000), engine="scanline")            # the engine's code loaded
+        n = 300_000
+        scene = slivers(n)
+        res = {}
+        # control first: the whole mesh as one piece, the float64 setup as one whole-array pass
+        for name, chunk in (("one piece", 1 << 40), ("pieces", E.TRIANGLE_CHUNK)):
+            E.TRIANGLE_CHUNK = chunk
+            before = rss_mb()
+            open("/proc/self/clear_refs", "w").write("5")      # the peak RSS (VmHWM) counts from here
+            img = r.render(scene, engine="scanline")
+            hwm = [int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM")][0]
+            res[name] = {"bytes_per_triangle": (hwm / 1024 - before) * 2**20 / n, "covered": float(img[..., 3].sum())}
+        print(json.dumps(res))
+    """, tmp_path, mem=2 * GIB, timeout=120, defs=SLIVERS)
+    assert out["pieces"]["covered"] == out["one piece"]["covered"] > 1000, out
+    # the frame the raster reads is ~200 B a kept triangle (corners, planes, constants), held
+    # once more while the pieces are joined; one whole-array pass peaked at ~900 B
+    assert out["one piece"]["bytes_per_triangle"] > 700, out
+    assert out["pieces"]["bytes_per_triangle"] < 560, out

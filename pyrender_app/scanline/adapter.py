@@ -35,7 +35,8 @@ class Lights:
 
 @dataclass(frozen=True)
 class SceneArrays:
-    positions: np.ndarray     # (V, 3) P - E, float64
+    positions: np.ndarray     # (V, 3) P, float64, the mesh's own (corners() makes P - E of a few)
+    eye: np.ndarray           # E
     normals: np.ndarray       # (V, 3) unit
     faces: np.ndarray         # (F, 3)
     mesh: object              # the scene's mesh: n of the triangles drawn, from mesh.face_normals(faces)
@@ -53,6 +54,11 @@ class SceneArrays:
     face_material: np.ndarray   # (F,) each triangle's material
     albedo: "np.ndarray | None"  # (V, 3) C per vertex (vertex colours), or None
     lights: Lights
+
+    def corners(self, faces: np.ndarray) -> np.ndarray:
+        """(T, 3, 3) P - E at the corners of faces (T, 3): camera-relative, formed per piece
+        (a whole copy of the mesh's vertices would be 86 MB at 3.6M)."""
+        return self.positions[faces] - self.eye
 
 
 def constant_vectors(scene) -> bool:
@@ -85,7 +91,8 @@ def scene_arrays(scene) -> SceneArrays:
         atten_on=any(l.attenuation is not None for l in pos),
     )
     return SceneArrays(
-        positions=np.asarray(mesh.positions, np.float64) - eye,
+        positions=np.asarray(mesh.positions, np.float64),
+        eye=eye,
         normals=np.asarray(mesh.normals, np.float64),
         faces=np.asarray(mesh.faces, np.int64),
         mesh=mesh,   # n only for the triangles drawn: a whole (F, 3, 3) corner array at 5M is 360 MB

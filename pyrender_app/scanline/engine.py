@@ -40,8 +40,9 @@ from ..shading.options import Options
 PRECISIONS = {"float32": np.float32, "float64": np.float64}
 ROWS_PER_BLOCK = 4          # prange grain: 270 blocks at 1080p balance two cores
 POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combine)
-TRIANGLE_CHUNK = 1 << 18    # triangles per piece of the screen-space stage (screen_triangles)
-MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: ~64 MB each array (row_bins)
+TRIANGLE_CHUNK = 1 << 17    # mesh triangles per piece of the screen-space stage and setup (prepare)
+MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: 64 MB (row_bins)
+BIN_PIECE = 1 << 20         # of those pairs sorted at a time (row_bins)
 CULL_MARGIN = 1e-6          # pixels: a box this near a pixel centre is kept (the edges' rounding)
 EQUAL_ANGLE_TOLERANCE = 1e-3   # the highlight error an equal-angle piece may reach (equal_angle_restart)
 EQUAL_ANGLE_MAX_PIECE = 256    # at shininess ~1 the recurrence needs few restarts
@@ -88,9 +89,9 @@ def clip_near(d):
         j = (i + 1) % 3
         pts.append(np.broadcast_to(eye[i], (len(part), 3)))
         ok.append(ins[:, i])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):   # an edge not crossing: masked by ok
             a = di[:, i] / (di[:, i] - di[:, j])
-        pts.append((1.0 - a)[:, None] * eye[i] + a[:, None] * eye[j])
+            pts.append((1.0 - a)[:, None] * eye[i] + a[:, None] * eye[j])
         ok.append(ins[:, i] != ins[:, j])
     pts, ok = np.stack(pts, 1), np.stack(ok, 1)                # (P, 6, 3), (P, 6)
     first = np.argsort(~ok, axis=1, kind="stable")[:, :4]      # the valid points, in edge order
@@ -104,42 +105,43 @@ def clip_near(d):
     return src[order], weights[order]
 
 
-def screen_triangles(sa, W: int, H: int):
-    """(mesh triangle of each kept triangle, corner weights (T, 3, 3), NDC (T, 3, 3)), in index order:
-    near-clipped, front-facing, and covering at least one pixel centre (its bounding box
-    holds one), so a 5M-triangle mesh seen small keeps only what can be drawn. Built
-    TRIANGLE_CHUNK triangles at a time: the float64 temporaries stay ~100 MB whatever the mesh."""
-    f = sa.faces
-    keep, Wcs, ndcs = [], [], []
-    for s0 in range(0, len(f), TRIANGLE_CHUNK):
-        fc = f[s0:s0 + TRIANGLE_CHUNK]
-        clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.positions[fc]) + sa.view_proj[:, 3]
-        src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])     # against z >= -w, as GL clips
-        clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ndc = clip[..., :3] / clip[..., 3:4]
-        area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
-            - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
-        sx = (ndc[..., 0] + 1.0) * 0.5 * W
-        sy = (1.0 - ndc[..., 1]) * 0.5 * H
-        # the raster covers columns ceil(xl - 0.5) .. ceil(xr - 0.5) - 1 of rows ceil(y0 - 0.5) ..
-        # ceil(y1 - 0.5) - 1 (half-open): none in the box, none drawn; a pixel's margin for rounding
-        with np.errstate(invalid="ignore"):
-            cols = np.maximum(np.ceil(sx.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sx.max(1) - 0.5 + CULL_MARGIN), W)
-            rows = np.maximum(np.ceil(sy.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sy.max(1) - 0.5 + CULL_MARGIN), H)
-        k = (area > 0) & cols & rows                           # counter-clockwise front faces
-        keep.append(src[k] + s0)
-        Wcs.append(Wc[k])
-        ndcs.append(ndc[k])
-    if not keep:
-        return np.zeros(0, np.int64), np.zeros((0, 3, 3)), np.zeros((0, 3, 3))
-    return np.concatenate(keep), np.concatenate(Wcs), np.concatenate(ndcs)
+def screen_triangles(sa, s0: int, W: int, H: int):
+    """Mesh triangles s0 .. s0 + TRIANGLE_CHUNK: (mesh triangle of each kept triangle, corner
+    weights (T, 3, 3), NDC (T, 3, 3)), in index order: near-clipped, front-facing, and covering
+    at least one pixel centre (its bounding box holds one), so a 5M-triangle mesh seen small
+    keeps only what can be drawn."""
+    fc = sa.faces[s0:s0 + TRIANGLE_CHUNK]
+    clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.corners(fc)) + sa.view_proj[:, 3]
+    src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])         # against z >= -w, as GL clips
+    clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
+    del clip0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ndc = clip[..., :3] / clip[..., 3:4]
+    del clip
+    area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
+        - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
+    sx = (ndc[..., 0] + 1.0) * 0.5 * W
+    sy = (1.0 - ndc[..., 1]) * 0.5 * H
+    # the raster covers columns ceil(xl - 0.5) .. ceil(xr - 0.5) - 1 of rows ceil(y0 - 0.5) ..
+    # ceil(y1 - 0.5) - 1 (half-open): none in the box, none drawn; a pixel's margin for rounding
+    with np.errstate(invalid="ignore"):
+        cols = np.maximum(np.ceil(sx.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sx.max(1) - 0.5 + CULL_MARGIN), W)
+        rows = np.maximum(np.ceil(sy.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sy.max(1) - 0.5 + CULL_MARGIN), H)
+    k = (area > 0) & cols & rows                               # counter-clockwise front faces
+    return src[k] + s0, Wc[k], ndc[k]
+
+
+def joined(pieces: list, key: str):
+    """One field of every piece, concatenated, the pieces' copies of it dropped: joining
+    holds the frame plus one field twice, never the whole frame twice."""
+    return np.concatenate([p.pop(key) for p in pieces])
 
 
 def row_bins(sy, H: int):
     """(rows per block, bin_start, bin_items): each block's triangles in index order (GL's draw
     order for depth ties). Blocks of ROWS_PER_BLOCK rows, doubled while the bins would hold
-    more than MAX_BIN_ENTRIES entries (tall slivers: 400k over 2048 rows were 1.06 GiB of bins)."""
+    more than MAX_BIN_ENTRIES entries (tall slivers: 400k over 2048 rows were 1.06 GiB of bins).
+    Filled BIN_PIECE entries at a time, so the sort's temporaries stay small beside the bins."""
     T = len(sy)
     r0 = np.clip(np.floor(sy.min(axis=1) - 0.5), 0, H - 1).astype(np.int64) if T else np.zeros(0, np.int64)
     r1 = np.clip(np.ceil(sy.max(axis=1) - 0.5), 0, H - 1).astype(np.int64) if T else np.zeros(0, np.int64)
@@ -148,16 +150,28 @@ def row_bins(sy, H: int):
         rpb *= 2
     nblocks = (H + rpb - 1) // rpb
     y0, y1 = r0 // rpb, r1 // rpb
-    reps = y1 - y0 + 1
-    tri = np.repeat(np.arange(T), reps)
-    blk = np.repeat(y0, reps) + (np.arange(len(tri)) - np.repeat(np.cumsum(reps) - reps, reps))
-    del reps
-    order = np.argsort(blk, kind="stable")                     # tri ascends already: index order kept
-    bin_items = tri[order].astype(np.int64)
-    del tri, order
-    bin_start = np.zeros(nblocks + 1, np.int64)
-    np.add.at(bin_start, blk + 1, 1)
-    return rpb, np.cumsum(bin_start), bin_items
+    del r0, r1
+    per_block = np.zeros(nblocks + 1, np.int64)                # a triangle enters at y0, leaves after y1
+    np.add.at(per_block, y0, 1)
+    np.add.at(per_block, y1 + 1, -1)
+    bin_start = np.concatenate([[0], np.cumsum(np.cumsum(per_block)[:-1])])
+    bin_items = np.empty(int(bin_start[-1]), np.int64)
+    fill = bin_start[:-1].copy()                               # each block's next free entry
+    ends = np.cumsum(y1 - y0 + 1)                              # entries up to each triangle
+    t0 = done = 0                                              # triangles, entries placed so far
+    while t0 < T:                                              # whole triangles, ~BIN_PIECE entries
+        t1 = max(int(np.searchsorted(ends, done + BIN_PIECE, "right")), t0 + 1)
+        reps = y1[t0:t1] - y0[t0:t1] + 1
+        tri = np.repeat(np.arange(t0, t1), reps)
+        first = np.cumsum(reps) - reps
+        blk = np.repeat(y0[t0:t1], reps) + (np.arange(len(tri)) - np.repeat(first, reps))
+        order = np.argsort(blk, kind="stable")                 # tri ascends already: index order kept
+        blk, tri = blk[order], tri[order]
+        rank = np.arange(len(blk)) - np.searchsorted(blk, blk, "left")   # place within its block
+        bin_items[fill[blk] + rank] = tri
+        fill += np.bincount(blk, minlength=nblocks)
+        t0, done = t1, int(ends[t1 - 1])
+    return rpb, bin_start, bin_items
 
 
 def _unit_rows(v):
@@ -239,78 +253,90 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
 
-    # --- triangles in screen space -------------------------------------------
-    f = sa.faces
-    keep, Wc, ndc = screen_triangles(sa, W, H)
-    T = len(keep)
-    sx = (ndc[..., 0] + 1.0) * 0.5 * W                         # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
-    sy = (1.0 - ndc[..., 1]) * 0.5 * H                         # row 0 at the top
-    xy = np.ascontiguousarray(np.stack([sx, sy], -1))
-    # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
-    # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
-    P = sa.positions[f[keep]]
-    N = sa.normals[f[keep]]
-    n = np.asarray(sa.mesh.face_normals(f[keep]), np.float64)
-    cen = P.mean(axis=1)
-    mat = sa.face_material[keep]                               # each triangle's material
-    albedo = None if sa.albedo is None else sa.albedo[f[keep]]   # (T, 3, 3) vertex colours
-
-    # --- per-corner attributes -------------------------------------------------
-    cols, offs = [], {}
-
-    def add(name, a):
-        offs[name] = sum(c.shape[-1] for c in cols)
-        cols.append(a if a.ndim == 3 else a[..., None])
-
-    add("N", (N + n[:, None, :]) if reflect_slot else N)
-    fragment_lit = not gouraud
-    if fragment_lit and local and kind == K.VECTOR_LOOP:
-        kE = np.ones(T) if (not wrapv or literal) else \
-            1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
-        add("EP", -P * kE[:, None, None])
-    tconst = [n]
-    if kind == K.VECTOR_LOOP and npos:
-        FPs = []
-        for j in range(npos):
-            Fc = lt.F[j] - cen
-            d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
-            kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
-            FPs.append(kj[:, None, None] * (lt.F[j] - P))
-            tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
-        add("FP", np.concatenate(FPs, axis=-1))
     hybrid = lp.surface == K.HYBRID
-    if hybrid:
-        diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
-        add("IDF", diff)
-    if gouraud:
-        diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
-        C = sa.color[mat][:, None] if albedo is None else albedo
-        colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
-            + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
-        add("RGB", colr)
-    elif albedo is not None:
-        add("ALB", albedo)                                     # C, interpolated as the other attributes
-    corner = np.concatenate(cols, axis=-1) if T else np.zeros((0, 3, sum(c.shape[-1] for c in cols)))
-    corner = np.einsum("tij,tjk->tik", Wc, corner)
-    # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
-    d1 = xy[:, 1] - xy[:, 0]
-    d2 = xy[:, 2] - xy[:, 0]
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    det = np.where(det != 0, det, 1.0)
+    fragment_lit = not gouraud
 
-    def planes(a):                                             # a: (T, 3, A)
-        a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
-        ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
-        ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
-        return np.stack([a[:, 0], ax, ay], -1)
+    def setup(keep, Wc, ndc):
+        """One piece's kept triangles: screen corners, depth plane, attribute planes, the
+        per-triangle constants and materials (and the attributes' offsets in a plane row)."""
+        T = len(keep)
+        sx = (ndc[..., 0] + 1.0) * 0.5 * W                     # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
+        sy = (1.0 - ndc[..., 1]) * 0.5 * H                     # row 0 at the top
+        xy = np.ascontiguousarray(np.stack([sx, sy], -1))
+        del sx, sy
+        # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
+        # a clipped corner gets its weights' blend of them (GL interpolates in clip space)
+        fk = sa.faces[keep]
+        P = sa.corners(fk)
+        N = sa.normals[fk]
+        n = np.asarray(sa.mesh.face_normals(fk), np.float64)
+        cen = P.mean(axis=1)
+        mat = sa.face_material[keep]                           # each triangle's material
+        albedo = None if sa.albedo is None else sa.albedo[fk]  # (T, 3, 3) vertex colours
 
-    ap = np.ascontiguousarray(planes(corner))
-    zp = np.ascontiguousarray(planes(ndc[..., 2:3])[:, 0, :])
+        cols, offs = [], {}
+
+        def add(name, a):
+            offs[name] = sum(c.shape[-1] for c in cols)
+            cols.append(a if a.ndim == 3 else a[..., None])
+
+        add("N", (N + n[:, None, :]) if reflect_slot else N)
+        if fragment_lit and local and kind == K.VECTOR_LOOP:
+            kE = np.ones(T) if (not wrapv or literal) else \
+                1.0 / np.sqrt(np.maximum(np.einsum("ti,ti->t", cen, cen), TINY_DIST2))
+            add("EP", -P * kE[:, None, None])
+        tconst = [n]
+        if kind == K.VECTOR_LOOP and npos:
+            FPs = []
+            for j in range(npos):
+                Fc = lt.F[j] - cen
+                d2 = np.maximum(np.einsum("ti,ti->t", Fc, Fc), TINY_DIST2)
+                kj = np.ones(T) if (not wrapv or literal) else 1.0 / np.sqrt(d2)
+                FPs.append(kj[:, None, None] * (lt.F[j] - P))
+                tconst += [Fc / np.sqrt(d2)[:, None], kj[:, None]]
+            add("FP", np.concatenate(FPs, axis=-1))
+        if hybrid:
+            diff, _, _ = _vertex_lights(sa, P, N, blinn, mat)
+            add("IDF", diff)
+        if gouraud:
+            diff, specv, rad = _vertex_lights(sa, P, N, blinn, mat)
+            C = sa.color[mat][:, None] if albedo is None else albedo
+            colr = sa.ka[mat][:, None, None] * C + np.einsum("tcj,jk->tck", diff, rad) * (sa.kd[mat][:, None, None] * C) \
+                + np.einsum("tcj,jk->tck", specv, rad) * (sa.ks[mat][:, None, None] * sa.specular_color[mat][:, None])
+            add("RGB", colr)
+        elif albedo is not None:
+            add("ALB", albedo)                                 # C, interpolated as the other attributes
+        del P, N, cen, albedo
+        corner = np.einsum("tij,tjk->tik", Wc, np.concatenate(cols, axis=-1))
+        del cols
+        # screen-space planes: a = a0 + ax (x - x0) + ay (y - y0)
+        d1 = xy[:, 1] - xy[:, 0]
+        d2 = xy[:, 2] - xy[:, 0]
+        det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+        det = np.where(det != 0, det, 1.0)
+
+        def planes(a):                                         # a: (T, 3, A)
+            a1, a2 = a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]
+            ax = (a1 * d2[:, 1, None] - a2 * d1[:, 1, None]) / det[:, None]
+            ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
+            return np.stack([a[:, 0], ax, ay], -1)
+
+        return dict(keep=keep, xy=xy, ap=planes(corner), zp=planes(ndc[..., 2:3])[:, 0, :],
+                    tc=np.concatenate(tconst, axis=1), mat=mat), offs
+
+    # --- triangles in screen space, TRIANGLE_CHUNK mesh triangles at a time: a piece's
+    # float64 temporaries (~1.5 KB a triangle at their peak) stay bounded whatever the mesh
+    pieces = []
+    for s0 in range(0, max(len(sa.faces), 1), TRIANGLE_CHUNK):
+        piece, offs = setup(*screen_triangles(sa, s0, W, H))
+        pieces.append(piece)
+    keep, xy, ap, zp, tc, mat = (joined(pieces, key) for key in ("keep", "xy", "ap", "zp", "tc", "mat"))
+    del pieces
+    T = len(keep)
     org = np.ascontiguousarray(xy[:, 0])
-    tc = np.ascontiguousarray(np.concatenate(tconst, axis=1) if T else np.zeros((0, 3)))
 
     # --- row bins, triangles in index order (GL's draw order for depth ties) ----
-    rows_per_block, bin_start, bin_items = row_bins(sy, H)
+    rows_per_block, bin_start, bin_items = row_bins(xy[..., 1], H)
 
     # --- lights and material in the state's dtype -------------------------------
     v = sa.view_dir
