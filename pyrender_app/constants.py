@@ -26,8 +26,9 @@ MAX_LIGHTS = 8            # of any type: 8 point lights with reflect vectors nee
 MAX_FOCAL = 1e30          # 1/tan(fov_y/2) beyond this overflows the float32 projection
 # The narrowest perspective view, in degrees. A mesh reaching past a narrow view lands
 # at huge screen coordinates: llvmpipe drops triangles past ~1e9 pixels (a 2-unit plane
-# seen from 3 units lost 3/4 of the view at fov_y = 1e-8) and the scan-line engine's int64
-# span bounds overflowed at 1e-17; at 1e-4 that plane's corners stay within ~1e6 pixels.
+# seen from 3 units lost 3/4 of the view at fov_y = 1e-8); at 1e-4 that plane's corners
+# stay within ~1e6 pixels. The scan-line engine clips at a guard band (scanline/engine.py),
+# so no coordinate reaches its span bounds' int64 (they overflowed at fov_y = 1e-17).
 MIN_FOV_Y = 1e-4
 MIN_DIRECTION_LENGTH = 1e-100   # a vector shorter than this has no direction in float64
 MIN_PRIMITIVE_SIZE = 1e-8       # primitive radii and sizes: float32 needs a scale

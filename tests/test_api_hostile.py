@@ -541,13 +541,13 @@ def _clip_near_loop(d):
 
 
 def test_the_vectorized_near_clip_is_the_loop_it_replaced():
-    from pyrender_app.scanline.engine import clip_near
+    from pyrender_app.scanline.engine import clip_plane
 
     d = np.random.default_rng(4).normal(size=(5000, 3))
     d[:50] = np.abs(d[:50])                       # wholly inside
     d[50:100] = -np.abs(d[50:100])                # wholly outside
     d[100:110, 0] = 0.0                           # a corner on the plane
-    src, w = clip_near(d)
+    src, w = clip_plane(d)
     ref_src, ref_w = _clip_near_loop(d)
     assert len(ref_src) > 5000                    # control: many triangles became two
     assert np.array_equal(src, ref_src) and np.array_equal(w, ref_w)
@@ -646,3 +646,72 @@ def test_slivers_crossing_the_near_plane_are_set_up_in_bounded_pieces(tmp_path):
     # once more while the pieces are joined; one whole-array pass peaked at ~900 B
     assert out["one piece"]["bytes_per_triangle"] > 700, out
     assert out["pieces"]["bytes_per_triangle"] < 560, out
+
+
+
+# --- 8: screen coordinates past int64 near the near plane ---------------------------------------
+
+def _reaching(reach: float, fov_y: float, depth: float):
+    """A triangle with a corner `reach` to the side at `depth` (-3e-5: just in front of the
+    camera, near 2e-5; +1: behind it, so the near plane clips it) and its far edge crossing
+    the middle of the view: a span from that edge runs to about reach / 3e-5 times the focal
+    length in pixels (9e19 px at reach 1e8, fov_y 1e-4; int64 ends at 9.2e18)."""
+    x0 = -1.0 + 3e-7   # the view's middle, just right of the edge x = -1 (off the pixel centres)
+    v = np.array([[reach, 0.0, depth], [-1.0, -1.0, -10.0], [-1.0, 1.0, -10.0]])
+    mesh = pa.Mesh(v, np.array([[0, 2, 1]]), normals=np.tile([0.0, 0.0, 1.0], (3, 1)))
+    return pa.Scene(mesh=mesh, lights=[pa.DirectionalLight(direction=(0.2, -0.1, -1.0))],
+                    camera=pa.Camera(position=(x0, 0.0, 0.0), target=(x0, 0.0, -1.0), fov_y=fov_y, near=2e-5,
+                                     width=64, height=48))
+
+
+def _ray_cast_coverage(scene):
+    """Pixel centres whose ray hits the triangle beyond the near plane, float64 (a 3x3 solve per
+    pixel): independent of both rasterizers; the camera maths (the inverse view-projection)
+    is the one they share."""
+    from pyrender_app.scene.camera import view_projection
+
+    cam = scene.camera
+    W, H = cam.width, cam.height
+    inv = np.linalg.inv(view_projection(cam))
+    j, i = np.mgrid[0:H, 0:W]
+    ndc = np.stack([2 * (i + 0.5) / W - 1, 1 - 2 * (j + 0.5) / H, -np.ones((H, W)), np.ones((H, W))], -1)
+    p = ndc @ inv.T
+    d = p[..., :3] / p[..., 3:4]                     # camera-relative points on the near plane
+    A, B, C = scene.mesh.positions[scene.mesh.faces[0]] - np.asarray(cam.position)
+    M = np.stack([np.broadcast_to(B - A, d.shape), np.broadcast_to(C - A, d.shape), -d], -1)
+    u, v, t = np.moveaxis(np.linalg.solve(M, np.broadcast_to(-A, d.shape)[..., None])[..., 0], -1, 0)
+    return (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 1)
+
+
+SILHOUETTE = 48   # pixels: one column of the 48-row view, the far edge's rounding either way
+
+
+@pytest.mark.parametrize("depth", [-3e-5, 1.0], ids=["just in front", "crossing near"])
+def test_a_corner_far_to_the_side_near_the_camera_draws_as_gl_and_a_ray_cast(depth):
+    expect = {reach: _ray_cast_coverage(_reaching(reach, 45.0, depth)) for reach in (10.0, 1e8)}
+    with pa.OffscreenRenderer() as r:
+        for reach, want in expect.items():            # up to 2e14 px off screen at 45 degrees
+            assert want.sum() > 200, reach
+            for engine in ("gl", "scanline"):
+                got = r.render(_reaching(reach, 45.0, depth), engine=engine)[..., 3] > 0.5
+                assert (got != want).sum() <= SILHOUETTE, (reach, engine, (got != want).sum())
+
+
+@pytest.mark.parametrize("depth", [-3e-5, 1.0], ids=["just in front", "crossing near"])
+def test_the_narrowest_view_with_a_corner_past_int64_is_drawn(tmp_path, depth):
+    import inspect
+
+    out = script(f"""
+        from pyrender_app.constants import MIN_FOV_Y
+        res = {{}}
+        with pa.OffscreenRenderer() as r:
+            for reach in (10.0, 1e8):    # control first: 9e12 px, within int64; then 9e19 px
+                scene = _reaching(reach, MIN_FOV_Y, {depth!r})
+                got = r.render(scene, engine="scanline")[..., 3] > 0.5
+                want = _ray_cast_coverage(scene)
+                res[str(reach)] = [int(want.sum()), int((got != want).sum())]
+        print(json.dumps(res))
+    """, tmp_path, mem=3 * GIB, timeout=300, defs=inspect.getsource(_reaching) + inspect.getsource(_ray_cast_coverage))
+    # the far edge splits the view; llvmpipe draws nothing of it at this fov (not the engine tested)
+    for reach, (want, wrong) in out.items():
+        assert 0.3 * 64 * 48 < want < 0.7 * 64 * 48 and wrong <= SILHOUETTE, out

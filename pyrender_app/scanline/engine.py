@@ -13,7 +13,8 @@ vectors, as the GL engine's vertex stage.
 Triangles are clipped against the near plane (z_clip >= -w) as GL clips
 them: a corner beyond it is replaced by points on the edges, each a blend of
 the original corners whose attributes it takes; a fragment beyond the far
-plane (NDC z > 1) is discarded.
+plane (NDC z > 1) is discarded. Triangles reaching past GUARD_BAND in NDC are
+clipped there in screen space (guard_band), so screen coordinates stay bounded.
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ POW_FLOOR = 1e-12           # a highlight below it is not computed (raster.combi
 TRIANGLE_CHUNK = 1 << 17    # mesh triangles per piece of the screen-space stage and setup (prepare)
 MAX_BIN_ENTRIES = 1 << 23   # (block, triangle) pairs of the row bins: 64 MB (row_bins)
 BIN_PIECE = 1 << 20         # of those pairs sorted at a time (row_bins)
+GUARD_BAND = 1024.0        # NDC: a triangle reaching past |x|, |y| = GUARD_BAND is clipped there (screen_triangles)
 CULL_MARGIN = 1e-6          # pixels: a box this near a pixel centre is kept (the edges' rounding)
 EQUAL_ANGLE_TOLERANCE = 1e-3   # the highlight error an equal-angle piece may reach (equal_angle_restart)
 EQUAL_ANGLE_MAX_PIECE = 256    # at shininess ~1 the recurrence needs few restarts
@@ -71,9 +73,10 @@ def loop_of(record: M.Method) -> Loop:
                 getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
 
 
-def clip_near(d):
-    """Sutherland-Hodgman against d = z + w >= 0 for each triangle (d: (T, 3)):
-    (source triangle index (T',), corner weights (T', 3, 3) over its corners).
+def clip_plane(d):
+    """Sutherland-Hodgman against d >= 0 for each triangle (d: (T, 3), linear over it: the
+    near plane's z + w in clip space, the guard band's in NDC): (source triangle index (T',),
+    corner weights (T', 3, 3) over its corners).
 
     Vectorized over the triangles that cross the plane: each edge i -> i+1 gives its
     inside corner and its crossing, in order, so a polygon has 3 or 4 points (one or two
@@ -112,12 +115,13 @@ def screen_triangles(sa, s0: int, W: int, H: int):
     keeps only what can be drawn."""
     fc = sa.faces[s0:s0 + TRIANGLE_CHUNK]
     clip0 = np.einsum("ij,tcj->tci", sa.view_proj[:, :3], sa.corners(fc)) + sa.view_proj[:, 3]
-    src, Wc = clip_near(clip0[..., 2] + clip0[..., 3])         # against z >= -w, as GL clips
+    src, Wc = clip_plane(clip0[..., 2] + clip0[..., 3])        # against z >= -w, as GL clips
     clip = np.einsum("tij,tjk->tik", Wc, clip0[src])
     del clip0
     with np.errstate(divide="ignore", invalid="ignore"):
         ndc = clip[..., :3] / clip[..., 3:4]
     del clip
+    src, Wc, ndc = guard_band(src, Wc, ndc)
     area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
         - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
     sx = (ndc[..., 0] + 1.0) * 0.5 * W
@@ -129,6 +133,25 @@ def screen_triangles(sa, s0: int, W: int, H: int):
         rows = np.maximum(np.ceil(sy.min(1) - 0.5 - CULL_MARGIN), 0) < np.minimum(np.ceil(sy.max(1) - 0.5 + CULL_MARGIN), H)
     k = (area > 0) & cols & rows                               # counter-clockwise front faces
     return src[k] + s0, Wc[k], ndc[k]
+
+
+def guard_band(src, Wc, ndc):
+    """Triangles reaching past |x| or |y| = GUARD_BAND in NDC clipped there, so that every
+    screen coordinate the raster sees is within GUARD_BAND / 2 + 1 view widths of it: a
+    corner just in front of the near plane, or a 1e-4 degree view, put corners at 1e20
+    pixels, past int64 in a span's pixel bounds and past float64's pixel resolution. The new
+    corners are blends in NDC, i.e. in screen space, where the engine's attributes and depth
+    are linear: the part of a triangle inside the band keeps its planes, only the rounding
+    of the corners moves. Most meshes reach no band edge and pass untouched."""
+    for axis in (0, 1):
+        for sign in (1.0, -1.0):
+            d = GUARD_BAND - sign * ndc[..., axis]
+            if not (d < 0).any():
+                continue
+            s2, W2 = clip_plane(d)
+            src, Wc = src[s2], np.einsum("tij,tjk->tik", W2, Wc[s2])
+            ndc = np.einsum("tij,tjk->tik", W2, ndc[s2])
+    return src, Wc, ndc
 
 
 def joined(pieces: list, key: str):
