@@ -29,8 +29,8 @@ import numpy as np  # noqa: E402
 from numba import prange  # noqa: E402
 
 from . import kernels as K  # noqa: E402
+from .passes import ROWS as SCRATCH_ROWS, vector_passes  # noqa: E402
 
-vector_span = K.jit(K.vector_span)
 gouraud_span = K.jit(K.gouraud_span)
 for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
     globals()[_setup.__name__] = K.jit(_setup)
@@ -49,6 +49,8 @@ C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF
     C_HYBRID, C_SPAN_DIFFUSE = range(22)
 # a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut 1e-12^(1/n), ka, kd, ks
 M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS = 0, 3, 6, 9, 10, 11, 12, 13
+# rows of combine's scratch w: the pixel's r, g, b sums; one light's r, g, b weights; its diffuse factor
+W_SUM, W_LIGHT, W_DIFFUSE, W_ROWS = 0, 3, 6, 7
 VECTOR, GOURAUD, PAPER = K.VECTOR_LOOP, K.GOURAUD_LOOP, K.PAPER_LOOP
 MODIFY_NONE, MODIFY_NORMALIZE, MODIFY_WRAP = K.MODIFY_NONE, K.MODIFY_NORMALIZE, K.MODIFY_WRAP
 
@@ -169,11 +171,12 @@ def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels
 
 @jit
 def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, spec_t):
+               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, spec_t):
     """Set up the span from m (attributes at its first pixel) and k (their step per
     pixel), then run its inner loop: the paper's (one per light), Gouraud's, or the
-    vector loop. spec_t: the triangle's material has a highlight (ks > 0): as a GL
-    program of that material alone, none is computed (the method's diffuse loop)."""
+    vector loop (as passes, passes.py). spec_t: the triangle's material has a highlight
+    (ks > 0): as a GL program of that material alone, none is computed (the method's
+    diffuse loop)."""
     kind = cfg[C_KIND]
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
@@ -232,14 +235,14 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         vs[6, 0:nl] = k[oI:oI + nl]
     spec = cfg[C_SPEC] != 0 and spec_t
     if pixels:
-        vector_span(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
-                    cfg[C_LOCAL] != 0, c, vs[0], vs[1], vs[2], vdir, vs[3], vs[4], ndir, Ldir, npos, FPs,
-                    dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, False, FPs, vs[5], vs[6],
-                    dv, sb, fac)
+        vector_passes(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
+                      cfg[C_LOCAL] != 0, c, vs[0], vs[1], vs[2], vdir, vs[3], vs[4], ndir, Ldir, npos, FPs,
+                      dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, vs[5], vs[6],
+                      dv, sb, fac, sc)
 
 
 @jit
-def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb):
+def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
     with the triangle's row `mat` of the material table (M_* above). A base b with
@@ -247,7 +250,10 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb):
     any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
     interpolated intensity (already lit and clamped) and its sb comes gated.
     cfg[C_OFF_ALB] > 0: C is the span's interpolated vertex colour, m + k i at pixel i
-    (from float64, as the setup, rounded into alb: the state's dtype)."""
+    (from float64, as the setup, rounded into alb: the state's dtype).
+    In passes over the span (rows of w: W_* above), options tested outside them: the
+    passes without pow compile to SIMD; each light's weight is complete before it is
+    added, so the sums round as a pixel-at-a-time loop's would."""
     one = c[0]
     zero = c[7]
     if cfg[C_KIND] == GOURAUD:
@@ -262,58 +268,71 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb):
     spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
     hybrid = cfg[C_HYBRID] != 0
     oa = cfg[C_OFF_ALB]
+    ar, ag, ab = w[W_SUM], w[W_SUM + 1], w[W_SUM + 2]
+    wr, wg, wb = w[W_LIGHT], w[W_LIGHT + 1], w[W_LIGHT + 2]
+    dd = w[W_DIFFUSE]
     if oa > 0:
         ka = mat[M_KA]
         for i in range(n):
             for a in range(3):
                 alb[i, a] = m[oa + a] + k[oa + a] * i
-            row[x0 + i, 0] = ka * alb[i, 0]
-            row[x0 + i, 1] = ka * alb[i, 1]
-            row[x0 + i, 2] = ka * alb[i, 2]
-            row[x0 + i, 3] = one
+            ar[i] = ka * alb[i, 0]
+            ag[i] = ka * alb[i, 1]
+            ab[i] = ka * alb[i, 2]
     else:
         for i in range(n):
-            row[x0 + i, 0] = mat[M_AMB]
-            row[x0 + i, 1] = mat[M_AMB + 1]
-            row[x0 + i, 2] = mat[M_AMB + 2]
-            row[x0 + i, 3] = one
+            ar[i] = mat[M_AMB]
+            ag[i] = mat[M_AMB + 1]
+            ab[i] = mat[M_AMB + 2]
     kd = mat[M_KD]
-    dr = mat[M_KDC]
-    dg = mat[M_KDC + 1]
-    db = mat[M_KDC + 2]
     for j in range(cfg[C_NDIR] + cfg[C_NPOS]):
         dj = dv[j]
         sj = sb[j]
         fj = fac[j]
+        if hybrid:
+            for i in range(n):
+                dd[i] = dj[i]
+        else:
+            for i in range(n):
+                d = dj[i]
+                if d < zero:
+                    d = zero
+                dd[i] = d * fj[i]
+        if oa > 0:
+            for i in range(n):
+                wr[i] = kd * alb[i, 0] * dd[i]
+                wg[i] = kd * alb[i, 1] * dd[i]
+                wb[i] = kd * alb[i, 2] * dd[i]
+        else:
+            dr = mat[M_KDC]
+            dg = mat[M_KDC + 1]
+            db = mat[M_KDC + 2]
+            for i in range(n):
+                wr[i] = dr * dd[i]
+                wg[i] = dg * dd[i]
+                wb[i] = db * dd[i]
+        if spec:
+            for i in range(n):
+                if (hybrid or dj[i] > zero) and sj[i] > cut:
+                    b = sj[i]
+                    if b > one:
+                        b = one
+                    s = math.pow(b, shin) * fj[i]
+                    wr[i] += mat[M_KSCS] * s
+                    wg[i] += mat[M_KSCS + 1] * s
+                    wb[i] += mat[M_KSCS + 2] * s
         r0 = rad[j, 0]
         r1 = rad[j, 1]
         r2 = rad[j, 2]
         for i in range(n):
-            f = fj[i]
-            d = dj[i]
-            lit = hybrid or d > zero
-            if not hybrid:
-                if d < zero:
-                    d = zero
-                d = d * f
-            if oa > 0:
-                dr = kd * alb[i, 0]
-                dg = kd * alb[i, 1]
-                db = kd * alb[i, 2]
-            wr = dr * d
-            wg = dg * d
-            wb = db * d
-            if spec and lit and sj[i] > cut:
-                b = sj[i]
-                if b > one:
-                    b = one
-                s = math.pow(b, shin) * f
-                wr += mat[M_KSCS] * s
-                wg += mat[M_KSCS + 1] * s
-                wb += mat[M_KSCS + 2] * s
-            row[x0 + i, 0] += r0 * wr
-            row[x0 + i, 1] += r1 * wg
-            row[x0 + i, 2] += r2 * wb
+            ar[i] += r0 * wr[i]
+            ag[i] += r1 * wg[i]
+            ab[i] += r2 * wb[i]
+    for i in range(n):
+        row[x0 + i, 0] = ar[i]
+        row[x0 + i, 1] = ag[i]
+        row[x0 + i, 2] = ab[i]
+        row[x0 + i, 3] = one
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
@@ -344,6 +363,8 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         fac = np.ones((nlb, W), c.dtype)
         rgb = np.zeros((W, 3), c.dtype)
         alb = np.zeros((W, 3), c.dtype)
+        sc = np.zeros((SCRATCH_ROWS, W), c.dtype)
+        w = np.zeros((W_ROWS, W), c.dtype)
         spans = 0
         pixels = 0
         for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
@@ -392,9 +413,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
                     k[a] = ap[t, a, 1]
                 shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, mat[tmat[t], M_KS] > 0)
+                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, mat[tmat[t], M_KS] > 0)
                 if mode == 0:
-                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb)
+                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w)
                 spans += 1
                 pixels += n
                 x = x1
