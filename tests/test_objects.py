@@ -45,7 +45,8 @@ def _scene(objects, lights, viewer):
 
 def _cases():
     """(engine, method, lights, viewer): every method of both engines; the positional lights and a
-    local viewer wherever the method takes them."""
+    local viewer wherever the method takes them, and the directional lights with a local viewer
+    (the ks = 0 object alone needs no V, so the scan-line engine runs its constant-L loop)."""
     for engine in M.ENGINES:
         for name in M.engine_names(engine):
             yield engine, name, "directional", "infinite"
@@ -54,6 +55,7 @@ def _cases():
                 and not rec.scanline.gouraud
             if not constant_only:
                 yield engine, name, "positional", "local"
+                yield engine, name, "directional", "local"   # V per pixel; L constant for ks = 0 alone
 
 
 @pytest.fixture(scope="module")

@@ -321,7 +321,10 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
     cfg = np.zeros(22, np.int64)
     cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
-    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP else -1
+    # a triangle whose material has no highlight runs the method's diffuse paper loop wherever L is
+    # constant, as the scene of its object alone does (V is then not needed)
+    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP or (
+        kind == K.VECTOR_LOOP and npos == 0) else -1
     cfg[R.C_HYBRID] = hybrid
     cfg[R.C_PREVL] = lp.prev_light and wrapv
     if restart == 0 and span_name.startswith("equal_angle"):

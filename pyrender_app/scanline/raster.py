@@ -176,8 +176,10 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
     pixel), then run its inner loop: the paper's (one per light), Gouraud's, or the
     vector loop (as passes, passes.py). spec_t: the triangle's material has a highlight
     (ks > 0): as a GL program of that material alone, none is computed (the method's
-    diffuse loop)."""
+    diffuse loop; with constant L, a paper loop even where the scene's V varies)."""
     kind = cfg[C_KIND]
+    if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
+        kind = PAPER
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
     nl = ndir + npos
