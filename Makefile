@@ -6,7 +6,10 @@ APP    := $(VENV)/bin/pyrender-app
 
 .PHONY: setup demo test bench clean
 
+# The scan-line engine is compiled here, once (about a minute per precision; a second when
+# numba's cache holds it), so no render waits for it: one stderr line says so while it works.
 setup: $(VENV)/.installed
+	$(PY) -m pyrender_app.scanline
 
 # PYTHONWARNINGS: setuptools warns on every editable install that the checkout is
 # the source, which is what an editable install is for.

@@ -52,6 +52,15 @@ def timings(scene, methods, options=None, repeats=5, restart=0, per_sample=1):
         return _timings(scene, methods, _options(options), repeats, restart, per_sample)
 
 
+def compile(precisions=("float32", "float64")) -> dict:
+    """Compile (or load from numba's cache) the engine for each precision now, so that a first
+    render does not wait for it: seconds per precision. `make setup` runs it
+    (`python -m pyrender_app.scanline`), printing the compile line while it works."""
+    from .engine import compile_engine
+    with _ONE_AT_A_TIME:
+        return {p: compile_engine(p) for p in precisions}
+
+
 def runs(scene, method: str) -> bool:
     """Whether the engine can run the method on this scene: a method with only the
     constant-L recurrence needs constant_vectors (adapter.py); the others always run."""

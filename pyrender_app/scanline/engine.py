@@ -406,6 +406,19 @@ def _compile_notice(dtype):
     _READY.add(dtype)
 
 
+def compile_engine(precision: str) -> float:
+    """Seconds to compile (or load) the raster for one precision: one tiny frame, whose
+    compile brings in every span loop and pass the raster can call."""
+    from ..scene.scene import Camera, DirectionalLight, Scene
+    from ..scene.mesh import Mesh
+    t0 = time.perf_counter()
+    tri = Mesh(np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]), np.array([[0, 1, 2]]))
+    scene = Scene(mesh=tri, lights=(DirectionalLight(direction=(0.0, 0.0, -1.0)),),
+                  camera=Camera(position=(0.0, 0.0, 3.0), width=4, height=4))
+    run(prepare(scene, Options(engine=M.SCANLINE, precision=precision)))
+    return time.perf_counter() - t0
+
+
 def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:
     """float32 (H, W, 4): linear RGB before clamping, coverage in alpha, row 0 at the top.
     restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
