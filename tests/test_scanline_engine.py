@@ -339,3 +339,23 @@ def test_the_engine_called_directly_rescales_as_the_renderer_does(tmp_path):
     _, z_small = S.render_depth(small, opts)
     _, z_big = S.render_depth(big, opts)
     np.testing.assert_array_equal(z_small, z_big * np.float32(2.0 ** -24))
+
+
+def test_compile_line_when_numba_compiles_and_only_then(capsys):
+    """The engine's first frame of a precision says on stderr that it compiles, when numba does
+    compile (a cache miss); a cached or loaded engine starts silently. A fresh function stands in
+    for the raster, whose real compile takes a minute."""
+    import numba
+    import numpy as np
+
+    from pyrender_app.scanline import engine as E
+
+    E._READY.discard(np.float16)
+    f = numba.njit(lambda x: x + 1)
+    with E._compile_notice(np.float16):
+        f(1)                                        # compiles now
+    assert capsys.readouterr().err.count("compiling the scan-line engine for float16, once") == 1
+    E._READY.discard(np.float16)
+    with E._compile_notice(np.float16):
+        f(2)                                        # compiled already: nothing to say
+    assert capsys.readouterr().err == ""

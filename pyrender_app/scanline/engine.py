@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 import sys
-import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -382,27 +381,35 @@ def run(frame: Frame, mode: int = 0):
     return out, ids, counts
 
 
-COMPILE_NOTICE_AFTER_S = 1.0    # loading the cached engine takes well under this; compiling, a minute
 COMPILE_ESTIMATE_S = 60         # the raster's compile per precision on the 2-core VM (docs/benchmarks.md)
 _READY = set()
 
 
 @contextmanager
 def _compile_notice(dtype):
-    """One stderr line while the first frame of a precision compiles (numba is silent for ~a minute);
-    nothing when the cached engine loads at once."""
+    """One stderr line when numba starts compiling the engine for a precision (silent for ~a
+    minute otherwise); nothing when it loads from the cache (numba compiles only on a miss)."""
     if dtype in _READY:
         yield
         return
+    from numba.core import event
+
     name = np.dtype(dtype).name
-    timer = threading.Timer(COMPILE_NOTICE_AFTER_S, lambda: print(
-        f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s", file=sys.stderr, flush=True))
-    timer.daemon = True
-    timer.start()
-    try:
+
+    class Notice(event.Listener):
+        said = False
+
+        def on_start(self, ev):
+            if not self.said:
+                self.said = True
+                print(f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s",
+                      file=sys.stderr, flush=True)
+
+        def on_end(self, ev):
+            pass
+
+    with event.install_listener("numba:compile", Notice()):
         yield
-    finally:
-        timer.cancel()
     _READY.add(dtype)
 
 
