@@ -39,12 +39,13 @@ import types
 
 import numpy as np
 
+from ..constants import ATTEN_FLOOR, FLOAT64_TINY, TINY, TINY2
 from .counted import Counted, Ops, csqrt
 
 sqrt = math.sqrt
 power = math.pow
 
-CONSTANTS = (1.0, 2.0, 0.5, 3.0, 1e-30, 1e-30, 1e-6, 0.0)   # reference.py's guards
+CONSTANTS = (1.0, 2.0, 0.5, 3.0, TINY2, TINY, ATTEN_FLOOR, 0.0)   # reference.py's guards
 FLAGS = dict(cache=True, fastmath=False, error_model="numpy", nogil=True, boundscheck=False)
 STATE = 16                                                    # st's length: the largest setup's
 
@@ -581,11 +582,11 @@ def equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st):
     """Barrera, Hast, Bengtsson (2004): unit normals at equal angle steps between the
     span's normalized ends; x_{i+1} = 2cos(t) x_i - x_{i-1} for x = N'.L, 2N'.V, N'.H_b.
     Scalars only (no array temporaries: a span's setup allocates nothing)."""
-    s1 = 1.0 / math.sqrt(max(dot(m, m), 1e-300))
+    s1 = 1.0 / math.sqrt(max(dot(m, m), FLOAT64_TINY))
     e0 = m[0] + k[0] * (n - 1)
     e1 = m[1] + k[1] * (n - 1)
     e2 = m[2] + k[2] * (n - 1)
-    s2 = 1.0 / math.sqrt(max(e0 * e0 + e1 * e1 + e2 * e2, 1e-300))
+    s2 = 1.0 / math.sqrt(max(e0 * e0 + e1 * e1 + e2 * e2, FLOAT64_TINY))
     a0, a1, a2 = m[0] * s1, m[1] * s1, m[2] * s1            # N1
     b0, b1, b2 = e0 * s2, e1 * s2, e2 * s2                  # N2
     cc = 2.0
@@ -664,7 +665,7 @@ def _taylor(mA, kA, m, k, xc, st, o):
     c0 = m[0] + k[0] * xc
     c1 = m[1] + k[1] * xc
     c2 = m[2] + k[2] * xc
-    Q = max(c0 * c0 + c1 * c1 + c2 * c2, 1e-30)
+    Q = max(c0 * c0 + c1 * c1 + c2 * c2, TINY2)
     Q1 = 2.0 * (k[0] * c0 + k[1] * c1 + k[2] * c2)
     Q2 = 2.0 * dot(k, k)
     r = 1.0 / math.sqrt(Q)

@@ -28,6 +28,7 @@ import numba  # noqa: E402
 import numpy as np  # noqa: E402
 from numba import prange  # noqa: E402
 
+from ..constants import FLOAT64_TINY, TINY2  # noqa: E402
 from . import kernels as K  # noqa: E402
 from .passes import ROWS as SCRATCH_ROWS, vector_passes  # noqa: E402
 
@@ -67,7 +68,7 @@ def _dot(a, b):
 
 @jit
 def _unit(v):
-    s = math.sqrt(max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 1e-300))
+    s = math.sqrt(max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], FLOAT64_TINY))
     return v / s
 
 
@@ -83,7 +84,7 @@ def _modify_ends(m, k, n, face, how):
     else:
         for N in (N1, N2):
             H = face + N
-            w = 2.0 * _dot(H, face) / max(_dot(H, H), 1e-30)
+            w = 2.0 * _dot(H, face) / max(_dot(H, H), TINY2)
             N[:] = H * w - face
     m[:] = N1
     if n > 1:
