@@ -433,12 +433,11 @@ def test_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
                            timeout=300, preexec_fn=_limits(4 * GIB, None)) for _ in range(2)]
     assert all(p.returncode == 0 for p in runs), runs[0].stderr[-2000:]
     assert json.loads(runs[0].stdout.splitlines()[-1]) == control and control["covered"] > 500
-    # the compile notice is a timer's (1 s): on a busy machine the rebuild, or even loading
-    # the cache, can pass it; any other line is the damage warning
-    warning = [[line for line in p.stderr.strip().splitlines() if not line.startswith("compiling the scan-line")]
-               for p in runs]
-    assert len(warning[0]) == 1 and "damaged numba cache" in warning[0][0], runs[0].stderr
-    assert warning[1] == [], runs[1].stderr                              # said once: the damage is gone
+    # the rebuild may say that it compiles (numba does, for what the damaged file held); any
+    # other line is the damage warning; the next run loads everything and says nothing at all
+    warning = [line for line in runs[0].stderr.strip().splitlines() if not line.startswith("compiling the scan-line")]
+    assert len(warning) == 1 and "damaged numba cache" in warning[0], runs[0].stderr
+    assert runs[1].stderr == "", runs[1].stderr                          # said once: the damage is gone
 
 
 def test_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeypatch, tmp_path, capsys):
