@@ -134,6 +134,45 @@ def test_the_callers_own_context_is_left_current_and_untouched(tmp_path):
     assert out["viewport"] == [1, 2, 3, 4] and out["pixels"] == [64, 128, 191, 255], out
 
 
+
+def test_the_callers_own_osmesa_context_is_left_current_with_its_buffer(tmp_path):
+    from optional import OSMESA, require
+
+    require(OSMESA)
+    out = script("""
+        import ctypes
+        lib = ctypes.CDLL("libOSMesa.so.8")                          # as the user loads it
+        lib.OSMesaGetCurrentContext.restype = lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
+        lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
+        lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
+        lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p] + [ctypes.c_int] * 3
+        with pa.OffscreenRenderer() as r:
+            ref = r.render(SCENE, method="phong")
+            after_own = lib.OSMesaGetCurrentContext()                 # control: none was current
+        r = pa.OffscreenRenderer()
+        first = r.render(SCENE, method="phong")
+        gl = {n: ctypes.CFUNCTYPE(None, *a)(lib.OSMesaGetProcAddress(n.encode()))
+              for n, a in (("glClearColor", [ctypes.c_float] * 4), ("glClear", [ctypes.c_uint]), ("glFinish", []))}
+        attribs = (ctypes.c_int * 5)(0x22, 0x1908, 0x30, 0, 0)      # OSMESA_FORMAT RGBA, no depth buffer
+        mine = lib.OSMesaCreateContextAttribs(attribs, None)       # the user's own OSMesa work
+        buf = (ctypes.c_ubyte * (5 * 3 * 4))()
+        lib.OSMesaMakeCurrent(mine, buf, 0x1401, 5, 3)             # GL_UNSIGNED_BYTE, 5x3
+        gl["glClearColor"](0.25, 0.5, 0.75, 1.0); gl["glClear"](0x4000); gl["glFinish"]()
+        second = r.render(SCENE, method="reflection")
+        third = r.render(SCENE, method="phong")
+        current = lib.OSMesaGetCurrentContext() == mine
+        gl["glClearColor"](1.0, 0.0, 0.0, 1.0); gl["glClear"](0x4000); gl["glFinish"]()   # into the user's buffer
+        print(json.dumps({"first": bool(np.array_equal(first, ref)), "third": bool(np.array_equal(third, ref)),
+                          "second_covered": float(second[..., 3].sum()), "ref_covered": float(ref[..., 3].sum()),
+                          "after_own": bool(after_own), "current": current, "pixels": list(buf[-4:])}))
+    """, tmp_path, env={"PYRENDER_APP_GL": "osmesa"})
+    assert out["first"], out                                        # control: before any foreign context
+    assert not out["after_own"], out                                # none was current: none is left current
+    assert out["third"] and out["second_covered"] == out["ref_covered"] > 500, out
+    assert out["current"], out                                      # the user's context is current again,
+    assert out["pixels"] == [255, 0, 0, 255], out                   # on its own buffer, type and size
+
+
 # --- 2: fork ---------------------------------------------------------------------------
 
 def test_fork_children_render_or_say_why_in_one_line(tmp_path):

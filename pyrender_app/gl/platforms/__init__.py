@@ -20,6 +20,7 @@ from contextlib import contextmanager
 from ...constants import IDLE_CONTEXTS
 from ...errors import GLForkError, NoOpenGLError
 from . import current as _current
+from . import osmesa as _osmesa
 
 GL_REQUIRE = 330
 
@@ -77,17 +78,21 @@ class Context:
 
     def __init__(self, ctx, handle, lock):
         self.ctx, self.handle, self.lock = ctx, handle, lock
-        self.before = (None, None)   # the thread's contexts before make_current left this one current
+        self.before = None   # the thread's contexts before make_current left this one current
 
     @contextmanager
     def current(self, what: str):
         """Make the context current on this thread for the block, then the caller's again."""
         _check_fork(what)
         with self.lock:
-            if is_osmesa(self.ctx):   # OSMesa: made current again each call, nothing to restore
+            if is_osmesa(self.ctx):   # OSMesa: the caller's OSMesa context saved and given back alike
                 lib, handle, buf = self.ctx.extra["osmesa"]
-                lib.OSMesaMakeCurrent(handle, buf, 0x1401, 1, 1)
-                yield self.ctx
+                saved = _current.osmesa_save(lib)
+                _osmesa.bind(lib, handle, buf)
+                try:
+                    yield self.ctx
+                finally:
+                    _current.osmesa_restore(lib, saved)
                 return
             saved = _current.save()
             self.ctx.__enter__()
@@ -106,7 +111,9 @@ class Context:
         with self.lock:
             if is_osmesa(self.ctx):
                 lib, handle, buf = self.ctx.extra["osmesa"]
-                lib.OSMesaMakeCurrent(handle, buf, 0x1401, 1, 1)
+                if lib.OSMesaGetCurrentContext() != handle:
+                    self.before = _current.osmesa_save(lib)   # given back by let_go
+                _osmesa.bind(lib, handle, buf)
                 return
             if _current.egl_context() != self.handle:
                 self.before = _current.save()   # given back by let_go
@@ -118,9 +125,13 @@ class Context:
     def let_go(self) -> None:
         """Before the context is pooled: if it is current on this thread, make current again what
         was before `make_current` (the commands' process-wide context), else nothing."""
-        if not is_osmesa(self.ctx) and _current.egl_context() == self.handle:
-            _current.restore(self.before, lambda: self.ctx.__exit__(None, None, None))
-        self.before = (None, None)
+        if is_osmesa(self.ctx):
+            lib = self.ctx.extra["osmesa"][0]
+            if lib.OSMesaGetCurrentContext() == self.handle:
+                _current.osmesa_restore(lib, self.before)
+        elif _current.egl_context() == self.handle:
+            _current.restore(self.before or (None, None), lambda: self.ctx.__exit__(None, None, None))
+        self.before = None
 
 
 def take_context() -> Context:
@@ -129,10 +140,12 @@ def take_context() -> Context:
     with _pool_lock:
         if _pool:
             return _pool.pop()
-    saved = _current.save()
+    saved, saved_osmesa = _current.save(), _current.osmesa_save(_osmesa.loaded())
     ctx = _new_context()
-    if is_osmesa(ctx):
-        return Context(ctx, None, threading.RLock())
+    if is_osmesa(ctx):   # made current on creation too: the caller's given back
+        lib, handle, _ = ctx.extra["osmesa"]
+        _current.osmesa_restore(lib, saved_osmesa)
+        return Context(ctx, handle, threading.RLock())
     handle = _current.egl_context()   # a new standalone context is made current on creation
     _current.restore(saved, lambda: ctx.__exit__(None, None, None))
     return Context(ctx, handle, threading.RLock())

@@ -5,6 +5,8 @@ notebook's window) is saved, the renderer's made current for the call, and the
 caller's made current again, so neither draws into the other's objects. EGL and
 GLX contexts are saved and restored through their libraries (ctypes); without a
 saved one the renderer's context is released, so any other thread may take it next.
+OSMesa's (where the renderer runs on OSMesa) likewise, with the buffer, type and size
+it was made current with (`osmesa_save`, `osmesa_restore`).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import ctypes.util
 from functools import lru_cache
 
 EGL_DRAW, EGL_READ = 0x3059, 0x305A
+OSMESA_TYPE = 0x23   # OSMesaGetIntegerv: the type the current buffer was made current with
 
 
 @lru_cache(maxsize=None)
@@ -76,3 +79,23 @@ def restore(saved: tuple, release) -> None:
         release()
     if g is not None:
         _glx().glXMakeCurrent(*g)
+
+
+def osmesa_save(lib) -> tuple | None:
+    """This thread's current OSMesa context as OSMesaMakeCurrent takes it again (context,
+    buffer, type, width, height), or None (none current, or libOSMesa not loaded)."""
+    if lib is None or not lib.OSMesaGetCurrentContext():
+        return None
+    ctx = lib.OSMesaGetCurrentContext()
+    w, h, fmt, buf, kind = (ctypes.c_int(), ctypes.c_int(), ctypes.c_int(), ctypes.c_void_p(), ctypes.c_int())
+    lib.OSMesaGetColorBuffer(ctx, ctypes.byref(w), ctypes.byref(h), ctypes.byref(fmt), ctypes.byref(buf))
+    lib.OSMesaGetIntegerv(OSMESA_TYPE, ctypes.byref(kind))
+    return ctx, buf.value, kind.value, w.value, h.value
+
+
+def osmesa_restore(lib, saved: tuple | None) -> None:
+    """Make the saved OSMesa context current again, or release the renderer's (None)."""
+    if saved is None:
+        lib.OSMesaMakeCurrent(None, None, 0, 0, 0)
+    else:
+        lib.OSMesaMakeCurrent(*saved)
