@@ -555,6 +555,17 @@ def test_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
     assert np.array_equal(rgb("float32"), rgb("float32", K))     # the pieces are its default
 
 
+
+def test_the_drift_study_measures_equal_angle_in_the_engines_pieces():
+    from pyrender_app.scanline import drift as D
+
+    assert "equal_angle_span" in D.KINDS                     # in the drift table with the other loops
+    whole = D.drift("equal_angle_span", 1024, shininess=())
+    assert whole["RV"] > 1e-2, whole                         # control: one arc per span drifts
+    for row in D.engine_pieces(lengths=(1024, 4096)):        # docs/benchmarks.md: float32 drift
+        assert row["K40"] == 20 and max(row["NL40"], row["RV40"]) < 1e-4 and row["pow40"] < 3e-3, row
+
+
 # --- 4: the scan-line engine at millions of triangles ------------------------------------------
 
 def _clip_near_loop(d):

@@ -7,7 +7,9 @@ own setup (kernels.py, as the raster calls it) and run by the compiled loop in
 both precisions; the drift is max |f32 - f64| of the diffuse value and of the
 highlight base, and of the highlight after the power (shininess 40 and
 10000). `restart` runs the span in pieces of that many pixels, each set up
-afresh from float64 (the remedy).
+afresh from float64 (the remedy). Equal-angle's recurrence drifts whatever the
+span, so the engine always runs it in pieces (engine.equal_angle_restart, by
+shininess): `engine_pieces` measures it so.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ FACE = (N1 + N2) / np.linalg.norm(N1 + N2)     # the span's face normal n (refle
 V = 2.0 * FACE * (FACE @ L) - L                # the mirror direction at the span's middle: R.V = 1 there
 HB = (L + V) / np.linalg.norm(L + V)
 I0, DI = 0.2, 0.5                              # hybrid's vertex intensity: 0.2 to 0.7 along the span
-KINDS = ("duff_eq34_span", "hybrid_span", "reflection_eq34_span")
+KINDS = ("duff_eq34_span", "hybrid_span", "reflection_eq34_span", "equal_angle_span")
 
 
 def run_span(span, n, dt, restart=0):
@@ -57,3 +59,19 @@ def drift(kind, n, shininess=(40.0, 10000.0), restart=0) -> dict:
 
 def table(lengths=(256, 1024, 4096, 16384), kinds=KINDS, restart=0):
     return [dict(kind=k, **drift(k, n, restart=restart)) for k in kinds for n in lengths]
+
+
+def engine_pieces(lengths=(256, 1024, 4096, 16384), shininess=(40.0, 10000.0)):
+    """Equal-angle as the engine runs it: per span length, the drift before and after the
+    power with the pieces the engine takes at each shininess (K: pixels per piece)."""
+    from .engine import equal_angle_restart
+
+    rows = []
+    for n in lengths:
+        row = {"kind": "equal_angle_span", "n": n}
+        for e in shininess:
+            K = equal_angle_restart(e)
+            d = drift("equal_angle_span", n, shininess=(e,), restart=K)
+            row.update({f"K{e:g}": K, f"NL{e:g}": d["NL"], f"RV{e:g}": d["RV"], f"pow{e:g}": d[f"pow{e:g}"]})
+        rows.append(row)
+    return rows
