@@ -134,6 +134,45 @@ def test_the_callers_own_context_is_left_current_and_untouched(tmp_path):
     assert out["viewport"] == [1, 2, 3, 4] and out["pixels"] == [64, 128, 191, 255], out
 
 
+
+def test_the_callers_own_osmesa_context_is_left_current_with_its_buffer(tmp_path):
+    from optional import OSMESA, require
+
+    require(OSMESA)
+    out = script("""
+        import ctypes
+        lib = ctypes.CDLL("libOSMesa.so.8")                          # as the user loads it
+        lib.OSMesaGetCurrentContext.restype = lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
+        lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
+        lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
+        lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p] + [ctypes.c_int] * 3
+        with pa.OffscreenRenderer() as r:
+            ref = r.render(SCENE, method="phong")
+            after_own = lib.OSMesaGetCurrentContext()                 # control: none was current
+        r = pa.OffscreenRenderer()
+        first = r.render(SCENE, method="phong")
+        gl = {n: ctypes.CFUNCTYPE(None, *a)(lib.OSMesaGetProcAddress(n.encode()))
+              for n, a in (("glClearColor", [ctypes.c_float] * 4), ("glClear", [ctypes.c_uint]), ("glFinish", []))}
+        attribs = (ctypes.c_int * 5)(0x22, 0x1908, 0x30, 0, 0)      # OSMESA_FORMAT RGBA, no depth buffer
+        mine = lib.OSMesaCreateContextAttribs(attribs, None)       # the user's own OSMesa work
+        buf = (ctypes.c_ubyte * (5 * 3 * 4))()
+        lib.OSMesaMakeCurrent(mine, buf, 0x1401, 5, 3)             # GL_UNSIGNED_BYTE, 5x3
+        gl["glClearColor"](0.25, 0.5, 0.75, 1.0); gl["glClear"](0x4000); gl["glFinish"]()
+        second = r.render(SCENE, method="reflection")
+        third = r.render(SCENE, method="phong")
+        current = lib.OSMesaGetCurrentContext() == mine
+        gl["glClearColor"](1.0, 0.0, 0.0, 1.0); gl["glClear"](0x4000); gl["glFinish"]()   # into the user's buffer
+        print(json.dumps({"first": bool(np.array_equal(first, ref)), "third": bool(np.array_equal(third, ref)),
+                          "second_covered": float(second[..., 3].sum()), "ref_covered": float(ref[..., 3].sum()),
+                          "after_own": bool(after_own), "current": current, "pixels": list(buf[-4:])}))
+    """, tmp_path, env={"PYRENDER_APP_GL": "osmesa"})
+    assert out["first"], out                                        # control: before any foreign context
+    assert not out["after_own"], out                                # none was current: none is left current
+    assert out["third"] and out["second_covered"] == out["ref_covered"] > 500, out
+    assert out["current"], out                                      # the user's context is current again,
+    assert out["pixels"] == [255, 0, 0, 255], out                   # on its own buffer, type and size
+
+
 # --- 2: fork ---------------------------------------------------------------------------
 
 def test_fork_children_render_or_say_why_in_one_line(tmp_path):
@@ -433,12 +472,11 @@ def test_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):
                            timeout=300, preexec_fn=_limits(4 * GIB, None)) for _ in range(2)]
     assert all(p.returncode == 0 for p in runs), runs[0].stderr[-2000:]
     assert json.loads(runs[0].stdout.splitlines()[-1]) == control and control["covered"] > 500
-    # the compile notice is a timer's (1 s): on a busy machine the rebuild, or even loading
-    # the cache, can pass it; any other line is the damage warning
-    warning = [[line for line in p.stderr.strip().splitlines() if not line.startswith("compiling the scan-line")]
-               for p in runs]
-    assert len(warning[0]) == 1 and "damaged numba cache" in warning[0][0], runs[0].stderr
-    assert warning[1] == [], runs[1].stderr                              # said once: the damage is gone
+    # the rebuild may say that it compiles (numba does, for what the damaged file held); any
+    # other line is the damage warning; the next run loads everything and says nothing at all
+    warning = [line for line in runs[0].stderr.strip().splitlines() if not line.startswith("compiling the scan-line")]
+    assert len(warning) == 1 and "damaged numba cache" in warning[0], runs[0].stderr
+    assert runs[1].stderr == "", runs[1].stderr                          # said once: the damage is gone
 
 
 def test_no_writable_cache_folder_compiles_for_this_run_and_says_so(monkeypatch, tmp_path, capsys):
@@ -514,6 +552,17 @@ def test_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
     # the engine's pieces: the same method in both precisions, float32 rounding only
     assert np.abs(rgb("float32") - rgb("float64")).max() < 2e-3
     assert np.array_equal(rgb("float32"), rgb("float32", K))     # the pieces are its default
+
+
+
+def test_the_drift_study_measures_equal_angle_in_the_engines_pieces():
+    from pyrender_app.scanline import drift as D
+
+    assert "equal_angle_span" in D.KINDS                     # in the drift table with the other loops
+    whole = D.drift("equal_angle_span", 1024, shininess=())
+    assert whole["RV"] > 1e-2, whole                         # control: one arc per span drifts
+    for row in D.engine_pieces(lengths=(1024, 4096)):        # docs/benchmarks.md: float32 drift
+        assert row["K40"] == 20 and max(row["NL40"], row["RV40"]) < 1e-4 and row["pow40"] < 3e-3, row
 
 
 # --- 4: the scan-line engine at millions of triangles ------------------------------------------
