@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 import sys
-import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -370,7 +369,10 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
     cfg = np.zeros(22, np.int64)
     cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
-    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP else -1
+    # a triangle whose material has no highlight runs the method's diffuse paper loop wherever L is
+    # constant, as the scene of its object alone does (V is then not needed)
+    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP or (
+        kind == K.VECTOR_LOOP and npos == 0) else -1
     cfg[R.C_HYBRID] = hybrid
     cfg[R.C_PREVL] = lp.prev_light and wrapv
     if restart == 0 and span_name.startswith("equal_angle"):
@@ -428,28 +430,49 @@ def run(frame: Frame, mode: int = 0):
     return out, ids, counts
 
 
-COMPILE_NOTICE_AFTER_S = 1.0    # loading the cached engine takes well under this; compiling, a minute
 COMPILE_ESTIMATE_S = 60         # the raster's compile per precision on the 2-core VM (docs/benchmarks.md)
 _READY = set()
 
 
 @contextmanager
 def _compile_notice(dtype):
-    """One stderr line while the first frame of a precision compiles (numba is silent for ~a minute);
-    nothing when the cached engine loads at once."""
+    """One stderr line when numba starts compiling the engine for a precision (silent for ~a
+    minute otherwise); nothing when it loads from the cache (numba compiles only on a miss)."""
     if dtype in _READY:
         yield
         return
+    from numba.core import event
+
     name = np.dtype(dtype).name
-    timer = threading.Timer(COMPILE_NOTICE_AFTER_S, lambda: print(
-        f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s", file=sys.stderr, flush=True))
-    timer.daemon = True
-    timer.start()
-    try:
+
+    class Notice(event.Listener):
+        said = False
+
+        def on_start(self, ev):
+            if not self.said:
+                self.said = True
+                print(f"compiling the scan-line engine for {name}, once: ~{COMPILE_ESTIMATE_S} s",
+                      file=sys.stderr, flush=True)
+
+        def on_end(self, ev):
+            pass
+
+    with event.install_listener("numba:compile", Notice()):
         yield
-    finally:
-        timer.cancel()
     _READY.add(dtype)
+
+
+def compile_engine(precision: str) -> float:
+    """Seconds to compile (or load) the raster for one precision: one tiny frame, whose
+    compile brings in every span loop and pass the raster can call."""
+    from ..scene.scene import Camera, DirectionalLight, Scene
+    from ..scene.mesh import Mesh
+    t0 = time.perf_counter()
+    tri = Mesh(np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]), np.array([[0, 1, 2]]))
+    scene = Scene(mesh=tri, lights=(DirectionalLight(direction=(0.0, 0.0, -1.0)),),
+                  camera=Camera(position=(0.0, 0.0, 3.0), width=4, height=4))
+    run(prepare(scene, Options(engine=M.SCANLINE, precision=precision)))
+    return time.perf_counter() - t0
 
 
 def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:
