@@ -75,3 +75,39 @@ def test_passes_see_a_changed_operand():
     a["FP"] = a["FP"] + np.float32(1e-3)
     got = _run(P.vector_passes, flags, a, 16, 1, lambda a: (a["idf"], a["didf"]))
     assert not np.array_equal(ref[1], got[1])
+
+
+def _fresh_asm(f, *args):
+    """f's machine code, compiled afresh (numba does not disassemble cached code)."""
+    import numba
+
+    g = numba.njit(**dict(K.FLAGS, cache=False))(f.py_func)
+    g(*args)
+    return g.inspect_asm(g.signatures[0])
+
+
+def test_the_per_pixel_passes_compile_to_packed_simd():
+    """What makes the passes fast: with no dependence between pixels, the float32 normalize,
+    wrap and highlight passes compile to packed square roots and divisions (sqrtps, divps;
+    8 lanes with AVX), which the pixel-at-a-time vector_span cannot use."""
+    import re
+
+    f32 = np.float32
+    n = 64
+    x = np.ones((P.ROWS, n), f32)
+    c = np.array(K.CONSTANTS, f32)
+    a = np.ones(3, f32)
+    cases = {"unit": (P.unit, (n, f32(1), f32(1e-30), x[0], x[1], x[2], x[3], x[4], x[5]), ("sqrtps", "divps")),
+             "wrap": (P.wrap, (n, c, a, x[0], x[1], x[2], x[3], x[4], x[5], x[6], True), ("divps",)),
+             "shade": (P.shade, (n, c, True, True, False, x, x[7], x[8]), ("sqrtps", "divps"))}
+    for name, (f, args, ops) in cases.items():
+        asm = _fresh_asm(f, *args)
+        for op in ops:
+            assert re.search(rf"\bv?{op}\b", asm), (name, op)
+    # while the pixel-at-a-time loop's square roots stay scalar
+    fresh = K.jit(K.vector_span, cache=False)
+    one_of_each = _inputs(np.random.default_rng(0), f32, n, 1, 1, (0,))
+    _run(fresh, (K.PHONG, True, False, False, True, 1, 1, True, False), one_of_each, n, 2,
+         lambda a: (False, a["FP"], a["idf"], a["didf"]))
+    asm = fresh.inspect_asm(fresh.signatures[0])
+    assert re.search(r"\bv?sqrtss\b", asm) and not re.search(r"\bv?sqrtps\b", asm)
