@@ -430,7 +430,7 @@ def run(frame: Frame, mode: int = 0):
     return out, ids, counts
 
 
-COMPILE_ESTIMATE_S = 60         # the raster's compile per precision on the 2-core VM (docs/benchmarks.md)
+COMPILE_ESTIMATE_S = 50         # the raster's compile per precision: 48.8 s on the quiet 2-core VM (docs/benchmarks.md)
 _READY = set()
 
 
