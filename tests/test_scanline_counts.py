@@ -123,20 +123,13 @@ def test_vector_loop_normalizes_once_per_pixel_and_the_wraps_not_at_all():
 
 def test_float32_vector_loop_compiles_to_float32_arithmetic():
     # the loop of point/spot lights and a local viewer: powf and sqrtf, never double
-    c = np.asarray(K.CONSTANTS, np.float32)
-
-    def f32(*v, shape=None):
-        a = np.array(v, np.float32)
-        return a.reshape(shape) if shape else a
-
-    z13 = np.zeros((1, 3), np.float32)
-    args = (K.PHONG, True, False, True, True, c, f32(0.1, 0.2, 0.9), f32(0.01, -0.01, 0), f32(0, 0, 1.0),
-            f32(0, 0, 1.0), f32(0.1, 0.1, 1), f32(0.01, 0, 0), 1, f32(0.3, 0.4, 0.866, shape=(1, 3)), 1,
-            f32(1, 1, 1, shape=(1, 3)), z13, np.ones(1, np.int64), f32(0, 0, 1, shape=(1, 3)),
-            f32(0, 0, 1, shape=(1, 3)), f32(1.0), f32(8.0), f32(1, 0.1, 0.1, shape=(1, 3)), True, False,
-            True, f32(1, 1, 1, shape=(1, 3)), f32(0.5, 0.5), f32(0, 0))      # psub on: its adds too
+    args = K.vector_span_args(np.float32, K.PHONG, True, False, True, True, N=(0.1, 0.2, 0.9),
+                              dN=(0.01, -0.01, 0), EP=(0.1, 0.1, 1), dEP=(0.01, 0, 0), Ldir=[(0.3, 0.4, 0.866)],
+                              FP=[(1, 1, 1)], spot=[1], S=[(0, 0, 1)], axis=[(0, 0, 1)], kpos=[1.0], sexp=[8.0],
+                              att=[(1, 0.1, 0.1)], useatt=True, psub=True, Fp=[(1, 1, 1)], idf=(0.5, 0.5),
+                              didf=(0, 0))                       # psub on: its adds too
     fresh = K.jit(K.vector_span, cache=False)
-    fresh(16, *args, *[np.zeros((2, 16), np.float32) for _ in range(3)])
+    fresh(16, **args, **{o: np.zeros((2, 16), np.float32) for o in ("dv", "sb", "fac")})
     ir = fresh.inspect_llvm(fresh.signatures[0])
     assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 50
     assert not re.findall(r"f(add|sub|mul|div) double ", ir) and "fpext" not in ir

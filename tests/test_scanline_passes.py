@@ -32,17 +32,20 @@ def _inputs(rng, dt, n, ndir, npos, spots):
         att=np.abs(u(max(npos, 1), 3)), idf=u(max(nl, 1)), didf=u(max(nl, 1), s=0.01))
 
 
-def _run(f, flags, a, n, nl, extra):
-    dv = np.zeros((max(nl, 1), n), a["c"].dtype)
-    sb = np.zeros_like(dv)
-    fac = np.ones_like(dv)
-    a = {k: v.copy() for k, v in a.items()}                 # both mutate FP, axis, idf in place
+def _run(f, flags, a, n, nl):
+    """f (vector_span or vector_passes) on inputs a with flags; (dv, sb, fac)."""
     meth, spec, blinn, wrapv, local, ndir, npos, useatt, prevl = flags
-    head = (n, meth, spec, blinn, wrapv, local, a["c"], a["N"], a["dN"], a["nf"], a["vdir"], a["EP"],
-            a["dEP"], ndir, a["Ldir"], npos, a["FP"], a["dFP"], a["spot"], a["S"], a["axis"], a["kpos"],
-            a["sexp"], a["att"], useatt, prevl)
-    f(*head, *extra(a), dv, sb, fac, *([np.zeros((P.ROWS, n), a["c"].dtype)] if f is P.vector_passes else []))
-    return dv, sb, fac
+    per_light = {k: a[k][:npos] for k in ("FP", "dFP", "spot", "S", "axis", "kpos", "sexp", "att")}
+    args = K.vector_span_args(a["c"].dtype, meth, spec, blinn, wrapv, local, N=a["N"], dN=a["dN"], nf=a["nf"],
+                              vdir=a["vdir"], EP=a["EP"], dEP=a["dEP"], Ldir=a["Ldir"][:ndir], useatt=useatt,
+                              prevl=prevl, Fp=a["FP"][:npos], idf=a["idf"][:nl], didf=a["didf"][:nl],
+                              **per_light)
+    out = {o: (np.ones if o == "fac" else np.zeros)((max(nl, 1), n), a["c"].dtype) for o in ("dv", "sb", "fac")}
+    if f is P.vector_passes:
+        del args["psub"], args["Fp"]
+        out["sc"] = np.zeros((P.ROWS, n), a["c"].dtype)
+    f(n, **args, **out)
+    return out["dv"], out["sb"], out["fac"]
 
 
 @pytest.mark.parametrize("dt", [np.float32, np.float64])
@@ -58,8 +61,8 @@ def test_passes_equal_vector_span_bit_for_bit(dt, meth):
         for spots in ((0,), (1,), (1, 0)):
             a = _inputs(rng, dt, n, ndir, npos, spots)
             flags = (meth, spec, blinn, wrapv, local, ndir, npos, useatt, prevl)
-            ref = _run(vector_span, flags, a, n, ndir + npos, lambda a: (False, a["FP"], a["idf"], a["didf"]))
-            got = _run(P.vector_passes, flags, a, n, ndir + npos, lambda a: (a["idf"], a["didf"]))
+            ref = _run(vector_span, flags, a, n, ndir + npos)
+            got = _run(P.vector_passes, flags, a, n, ndir + npos)
             for name, r, g in zip(("dv", "sb", "fac"), ref, got):
                 assert np.array_equal(r, g, equal_nan=True), (flags, spots, name, np.nanmax(np.abs(r - g)))
             checked += 1
@@ -71,9 +74,9 @@ def test_passes_see_a_changed_operand():
     rng = np.random.default_rng(1)
     a = _inputs(rng, np.float32, 16, 0, 1, (0,))
     flags = (K.PHONG, True, False, False, True, 0, 1, True, False)
-    ref = _run(vector_span, flags, a, 16, 1, lambda a: (False, a["FP"], a["idf"], a["didf"]))
+    ref = _run(vector_span, flags, a, 16, 1)
     a["FP"] = a["FP"] + np.float32(1e-3)
-    got = _run(P.vector_passes, flags, a, 16, 1, lambda a: (a["idf"], a["didf"]))
+    got = _run(P.vector_passes, flags, a, 16, 1)
     assert not np.array_equal(ref[1], got[1])
 
 
@@ -107,7 +110,6 @@ def test_the_per_pixel_passes_compile_to_packed_simd():
     # while the pixel-at-a-time loop's square roots stay scalar
     fresh = K.jit(K.vector_span, cache=False)
     one_of_each = _inputs(np.random.default_rng(0), f32, n, 1, 1, (0,))
-    _run(fresh, (K.PHONG, True, False, False, True, 1, 1, True, False), one_of_each, n, 2,
-         lambda a: (False, a["FP"], a["idf"], a["didf"]))
+    _run(fresh, (K.PHONG, True, False, False, True, 1, 1, True, False), one_of_each, n, 2)
     asm = fresh.inspect_asm(fresh.signatures[0])
     assert re.search(r"\bv?sqrtss\b", asm) and not re.search(r"\bv?sqrtps\b", asm)

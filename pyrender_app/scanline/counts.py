@@ -55,11 +55,7 @@ def vector_ops_per_pixel(surface, spec=True, blinn=False, n=16) -> dict:
     """The same for kernels.vector_span (N advanced as a vector, L and V per pixel:
     here one directional light and an infinite viewer, so only N' and the dot
     products are counted) for the surface id (kernels.PHONG, ...)."""
-    c = np.asarray(K.CONSTANTS, float)
-    a = lambda *v: np.array(v, float)  # noqa: E731
-    z13, z3 = np.zeros((1, 3)), np.zeros(1)
-    args = (surface, spec, blinn, False, False, c, a(0.1, 0.2, 0.9), a(0.01, -0.01, 0.0), a(0.0, 0.0, 1.0),
-            a(0.0, 0.0, 1.0), a(0, 0, 0.0), a(0, 0, 0.0), 1, np.array([[0.3, 0.4, 0.866]]), 0, z13, z13,
-            np.zeros(1, np.int64), z13, z13, z3, z3, z13, False, False, False, z13, a(0.5), a(0.01))
-    ops, _ = K.count_ops(K.vector_span, n, args)
+    args = K.vector_span_args(float, surface, spec, blinn, N=(0.1, 0.2, 0.9), dN=(0.01, -0.01, 0.0),
+                              Ldir=[(0.3, 0.4, 0.866)], idf=[0.5], didf=[0.01])
+    ops, _ = K.count_ops(K.vector_span, n, tuple(args.values()))
     return full(ops)

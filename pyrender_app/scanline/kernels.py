@@ -949,6 +949,26 @@ def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
                 idf[j] = idf[j] + didf[j]
 
 
+def vector_span_args(dt, surface=PHONG, spec=True, blinn=False, wrapv=False, local=False, *, N, dN,
+                     nf=(0.0, 0.0, 1.0), vdir=(0.0, 0.0, 1.0), EP=(0.0, 0.0, 0.0), dEP=(0.0, 0.0, 0.0),
+                     Ldir=(), FP=(), dFP=(), spot=(), S=(), axis=(), kpos=(), sexp=(), att=(),
+                     useatt=False, prevl=False, psub=False, Fp=(), idf=(0.0,), didf=(0.0,)) -> dict:
+    """vector_span's arguments after n by name, in its order (outputs dv, sb, fac apart), for
+    the callers outside the raster (the loop timer, the counter, the tests): vectors as
+    triples, one row per light (directional Ldir, positional FP), an empty sequence one zero
+    row (numba wants one); arrays in the state's dtype dt, fresh copies (the loop advances FP,
+    axis and idf in place). passes.vector_passes takes the same names less psub and Fp."""
+    vec = lambda x: np.array(x, dt).reshape(3)                                  # noqa: E731
+    rows = lambda x: np.array(x, dt).reshape(-1, 3) if len(x) else np.zeros((1, 3), dt)   # noqa: E731
+    vals = lambda x: np.array(x, dt).reshape(-1) if len(x) else np.zeros(1, dt)          # noqa: E731
+    return dict(meth=surface, spec=spec, blinn=blinn, wrapv=wrapv, local=local, c=np.asarray(CONSTANTS, dt),
+                N=vec(N), dN=vec(dN), nf=vec(nf), vdir=vec(vdir), EP=vec(EP), dEP=vec(dEP), ndir=len(Ldir),
+                Ldir=rows(Ldir), npos=len(FP), FP=rows(FP), dFP=rows(dFP),
+                spot=np.array(spot, np.int64).reshape(-1) if len(spot) else np.zeros(1, np.int64),
+                S=rows(S), axis=rows(axis), kpos=vals(kpos), sexp=vals(sexp), att=rows(att), useatt=useatt,
+                prevl=prevl, psub=psub, Fp=rows(Fp), idf=vals(idf), didf=vals(didf))
+
+
 def gouraud_span(n, col, dcol, rgb):
     """Gouraud: the vertex colour interpolated (3 adds, one per channel)."""
     r = col[0]

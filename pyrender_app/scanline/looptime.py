@@ -54,15 +54,12 @@ F_POINT, P0, DP = np.array([0.8, 0.9, 1.2]), np.array([-0.3, 0.1, -1.5]), np.arr
 
 def _vector_args(n, dt, psub=False, wrap=False):
     """vector_span's arguments for one point light, phong's N', the phong highlight."""
-    c = np.asarray(K.CONSTANTS, dt)
-    a = lambda *v: np.array(v, dt)  # noqa: E731
-    z13 = np.zeros((1, 3), dt)
     S = (F_POINT - P0) / np.linalg.norm(F_POINT - P0)          # the wrap axis: toward F from the span
-    args = (K.PHONG, True, False, wrap, False, c, a(*D.N1), a(*((D.N2 - D.N1) / (n - 1))), a(*D.FACE),
-            a(*D.V), a(*-P0), a(*-DP), 0, z13, 1, np.array([F_POINT - P0], dt), np.array([-DP], dt),
-            np.zeros(1, np.int64), np.array([S], dt), np.array([S], dt), np.ones(1, dt), np.zeros(1, dt),
-            z13, False, False, psub, np.array([F_POINT], dt), a(0.5), a(0.0))
-    return K.jit(K.vector_span), (n,), args, 3
+    args = K.vector_span_args(dt, K.PHONG, True, False, wrap, False, N=D.N1, dN=(D.N2 - D.N1) / (n - 1),
+                              nf=D.FACE, vdir=D.V, EP=-P0, dEP=-DP, FP=[F_POINT - P0], dFP=[-DP], spot=[0],
+                              S=[S], axis=[S], kpos=[1.0], sexp=[0.0], psub=psub, Fp=[F_POINT], idf=[0.5],
+                              didf=[0.0])
+    return K.jit(K.vector_span), (n,), tuple(args.values()), 3
 
 
 def _length(loop, n):

@@ -48,12 +48,15 @@ assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
     C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB, C_SPAN, \
     C_HYBRID, C_SPAN_DIFFUSE = range(22)
-# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut 1e-12^(1/n), ka, kd, ks
+# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks
 M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS = 0, 3, 6, 9, 10, 11, 12, 13
 # rows of combine's scratch w: the pixel's r, g, b sums; one light's r, g, b weights; its diffuse factor
 W_SUM, W_LIGHT, W_DIFFUSE, W_ROWS = 0, 3, 6, 7
-VECTOR, GOURAUD, PAPER = K.VECTOR_LOOP, K.GOURAUD_LOOP, K.PAPER_LOOP
-MODIFY_NONE, MODIFY_NORMALIZE, MODIFY_WRAP = K.MODIFY_NONE, K.MODIFY_NORMALIZE, K.MODIFY_WRAP
+# rows of shade_span's span vectors `vs` (the vector loop's start values and steps): N, its step
+# dN, the face normal (reflection-prev: N'_{-1}), E - P and its step, hybrid's vertex intensities
+# and their steps (one per light); Gouraud's colour and its step take the first two rows
+V_N, V_DN, V_FACE, V_EP, V_DEP, V_IDF, V_DIDF, V_ROWS = range(8)
+V_RGB, V_DRGB = V_N, V_DN
 
 jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 # the span dispatch is inlined into its caller, so a caller that names its loop by a constant
@@ -78,7 +81,7 @@ def _modify_ends(m, k, n, face, how):
     wrapped about the face normal (Eq. 27); m, k of N itself."""
     N1 = m.copy()
     N2 = m + k * (n - 1)
-    if how == MODIFY_NORMALIZE:
+    if how == K.MODIFY_NORMALIZE:
         N1 = _unit(N1)
         N2 = _unit(N2)
     else:
@@ -180,7 +183,7 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
     diffuse loop; with constant L, a paper loop even where the scene's V varies)."""
     kind = cfg[C_KIND]
     if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
-        kind = PAPER
+        kind = K.PAPER_LOOP
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
     nl = ndir + npos
@@ -189,14 +192,14 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
     face = tc[t, 0:3]
     mN = m[oN:oN + 3]
     kN = k[oN:oN + 3]
-    if cfg[C_MODIFY] != MODIFY_NONE:
+    if cfg[C_MODIFY] != K.MODIFY_NONE:
         if cfg[C_SURFACE] == K.REFLECTION:
             Nm = mN - face                      # the slot holds H = n + N (Eq. 28)
             _modify_ends(Nm, kN, n, face, cfg[C_MODIFY])
             mN[:] = Nm + face
         else:
             _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
-    if kind == PAPER:
+    if kind == K.PAPER_LOOP:
         oI = cfg[C_OFF_IDF]                     # hybrid's vertex intensities (others: unused)
         s = cfg[C_SPAN]
         if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
@@ -205,12 +208,12 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
             run_paper_loop(s, n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
                            st, c, dv[j], sb[j], pixels)
         return
-    if kind == GOURAUD:
+    if kind == K.GOURAUD_LOOP:
         o = cfg[C_OFF_RGB]
-        vs[0, 0:3] = m[o:o + 3]
-        vs[1, 0:3] = k[o:o + 3]
+        vs[V_RGB, 0:3] = m[o:o + 3]
+        vs[V_DRGB, 0:3] = k[o:o + 3]
         if pixels:
-            gouraud_span(n, vs[0], vs[1], rgb)
+            gouraud_span(n, vs[V_RGB], vs[V_DRGB], rgb)
         return
     oE = cfg[C_OFF_EP]
     oF = cfg[C_OFF_FP]
@@ -223,24 +226,25 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         kpos[j] = tc[t, 6 + 4 * j]
         if prevl:                                              # L'_{-1} = (F - P)/|F - P|
             axis[j, 0:3] = _unit(m[oF + 3 * j:oF + 3 * j + 3].copy())
-    vs[0, 0:3] = mN
-    vs[1, 0:3] = kN
+    vs[V_N, 0:3] = mN
+    vs[V_DN, 0:3] = kN
     if cfg[C_SURFACE] == K.REFLECTION_PREV:
-        vs[2, 0:3] = _unit(mN)
+        vs[V_FACE, 0:3] = _unit(mN)
     else:
-        vs[2, 0:3] = face
+        vs[V_FACE, 0:3] = face
     if cfg[C_LOCAL] != 0:
-        vs[3, 0:3] = m[oE:oE + 3]
-        vs[4, 0:3] = k[oE:oE + 3]
+        vs[V_EP, 0:3] = m[oE:oE + 3]
+        vs[V_DEP, 0:3] = k[oE:oE + 3]
     if cfg[C_SURFACE] == K.HYBRID:
         oI = cfg[C_OFF_IDF]
-        vs[5, 0:nl] = m[oI:oI + nl]
-        vs[6, 0:nl] = k[oI:oI + nl]
+        vs[V_IDF, 0:nl] = m[oI:oI + nl]
+        vs[V_DIDF, 0:nl] = k[oI:oI + nl]
     spec = cfg[C_SPEC] != 0 and spec_t
     if pixels:
         vector_passes(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
-                      cfg[C_LOCAL] != 0, c, vs[0], vs[1], vs[2], vdir, vs[3], vs[4], ndir, Ldir, npos, FPs,
-                      dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl, vs[5], vs[6],
+                      cfg[C_LOCAL] != 0, c, vs[V_N], vs[V_DN], vs[V_FACE], vdir, vs[V_EP], vs[V_DEP], ndir,
+                      Ldir, npos, FPs, dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl,
+                      vs[V_IDF], vs[V_DIDF],
                       dv, sb, fac, sc)
 
 
@@ -249,7 +253,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
     with the triangle's row `mat` of the material table (M_* above). A base b with
-    b^n < 1e-12 adds nothing (mat[M_CUT] = 1e-12^(1/n)): below float32's resolution of
+    b^n < POW_FLOOR = 1e-12 adds nothing (mat[M_CUT] = POW_FLOOR^(1/n)): below float32's resolution of
     any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
     interpolated intensity (already lit and clamped) and its sb comes gated.
     cfg[C_OFF_ALB] > 0: C is the span's interpolated vertex colour, m + k i at pixel i
@@ -259,14 +263,14 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
     added, so the sums round as a pixel-at-a-time loop's would."""
     one = c[0]
     zero = c[7]
-    if cfg[C_KIND] == GOURAUD:
+    if cfg[C_KIND] == K.GOURAUD_LOOP:
         for i in range(n):
             row[x0 + i, 0] = rgb[i, 0]
             row[x0 + i, 1] = rgb[i, 1]
             row[x0 + i, 2] = rgb[i, 2]
             row[x0 + i, 3] = one
         return
-    cut = mat[M_CUT]      # bases below it give pow < 1e-12: skipped (powf is most of this loop's time)
+    cut = mat[M_CUT]      # bases below it give pow < POW_FLOOR: skipped (powf is most of this loop's time)
     shin = mat[M_SHIN]
     spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
     hybrid = cfg[C_HYBRID] != 0
@@ -356,7 +360,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         m = np.empty(A, np.float64)
         k = np.empty(A, np.float64)
         st = np.zeros(K.STATE, c.dtype)
-        vs = np.zeros((7, max(nlb, 3)), c.dtype)
+        vs = np.zeros((V_ROWS, max(nlb, 3)), c.dtype)
         FPs = np.zeros((npos, 3), c.dtype)
         dFPs = np.zeros((npos, 3), c.dtype)
         axis = np.zeros((npos, 3), c.dtype)
