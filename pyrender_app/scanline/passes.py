@@ -103,9 +103,11 @@ def wrap(n, c, a, x, y, z, ux, uy, uz, base, want_base):
 
 
 @jit
-def wrap_previous(n, two, tiny2, a, S, x, y, z, ux, uy, uz, base):
-    """Section 5.1: L'_i wrapped about L'_{i-1} (a: the span's start axis, updated in
-    place), base = S.L'_i."""
+def wrap_previous(n, c, a, x, y, z, ux, uy, uz, S, base, want_base):
+    """u_i = x_i wrapped about u_{i-1}, u_{-1} = a (updated in place to the last u): Section
+    4.1's N' about the previous pixel's, 5.1's L' about the previous L'; base = S.u_i."""
+    two = c[1]
+    tiny2 = c[4]
     ax = a[0]
     ay = a[1]
     az = a[2]
@@ -124,7 +126,8 @@ def wrap_previous(n, two, tiny2, a, S, x, y, z, ux, uy, uz, base):
         ux[i] = ax
         uy[i] = ay
         uz[i] = az
-        base[i] = S[0] * ax + S[1] * ay + S[2] * az
+        if want_base:
+            base[i] = S[0] * ax + S[1] * ay + S[2] * az
     a[0] = ax
     a[1] = ay
     a[2] = az
@@ -132,7 +135,8 @@ def wrap_previous(n, two, tiny2, a, S, x, y, z, ux, uy, uz, base):
 
 @jit
 def surface(n, meth, c, nf, sc):
-    """N' per pixel from N (rows R_N) into rows R_U, as vector_span's method branches."""
+    """N' per pixel from N (rows R_N) into rows R_U, as vector_span's method branches (nf: the
+    face normal; reflection-prev's N'_{-1}, left at the span's last N')."""
     one = c[0]
     two = c[1]
     half = c[2]
@@ -165,23 +169,7 @@ def surface(n, meth, c, nf, sc):
             uy[i] = ny[i] * w - fy
             uz[i] = nz[i] * w - fz
     elif meth == K.REFLECTION_PREV:                            # Section 4.1: about N'_{i-1}
-        px = nf[0]
-        py = nf[1]
-        pz = nf[2]
-        for i in range(n):
-            hx = px + nx[i]
-            hy = py + ny[i]
-            hz = pz + nz[i]
-            hh = hx * hx + hy * hy + hz * hz
-            if hh < tiny2:
-                hh = tiny2
-            w = two * (hx * px + hy * py + hz * pz) / hh
-            px = hx * w - px
-            py = hy * w - py
-            pz = hz * w - pz
-            ux[i] = px
-            uy[i] = py
-            uz[i] = pz
+        wrap_previous(n, c, nf, nx, ny, nz, ux, uy, uz, nf, sc[R_BASE], False)
     elif meth == K.NEWTON:                                     # one Newton step on 1/|N|
         for i in range(n):
             t = half * (three - (nx[i] * nx[i] + ny[i] * ny[i] + nz[i] * nz[i]))
@@ -279,7 +267,6 @@ def vector_passes(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dE
     """kernels.vector_span's outputs dv, sb, fac (its arguments, psub aside) by passes over
     the span; sc: scratch (ROWS, >= n) of the state's dtype."""
     one = c[0]
-    two = c[1]
     tiny2 = c[4]
     hybrid = meth == K.HYBRID
     advance(n, N, dN, sc[R_N], sc[R_N + 1], sc[R_N + 2])
@@ -310,8 +297,8 @@ def vector_passes(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dE
             if wrapv:
                 kk = kpos[k]
                 if prevl:                                      # H = L'_{n-1} + L_n (Section 5.1)
-                    wrap_previous(n, two, tiny2, axis[k], S[k], q3[0], q3[1], q3[2], sc[R_L], sc[R_L + 1],
-                                  sc[R_L + 2], sc[R_BASE])
+                    wrap_previous(n, c, axis[k], q3[0], q3[1], q3[2], sc[R_L], sc[R_L + 1], sc[R_L + 2],
+                                  S[k], sc[R_BASE], True)
                 else:                                          # Eq. 36 about S (a spot) or the axis
                     a = S[k] if spot[k] else axis[k]
                     wrap(n, c, a, q3[0], q3[1], q3[2], sc[R_L], sc[R_L + 1], sc[R_L + 2],

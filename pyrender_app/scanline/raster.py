@@ -182,7 +182,8 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
     (ks > 0): as a GL program of that material alone, none is computed (the method's
     diffuse loop; with constant L, a paper loop even where the scene's V varies)."""
     kind = cfg[C_KIND]
-    if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
+    diffuse_only = not spec_t and cfg[C_SPAN_DIFFUSE] >= 0
+    if diffuse_only:
         kind = K.PAPER_LOOP
     ndir = cfg[C_NDIR]
     npos = cfg[C_NPOS]
@@ -201,9 +202,7 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
             _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
     if kind == K.PAPER_LOOP:
         oI = cfg[C_OFF_IDF]                     # hybrid's vertex intensities (others: unused)
-        s = cfg[C_SPAN]
-        if not spec_t and cfg[C_SPAN_DIFFUSE] >= 0:
-            s = cfg[C_SPAN_DIFFUSE]
+        s = cfg[C_SPAN_DIFFUSE] if diffuse_only else cfg[C_SPAN]
         for j in range(nl):
             run_paper_loop(s, n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
                            st, c, dv[j], sb[j], pixels)
