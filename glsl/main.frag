@@ -1,6 +1,8 @@
 // Fragment stage of every shading method: the method's Surface (methods/)
 // lit by each light with exact or wrapped vectors (lighting/).
 #define VARYING in
+#define STAGE_FRAGMENT 1
+#define SPLIT_SPECULAR 0
 #define STAGE_LIGHTS FRAGMENT_LIGHTING
 #define STAGE_POSITIONAL_VARYINGS 0
 #define STAGE_NEEDS_DIFFUSE FRAGMENT_DIFFUSE
@@ -24,7 +26,15 @@ void main() {
 #if MATERIAL_TABLE
     load_material(v_material);
 #endif
-#if VERTEX_LIGHTING
+#if TEXTURE
+    g_texel = texture(u_base_color, v_uv).rgb;   // before anything reads MAT_COLOR
+#endif
+#if VERTEX_LIGHTING && TEXTURE
+    vec3 color = v_color * g_texel;       // the texel times the vertex stage's ambient + diffuse
+#if VERTEX_SPECULAR
+    color += v_specular;                  // Gouraud's highlight, not textured
+#endif
+#elif VERTEX_LIGHTING
     vec3 color = v_color;                 // ambient (+ diffuse, + highlight for Gouraud)
 #else
     vec3 color = MAT_KA * MAT_COLOR;

@@ -1,6 +1,8 @@
 // Vertex stage of every shading method. Gouraud and hybrid light here
 // (exact vectors, unit N_i); the others only pass varyings on, unnormalized.
 #define VARYING out
+#define STAGE_FRAGMENT 0
+#define SPLIT_SPECULAR (TEXTURE && VERTEX_SPECULAR)   // Gouraud's highlight apart from the textured terms
 #define STAGE_LIGHTS VERTEX_LIGHTING
 #define STAGE_POSITIONAL_VARYINGS FRAGMENT_LIGHTING
 #define STAGE_NEEDS_DIFFUSE VERTEX_LIGHTING
@@ -20,6 +22,9 @@ in float a_material;                // the vertex's object's row of u_materials
 #endif
 #if VERTEX_ALBEDO
 in vec3 a_albedo;                   // C of the vertex
+#endif
+#if TEXTURE
+in vec2 a_uv;                       // texture coordinates of the vertex
 #endif
 #if (NEEDS_H && FRAGMENT_LIGHTING) || VECTORS_REFLECT
 #include "common/triangle_data.glsl"
@@ -60,6 +65,9 @@ void main() {
 #endif
 #if VERTEX_ALBEDO
     v_albedo = a_albedo;
+#endif
+#if TEXTURE
+    v_uv = a_uv;
 #endif
 #if NEEDS_H && FRAGMENT_LIGHTING
     face_normal = triangle_value(u_face_normals);
@@ -108,5 +116,8 @@ void main() {
 #if VERTEX_LIGHTING
     g_position = a_position;
     v_color = MAT_KA * MAT_COLOR + accumulate_lights(Surface(a_normal), view_vector());
+#if SPLIT_SPECULAR
+    v_specular = g_specular_sum;
+#endif
 #endif
 }

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 # --- scene limits (docs/scene-format.md) ------------------------------------
 MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
+MAX_TEXTURE_SIZE = 16384  # a texture side (texels): GL_MAX_TEXTURE_SIZE of llvmpipe and most GPUs
 # Coordinates (translate, positions, target, mesh vertices after scale and
 # translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
 # past 1e8 a vertex cannot be placed to better than ~8 units and squared

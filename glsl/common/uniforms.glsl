@@ -36,12 +36,17 @@ uniform float u_shininess;       // n of Eq. 1
 #endif
 #if VERTEX_ALBEDO
 VARYING vec3 v_albedo;           // C: the vertex colour (or its object's), interpolated
-#define MAT_COLOR v_albedo
+#define MAT_BASE_COLOR v_albedo
 #elif MATERIAL_TABLE
-#define MAT_COLOR g_mat0.rgb
+#define MAT_BASE_COLOR g_mat0.rgb
 #else
 uniform vec3 u_color;            // C: diffuse and ambient albedo
-#define MAT_COLOR u_color
+#define MAT_BASE_COLOR u_color
+#endif
+#if TEXTURE
+#include "common/texture.glsl"
+#else
+#define MAT_COLOR MAT_BASE_COLOR
 #endif
 #if STAGE_NEEDS_VIEW
 uniform vec3 u_view_dir;         // v = normalize(E - T): V of an infinite viewer, axis of Eq. 38

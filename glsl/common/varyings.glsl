@@ -12,6 +12,9 @@ flat VARYING vec3 v_n;       // n: the triangle's unit face normal
 #if VERTEX_LIGHTING
 VARYING vec3 v_color;        // Gouraud colour, or hybrid's ambient + diffuse
 #endif
+#if TEXTURE && VERTEX_SPECULAR
+VARYING vec3 v_specular;     // Gouraud's highlight apart (v_color is then ambient + diffuse)
+#endif
 #if FRAGMENT_LOCAL_VIEWER
 VARYING vec3 v_EP;           // E - P (scaled by k_v per triangle in reflect mode)
 #endif

@@ -2,6 +2,9 @@
 // radiance * (kd C diff + ks C_s spec), diff = max(N'.L, 0) and
 // spec = (R.V or N'.H_b)^n only where N'.L > 0; accumulate_lights sums it.
 // STAGE_NEEDS_* say which terms this stage computes (hybrid splits them).
+#if SPLIT_SPECULAR
+vec3 g_specular_sum = vec3(0.0);   // the highlights, summed apart (a textured Gouraud)
+#endif
 vec3 eq01_light_term(Surface s, LightSample ls, vec3 V) {
     float NL = surface_diffuse(s, ls.L);
     vec3 c = vec3(0.0);
@@ -11,8 +14,13 @@ vec3 eq01_light_term(Surface s, LightSample ls, vec3 V) {
 #if USE_SPECULAR && STAGE_NEEDS_SPECULAR
     if (SPECULAR_ON) {
         float gate = float(NL > 0.0);
-        c += gate * MAT_KS * MAT_SPECULAR_COLOR
+        vec3 highlight = gate * MAT_KS * MAT_SPECULAR_COLOR
              * pow01(surface_highlight(s, ls.L, V, NL), MAT_SHININESS * HIGHLIGHT_EXPONENT_SCALE);
+#if SPLIT_SPECULAR
+        g_specular_sum += ls.radiance * highlight;
+#else
+        c += highlight;
+#endif
     }
 #endif
     return ls.radiance * c;

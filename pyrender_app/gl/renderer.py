@@ -30,8 +30,10 @@ from ..shading.options import Options
 from .program import describe, gbuffer_program, material_table
 from .shaders import ProgramCache
 
-ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo")   # per vertex, or per corner when de-indexed
-WIDTHS = {"a_material": 1}                               # components of each attribute (3 unless named)
+ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo", "a_uv")   # per vertex, or per corner when de-indexed
+WIDTHS = {"a_material": 1, "a_uv": 2}                    # components of each attribute (3 unless named)
+BASE_COLOR_TEXTURE = "u_base_color"                      # a textured scene's sampler (glsl/common/texture.glsl)
+SRGB8_ALPHA8 = 0x8C43                                    # GL's sRGB texture format: texels decoded before filtering
 MATERIAL_TEXTURE = "u_materials"                         # a scene of several materials: their table
 TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl_VertexID / 3
 CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
@@ -53,6 +55,11 @@ def vertex_values(scene, name: str) -> np.ndarray:
         return np.repeat(np.asarray(scene.object_material, "f4"), counts)[:, None]
     if name == "a_albedo":
         return scene.vertex_albedo().astype("f4")
+    if name == "a_uv":   # halved along a mirrored axis (Geometry._upload_image)
+        halve = [np.broadcast_to([0.5 if o.mesh.texture is not None and w == "mirror" else 1.0
+                                  for w in (getattr(o.mesh.texture, "wrap_s", ""), getattr(o.mesh.texture, "wrap_t", ""))],
+                                 (len(o.mesh.positions), 2)) for o in scene.objects]
+        return (mesh.uvs * np.concatenate(halve)).astype("f4")
     return mesh.normals.astype("f4")
 
 
@@ -80,7 +87,8 @@ def corner_arrays(scene) -> dict:
 def scene_attributes(scene) -> tuple:
     """The ATTRIBUTES this scene has: a material row only for several materials, C only with vertex colours."""
     return tuple(a for a in ATTRIBUTES if not (a == "a_material" and len(scene.materials) == 1
-                                               or a == "a_albedo" and scene.mesh.colors is None))
+                                               or a == "a_albedo" and scene.mesh.colors is None
+                                               or a == "a_uv" and scene.mesh.uvs is None))
 
 
 class Geometry:
@@ -96,11 +104,46 @@ class Geometry:
         self._texture = {}    # name -> texture of F float32 RGB texels
         self._index = None
         self._materials = None   # the material table's texture (several materials)
+        self._images = {}        # id(Texture) -> its GL texture (a textured scene)
 
     def release(self):
         self.objects.free(*self._vertex.values(), *self._corner.values(), *self._texture.values(), self._index,
-                          self._materials)
+                          self._materials, *self._images.values())
         self._vertex, self._corner, self._texture, self._index, self._materials = {}, {}, {}, None, None
+        self._images = {}
+
+    def image_ranges(self) -> list:
+        """[(GL texture, first corner, corners)]: each run of objects with one base-colour texture
+        (an untextured object's: one white texel), uploaded once: sRGB, mipmapped, the file's wraps."""
+        out = []
+        for texture, first, count in self.scene.texture_ranges():
+            key = id(texture)
+            if key not in self._images:
+                self._images[key] = self._upload_image(texture)
+            out.append((self._images[key], 3 * first, 3 * count))
+        return out
+
+    def _upload_image(self, texture):
+        """moderngl sets REPEAT or CLAMP_TO_EDGE; a mirrored axis is uploaded as the image and its
+        mirror image side by side, repeated, its coordinate halved (vertex_values): the same
+        texels at every coordinate as GL's MIRRORED_REPEAT."""
+        texels = np.full((1, 1, 3), 255, np.uint8) if texture is None else texture.texels
+        if texture is not None and texture.wrap_s == "mirror":
+            texels = np.concatenate([texels, texels[:, ::-1]], axis=1)
+        if texture is not None and texture.wrap_t == "mirror":
+            texels = np.concatenate([texels, texels[::-1]], axis=0)
+        texels = np.concatenate([texels, np.full(texels.shape[:2] + (1,), 255, np.uint8)], axis=-1)
+        h, w = texels.shape[:2]
+        limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", MAX_SIZE)
+        if max(w, h) > limit:
+            raise InputError(texture.source, f"{w}x{h} texels exceed this GL's limit of {limit}")
+        tex = self.objects.make("texture", (w, h), 4, np.ascontiguousarray(texels).tobytes(),
+                                internal_format=SRGB8_ALPHA8)
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        if texture is not None:
+            tex.repeat_x, tex.repeat_y = texture.wrap_s != "clamp", texture.wrap_t != "clamp"
+        return tex
 
     def material_texture(self):
         """The material table: 3 RGBA float32 texels a material, a row each (program.material_table)."""
@@ -238,7 +281,7 @@ class Renderer:
             self.programs.release()
 
     def _release_geometry(self):
-        self.objects.free(*(vao for vao, _ in self._vaos.values()))
+        self.objects.free(*(entry[0] for entry in self._vaos.values()))
         if self._geometry is not None:
             self._geometry.release()
         self._vaos, self._geometry = {}, None
@@ -324,7 +367,12 @@ class Renderer:
             units = list(zip(bound, range(FIRST_TEXTURE_UNIT, FIRST_TEXTURE_UNIT + len(textures))))
             for t, (_, unit) in zip(textures, units):
                 prog[t].value = unit
-            entry = self._vaos[prog.glo] = (vao, units)
+            images = None   # a textured program: (unit, [(texture, first corner, corners)])
+            if BASE_COLOR_TEXTURE in prog:
+                unit = FIRST_TEXTURE_UNIT + len(textures)
+                prog[BASE_COLOR_TEXTURE].value = unit
+                images = (unit, g.image_ranges())
+            entry = self._vaos[prog.glo] = (vao, units, images)
         return entry[0]
 
     def _prepare(self, scene, description):
@@ -369,9 +417,16 @@ class Renderer:
     def draw(self, vao):
         """Clear the target and draw a prepared VAO into it."""
         self._begin(self.fbo)
-        for texture, unit in self._vaos[vao.program.glo][1]:
+        _, units, images = self._vaos[vao.program.glo]
+        for texture, unit in units:
             texture.use(unit)
-        vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
+        if images is None:
+            vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
+            return
+        unit, ranges = images
+        for texture, first, count in ranges:   # one draw per run of objects with one texture
+            texture.use(unit)
+            vao.render(moderngl.TRIANGLES, vertices=count, first=first)
 
     def read_strips(self, rows: int = 64):
         """Yield (top, strip): the image `rows` rows at a time, top first

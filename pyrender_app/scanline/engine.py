@@ -236,6 +236,8 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
 
     hybrid = lp.surface == K.HYBRID
     fragment_lit = not gouraud
+    textured = scene.mesh.uvs is not None
+    face_tex = scene.face_texture() if textured else None
 
     def setup(keep, Wc, ndc):
         """One piece's kept triangles: screen corners, depth plane, attribute planes, the
@@ -285,10 +287,22 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             add("IDF", diff)
         if gouraud:
             C = sa.color[mat][:, None] if albedo is None else albedo
-            add("RGB", vertex.corner_colours(diff, specv, lt.radiance, sa.ka[mat][:, None], sa.kd[mat][:, None],
-                                             sa.ks[mat][:, None], C, sa.specular_color[mat][:, None]))
+            rgb = vertex.corner_colours(diff, specv, lt.radiance, sa.ka[mat][:, None], sa.kd[mat][:, None],
+                                        sa.ks[mat][:, None], C, sa.specular_color[mat][:, None])
+            if textured:   # ambient + diffuse (the texel multiplies them per pixel) and the highlight apart
+                ad = vertex.corner_colours(diff, specv, lt.radiance, sa.ka[mat][:, None], sa.kd[mat][:, None],
+                                           0.0 * sa.ks[mat][:, None], C, sa.specular_color[mat][:, None])
+                add("RGB", ad)
+                add("GSPEC", rgb - ad)
+            else:
+                add("RGB", rgb)
         elif albedo is not None:
             add("ALB", albedo)                                 # C, interpolated as the other attributes
+        uvw = None
+        if textured:   # u, v and w at the corners, blended as clip coordinates are (a clipped corner)
+            vp = sa.view_proj
+            w0 = np.einsum("j,tcj->tc", vp[3, :3], P) + vp[3, 3]
+            uvw = np.einsum("tij,tjk->tik", Wc, np.concatenate([sa.mesh.uvs[fk], w0[..., None]], axis=-1))
         del P, N, cen, albedo
         corner = np.einsum("tij,tjk->tik", Wc, np.concatenate(cols, axis=-1))
         del cols
@@ -304,8 +318,12 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
             ay = (d1[:, 0, None] * a2 - d2[:, 0, None] * a1) / det[:, None]
             return np.stack([a[:, 0], ax, ay], -1)
 
+        extra = {}
+        if textured:   # u/w, v/w, 1/w: linear in screen space (divided per pixel: raster.texel_span)
+            q = 1.0 / uvw[..., 2:3]
+            extra = dict(uvp=planes(np.concatenate([uvw[..., :2] * q, q], axis=-1)), ttex=face_tex[keep])
         return dict(keep=keep, xy=xy, ap=planes(corner), zp=planes(ndc[..., 2:3])[:, 0, :],
-                    tc=np.concatenate(tconst, axis=1), mat=mat), offs
+                    tc=np.concatenate(tconst, axis=1), mat=mat, **extra), offs
 
     # --- triangles in screen space, TRIANGLE_CHUNK mesh triangles at a time: a piece's
     # float64 temporaries (~1.5 KB a triangle at their peak) stay bounded whatever the mesh
@@ -314,6 +332,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
         piece, offs = setup(*screen_triangles(sa, s0, W, H))
         pieces.append(piece)
     keep, xy, ap, zp, tc, mat = (joined(pieces, key) for key in ("keep", "xy", "ap", "zp", "tc", "mat"))
+    uvp, ttex = (joined(pieces, key) for key in ("uvp", "ttex")) if textured else (None, None)
     del pieces
     T = len(keep)
     org = np.ascontiguousarray(xy[:, 0])
@@ -328,7 +347,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = lt.radiance
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(22, np.int64)
+    cfg = np.zeros(24, np.int64)
     cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
     # a triangle whose material has no highlight runs the method's diffuse paper loop wherever L is
     # constant, as the scene of its object alone does (V is then not needed)
@@ -348,20 +367,40 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
     cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
     cfg[R.C_OFF_ALB] = offs.get("ALB", 0)   # > 0 when present: N comes first
+    cfg[R.C_OFF_GSPEC] = offs.get("GSPEC", 0)
+    cfg[R.C_TEX] = textured
     cfg[R.C_MODIFY] = lp.modify
     cfg[R.C_SURFACE] = surface
     shin = sa.shininess * (0.5 if (blinn and lp.half_blinn_exponent) else 1.0)
     cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
     pow_cut = np.where(shin > 0, POW_FLOOR ** (1.0 / np.maximum(shin, FLOAT64_TINY)), 0.0)
     table = np.concatenate([sa.ka[:, None] * sa.color, sa.kd[:, None] * sa.color, sa.ks[:, None] * sa.specular_color,
-                            shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None]],
-                           axis=1)   # raster.M_*
+                            shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None],
+                            sa.color], axis=1)   # raster.M_*
+    texels, tinfo = texture_table(scene, dt)
     args = (W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
             cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
             cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
             cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
-            cast(table), np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64))
+            cast(table), np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64),
+            np.ascontiguousarray(uvp if textured and T else np.zeros((1, 3, 3))),
+            np.ascontiguousarray(ttex if textured and T else np.full(1, -1), np.int64), texels, tinfo)
     return Frame(args, (H, W), dt, keep)
+
+
+def texture_table(scene, dt) -> tuple:
+    """(texels, rows): every texture's linear texels (bottom row first, scene/texture.py) flat in
+    the state's dtype, and per texture its raster.T_* row; one dummy row for none."""
+    textures = scene.textures()[0] if scene.mesh.uvs is not None else ()
+    wraps = {"repeat": R.WRAP_REPEAT, "clamp": R.WRAP_CLAMP, "mirror": R.WRAP_MIRROR}
+    flat, rows, off = [], [], 0
+    for t in textures:
+        lin = t.linear()
+        flat.append(lin.ravel())
+        rows.append((off, lin.shape[1], lin.shape[0], wraps[t.wrap_s], wraps[t.wrap_t]))
+        off += lin.size
+    texels = np.ascontiguousarray(np.concatenate(flat) if flat else np.ones(3), dt)
+    return texels, np.asarray(rows if rows else [(0, 1, 1, 0, 0)], np.int64)
 
 
 def equal_angle_restart(shininess: float) -> int:

@@ -47,9 +47,12 @@ assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
 # cfg indices (engine.py fills them)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
     C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB, C_SPAN, \
-    C_HYBRID, C_SPAN_DIFFUSE = range(22)
-# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks
-M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS = 0, 3, 6, 9, 10, 11, 12, 13
+    C_HYBRID, C_SPAN_DIFFUSE, C_TEX, C_OFF_GSPEC = range(24)
+# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks, C
+M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS, M_C = 0, 3, 6, 9, 10, 11, 12, 13, 14
+# texture table rows (engine.py): offset into the texels, width, height, wrap along u and v (WRAP_*)
+T_OFF, T_W, T_H, T_WRAP_S, T_WRAP_T = range(5)
+WRAP_REPEAT, WRAP_CLAMP, WRAP_MIRROR = range(3)
 # rows of combine's scratch w: the pixel's r, g, b sums; one light's r, g, b weights; its diffuse factor
 W_SUM, W_LIGHT, W_DIFFUSE, W_ROWS = 0, 3, 6, 7
 # rows of shade_span's span vectors `vs` (the vector loop's start values and steps): N, its step
@@ -248,7 +251,55 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
 
 
 @jit
-def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
+def _wrap(i, n, mode):
+    """Texel index i wrapped into [0, n) as GL's REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT."""
+    if mode == WRAP_REPEAT:
+        return i % n
+    if mode == WRAP_CLAMP:
+        return min(max(i, 0), n - 1)
+    j = i % (2 * n)
+    return 2 * n - 1 - j if j >= n else j
+
+
+@jit
+def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
+    """The span's base-colour texels into tx (n, 3): u/w, v/w and 1/w are linear in screen
+    space (their planes uvp[t]), stepped per pixel in float64 and divided per pixel (the
+    perspective division the screen-space attributes do not take), bilinear with the
+    texture's wraps (scene/texture.py's filter). An untextured triangle's texel is 1."""
+    j = ttex[t]
+    if j < 0:
+        for i in range(n):
+            tx[i, 0] = tx[i, 1] = tx[i, 2] = 1.0
+        return
+    dx = x0 + 0.5 - org[t, 0]
+    dy = yc - org[t, 1]
+    a = uvp[t, 0, 0] + uvp[t, 0, 1] * dx + uvp[t, 0, 2] * dy
+    b = uvp[t, 1, 0] + uvp[t, 1, 1] * dx + uvp[t, 1, 2] * dy
+    q = uvp[t, 2, 0] + uvp[t, 2, 1] * dx + uvp[t, 2, 2] * dy
+    da, db, dq = uvp[t, 0, 1], uvp[t, 1, 1], uvp[t, 2, 1]
+    off, tw, th, ws, wt = tinfo[j, T_OFF], tinfo[j, T_W], tinfo[j, T_H], tinfo[j, T_WRAP_S], tinfo[j, T_WRAP_T]
+    for i in range(n):
+        x = a / q * tw - 0.5
+        y = b / q * th - 0.5
+        xf = math.floor(x)
+        yf = math.floor(y)
+        fx = x - xf
+        fy = y - yf
+        i0 = _wrap(int(xf), tw, ws)
+        i1 = _wrap(int(xf) + 1, tw, ws)
+        r0 = off + _wrap(int(yf), th, wt) * tw * 3
+        r1 = off + _wrap(int(yf) + 1, th, wt) * tw * 3
+        for ch in range(3):
+            tx[i, ch] = (1.0 - fy) * ((1.0 - fx) * texels[r0 + 3 * i0 + ch] + fx * texels[r0 + 3 * i1 + ch]) \
+                + fy * ((1.0 - fx) * texels[r1 + 3 * i0 + ch] + fx * texels[r1 + 3 * i1 + ch])
+        a += da
+        b += db
+        q += dq
+
+
+@jit
+def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
     with the triangle's row `mat` of the material table (M_* above). A base b with
@@ -262,6 +313,14 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
     added, so the sums round as a pixel-at-a-time loop's would."""
     one = c[0]
     zero = c[7]
+    tex = cfg[C_TEX] != 0
+    if cfg[C_KIND] == K.GOURAUD_LOOP and tex:   # the texel times ambient + diffuse, plus the highlight
+        og = cfg[C_OFF_GSPEC]
+        for i in range(n):
+            for a in range(3):
+                row[x0 + i, a] = rgb[i, a] * tx[i, a] + (m[og + a] + k[og + a] * i)
+            row[x0 + i, 3] = one
+        return
     if cfg[C_KIND] == K.GOURAUD_LOOP:
         for i in range(n):
             row[x0 + i, 0] = rgb[i, 0]
@@ -277,11 +336,14 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
     ar, ag, ab = w[W_SUM], w[W_SUM + 1], w[W_SUM + 2]
     wr, wg, wb = w[W_LIGHT], w[W_LIGHT + 1], w[W_LIGHT + 2]
     dd = w[W_DIFFUSE]
-    if oa > 0:
+    use_alb = oa > 0 or tex
+    if use_alb:   # C per pixel: the vertex colour or the material's, times the texel
         ka = mat[M_KA]
         for i in range(n):
             for a in range(3):
-                alb[i, a] = m[oa + a] + k[oa + a] * i
+                alb[i, a] = m[oa + a] + k[oa + a] * i if oa > 0 else mat[M_C + a]
+                if tex:
+                    alb[i, a] *= tx[i, a]
             ar[i] = ka * alb[i, 0]
             ag[i] = ka * alb[i, 1]
             ab[i] = ka * alb[i, 2]
@@ -304,7 +366,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
                 if d < zero:
                     d = zero
                 dd[i] = d * fj[i]
-        if oa > 0:
+        if use_alb:
             for i in range(n):
                 wr[i] = kd * alb[i, 0] * dd[i]
                 wg[i] = kd * alb[i, 1] * dd[i]
@@ -343,10 +405,12 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w):
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
-           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, out, ids, counts):
+           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, uvp, ttex, texels, tinfo, out, ids, counts):
     """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
     visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
-    material table (M, 13), tmat: each triangle's row of it."""
+    material table (M, 17), tmat: each triangle's row of it. With cfg[C_TEX]: uvp the
+    triangles' (u/w, v/w, 1/w) planes, ttex each one's texture (-1: none), texels the
+    textures' linear texels, flat, tinfo their rows (T_*)."""
     nblocks = len(bin_start) - 1
     A = ap.shape[1]
     nl = cfg[C_NDIR] + cfg[C_NPOS]
@@ -371,6 +435,8 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         alb = np.zeros((W, 3), c.dtype)
         sc = np.zeros((SCRATCH_ROWS, W), c.dtype)
         w = np.zeros((W_ROWS, W), c.dtype)
+        tx = np.ones((W, 3), c.dtype)
+        tex = cfg[C_TEX] != 0
         spans = 0
         pixels = 0
         for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
@@ -421,7 +487,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                 shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
                            st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, mat[tmat[t], M_KS] > 0)
                 if mode == 0:
-                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w)
+                    if tex:
+                        texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
+                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
                 spans += 1
                 pixels += n
                 x = x1

@@ -71,7 +71,10 @@ class Mesh:
     else "smooth"; "flat"), then `scale`, `rotate` (degrees about x, then y,
     then z) and `translate` are applied in that order. `colors` (V, 3) or
     (V, 4) in [0, 1] are vertex colours, the diffuse and ambient colour C in
-    place of the material's (alpha is ignored). Bad input raises InputError.
+    place of the material's (alpha is ignored). `uvs` (V, 2) are texture coordinates
+    ((0, 0) the image's bottom-left corner, as trimesh and OpenGL), `texture` the base-colour
+    texture they map (an image file's path, an (H, W, 3|4) sRGB array top row first, or a
+    Texture; it needs uvs). Bad input raises InputError.
     The arrays are read-only: a changed mesh is a new Mesh.
     """
 
@@ -79,12 +82,15 @@ class Mesh:
     normals: np.ndarray    # (V, 3) float64, unit length
     faces: np.ndarray      # (F, 3) int64, counter-clockwise front faces
     colors: "np.ndarray | None"   # (V, 3) float64 linear RGB in [0, 1]: the diffuse colour C per vertex
+    uvs: "np.ndarray | None"      # (V, 2) float64 texture coordinates
+    texture: "Texture | None"     # the base-colour texture the uvs map (scene/texture.py)
     source: str
 
     @api("Mesh")
     def __init__(self, vertices: "ArrayLike", faces: "ArrayLike", normals: "ArrayLike | None" = None, *,
                  normals_mode: str | None = None, translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-                 rotate: "ArrayLike" = (0.0, 0.0, 0.0), colors: "ArrayLike | None" = None) -> None:
+                 rotate: "ArrayLike" = (0.0, 0.0, 0.0), colors: "ArrayLike | None" = None,
+                 uvs: "ArrayLike | None" = None, texture=None) -> None:
         keys = mesh_keys(reader_for(self, "[mesh]", {"normals": normals_mode, "translate": translate,
                                                      "scale": scale, "rotate": rotate}))
         keys.pop("vertex_colors")   # arrays: colors= is given or not
@@ -95,58 +101,68 @@ class Mesh:
         if n is not None and n.shape != v.shape:
             raise InputError(where, f"normals: shape {n.shape} differs from the vertices' {v.shape}")
         c = None if colors is None else _color_array(colors, len(v), where)
+        uv = None if uvs is None else _uv_array(uvs, len(v), where)
+        tex = texture_argument(texture, uv is not None, where)
         with _quiet():   # a 1e300 vertex is its InputError alone, as from a file
             self._set(*_finish(v, f, n, **keys, where=where, scene_file=where, merge=False,
-                               name="Mesh(normals=None)", colors=c), "<arrays>")
+                               name="Mesh(normals=None)", colors=c, uvs=uv), "<arrays>", tex)
 
     @classmethod
     def from_trimesh(cls, tm: "trimesh.Trimesh | trimesh.Scene", *, normals_mode: str | None = None,
                      translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-                     rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True) -> "Mesh":
+                     rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True, texture=None) -> "Mesh":
         """A Mesh of a trimesh.Trimesh, or of a trimesh.Scene's geometries placed by its graph and
         merged; its vertex normals only with normals_mode="file" (otherwise the smooth normals of
         docs/scene-format.md, as for a mesh file without normals); its vertex colours unless
-        vertex_colors=False. Anything else (a point cloud, a path) raises InputError."""
+        vertex_colors=False; its texture and uvs (texture=False drops it, an image replaces it).
+        Anything else (a point cloud, a path) raises InputError."""
         import trimesh
 
-        from .parts import _colors, _parts
+        from .parts import _colors, _parts, _uvs
 
         where = f"{cls.__name__}.from_trimesh"
         if isinstance(tm, trimesh.Scene):
-            v, f, n, colors = _joined(_parts(tm, where))
+            parts = _parts(tm, where)
+            v, f, n, colors = _joined(parts)
             n = n if normals_mode == "file" else None
+            uvs, tex = joined_texture(parts, where)
         elif isinstance(tm, trimesh.Trimesh):
             v, f = np.asarray(tm.vertices), np.asarray(tm.faces)
             n = np.asarray(tm.vertex_normals) if normals_mode == "file" else None
             colors = _colors(tm)[0]
+            uvs, tex = _uvs(tm, where)
         else:
             raise InputError(where, f"expected a trimesh.Trimesh or trimesh.Scene, got a "
                                     f"{type(tm).__module__.split('.')[0]}.{type(tm).__name__}"
                                     + (" (no triangles)" if type(tm).__module__.startswith("trimesh") else ""))
+        uvs, tex = with_texture(uvs, tex, texture_key(texture, f"{where}: texture", Path.cwd()), where, "texture")
         return cls(v, f, n, normals_mode=normals_mode, translate=translate, scale=scale, rotate=rotate,
-                   colors=colors if vertex_colors else None)
+                   colors=colors if vertex_colors else None, uvs=uvs, texture=tex)
 
     @classmethod
     def load(cls, path: "str | os.PathLike", *, normals_mode: str | None = None,
              translate: "ArrayLike" = (0.0, 0.0, 0.0), scale: float = 1.0,
-             rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True) -> "Mesh":
+             rotate: "ArrayLike" = (0.0, 0.0, 0.0), vertex_colors: bool = True, texture=None) -> "Mesh":
         """A mesh file (any format trimesh reads), read as the scene file's [mesh] path is: a file of
-        several parts is one merged mesh (pyrender_app.load_objects keeps the parts)."""
+        several parts is one merged mesh (pyrender_app.load_objects keeps the parts); texture: an
+        image file replacing the file's, False to ignore the file's."""
         where = f"{cls.__name__}.load"
         keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (
             ("normals", normals_mode), ("translate", translate), ("scale", scale), ("rotate", rotate),
             ("vertex_colors", vertex_colors))}, "[mesh]"))
-        return load_mesh(path=Path(path), **keys, scene_file=where)
+        return load_mesh(path=Path(path), **keys, scene_file=where, texture=texture_key(texture, where, Path.cwd()))
 
     @classmethod
-    def _of(cls, positions, normals, faces, source, colors=None) -> "Mesh":
+    def _of(cls, positions, normals, faces, source, colors=None, uvs=None, texture=None) -> "Mesh":
         """A Mesh of arrays already checked (the loader's, a rescaled copy)."""
         m = object.__new__(cls)
-        m._set(positions, normals, faces, colors, source)
+        m._set(positions, normals, faces, colors, uvs, source, texture)
         return m
 
-    def _set(self, positions, normals, faces, colors, source):
-        for name, a in (("positions", positions), ("normals", normals), ("faces", faces), ("colors", colors)):
+    def _set(self, positions, normals, faces, colors, uvs, source, texture=None):
+        object.__setattr__(self, "texture", texture)
+        for name, a in (("positions", positions), ("normals", normals), ("faces", faces), ("colors", colors),
+                        ("uvs", uvs)):
             if a is not None:
                 a = np.ascontiguousarray(a)
                 a.flags.writeable = False   # the renderer keeps uploaded buffers by mesh identity
@@ -166,7 +182,8 @@ class Mesh:
 
     def scaled(self, s: float) -> "Mesh":
         """The same mesh with every position multiplied by s (normals unchanged)."""
-        return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors)
+        return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors, self.uvs,
+                        self.texture)
 
     def bounding_sphere(self) -> tuple:
         """(centre, radius): centred on the bounding box, through the farthest vertex."""
@@ -222,9 +239,12 @@ def merged(meshes) -> Mesh:
     if any(m.colors is not None for m in meshes):
         colors = np.concatenate([m.colors if m.colors is not None else np.full((len(m.positions), 3), np.nan)
                                  for m in meshes])
+    uvs = None   # texture coordinates where any is textured, 0 for the others (their texel is 1)
+    if any(m.texture is not None for m in meshes):
+        uvs = np.concatenate([m.uvs if m.texture is not None else np.zeros((len(m.positions), 2)) for m in meshes])
     return Mesh._of(np.concatenate([m.positions for m in meshes]), np.concatenate([m.normals for m in meshes]),
                     np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]),
-                    " + ".join(m.source for m in meshes[:3]) + (" + ..." if len(meshes) > 3 else ""), colors)
+                    " + ".join(m.source for m in meshes[:3]) + (" + ..." if len(meshes) > 3 else ""), colors, uvs)
 
 
 def _cross_rows(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -388,31 +408,37 @@ def load_mesh(**kw) -> Mesh:
 
 def _load_mesh(*, path: Path | None = None, primitive: str | None = None, params=None,
                normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0, rotate=(0.0, 0.0, 0.0),
-               vertex_colors: bool = True, scene_file: str = "<scene>", table: str = "[mesh]") -> Mesh:
-    """table: the scene file's table that names this mesh, as errors name it ([mesh], [objects][1])."""
+               vertex_colors: bool = True, scene_file: str = "<scene>", table: str = "[mesh]", texture=None) -> Mesh:
+    """table: the scene file's table that names this mesh, as errors name it ([mesh], [objects][1]);
+    texture: None the file's, False none, a Texture in place of the file's."""
     if path is not None:
         where = f"{scene_file}: {table}.path {path}"
-        v, f, file_n, colors = _joined(_file_parts(path, where, scene_file, table))
+        parts = _file_parts(path, where, scene_file, table, uvs=bool(texture))
+        v, f, file_n, colors = _joined(parts)
+        uvs, tex = joined_texture(parts, where)
     else:
         v, f, file_n = _primitive(primitive, params or {}, scene_file, table)
         v, f, colors = np.asarray(v, np.float64), np.asarray(f, np.int64), None
+        uvs, tex = primitive_uvs(primitive, v, params or {}), None
         where = f"{scene_file}: {table}.primitive"
-    positions, n, f, colors = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale,
-                                      rotate=rotate, where=where, scene_file=scene_file, merge=path is not None,
-                                      name=path.name if path is not None else primitive,
-                                      colors=colors if vertex_colors else None, table=table)
-    return Mesh._of(positions, n, f, str(path or primitive), colors)
+    uvs, tex = with_texture(uvs, tex, texture, scene_file, f"{table}.texture")
+    positions, n, f, colors, uvs = _finish(v, f, file_n, normals=normals, translate=translate, scale=scale,
+                                           rotate=rotate, where=where, scene_file=scene_file, merge=path is not None,
+                                           name=path.name if path is not None else primitive,
+                                           colors=colors if vertex_colors else None, table=table, uvs=uvs)
+    return Mesh._of(positions, n, f, str(path or primitive), colors, uvs, tex)
 
 
-def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
-    """parts.read_parts of a mesh file, every failure one InputError naming the file and key."""
+def _file_parts(path: Path, where: str, scene_file: str, table: str, uvs: bool = False) -> list:
+    """parts.read_parts of a mesh file, every failure one InputError naming the file and key
+    (uvs: an image is given for it, so its texture coordinates are read)."""
     from .obj_reader import ObjError
     from .parts import FORMATS_EXTRA, BadFile, missing_module, read_parts
     from .safe_read import check_regular
 
     check_regular(path, f"{table}.path: mesh file", scene_file, MAX_MESH_FILE_BYTES)
     try:
-        return read_parts(path, where)
+        return read_parts(path, where, uvs)
     except InputError:
         raise
     except (ObjError, BadFile) as e:
@@ -428,21 +454,23 @@ def _file_parts(path: Path, where: str, scene_file: str, table: str) -> list:
 
 def file_objects(path: Path, *, normals: str | None = None, translate=(0.0, 0.0, 0.0), scale=1.0,
                  rotate=(0.0, 0.0, 0.0), vertex_colors: bool = True, scene_file: str = "<scene>",
-                 table: str = "[mesh]") -> list:
+                 table: str = "[mesh]", texture=None) -> list:
     """[(Mesh, base colour or None)]: a mesh file's parts, each placed by its node transform and
-    then by the table's scale, rotate and translate, as load_mesh places the whole file."""
+    then by the table's scale, rotate and translate, as load_mesh places the whole file; each
+    with its own texture (texture: None the file's, False none, a Texture replacing every part's)."""
     where = f"{scene_file}: {table}.path {path}"
     with _quiet():
-        parts = _file_parts(path, where, scene_file, table)
+        parts = _file_parts(path, where, scene_file, table, uvs=bool(texture))
         out = []
         for p in parts:
             label = where if len(parts) == 1 else f"{where} (part {p.name})"
-            positions, n, f, colors = _finish(p.vertices, p.faces, p.normals, normals=normals, translate=translate,
-                                              scale=scale, rotate=rotate, where=label, scene_file=scene_file,
-                                              merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
-                                              colors=p.colors if vertex_colors else None, table=table)
-            out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors),
-                        p.base_color))
+            uvs, tex = with_texture(p.uvs, p.texture, texture, scene_file, f"{table}.texture")
+            positions, n, f, colors, uvs = _finish(
+                p.vertices, p.faces, p.normals, normals=normals, translate=translate, scale=scale, rotate=rotate,
+                where=label, scene_file=scene_file, merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
+                colors=p.colors if vertex_colors else None, table=table, uvs=uvs)
+            out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors,
+                                 uvs, tex), p.base_color))
         return out
 
 
@@ -476,9 +504,9 @@ def rotation(degrees) -> np.ndarray:
 
 
 def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scene_file: str, merge: bool,
-            name: str = "the mesh", colors=None, table: str = "[mesh]"):
-    """Checked (positions, unit normals, faces, colours or None) of read arrays: the loader's and
-    Mesh's one path. Vertices no face uses are dropped (one warning line counts them).
+            name: str = "the mesh", colors=None, table: str = "[mesh]", uvs=None):
+    """Checked (positions, unit normals, faces, colours or None, uvs or None) of read arrays: the
+    loader's and Mesh's one path. Vertices no face uses are dropped (one warning line counts them).
 
     normals: the mode ("file", "smooth", "flat"; None: "file" when there are normals);
     name: the mesh as an error names it (its file's name, the primitive).
@@ -502,6 +530,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         v, f = v[used], new[f]
         file_n = None if file_n is None else file_n[used]
         colors = None if colors is None else colors[used]
+        uvs = None if uvs is None else uvs[used]
 
     mode = normals or ("file" if file_n is not None else "smooth")
     if mode == "file":
@@ -525,6 +554,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
         v = tri.reshape(-1, 3)
         n = np.repeat(fn, 3, axis=0)
         colors = None if colors is None else colors[f.ravel()]
+        uvs = None if uvs is None else uvs[f.ravel()]
         f = np.arange(len(v)).reshape(-1, 3)
 
     # scale, then rotate (a uniform scale keeps normals; a rotation turns them too), then translate
@@ -542,7 +572,7 @@ def _finish(v, f, file_n, *, normals, translate, scale, rotate, where: str, scen
                                      f"and translate: coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
     if not np.all(np.isfinite(n)):
         raise InputError(scene_file, f"{table}: vertex normals are not finite (a mesh too small to have directions?)")
-    return v, np.ascontiguousarray(n), f, colors
+    return v, np.ascontiguousarray(n), f, colors, uvs
 
 
 def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:
@@ -553,3 +583,73 @@ def mesh_from_arrays(vertices, faces, normals=None) -> Mesh:
     n = _smooth_normals(v, f, "<arrays>") if normals is None else np.asarray(normals, np.float64)
     n = unit_rows(n)[0]
     return Mesh._of(v, n, f, "<arrays>")
+
+
+# --- textures (scene/texture.py; docs/scene-format.md: textures) ---------------------------
+
+def texture_key(value, where: str, base: Path):
+    """[mesh] texture / the texture= keyword: None (the file's), False (none), or the Texture of
+    an image file (relative to base), an (H, W, 3|4) array or a Texture."""
+    from .texture import Texture, read_texture, texture_of_image
+
+    if value is None or value is False or isinstance(value, Texture):
+        return value
+    if isinstance(value, (str, Path)):
+        return read_texture(base / value, where)
+    if isinstance(value, np.ndarray):
+        return texture_of_image(value, where)
+    raise InputError(where, f"expected an image file's name, false or an image array, got {show(value)}")
+
+
+def texture_argument(value, has_uvs: bool, where: str):
+    """Mesh's texture= keyword: None or a Texture; it needs uvs."""
+    tex = texture_key(value, f"{where}: texture", Path.cwd())
+    if tex and not has_uvs:
+        raise InputError(where, "texture: the mesh has no texture coordinates (give uvs=)")
+    return tex or None
+
+
+def with_texture(uvs, tex, key, where: str, name: str) -> tuple:
+    """(uvs, texture) of a mesh after the texture key: False drops both, a Texture replaces the
+    file's (the mesh must have uvs: else one line naming the key)."""
+    if key is False:
+        return None, None
+    if key is None:
+        return (uvs, tex) if tex is not None else (None, None)
+    if uvs is None:
+        raise InputError(where, f"{name}: the mesh has no texture coordinates (uv) to map the image with")
+    return uvs, key
+
+
+def joined_texture(parts, where: str) -> tuple:
+    """(uvs, texture) of parts merged into one mesh: the texture where every part has the same
+    one; else none (one warning: load_objects keeps each part's)."""
+    textures = {id(p.texture): p.texture for p in parts if p.texture is not None}
+    if not textures:   # uvs without an image: kept where every part has them (an image may be given)
+        return (np.concatenate([p.uvs for p in parts]) if all(p.uvs is not None for p in parts) else None), None
+    if len(textures) == 1 and all(p.texture is not None for p in parts):
+        return np.concatenate([p.uvs for p in parts]), next(iter(textures.values()))
+    warn(where, "its parts have different textures: a merged mesh takes none (load_objects, or the file as "
+                "a scene, keeps each part's)")
+    return None, None
+
+
+def primitive_uvs(name: str, v: np.ndarray, params: dict):
+    """A plane's texture coordinates: (0, 0) to (1, 1) over its size; other primitives have none."""
+    if name != "plane":
+        return None
+    size = np.asarray(params.get("size", (2.0, 2.0)), np.float64)
+    return v[:, :2] / size + 0.5
+
+
+def _uv_array(uvs, count: int, where: str) -> np.ndarray:
+    try:
+        a = np.asarray(uvs)
+    except (ValueError, TypeError):
+        a = None
+    if a is None or a.ndim != 2 or a.shape != (count, 2) or a.dtype.kind not in "iuf":
+        raise InputError(where, f"uvs: expected a ({count}, 2) array, got {show(uvs)}")
+    a = a.astype(np.float64)
+    if not np.all(np.isfinite(a)) or np.abs(a).max(initial=0.0) > MAX_COORD:
+        raise InputError(where, f"uvs: every coordinate must be finite, within [-{MAX_COORD:g}, {MAX_COORD:g}]")
+    return a

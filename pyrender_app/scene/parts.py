@@ -35,6 +35,8 @@ class Part:
     colors: "np.ndarray | None"      # (V, 3) vertex colours in [0, 1], or None
     base_color: "tuple | None"       # the part's main colour (linear RGB), or None
     name: str
+    uvs: "np.ndarray | None" = None  # (V, 2) texture coordinates of its texture, or None
+    texture: "object | None" = None  # its base-colour texture (scene/texture.py), or None
 
 
 def missing_module(e: BaseException) -> "str | None":
@@ -47,13 +49,15 @@ def missing_module(e: BaseException) -> "str | None":
     return None
 
 
-def read_parts(path: Path, where: str) -> list:
-    """The file's parts (at least one, each with triangles); InputError names `where`."""
+def read_parts(path: Path, where: str, uvs: bool = False) -> list:
+    """The file's parts (at least one, each with triangles); InputError names `where`. An OBJ
+    whose material has a map_Kd, or whose vt are wanted (uvs: an image given for it), goes
+    through trimesh (the plain reader keeps no vt, no MTL)."""
     ext = path.suffix.lower().lstrip(".")
     if ext == "obj":
         from .obj_reader import for_trimesh, read_plain_obj
 
-        arrays = read_plain_obj(path)   # None: not a plain OBJ, trimesh reads it
+        arrays = None if uvs or textured_obj(path) else read_plain_obj(path)   # None: trimesh reads it
         if arrays is not None:
             return [Part(*arrays, None, None, path.stem)]
         with for_trimesh(path, lambda message: warn(where, message)) as readable:
@@ -62,7 +66,36 @@ def read_parts(path: Path, where: str) -> list:
         check_binary_stl(path)
     if ext == "ply":
         check_ply(path)
-    return _parts(_trimesh_load(path, path, where), where)
+    wraps = {}
+    if ext in ("gltf", "glb"):
+        from .texture import gltf_wraps
+        wraps = gltf_wraps(path)
+    return _parts(_trimesh_load(path, path, where), where, wraps)
+
+
+_MTLLIB = re.compile(rb"^[ \t]*mtllib[ \t]+([^\r\n]+)", re.M)
+_MAP_KD = re.compile(rb"^[ \t]*map_Kd[ \t]", re.M | re.I)
+
+
+def textured_obj(path: Path) -> bool:
+    """Whether an OBJ names a material library (beside it) with a map_Kd texture: scanned in
+    chunks for its mtllib lines, as bytes (a line cut by a chunk's end is read whole next time)."""
+    names, tail = [], b""
+    with open(path, "rb") as f:
+        while block := f.read(OBJ_CHUNK_BYTES):
+            block = tail + block
+            cut = block.rfind(b"\n") + 1
+            names += _MTLLIB.findall(block[:cut])
+            tail = block[cut:]
+    names += _MTLLIB.findall(tail)
+    for name in names:
+        mtl = path.parent / name.strip().decode("utf-8", "replace")
+        try:
+            if mtl.is_file() and _MAP_KD.search(mtl.read_bytes()):
+                return True
+        except OSError:
+            continue
+    return False
 
 
 def _trimesh_load(readable: Path, original: Path, where: str):
@@ -84,7 +117,7 @@ def _trimesh_load(readable: Path, original: Path, where: str):
                                 f"module {module}: {FORMATS_EXTRA}") from None
 
 
-def _parts(loaded, where: str) -> list:
+def _parts(loaded, where: str, wraps: dict | None = None) -> list:
     import trimesh
 
     if isinstance(loaded, trimesh.Scene):
@@ -100,10 +133,21 @@ def _parts(loaded, where: str) -> list:
         kind = type(loaded).__name__
         raise InputError(where, f"mesh has no triangles (trimesh read a {kind} with no faces: "
                                 "points or lines only, or an empty file)")
-    return [_part(g, m, name) for g, m, name in placed]
+    return [_part(g, m, name, where, wraps) for g, m, name in placed]
 
 
-def _part(tm, matrix: np.ndarray, name: str) -> Part:
+def _uvs(tm, where: str, wraps: dict | None = None) -> tuple:
+    """(uvs (V, 2) float64 or None, its base-colour Texture or None) of a trimesh geometry."""
+    from .texture import texture_of_visual
+
+    visual = tm.visual
+    uv = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
+    if uv is None or np.shape(uv) != (len(tm.vertices), 2):
+        return None, None
+    return np.asarray(uv, np.float64), texture_of_visual(visual, where, wraps)
+
+
+def _part(tm, matrix: np.ndarray, name: str, where: str = "<mesh>", wraps: dict | None = None) -> Part:
     v = np.asarray(tm.vertices, np.float64)
     f = np.asarray(tm.faces, np.int64)
     cache = getattr(getattr(tm, "_cache", None), "cache", {})
@@ -117,7 +161,8 @@ def _part(tm, matrix: np.ndarray, name: str) -> Part:
         if np.linalg.det(linear) < 0:
             f = f[:, ::-1]                   # a mirroring node keeps the front faces counter-clockwise
     colors, base = _colors(tm)
-    return Part(v, np.ascontiguousarray(f), n, colors, base, name)
+    uvs, tex = _uvs(tm, where, wraps)
+    return Part(v, np.ascontiguousarray(f), n, colors, base, name, uvs, tex)
 
 
 def _colors(tm) -> tuple:

@@ -365,6 +365,34 @@ class Scene:
         counts = [len(o.mesh.faces) for o in self.objects]
         return np.repeat(np.asarray(self.object_material, np.int32), counts)
 
+    def textures(self) -> tuple:
+        """(distinct textures in order of first use, each object's index into them or -1)."""
+        textures, index = [], []
+        for o in self.objects:
+            t = o.mesh.texture
+            if t is not None and not any(t is u for u in textures):
+                textures.append(t)
+            index.append(-1 if t is None else next(i for i, u in enumerate(textures) if u is t))
+        return tuple(textures), tuple(index)
+
+    def texture_ranges(self) -> list:
+        """[(texture or None, first triangle, triangle count)]: the merged mesh's runs of objects
+        with one texture (the GL engine binds each run's and draws it)."""
+        runs, first = [], 0
+        for o in self.objects:
+            count = len(o.mesh.faces)
+            if runs and runs[-1][0] is o.mesh.texture:
+                runs[-1][2] += count
+            else:
+                runs.append([o.mesh.texture, first, count])
+            first += count
+        return [tuple(r) for r in runs]
+
+    def face_texture(self) -> np.ndarray:
+        """(F,) int32: each triangle's index into textures()[0], -1 for an untextured object's."""
+        counts = [len(o.mesh.faces) for o in self.objects]
+        return np.repeat(np.asarray(self.textures()[1], np.int32), counts)
+
     def vertex_albedo(self) -> "np.ndarray | None":
         """(V, 3) float64: each vertex's C, its vertex colour or else its object's material colour;
         None when no object has vertex colours (C is then the material's, per triangle)."""
@@ -513,14 +541,15 @@ def _read_mesh(file, table, base: Path, where: str) -> list:
     if has_path == has_prim:
         r.fail("", "give exactly one of path or primitive")
     keys = mesh_keys(r)   # the checks of Mesh's keywords
-    placement = set(keys)
+    placement = set(keys) | {"texture"}
+    texture = _texture_key(r, base)
     if has_path:
         raw = r.string("path")
         if any(ord(c) < 32 for c in raw):
             r.fail("path", f"{show(raw)} contains a control character")
         path = base / raw
         r.finish({"path"} | placement)
-        return file_objects(path, **keys, scene_file=file, table=where)
+        return file_objects(path, **keys, scene_file=file, table=where, texture=texture)
     prim = r.choice("primitive", None, tuple(PRIMITIVE_KEYS))
     allowed = PRIMITIVE_KEYS[prim]
     r.finish({"primitive"} | placement | set(allowed))
@@ -555,7 +584,20 @@ def _read_mesh(file, table, base: Path, where: str) -> list:
             r.fail(alias, f"give {alias} or {both[0]}, not both")
     if prim == "torus" and params.get("minor_radius", 0.25) >= params.get("major_radius", 1.0):
         r.fail("minor_radius", "must be smaller than major_radius")
-    return [(load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where), None)]
+    return [(load_mesh(primitive=prim, params=params, **keys, scene_file=file, table=where, texture=texture), None)]
+
+
+def _texture_key(r: Reader, base: Path):
+    """[mesh] texture: an image file (relative to the scene file) replacing the mesh file's, or
+    false (the file's ignored); absent: the file's own. None, False or a Texture."""
+    from .mesh import texture_key
+
+    value = r.raw("texture")
+    if value is None or value is False:
+        return value
+    if not isinstance(value, str) or not value or any(ord(c) < 32 for c in value):
+        r.fail("texture", f"expected an image file's name or false, got {show(value)}")
+    return texture_key(value, f"{r.file}: {r.where}.texture", base)
 
 
 @api("parse_scene", text=str, file=str, base=(Path, None))

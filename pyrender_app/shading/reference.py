@@ -166,6 +166,23 @@ def _stage(scene, mat, surface, P, centroid, vectors, terms, probe):
                 diffuse="diffuse" in terms, specular="specular" in terms, probe=probe)
 
 
+def texels(scene, t, b) -> "np.ndarray | None":
+    """float64 (K, 3): the base-colour texel at each shaded point (triangles t, barycentrics b),
+    bilinear at uv = sum b_i uv_i, 1 on an untextured object's triangles; None for an untextured scene."""
+    if scene.mesh.uvs is None:
+        return None
+    from ..scene.texture import sample_bilinear
+
+    textures, _ = scene.textures()
+    which = scene.face_texture()[t]
+    uv = np.einsum("ki,kij->kj", b, scene.mesh.uvs[scene.mesh.faces[t]])
+    out = np.ones((len(t), 3))
+    for k, texture in enumerate(textures):
+        sel = which == k
+        out[sel] = sample_bilinear(texture, uv[sel])
+    return out
+
+
 def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere)."""
     rec = options.record
@@ -181,13 +198,17 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     albedo = scene.vertex_albedo()
     Cc = None if albedo is None else albedo[corners]          # (K, 3, 3) vertex colours
     mat = Materials(scene, t, None if Cc is None else np.einsum("ki,kij->kj", b, Cc))
+    texel = texels(scene, t, b)
+    base_C = mat.C
+    if texel is not None:
+        mat.C = mat.C * texel                                 # C per pixel: ambient and diffuse
     color = mat.ka[:, None] * mat.C                           # ambient
     centroid = Pc.mean(axis=1)
 
     if rec.vertex_terms:
         # Eq. 1 at each corner with exact vectors (the scan-line engine's own formula), then
         # interpolated with b
-        at = mat.at_corners(np.broadcast_to(mat.C[:, None], Pc.shape) if Cc is None else Cc)
+        at = mat.at_corners(np.broadcast_to(base_C[:, None], Pc.shape) if Cc is None else Cc)
         specular = "specular" in rec.vertex_terms and mat.any_specular
         lights = light_arrays(scene, eye)
         V = corner_view(Pc, cam_math.view_direction(scene.camera), scene.camera.viewer == "local",
@@ -196,6 +217,10 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
         kd = at.kd if "diffuse" in rec.vertex_terms else np.zeros_like(at.kd)
         vc = corner_colours(diff, spec, lights.radiance, at.ka, kd, at.ks, at.C, at.Cs)
         color = np.einsum("ki,kij->kj", b, np.broadcast_to(vc, Pc.shape))
+        if texel is not None:   # the texel times the interpolated ambient + diffuse, not the highlight
+            ad = corner_colours(diff, spec, lights.radiance, at.ka, kd, 0.0 * at.ks, at.C, at.Cs)
+            ad = np.einsum("ki,kij->kj", b, np.broadcast_to(ad, Pc.shape))
+            color = ad * texel + (color - ad)
     if rec.fragment_terms:
         P = np.einsum("ki,kij->kj", b, Pc)
         N = np.einsum("ki,kij->kj", b, Nc)

@@ -1,0 +1,261 @@
+"""Base-colour textures (docs/scene-format.md: textures) on both engines and the float64 twin.
+
+Every expected value is computed here independently: texels decoded by the sRGB formula in
+float64, the tilted quad's cells by a float64 ray cast through each pixel centre; the
+textured files are written by trimesh in the test (nothing outside the repository).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import pyrender_app as pa
+from pyrender_app.errors import InputError
+from pyrender_app.gl.program import describe
+from pyrender_app.scene.texture import srgb_to_linear
+from pyrender_app.shading.options import Options
+from pyrender_app.shading.reference import reference_image
+
+from helpers import scene_toml
+
+QUAD_V = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float)
+QUAD_F = np.array([[0, 1, 2], [0, 2, 3]])
+QUAD_UV = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+LIGHT = pa.DirectionalLight(direction=(0.0, 0.0, -1.0))
+EMISSIVE = pa.Material(ka=1.0, kd=0.0, ks=0.0)   # the picture is the texel itself
+ENGINES = ("gl", "scanline")
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    r = pa.OffscreenRenderer()
+    yield r
+    r.release()
+
+
+def quad_scene(texture, *, rotate=(0.0, 0.0, 0.0), camera=None, material=EMISSIVE, lights=(LIGHT,)):
+    mesh = pa.Mesh(QUAD_V, QUAD_F, uvs=QUAD_UV, texture=texture, rotate=rotate)
+    return pa.Scene(mesh=mesh, material=material, lights=list(lights),
+                    camera=camera or pa.Camera(projection="orthographic", ymag=1.0, width=32, height=32))
+
+
+def _trimesh_quad(image, material_kind: str):
+    import trimesh
+    from PIL import Image
+    from trimesh.visual.material import PBRMaterial, SimpleMaterial
+
+    im = Image.fromarray(image)
+    material = (PBRMaterial(name="quad", baseColorTexture=im, baseColorFactor=[255, 128, 255, 255])
+                if material_kind == "pbr" else SimpleMaterial(name="quad", image=im, diffuse=[255, 128, 255, 255]))
+    return trimesh.Trimesh(QUAD_V, QUAD_F, visual=trimesh.visual.TextureVisuals(uv=QUAD_UV, material=material),
+                           process=False)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_fronto_parallel_quad_reproduces_its_texels(renderer, engine):
+    """32x32 texels on 32x32 pixels under an orthographic camera: each pixel centre is a texel
+    centre, so bilinear returns that texel exactly and the picture is the decoded texture
+    (2e-3: the bar; llvmpipe's 8-bit sRGB decode measured 1.2e-3, the scan-line engine 3e-8)."""
+    img = np.random.default_rng(1).integers(0, 256, (32, 32, 3), dtype=np.uint8)
+    out = renderer.render(quad_scene(img), method="phong", engine=engine)
+    assert out[..., 3].min() == 1.0
+    assert np.abs(out[..., :3] - srgb_to_linear(img / 255.0)).max() < 2e-3
+
+
+def _ray_cast_cells(camera, tilt_deg, cells, texels):
+    """(cell parity (H, W), inside (H, W)): the float64 ray cast of each pixel centre onto the
+    tilted quad; `inside` where the pixel's four corners land in the same cell as its centre,
+    one texel (bilinear's reach) inside its edges."""
+    h, w = camera.height, camera.width
+    t = math.tan(math.radians(camera.fov_y) / 2.0)
+    a = math.radians(tilt_deg)
+    rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+    eye = np.asarray(camera.position, float)
+
+    def uv_at(px, py):
+        x = (2.0 * px / w - 1.0) * t * w / h
+        y = (1.0 - 2.0 * py / h) * t
+        d = np.stack([x, y, -np.ones_like(x)], -1)
+        local_eye, local_d = rot.T @ eye, d @ rot   # the quad's frame: z = 0
+        s = -local_eye[2] / local_d[..., 2]
+        p = local_eye + s[..., None] * local_d
+        return p[..., 0] / 2.0 + 0.5, p[..., 1] / 2.0 + 0.5
+
+    jj, ii = np.mgrid[0:h, 0:w].astype(float)
+    u, v = uv_at(ii + 0.5, jj + 0.5)
+    cell = lambda u_, v_: (np.floor(u_ * cells) + np.floor(v_ * cells)).astype(int) % 2   # noqa: E731
+    parity = cell(u, v)
+    margin = 1.0 / (cells * texels)   # one texel in uv
+    inside = (u > 0) & (u < 1) & (v > 0) & (v < 1)
+    for du in (-margin, margin):
+        for dv in (-margin, margin):
+            for cx, cy in ((0, 0), (1, 0), (0, 1), (1, 1)):
+                cu, cv = uv_at(ii + cx, jj + cy)
+                inside &= cell(cu + du, cv + dv) == parity
+    return parity, inside
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_tilted_checker_shows_the_ray_cast_cell(renderer, engine):
+    """A checker (8 x 8 cells of 8 texels) on a quad tilted 70 degrees under a perspective camera:
+    on >= 99% of the pixels whose footprint lies inside one cell the picture shows that cell's
+    colour. Screen-linear u, v (no perspective division) bend the cells and fail this."""
+    cells, texels = 8, 8
+    n = cells * texels
+    jj, ii = np.mgrid[0:n, 0:n]
+    parity_img = ((ii // texels) + ((n - 1 - jj) // texels)) % 2   # top row first; cell (0, 0) at the bottom
+    img = np.repeat((parity_img * 255).astype(np.uint8)[..., None], 3, axis=-1)
+    camera = pa.Camera(position=(0.0, 0.0, 2.2), fov_y=60.0, width=160, height=160)
+    scene = quad_scene(img, rotate=(-70.0, 0.0, 0.0), camera=camera)
+    out = renderer.render(scene, method="phong", engine=engine)
+    parity, inside = _ray_cast_cells(camera, -70.0, cells, texels)
+    assert inside.sum() > 3000   # the check covers most of the quad
+    shown = (out[..., 1] > 0.5).astype(int)
+    agree = (shown == parity)[inside].mean()
+    assert agree >= 0.99, f"{engine}: {agree:.4f} of {inside.sum()} pixels show the ray-cast cell"
+
+
+def _lit_scene(texture):
+    camera = pa.Camera(position=(0.0, 0.0, 3.0), width=160, height=120, viewer="local")
+    return quad_scene(texture, rotate=(-50.0, 20.0, 0.0), camera=camera,
+                      material=pa.Material(color=(0.9, 0.8, 0.7), ka=0.2, kd=0.7, ks=0.4),
+                      lights=(pa.PointLight(position=(0.5, 1.0, 2.0)),))
+
+
+SMOOTH = np.stack([*np.meshgrid(np.linspace(40, 220, 16), np.linspace(220, 60, 16)), np.full((16, 16), 128.0)],
+                  -1).astype(np.uint8)
+
+
+@pytest.mark.parametrize("method", ["phong", "gouraud", "hybrid"])
+def test_gl_matches_the_float64_twin_with_a_texture(renderer, method):
+    """The twin samples the texture bilinearly at the G-buffer's perspective-correct uv; GL
+    agrees within 2e-3 (measured 9e-4: float32 shading and llvmpipe's 8-bit filter weights),
+    magnified (16 texels over ~80 pixels: no mip level but the first)."""
+    scene = _lit_scene(SMOOTH)
+    with renderer.gl() as gl:
+        ref = reference_image(gl, scene, Options(method=method))
+    out = renderer.render(scene, method=method)
+    cov = (ref[..., 3] > 0) & (out[..., 3] > 0)
+    assert cov.sum() > 4000
+    assert np.abs(out[..., :3] - ref[..., :3])[cov].max() < 2e-3
+
+
+@pytest.mark.parametrize("method", ["phong", "gouraud", "hybrid"])
+def test_gl_and_scanline_agree_as_closely_textured_as_untextured(renderer, method):
+    """The same lit quad with and without a (smooth, magnified) texture: GL against the scan-line
+    engine over the pixels both cover away from the edges. The scan-line engine interpolates
+    N, E - P and F - P in screen space, GL perspective-correctly; that difference is the
+    same with the texture, which only adds the two filters' difference (llvmpipe's 8-bit
+    weights: < 1e-3). Measured max |GL - scan-line| (phong, gouraud, hybrid): untextured
+    0.0155, 0.0155, 0.0138; textured 0.0125, 0.0125, 0.0111 (the texture darkens)."""
+    diffs = {}
+    for name, tex in (("plain", None), ("textured", SMOOTH)):
+        scene = _lit_scene(tex) if tex is not None else pa.Scene(
+            mesh=pa.Mesh(QUAD_V, QUAD_F, rotate=(-50.0, 20.0, 0.0)), material=_lit_scene(SMOOTH).material,
+            lights=_lit_scene(SMOOTH).lights, camera=_lit_scene(SMOOTH).camera)
+        gl = renderer.render(scene, method=method)
+        sl = renderer.render(scene, method=method, engine="scanline")
+        a = (gl[..., 3] > 0) & (sl[..., 3] > 0)
+        inner = a & np.roll(a, 1, 0) & np.roll(a, -1, 0) & np.roll(a, 1, 1) & np.roll(a, -1, 1)
+        diffs[name] = np.abs(gl[..., :3] - sl[..., :3])[inner].max()
+    assert diffs["textured"] <= diffs["plain"] + 1e-3, diffs
+
+
+def test_untextured_program_is_unchanged_and_textured_compiles_sampling():
+    """The defines are the program cache key: a scene without a texture gets the key it had
+    before textures existed (no TEXTURE define at all), so its program is the same one."""
+    plain = pa.Scene(mesh=pa.Mesh(QUAD_V, QUAD_F), lights=[LIGHT])
+    textured = quad_scene(SMOOTH, material=pa.Material())
+    d_plain = describe(plain, Options()).defines
+    d_tex = describe(textured, Options()).defines
+    assert "TEXTURE" not in d_plain and d_tex.get("TEXTURE") == 1
+    assert {k: v for k, v in d_tex.items() if k != "TEXTURE"} == d_plain
+    vs, fs = describe(plain, Options()).sources()
+    assert "u_base_color" not in fs and "v_uv" not in vs
+    vs, fs = describe(textured, Options()).sources()
+    assert "u_base_color" in fs and "v_uv" in vs
+
+
+@pytest.mark.parametrize("kind,ext", [("pbr", "glb"), ("pbr", "gltf"), ("simple", "obj")])
+@pytest.mark.parametrize("engine", ENGINES)
+def test_textured_files_show_texture_times_factor(renderer, tmp_path, kind, ext, engine):
+    """glTF baseColorTexture x baseColorFactor, OBJ map_Kd x Kd, as trimesh writes them: the
+    fronto-parallel picture is the decoded texel times the factor (1, 128/255, 1)."""
+    img = np.random.default_rng(2).integers(0, 256, (32, 32, 3), dtype=np.uint8)
+    path = tmp_path / f"quad.{ext}"
+    _trimesh_quad(img, kind).export(str(path))
+    (tmp_path / "scene.toml").write_text(scene_toml(
+        {"path": path.name}, [{"type": "directional", "direction": [0, 0, -1]}],
+        camera={"projection": "orthographic", "ymag": 1.0, "width": 32, "height": 32},
+    ).replace("[material]\n", ""))
+    scene = pa.load_scene(tmp_path / "scene.toml")
+    scene = scene.with_materials(ka=1.0, kd=0.0, ks=0.0)
+    assert scene.mesh.texture is not None or scene.textures()[0]
+    factor = np.array(scene.materials[0].color)
+    assert factor == pytest.approx([1.0, 128 / 255, 1.0], abs=1e-6)
+    out = renderer.render(scene, method="phong", engine=engine)
+    assert np.abs(out[..., :3] - srgb_to_linear(img / 255.0) * factor).max() < 2e-3
+
+    # texture = false ignores the file's; texture = "file.png" replaces it
+    from PIL import Image
+    Image.fromarray(np.full((4, 4, 3), 255, np.uint8)).save(tmp_path / "white.png")
+    for key, want in (("false", factor), ('"white.png"', factor)):
+        text = (tmp_path / "scene.toml").read_text().replace("[mesh]\n", f"[mesh]\ntexture = {key}\n")
+        (tmp_path / "other.toml").write_text(text)
+        s = pa.load_scene(tmp_path / "other.toml").with_materials(ka=1.0, kd=0.0, ks=0.0)
+        got = renderer.render(s, method="phong", engine=engine)
+        assert np.abs(got[..., :3] - want).max() < 2e-3
+
+
+def test_texture_key_errors_name_the_key(tmp_path, scene_from):
+    light = [{"type": "directional", "direction": [0, 0, -1]}]
+    from PIL import Image
+    Image.fromarray(SMOOTH).save(tmp_path / "ok.png")
+    (tmp_path / "t.png").write_bytes(b"not a png")
+    with pytest.raises(InputError, match=r"\[mesh\]\.texture: the mesh has no texture coordinates"):
+        scene_from(scene_toml({"primitive": "icosphere", "texture": "ok.png"}, light))
+    with pytest.raises(InputError, match=r"cannot read the image .*t\.png"):
+        scene_from(scene_toml({"primitive": "plane", "texture": "t.png"}, light))
+    with pytest.raises(InputError, match=r"texture: expected an image file's name or false"):
+        scene_from(scene_toml({"primitive": "plane", "texture": True}, light))
+    with pytest.raises(InputError, match=r"texture: the mesh has no texture coordinates"):
+        pa.Mesh(QUAD_V, QUAD_F, texture=SMOOTH)
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
+@pytest.mark.parametrize("engine", ENGINES)
+def test_wrap_modes_match_the_twin(renderer, wrap, engine):
+    """uv from -1 to 2 over a fronto-parallel quad: three periods, each wrap mode's texels as
+    the float64 twin's wrap (GL's REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT)."""
+    from pyrender_app.scene.texture import Texture, sample_bilinear, texture_of_image
+
+    img = np.random.default_rng(3).integers(0, 256, (8, 8, 3), dtype=np.uint8)
+    t = texture_of_image(img, "test")
+    tex = Texture(t.texels, wrap, wrap)
+    mesh = pa.Mesh(QUAD_V, QUAD_F, uvs=QUAD_UV * 3.0 - 1.0, texture=tex)
+    scene = pa.Scene(mesh=mesh, material=EMISSIVE, lights=[LIGHT],
+                     camera=pa.Camera(projection="orthographic", ymag=1.0, width=48, height=48))
+    out = renderer.render(scene, method="phong", engine=engine)
+    c = (np.arange(48) + 0.5) / 48.0
+    u, v = np.meshgrid(c * 3.0 - 1.0, (1.0 - c) * 3.0 - 1.0)
+    want = sample_bilinear(tex, np.stack([u, v], -1))
+    assert np.abs(out[..., :3] - want).max() < 4e-3   # llvmpipe's 8-bit filter weights at half-texel offsets
+
+
+def test_texture_key_on_a_plain_obj_with_vt(renderer, tmp_path, scene_from):
+    """An OBJ with vt and no material: `texture = "file.png"` maps the image with its vt."""
+    from PIL import Image
+    img = np.random.default_rng(4).integers(0, 256, (32, 32, 3), dtype=np.uint8)
+    Image.fromarray(img).save(tmp_path / "img.png")
+    lines = [f"v {x:g} {y:g} 0" for x, y, _ in QUAD_V] + [f"vt {u:g} {v:g}" for u, v in QUAD_UV]
+    lines += [f"f {a + 1}/{a + 1} {b + 1}/{b + 1} {c + 1}/{c + 1}" for a, b, c in QUAD_F]
+    (tmp_path / "quad.obj").write_text("\n".join(lines) + "\n")
+    scene = scene_from(scene_toml({"path": "quad.obj", "texture": "img.png"},
+                                  [{"type": "directional", "direction": [0, 0, -1]}],
+                                  material={"ka": 1.0, "kd": 0.0, "ks": 0.0},
+                                  camera={"projection": "orthographic", "ymag": 1.0, "width": 32, "height": 32}))
+    out = renderer.render(scene, method="phong")
+    assert np.abs(out[..., :3] - srgb_to_linear(img / 255.0)).max() < 2e-3
