@@ -259,3 +259,46 @@ def test_texture_key_on_a_plain_obj_with_vt(renderer, tmp_path, scene_from):
                                   camera={"projection": "orthographic", "ymag": 1.0, "width": 32, "height": 32}))
     out = renderer.render(scene, method="phong")
     assert np.abs(out[..., :3] - srgb_to_linear(img / 255.0)).max() < 2e-3
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_compare_measures_a_textured_scene(engine):
+    """compare's float64 twin carries the texture: phong, an exact method, stays at float32's
+    rounding (< 2e-3 max: llvmpipe's filter weights on GL) on a lit, textured scene; with the twin
+    untextured the same renders would differ by the texture itself (> 0.1)."""
+    scene = _lit_scene(SMOOTH)
+    report = pa.compare(scene, methods=["phong"], engine=engine)
+    assert report["methods"]["phong"]["max_abs_error"] < 2e-3
+    plain = pa.Scene(mesh=pa.Mesh(QUAD_V, QUAD_F, rotate=(-50.0, 20.0, 0.0)), material=scene.material,
+                     lights=scene.lights, camera=scene.camera)
+    r = pa.OffscreenRenderer()
+    try:
+        gap = np.abs(r.render(scene, method="phong", engine=engine)[..., :3]
+                     - r.render(plain, method="phong", engine=engine)[..., :3]).max()
+    finally:
+        r.release()
+    assert gap > 0.1
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_objects_with_different_textures(renderer, engine):
+    """Three objects: two quads with their own textures and an untextured one between them (its
+    texel is 1): each shows its own, in one picture (GL draws a run per texture)."""
+    rng = np.random.default_rng(5)
+    imgs = [rng.integers(0, 256, (8, 8, 3), dtype=np.uint8) for _ in range(2)]
+    small = QUAD_V * [1.0 / 3.0, 1.0, 1.0]
+    meshes = [pa.Mesh(small, QUAD_F, uvs=QUAD_UV, texture=imgs[0], translate=(-2.0 / 3.0, 0, 0)),
+              pa.Mesh(small, QUAD_F, translate=(0, 0, 0)),
+              pa.Mesh(small, QUAD_F, uvs=QUAD_UV, texture=imgs[1], translate=(2.0 / 3.0, 0, 0))]
+    scene = pa.Scene(objects=[pa.Object(m, EMISSIVE) for m in meshes], lights=[LIGHT],
+                     camera=pa.Camera(projection="orthographic", ymag=1.0, width=24, height=24))
+    out = renderer.render(scene, method="phong", engine=engine)
+    # each third is 8 x 24 pixels: 8 texels across, 8 down over 24 rows (magnified 3x vertically)
+    from pyrender_app.scene.texture import sample_bilinear
+    c = (np.arange(24) + 0.5) / 24.0
+    u, v = np.meshgrid(((np.arange(8) + 0.5) / 8.0), 1.0 - c)
+    uv = np.stack([u, v], -1)
+    for k, cols in ((0, slice(0, 8)), (2, slice(16, 24))):
+        want = sample_bilinear(scene.objects[k].mesh.texture, uv)
+        assert np.abs(out[:, cols, :3] - want).max() < 4e-3
+    assert np.abs(out[:, 8:16, :3] - 1.0).max() < 1e-6

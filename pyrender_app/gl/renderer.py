@@ -59,7 +59,7 @@ def vertex_values(scene, name: str) -> np.ndarray:
         halve = [np.broadcast_to([0.5 if o.mesh.texture is not None and w == "mirror" else 1.0
                                   for w in (getattr(o.mesh.texture, "wrap_s", ""), getattr(o.mesh.texture, "wrap_t", ""))],
                                  (len(o.mesh.positions), 2)) for o in scene.objects]
-        return (mesh.uvs * np.concatenate(halve)).astype("f4")
+        return np.ascontiguousarray(mesh.uvs * np.concatenate(halve), "f4")
     return mesh.normals.astype("f4")
 
 

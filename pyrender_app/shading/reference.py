@@ -183,8 +183,9 @@ def texels(scene, t, b) -> "np.ndarray | None":
     return out
 
 
-def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
-    """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere)."""
+def shade(scene, options: Options, tri, bary, probe=NO_PROBE, uv_bary=None) -> np.ndarray:
+    """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere).
+    uv_bary: the barycentrics texture coordinates interpolate with (default bary)."""
     rec = options.record
     blinn = options.highlight == "blinn"
     mesh = scene.mesh
@@ -198,7 +199,7 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     albedo = scene.vertex_albedo()
     Cc = None if albedo is None else albedo[corners]          # (K, 3, 3) vertex colours
     mat = Materials(scene, t, None if Cc is None else np.einsum("ki,kij->kj", b, Cc))
-    texel = texels(scene, t, b)
+    texel = texels(scene, t, b if uv_bary is None else uv_bary[covered])
     base_C = mat.C
     if texel is not None:
         mat.C = mat.C * texel                                 # C per pixel: ambient and diffuse
@@ -245,8 +246,23 @@ def reference_image(renderer, scene, options: Options = Options(), gbuf=None):
 def screen_reference(scene, options: Options, tri) -> np.ndarray:
     """float64 (H, W, 4) as reference_image, on triangle ids `tri` with screen-space linear
     barycentrics: the float64 twin of the scan-line engine's interpolation."""
-    rgb = shade(scene, options, tri, screen_barycentrics(scene, tri))
+    screen = screen_barycentrics(scene, tri)
+    uv_bary = None if scene.mesh.uvs is None else perspective_barycentrics(scene, tri, screen)
+    rgb = shade(scene, options, tri, screen, uv_bary=uv_bary)
     return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
+
+
+def perspective_barycentrics(scene, tri, screen) -> np.ndarray:
+    """(H, W, 3) perspective-correct barycentrics of screen-linear ones: b_i / w_i normalized
+    (w_i the corners' clip w), as the scan-line engine divides u/w, v/w by 1/w per pixel."""
+    covered = tri >= 0
+    Pc = scene.mesh.positions[scene.mesh.faces[tri[covered]]] - np.asarray(scene.camera.position, np.float64)
+    vp = cam_math.view_projection(scene.camera)
+    w = Pc @ vp[3, :3] + vp[3, 3]                                              # (K, 3)
+    b = screen[covered] / w
+    out = np.zeros_like(screen)
+    out[covered] = b / b.sum(axis=1, keepdims=True)
+    return out
 
 
 def edge_mask(tri) -> np.ndarray:
