@@ -29,7 +29,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from core import DOCS, Worker, fmt, machine, spread  # noqa: E402  (benchmarks/ is not a package)
 
-SPOT = Path(__file__).resolve().parents[1].parent / "shared" / "meshes" / "spot.obj"   # ../shared beside the checkout
+SPOT = Path(__file__).resolve().parents[1] / "tests" / "meshes" / "spot.obj"   # the test suite's real mesh
 W, H = 320, 240
 SECTION = "## Python API against pyrender"
 START, END = "<!-- api numbers: benchmarks/api_vs_pyrender.py -->", "<!-- end of api numbers -->"

@@ -23,7 +23,7 @@ def scene_from(tmp_path):
 
 @pytest.fixture
 def shared_spot():
-    """spot.obj from ../shared/meshes/ (the real test mesh): skips where absent, fails under CI=true."""
+    """spot.obj, the real test mesh the checkout ships in tests/meshes/."""
     from optional import require_shared, shared_mesh
     path = shared_mesh("spot.obj")
     require_shared(path)

@@ -23,23 +23,20 @@ GLX = "libGLX_mesa.so.0", "libglx-mesa0"
 CHROMIUM = "chromium", "chromium"
 
 
-# The real test meshes: ../shared/meshes/ beside the checkout (CI lays a copy of shared/ there).
-SHARED_MESHES = Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
+# The real test meshes ship with the tests (tests/meshes/, with their licence), so a fresh
+# clone reads them with nothing beside the checkout.
+SHARED_MESHES = Path(__file__).resolve().parent / "meshes"
 
 
 def shared_mesh(name: str) -> Path:
-    """Where a shared real mesh lies (it may be absent: see require_shared)."""
+    """Where a real test mesh lies (tests/meshes/)."""
     return SHARED_MESHES / name
 
 
 def require_shared(path: Path) -> None:
-    """Skip (fail under CI=true) unless the shared mesh `path` is there."""
-    if path.is_file():
-        return
-    msg = f"{path.name}: not in {path.parent} (the shared/ folder beside this checkout)"
-    if in_ci():
-        pytest.fail(f"{msg}; under CI=true this is a failure")
-    pytest.skip(msg)
+    """Fail (never skip) unless the real test mesh `path` is there: it is part of the checkout."""
+    if not path.is_file():
+        pytest.fail(f"{path.name}: not in {path.parent}, where the checkout keeps its test meshes")
 
 
 def in_ci() -> bool:
