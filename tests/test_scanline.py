@@ -17,6 +17,7 @@ from pyrender_app.scanline import kernels as K
 # error is ~n^2 * 1e-16 relative to the largest term; n <= 64 keeps it far
 # below 1e-9, while any wrong coefficient in Eq. 22/30 is off by O(1).
 RTOL = 1e-9
+GATE_MARGIN = 1e-12   # |N.L| below this: the recurrence's sign may differ from the exact one's
 
 unit = st.tuples(*[st.floats(-1, 1)] * 3).map(np.array).filter(lambda v: np.linalg.norm(v) > 0.1) \
     .map(lambda v: v / np.linalg.norm(v))
@@ -65,8 +66,13 @@ def test_hybrid_loop_is_eq10_without_a_square_root_gated_by_n_dot_l(N1, N2, L, V
     assume(_case(N1, N2, L, V, n))
     dv, sb, N, _, _ = _run("hybrid", N1, N2, L, V, n)
     _close(dv, 0.3 + 0.01 * np.arange(n))                              # Gouraud's interpolated intensity
-    rv = ref.eq10_rv_unnormalized(N @ L, N @ V, np.einsum("ij,ij->i", N, N), L @ V)
-    _close(sb, np.where(N @ L > 0, rv, 0.0))
+    nl = N @ L
+    rv = ref.eq10_rv_unnormalized(nl, N @ V, np.einsum("ij,ij->i", N, N), L @ V)
+    # The loop gates on its recurrence's N.L, which carries rounding of ~n * 1e-16: where the exact
+    # N.L is that close to 0 the two gates may disagree (R.V is O(1) there), so those pixels are
+    # left out; anywhere else a wrong gate or a wrong Eq. 10 is off by O(1).
+    clear = np.abs(nl) > GATE_MARGIN
+    _close(sb[clear], np.where(nl > 0, rv, 0.0)[clear])
 
 
 @settings(max_examples=40, deadline=None)
