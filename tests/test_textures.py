@@ -302,3 +302,30 @@ def test_objects_with_different_textures(renderer, engine):
         want = sample_bilinear(scene.objects[k].mesh.texture, uv)
         assert np.abs(out[:, cols, :3] - want).max() < 4e-3
     assert np.abs(out[:, 8:16, :3] - 1.0).max() < 1e-6
+
+
+def test_gltf_sampler_wrap_modes_and_api_keywords(tmp_path):
+    """A glTF's sampler gives the wrap modes (trimesh keeps the image, not the sampler: read from
+    the file's JSON); Mesh.load / from_trimesh take texture=False (none) or an image (replaces)."""
+    import json
+
+    import trimesh
+
+    img = np.random.default_rng(6).integers(0, 256, (8, 8, 3), dtype=np.uint8)
+    _trimesh_quad(img, "pbr").export(str(tmp_path / "quad.gltf"))
+    doc = json.loads((tmp_path / "quad.gltf").read_text())
+    doc["samplers"] = [{"wrapS": 33071, "wrapT": 33648}]
+    for t in doc["textures"]:
+        t["sampler"] = 0
+    (tmp_path / "quad.gltf").write_text(json.dumps(doc))
+    mesh = pa.Mesh.load(tmp_path / "quad.gltf")
+    assert (mesh.texture.wrap_s, mesh.texture.wrap_t) == ("clamp", "mirror")
+    assert np.array_equal(mesh.texture.texels, img[::-1])   # kept bottom row first
+    assert pa.Mesh.load(tmp_path / "quad.gltf", texture=False).texture is None
+    tm = _trimesh_quad(img, "simple")
+    assert np.array_equal(pa.Mesh.from_trimesh(tm).texture.texels, img[::-1])
+    white = np.full((2, 2, 3), 255, np.uint8)
+    assert pa.Mesh.from_trimesh(tm, texture=white).texture.texels.min() == 255
+    assert pa.Mesh.from_trimesh(tm, texture=False).uvs is None
+    with pytest.raises(InputError, match="texture: the mesh has no texture coordinates"):
+        pa.Mesh.from_trimesh(trimesh.creation.box(), texture=white)
