@@ -131,7 +131,7 @@ def defines(scene, options: Options) -> tuple:
         d["MATERIAL_TABLE"] = 1   # objects of several materials: a row per vertex (glsl/common/uniforms.glsl)
     if scene.mesh.colors is not None:
         d["VERTEX_ALBEDO"] = 1    # vertex colours: C per vertex
-    if scene.mesh.uvs is not None:
+    if scene.has_texture():
         d["TEXTURE"] = 1          # a base-colour texture (glsl/common/texture.glsl); absent: the program as before
     chunks = {"METHOD_SURFACE": rec.glsl} if frag_lighting else {}
     return d, chunks

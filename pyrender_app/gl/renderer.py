@@ -88,7 +88,7 @@ def scene_attributes(scene) -> tuple:
     """The ATTRIBUTES this scene has: a material row only for several materials, C only with vertex colours."""
     return tuple(a for a in ATTRIBUTES if not (a == "a_material" and len(scene.materials) == 1
                                                or a == "a_albedo" and scene.mesh.colors is None
-                                               or a == "a_uv" and scene.mesh.uvs is None))
+                                               or a == "a_uv" and not scene.has_texture()))
 
 
 class Geometry:

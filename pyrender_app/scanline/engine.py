@@ -236,7 +236,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
 
     hybrid = lp.surface == K.HYBRID
     fragment_lit = not gouraud
-    textured = scene.mesh.uvs is not None
+    textured = scene.has_texture()
     face_tex = scene.face_texture() if textured else None
 
     def setup(keep, Wc, ndc):
@@ -391,7 +391,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
 def texture_table(scene, dt) -> tuple:
     """(texels, rows): every texture's linear texels (bottom row first, scene/texture.py) flat in
     the state's dtype, and per texture its raster.T_* row; one dummy row for none."""
-    textures = scene.textures()[0] if scene.mesh.uvs is not None else ()
+    textures = scene.textures()[0]
     wraps = {"repeat": R.WRAP_REPEAT, "clamp": R.WRAP_CLAMP, "mirror": R.WRAP_MIRROR}
     flat, rows, off = [], [], 0
     for t in textures:

@@ -365,6 +365,10 @@ class Scene:
         counts = [len(o.mesh.faces) for o in self.objects]
         return np.repeat(np.asarray(self.object_material, np.int32), counts)
 
+    def has_texture(self) -> bool:
+        """Whether any object has a base-colour texture (what the shading program samples)."""
+        return any(o.mesh.texture is not None for o in self.objects)
+
     def textures(self) -> tuple:
         """(distinct textures in order of first use, each object's index into them or -1)."""
         textures, index = [], []

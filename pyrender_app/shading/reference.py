@@ -169,7 +169,7 @@ def _stage(scene, mat, surface, P, centroid, vectors, terms, probe):
 def texels(scene, t, b) -> "np.ndarray | None":
     """float64 (K, 3): the base-colour texel at each shaded point (triangles t, barycentrics b),
     bilinear at uv = sum b_i uv_i, 1 on an untextured object's triangles; None for an untextured scene."""
-    if scene.mesh.uvs is None:
+    if not scene.has_texture():
         return None
     from ..scene.texture import sample_bilinear
 
@@ -247,7 +247,7 @@ def screen_reference(scene, options: Options, tri) -> np.ndarray:
     """float64 (H, W, 4) as reference_image, on triangle ids `tri` with screen-space linear
     barycentrics: the float64 twin of the scan-line engine's interpolation."""
     screen = screen_barycentrics(scene, tri)
-    uv_bary = None if scene.mesh.uvs is None else perspective_barycentrics(scene, tri, screen)
+    uv_bary = None if not scene.has_texture() else perspective_barycentrics(scene, tri, screen)
     rgb = shade(scene, options, tri, screen, uv_bary=uv_bary)
     return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
 
