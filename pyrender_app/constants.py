@@ -93,6 +93,7 @@ MAX_KEY_PARTS = 16
 # ~70); an OBJ with normals is ~77 bytes of text a triangle: 384 MiB is an OBJ
 # of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
+MAX_IMAGE_FILE_BYTES = 256 << 20   # a texture image file (read whole, then decoded)
 PLY_HEADER_BYTES = 64 << 10  # a PLY header is read this far for its checks
 OBJ_CHUNK_BYTES = 4 << 20    # the plain-OBJ reader's piece of the file: its text never held whole
 # Triangles in one mesh, checked before a primitive is built and after a file is

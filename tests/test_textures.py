@@ -329,3 +329,14 @@ def test_gltf_sampler_wrap_modes_and_api_keywords(tmp_path):
     assert pa.Mesh.from_trimesh(tm, texture=False).uvs is None
     with pytest.raises(InputError, match="texture: the mesh has no texture coordinates"):
         pa.Mesh.from_trimesh(trimesh.creation.box(), texture=white)
+
+
+def test_texture_files_that_are_not_images(tmp_path, scene_from):
+    import os
+    light = [{"type": "directional", "direction": [0, 0, -1]}]
+    os.mkfifo(tmp_path / "pipe.png")
+    (tmp_path / "folder.png").mkdir()
+    for name, message in (("missing.png", "image .*missing.png not found"), ("pipe.png", "image .*pipe.png is a FIFO"),
+                          ("folder.png", "image .*folder.png is a folder")):
+        with pytest.raises(InputError, match=r"\[mesh\]\.texture: " + message):
+            scene_from(scene_toml({"primitive": "plane", "texture": name}, light))

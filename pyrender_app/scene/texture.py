@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import MAX_TEXTURE_SIZE
+from ..constants import MAX_IMAGE_FILE_BYTES, MAX_TEXTURE_SIZE
 from ..errors import InputError
 
 WRAPS = ("repeat", "clamp", "mirror")
@@ -76,11 +76,17 @@ def texture_of_image(image, where: str, wrap=("repeat", "repeat"), source: str =
 
 
 def read_texture(path: Path, where: str) -> Texture:
-    """A Texture of an image file; one that cannot be read is an InputError naming it."""
+    """A Texture of an image file; one that cannot be read is an InputError naming it (a FIFO,
+    a device or a file over MAX_IMAGE_FILE_BYTES is refused before it is read)."""
+    import io
+
     from PIL import Image, UnidentifiedImageError
 
+    from .safe_read import read_bounded
+
+    data = read_bounded(path, "image", MAX_IMAGE_FILE_BYTES, where)
     try:
-        with Image.open(path) as im:
+        with Image.open(io.BytesIO(data)) as im:
             im.load()
             return texture_of_image(im, f"{where} {path}", source=str(path))
     except (OSError, UnidentifiedImageError, ValueError, Image.DecompressionBombError) as e:
