@@ -1,10 +1,10 @@
+#if SPLIT_SPECULAR
+vec3 g_specular_sum = vec3(0.0);   // the highlights, summed apart (a textured Gouraud)
+#endif
 // Eq. 1, I = Kd(N.L) + Ks(R.V)^n, for one light as docs/scene-format.md (shading) writes it:
 // radiance * (kd C diff + ks C_s spec), diff = max(N'.L, 0) and
 // spec = (R.V or N'.H_b)^n only where N'.L > 0; accumulate_lights sums it.
 // STAGE_NEEDS_* say which terms this stage computes (hybrid splits them).
-#if SPLIT_SPECULAR
-vec3 g_specular_sum = vec3(0.0);   // the highlights, summed apart (a textured Gouraud)
-#endif
 vec3 eq01_light_term(Surface s, LightSample ls, vec3 V) {
     float NL = surface_diffuse(s, ls.L);
     vec3 c = vec3(0.0);
