@@ -11,6 +11,7 @@ class and each key a keyword with the same default and the same checks:
         rgba, depth = r.render(scene, depth=True)            # and eye-space depth (H, W)
     pa.save_png(rgba, "out.png", srgb=True)                   # or pa.to_pil(rgba), pa.show(rgba)
     report = pa.compare(scene, methods=["phong", "reflection"])   # report.json's dict
+    advice = pa.advise(scene, max_error=0.01)                     # advise.json's dict: the fastest within it
 
 Names are imported on first use, so `import pyrender_app` (and the command
 line's start) stays cheap.
@@ -25,12 +26,14 @@ _API = {
     "load_scene": "scene.scene", "parse_scene": "scene.scene", "Scene": "scene.scene", "Material": "scene.scene",
     "DirectionalLight": "scene.scene", "PointLight": "scene.scene", "SpotLight": "scene.scene", "Camera": "scene.scene",
     "Object": "scene.scene", "load_objects": "scene.scene", "Mesh": "scene.mesh", "OffscreenRenderer": "offscreen", "compare": "analysis.comparison",
+    "advise": "analysis.advise",
     "InputError": "errors", "NoOpenGLError": "errors",
     "save_png": "output.pictures", "to_pil": "output.pictures", "show": "output.pictures",
 }
 __all__ = sorted(_API)
 
 if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imports lazily
+    from .analysis.advise import advise
     from .analysis.comparison import compare
     from .errors import InputError, NoOpenGLError
     from .scene.mesh import Mesh

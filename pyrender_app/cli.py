@@ -13,7 +13,8 @@ import sys
 
 from .shading import methods as M
 from .errors import InputError, NoOpenGLError
-from .constants import MAX_COUNT, MAX_REPEATS, MAX_SIZE
+from .analysis.advise import METRICS as ADVISE_METRICS
+from .constants import BENCH_REPEATS, MAX_COUNT, MAX_REPEATS, MAX_SIZE
 from .shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
 from .pipes import quiet_when_closed
 
@@ -53,6 +54,17 @@ def _positive(text: str, most: int = MAX_COUNT) -> int:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
     if v > most:
         raise argparse.ArgumentTypeError(f"at most {most}, got {v}")
+    return v
+
+
+def _budget(text: str) -> float:
+    import math
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v) or v < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
     return v
 
 
@@ -139,7 +151,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
     _many_methods_options(b)
-    b.add_argument("--repeats", type=_repeats, default=15, help=f"timed rounds (default 15, at most {MAX_REPEATS})")
+    b.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+                   help=f"timed rounds (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
     b.add_argument("--frames", type=_positive, default=None,
                    help="draws per timed sample (default: enough for ~100 ms)")
     b.add_argument("--no-specialization", action="store_true",
@@ -147,6 +160,24 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--layers", type=_positive, default=None,
                    help="times the mesh is drawn per frame (depth test <=, so every layer is shaded; "
                         "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
+
+    a = sub.add_parser("advise", help="the fastest method within an error budget on this scene and machine: "
+                                      "advise.json and advise.png")
+    a.add_argument("scene", help=SCENE_HELP)
+    a.add_argument("--max-error", type=_budget, required=True, metavar="E",
+                   help="the largest error allowed, in the metric's units (>= 0)")
+    a.add_argument("--metric", choices=ADVISE_METRICS, default=ADVISE_METRICS[0],
+                   help="the error bounded, as compare reports it against float64 phong (default max_abs_error)")
+    a.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
+    a.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
+    a.add_argument("--width", type=_size, help=WIDTH_HELP)
+    a.add_argument("--height", type=_size, help=HEIGHT_HELP)
+    a.add_argument("--out", required=True, help="output folder (created if missing): advise.json and advise.png")
+    a.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+                   help=f"timed rounds, as bench's (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
+    a.add_argument("--frames", type=_positive, default=None,
+                   help="frames per timed sample (default: bench's, enough for ~100 ms on GL)")
+    _engine_options(a)
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
     s.add_argument("--out", required=True, help="output folder (created if missing): stress.json and its page")

@@ -65,6 +65,7 @@ POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it 
 # --- counts on the command line ---------------------------------------------------
 MAX_REPEATS = 1000        # timed rounds (bench, claims): 31 take minutes; 1000 a working day
 MAX_COUNT = 1_000_000     # any other count (--frames, --layers)
+BENCH_REPEATS = 15        # bench's and advise's default timed rounds: medians steady to a few % on llvmpipe
 
 # --- the Python API's GL contexts (docs/api.md) --------------------------------
 # Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making

@@ -96,6 +96,37 @@ def time_variants(variants: dict, repeats: int, frames: int, advance=None, layer
     return interleave(variants, repeats, ms, warmup=WARMUP_ROUNDS, after_round=advance)
 
 
+def gl_samples(renderer, scene, names, vectors, highlight, repeats: int, frames: int | None = None,
+               layers: int | None = None, advance=None) -> tuple:
+    """bench's GL timing of `names` (phong added as the baseline where missing) on `scene`:
+    ({name: [ms per frame, one per round]}, frames per sample, layers). Each method's program
+    is prepared once, then time_variants; frames/layers None: frames_for / layers_for."""
+    from ..shading.options import Options
+
+    base = M.REFERENCE
+    timed = tuple(names) if base in names else (base,) + tuple(names)
+    renderer.use(scene)   # uploads the mesh and checks the size against this GL's limit
+    variants = {n: (renderer, renderer.prepare(scene, Options(n, vectors, highlight))[1]) for n in timed}
+    layers = layers or layers_for(renderer, variants[base][1])
+    frames = frames or frames_for(renderer, variants[base][1], layers)
+    return time_variants(variants, repeats, frames, advance, layers), frames, layers
+
+
+def scanline_samples(scene, names, options, repeats: int, frames: int | None = None) -> tuple:
+    """bench's scan-line timing of `names` (phong added where missing): (scanline.timings' dict,
+    frames per sample); options: the baseline's (engine, precision, vectors, highlight)."""
+    from dataclasses import replace
+
+    from .. import scanline
+    from ..scanline.engine import frames_per_sample
+
+    base = M.REFERENCE
+    timed = tuple(names) if base in names else (base,) + tuple(names)
+    options = replace(options, method=base)
+    per_sample = frames or frames_per_sample(scene, options, SCANLINE_SAMPLE_S, MAX_FRAMES)
+    return scanline.timings(scene, timed, options, repeats, per_sample=per_sample), per_sample
+
+
 def paired_ratio(xs: list, base: list) -> float:
     """Median over rounds of xs[r] / base[r]."""
     return statistics.median(x / b for x, b in zip(xs, base))

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..shading import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
-from ..analysis.bench import MAX_FRAMES, SCANLINE_SAMPLE_S, WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio, summary, table, time_variants
+from ..analysis.bench import WARMUP_ROUNDS, _progress, diffuse_directional, gl_samples, paired_ratio, scanline_samples, summary, table, time_variants
 from ..analysis.comparison import accuracy, setup
 from ..shading.options import Options
 from ..gl.platforms import create_context, gl_version_string, renderer_string
@@ -33,7 +33,6 @@ def run(args) -> int:
     w, h = renderer.size
     base = M.REFERENCE
     timed = s.names if base in s.names else (base,) + s.names
-    variants = {n: (renderer, renderer.prepare(s.scene, Options(n, s.vectors, s.highlight))[1]) for n in timed}
 
     spec_variants = {}
     if not args.no_specialization:
@@ -42,14 +41,13 @@ def run(args) -> int:
         spec_variants = {"specialized": (plain, plain.prepare(plain_scene, Options(base))[1]),
                          "uber": (plain, plain.prepare(plain_scene, Options(base, uber=True))[1])}
 
-    layers = getattr(args, "layers", None) or layers_for(renderer, variants[base][1])
-    frames = args.frames or frames_for(renderer, variants[base][1], layers)
     total = len(s.names) + args.repeats * (2 if spec_variants else 1)
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
-        samples = time_variants(variants, args.repeats, frames, advance, layers)
+        samples, frames, layers = gl_samples(renderer, s.scene, s.names, s.vectors, s.highlight, args.repeats,
+                                             args.frames, getattr(args, "layers", None), advance)
         spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
                         if spec_variants else None)
 
@@ -106,8 +104,7 @@ def run_scanline(args, s) -> int:
     """The scan-line engine's bench: whole frames timed round by round as GL's are,
     plus each method's inner loop alone (ns per shaded pixel) and span setup
     (pyrender_app/scanline/engine.py: timings)."""
-    from .. import scanline
-    from ..scanline.engine import describe, frames_per_sample, round_ratios
+    from ..scanline.engine import describe, round_ratios
 
     ctx = create_context()
     renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
@@ -119,8 +116,7 @@ def run_scanline(args, s) -> int:
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
                             engine=s.engine, precision=s.precision)
-        per_sample = args.frames or frames_per_sample(s.scene, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
-        t = scanline.timings(s.scene, timed, s.options(base), args.repeats, per_sample=per_sample)
+        t, per_sample = scanline_samples(s.scene, s.names, s.options(base), args.repeats, args.frames)
         if advance:
             advance()
     h, w = ref.shape[:2]

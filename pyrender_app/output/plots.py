@@ -6,7 +6,20 @@ import io
 
 import numpy as np
 
+from ..shading import methods as M
+
 ERROR_FLOOR = 1e-7  # exact methods sit at float32 rounding; a log axis needs a floor
+
+# One colour per method, the same in every plot of methods (bench, advise, the claims page):
+# matplotlib's tab10, then six more that tab10 lacks, in the registry's order.
+_PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+            "#bcbd22", "#17becf", "#000080", "#808000", "#00ced1", "#ff1493", "#556b2f", "#b8860b")
+METHOD_COLOURS = dict(zip(M.ALL_NAMES, _PALETTE))
+OTHER_COLOUR = "#444444"   # anything that is not a method (a program variant)
+
+
+def method_colour(name: str) -> str:
+    return METHOD_COLOURS.get(name, OTHER_COLOUR)
 
 
 def _clusters(points_px, radius_px=8.0):
@@ -89,7 +102,8 @@ def figure(result: dict):
                                 (axes[1], "flip_mean", "mean FLIP error", False)):
         y = [max(m[key], ERROR_FLOOR) if log else m[key] for m in ms]
         for i, n in enumerate(names):
-            ax.errorbar([x[i]], [y[i]], xerr=[[xerr[0][i]], [xerr[1][i]]], fmt="o", capsize=4, label=n)
+            ax.errorbar([x[i]], [y[i]], xerr=[[xerr[0][i]], [xerr[1][i]]], fmt="o", capsize=4, label=n,
+                        color=method_colour(n))
         panels.append((ax, y))
         if log:
             ax.set_yscale("log")
@@ -102,16 +116,22 @@ def figure(result: dict):
         ax.grid(True, alpha=0.3)
     fig.suptitle(f"{result.get('scene', '')} {result['width']}x{result['height']} on {result['renderer']}",
                  fontsize=10)
+    _label_points(fig, [(ax, x, y, names) for ax, y in panels], dpi)
+    return fig
+
+
+def _label_points(fig, panels, dpi):
+    """Name each point (points that nearly coincide share one label), the labels kept apart
+    and inside the frame; panels: (axes, x, y, names)."""
     fig.canvas.draw()
     fig.set_layout_engine("none")  # the axes stay where they are while labels are placed
-    for ax, y in panels:
+    for ax, x, y, names in panels:
         px = ax.transData.transform(np.column_stack([x, y]))
         texts = [ax.annotate(", ".join(names[i] for i in group), (x[group[0]], y[group[0]]),
                              textcoords="offset points", xytext=(6, 6), fontsize=8, ha="left", va="bottom",
                              bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.8))
                  for group in _clusters(px)]
         _separate(ax, texts, px, dpi)
-    return fig
 
 
 def error_vs_time(result: dict) -> bytes:
@@ -122,4 +142,53 @@ def error_vs_time(result: dict) -> bytes:
     """
     buf = io.BytesIO()
     figure(result).savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def advise_figure(result: dict):
+    """advise.png's Figure: each method's error (log axis) against its median ms per frame, in
+    its own colour; the budget as a horizontal line, the Pareto front as a step line, the
+    choice ringed and named in the title."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    names = list(result["methods"])
+    ms = result["methods"]
+    x = [ms[n]["median_ms"] for n in names]
+    y = [max(ms[n]["error"], ERROR_FLOOR) for n in names]
+    dpi = 110
+    fig = Figure(figsize=(7.5, 4.6), dpi=dpi, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    for i, n in enumerate(names):
+        ax.scatter([x[i]], [y[i]], s=36, color=method_colour(n), zorder=3, label=n,
+                   marker="o" if ms[n]["within_budget"] else "x")
+    front = result["pareto"]
+    ax.step([ms[n]["median_ms"] for n in front], [max(ms[n]["error"], ERROR_FLOOR) for n in front],
+            where="post", color="grey", lw=0.8, ls="--", zorder=1, label="Pareto front")
+    budget = max(result["budget"], ERROR_FLOOR)
+    ax.axhline(budget, color="#cf222e", lw=1.0, zorder=2, label=f"budget {result['budget']:g}")
+    c = result["choice"]
+    if c is not None:
+        ax.scatter([ms[c]["median_ms"]], [max(ms[c]["error"], ERROR_FLOOR)], s=220, facecolors="none",
+                   edgecolors="black", lw=1.5, zorder=4, label=f"choice: {c}")
+    ax.set_yscale("log")
+    ax.margins(x=0.15, y=0.15)
+    ax.set_xlabel("ms per frame (median over interleaved rounds, as bench times it)")
+    ax.set_ylabel(f"{result['metric']} against float64 phong (floor {ERROR_FLOOR:g})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # outside: it hides no point
+    verdict = f"choice: {c}" if c is not None else f"no method within budget; most accurate: {result['most_accurate']}"
+    fig.suptitle(f"advise, {result['engine']} {result['width']}x{result['height']}: {verdict}\n"
+                 f"{result['renderer']}", fontsize=9)
+    _label_points(fig, [(ax, x, y, names)], dpi)
+    return fig
+
+
+def advise_plot(result: dict) -> bytes:
+    """advise.png's bytes (advise_figure)."""
+    buf = io.BytesIO()
+    advise_figure(result).savefig(buf, format="png")
     return buf.getvalue()
