@@ -18,7 +18,8 @@ IDS = ("prop-2.1", "duff-op-count", "hybrid-op-count", "reflection-op-count", "r
        "hybrid-faster-than-phong", "eq34-faster-than-eq33", "reflection-indistinguishable", "spot-narrower-eq37",
        "blinn-needs-higher-exponent", "interpolate-f-minus-p", "wrap-axis-fails", "break-even-span",
        "wrap-faster-than-normalize", "eq34-equals-eq17", "nh-advantage-small", "previous-vector-avoids-failure",
-       "wrap-fails-near-opposite", "view-axis-best", "f1-normalized-edges", "division-slower-than-multiplication")
+       "wrap-fails-near-opposite", "view-axis-best", "f1-normalized-edges", "division-slower-than-multiplication",
+       "spot-recurrence-faster")
 
 
 def ratios(median, lo=None, hi=None):
@@ -202,6 +203,57 @@ def test_f_minus_p_verdict_follows_count_and_time(base):
     r = C.interpolate_f_minus_p(slow)
     # an interval wholly above 1 reads slower, not "within the spread"
     assert r["verdict"] == "conditional" and "slower" in r["measured"]["condition"]
+
+
+def test_a_small_effect_with_a_tight_interval_is_equal_not_slower():
+    # within 1 +- 2% is checked before faster/slower: a 0.4% effect is not there (docs/claims.md)
+    from pyrender_app.scanline import looptime as T
+    tight = V.ratio_summary(list(np.linspace(1.003, 1.005, 31)))
+    assert tight["ci95"][0] > 1.0
+    assert V.faster(tight) == "equal" and T.decided(tight) == "equivalent"
+    assert V.faster(V.ratio_summary(list(np.linspace(1.03, 1.05, 31)))) == "fails"
+
+
+def test_a_pairs_loops_run_adjacent_a_b_b_a_then_b_a_a_b(monkeypatch):
+    # time_pairs' schedule, with a timer that records instead of timing
+    from pyrender_app.scanline import looptime as T
+    log = []
+    monkeypatch.setattr(T, "_timer", lambda loops, n, dt: lambda lp: log.append(lp) or 1.0)
+    out = T.time_pairs({"p": ("a", "b"), "q": ("c", "d")}, V.ratio_summary, min_rounds=2, max_rounds=2)
+    assert log == list("abbacddc") + list("dccdbaab")       # the pairs' order rotates too
+    assert out["pairs"]["p"]["ratios"] == [1.0, 1.0] and out["pairs"]["p"]["span_px"] == T.SPAN_PX
+
+
+def _ops(sqrt_ns, div_ns=1.0, mul_ns=0.25):
+    return {"mul latency": [mul_ns] * 6, "div latency": [div_ns] * 6, "sqrt latency": [sqrt_ns] * 6,
+            "mul throughput": [mul_ns / 4] * 6, "div throughput": [div_ns / 4] * 6, "sqrt throughput": [sqrt_ns / 4] * 6}
+
+
+def test_wrap_verdict_says_which_of_its_two_pairs_holds(base):
+    both = changed(base, ["scanline"], timed({"wrap/normalize": [0.8] * 8, "wrap-view/normalize": [0.7] * 8}))
+    both = changed(both, ["gl", "vectors", "ratio"], ratios(0.8))
+    assert verdict(C.wrap_faster_than_normalize, both) == "holds"
+    one = changed(base, ["scanline"], timed({"wrap/normalize": [1.2] * 8, "wrap-view/normalize": [0.7] * 8},
+                                            operations=_ops(1.1)))
+    one = changed(one, ["gl", "vectors", "ratio"], ratios(0.8))
+    r = C.wrap_faster_than_normalize(one)
+    assert r["verdict"] == "conditional"
+    cond = r["measured"]["condition"]
+    assert "holds on scan-line Eq. 38" in cond and "scan-line Eq. 36 (L about S) (slower)" in cond
+    assert r["measured"]["scanline_eq38"]["loops"]["a"].startswith("view: V' by Eq. 38")
+    # a verdict that does not hold here says why: the square root is cheap on this CPU
+    assert "1.10 divisions" in r["measured"]["why_not_faster_here"]
+
+
+def test_spot_recurrence_verdict_follows_its_pair(base):
+    assert verdict(C.spot_recurrence_faster, base) == "conditional"         # not timed: said so
+    fast = changed(base, ["scanline"], timed({"spot-eq37/normalize": [0.8, 0.82, 0.81] * 3}))
+    r = C.spot_recurrence_faster(fast)
+    assert r["verdict"] == "holds" and r["measured"]["scanline"]["loops"]["b"] == "spot: S.L/|L|, recurrences"
+    assert "why_not_faster_here" not in r["measured"]
+    slow = changed(base, ["scanline"], timed({"spot-eq37/normalize": [1.1, 1.12, 1.11] * 3}, operations=_ops(0.9)))
+    r = C.spot_recurrence_faster(slow)
+    assert r["verdict"] == "fails" and "square root for 2 multiplications" in r["measured"]["why_not_faster_here"]
 
 
 def test_break_even_verdict_weighs_the_span_lengths(base):

@@ -118,27 +118,28 @@ def test_the_claims_scanline_measurements_time_the_engine_s_loops_in_pairs():
     for p in got["pairs"].values():       # at least 6 rounds: enough for a 95% interval of the median
         assert len(p["ratios"]) >= 6 and min(p["ratios"]) > 0 and len(p["loops"]) == 2
     assert len(got["break_even"]["rounds"]) >= 6
-    assert set(got["operations"]) == {"mul latency", "div latency", "mul throughput", "div throughput"}
+    assert set(got["operations"]) == {f"{op} {kind}" for op in ("mul", "div", "sqrt") for kind in ("latency", "throughput")}
+    assert {p["span_px"] for p in got["pairs"].values()} == {131072}   # the span docs/claims.md states
     assert sum(got["span_lengths"]["demo 64x48"]) > 100
     assert got["accuracy"][M.PHONG.name]["max_abs_error"] < 1e-4 < got["accuracy"][M.HYBRID.name]["max_abs_error"]
 
 
-def test_p_then_subtract_mode_of_the_vector_loop_gives_the_same_light_vectors():
-    # Section 5's alternative the claims time: F - P formed from the interpolated P
-    # instead of advancing F - P; the same values (to float64 rounding), 3 more adds a pixel
+def test_the_point_light_pairs_compute_what_their_claims_compare():
+    # Sections 5-6's minimal loops (looptime.POINT_LOOPS), float64: F - P advanced equals F - P
+    # formed from the advanced P (to rounding); Eq. 36, Eq. 38 and Eq. 37 are close to the
+    # normalized vectors they replace, not equal; every output varies along the span
     from pyrender_app.scanline import looptime as T
     out = {}
-    for lp in (T.FP_LOOP, T.PSUB_LOOP):
+    for lp in T.POINT_LOOPS:
         fn, head, st, k = T._args(lp, 512, np.float64)
-        out[lp] = [np.zeros((1, 512)) for _ in range(k)]
-        fn(*head, *T._fresh(st), *out[lp])
-    for a, b in zip(out[T.FP_LOOP], out[T.PSUB_LOOP]):
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
-    assert np.ptp(out[T.FP_LOOP][0]) > 1e-4            # N'.L varies along the span: not a vacuous match
-    out = {}
-    for lp in (T.NORMALIZE_LOOP, T.WRAP_LOOP):           # Eq. 36 against Eq. 35: close, not equal
-        fn, head, st, k = T._args(lp, 512, np.float64)
-        out[lp] = [np.zeros((1, 512)) for _ in range(k)]
-        fn(*head, *T._fresh(st), *out[lp])
-    d = np.abs(out[T.NORMALIZE_LOOP][0] - out[T.WRAP_LOOP][0]).max()
-    assert 1e-9 < d < 0.05
+        o = T._outs(512, k, np.float64)
+        fn(*head, *T._fresh(st), *o)
+        out[lp] = o[0]
+        assert np.ptp(o[0]) > 1e-6, lp
+    for a, b in ((T.FP_LOOP, T.PSUB_LOOP), (T.FP_RAW_LOOP, T.PSUB_RAW_LOOP)):
+        np.testing.assert_allclose(out[a], out[b], rtol=0, atol=1e-12)
+    for a, b in ((T.WRAP_LOOP, T.NORMALIZE_LOOP), (T.WRAP_VIEW_LOOP, T.NORMALIZE_VIEW_LOOP),
+                 (T.SPOT37_LOOP, T.SPOT_NORMALIZE_LOOP)):
+        assert 1e-9 < np.abs(out[a] - out[b]).max() < 0.01, a
+
+

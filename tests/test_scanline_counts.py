@@ -22,6 +22,7 @@ PAIRS = {
     "reflection-faster-than-duff (Eq. 34)": ("reflection-eq34", "duff-eq34"),
     "hybrid-faster-than-phong": ("hybrid", "duff-eq34"),
     "eq34-faster-than-eq33": ("duff-eq34", "duff-eq33"),
+    "nh-advantage-small": ("duff-blinn", "duff-eq34"),
 }
 IR_OP = {"adds": "fadd", "subs": "fsub", "muls": "fmul", "divs": "fdiv", "sqrts": "sqrt"}
 
@@ -46,6 +47,45 @@ def test_compiled_pairs_differ_as_the_papers_counts_differ(claim):
     paper = {x: {op: M.LOOPS[x].paper[op] + M.LOOPS[x].unstated.get(op, 0) for op in C.OPS} for x in (a, b)}
     for op in C.OPS:
         assert mix[a][IR_OP[op]] - mix[b][IR_OP[op]] == paper[a][op] - paper[b][op], (claim, op)
+
+
+# Sections 5-6's pairs (minimal loops, looptime.POINT_LOOPS): a - b per pixel as their docstrings
+# and docs/claims.md state them
+POINT_PAIR_DIFFERENCE = {
+    "fp/p-then-subtract": {"subs": -3}, "fp/p-then-subtract raw": {"subs": -3},
+    "wrap/normalize": {"adds": 5, "subs": 3, "muls": 4, "sqrts": -1},
+    "wrap-view/normalize": {"adds": 1, "subs": 1, "muls": 1, "sqrts": -1},
+    "spot-eq37/normalize": {"subs": 1, "muls": 2, "sqrts": -1},
+}
+
+
+def _point_mix(loop):
+    from pyrender_app.scanline import looptime as T
+    from pyrender_app.scanline import mix
+    span, st = T.point_state(loop, 64, np.float64)
+    counted, _, _ = K.count_span(getattr(K, span), 16, T.point_state(loop, 16, np.float64)[1])
+    return mix.per_pixel(span, 1, st=st), C.full(counted)
+
+
+def test_every_timed_pair_is_covered_by_a_compiled_mix_test():
+    from pyrender_app.claims import scanline as SC
+    from pyrender_app.scanline import looptime as T
+    covered = {(M.LOOPS[a].span, M.LOOPS[b].span) for a, b in PAIRS.values()} | {
+        (M.LOOPS["hybrid"].span, M.LOOPS["phong-vector"].span)}
+    for name, (a, b) in SC.pairs().items():
+        assert (a, b) in covered or name in POINT_PAIR_DIFFERENCE and {a, b} <= set(T.POINT_LOOPS), name
+
+
+@pytest.mark.parametrize("pair", list(POINT_PAIR_DIFFERENCE))
+def test_point_light_pairs_compile_to_their_counted_operations_and_differ_only_in_the_claim(pair):
+    from pyrender_app.claims import scanline as SC
+    a, b = SC.pairs()[pair]
+    got = {x: _point_mix(x) for x in (a, b)}
+    for x, (mix, counted) in got.items():
+        assert {op: mix[IR_OP[op]] for op in C.OPS} == counted, x
+        assert mix["fcmp"] == 0 and mix["select"] == 0, x      # no guard, no branch: nothing but the claim
+    for op in C.OPS:
+        assert got[a][1][op] - got[b][1][op] == POINT_PAIR_DIFFERENCE[pair].get(op, 0), (pair, op)
 
 
 def test_the_wrap_pair_and_the_vector_phong_pair_differ_where_their_loops_say():

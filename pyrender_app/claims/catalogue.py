@@ -86,19 +86,39 @@ def _timed(data, pair):
         return NOT_MEASURED
     return {"engine": _engine(data), "what": dict(zip(("a", "b"), PAIRS[pair])),
             "loops": dict(zip(("a", "b"), p.get("loops") or ("?", "?"))), "ratio": V.ratio_summary(p["ratios"]),
-            "decided": p.get("decided") or f"undecided after {len(p['ratios'])} rounds"}
+            "span_px": p.get("span_px"), "decided": p.get("decided") or f"undecided after {len(p['ratios'])} rounds"}
 
 
-TIMING_HOW = ("scan-line engine: time(a)/time(b) of the two compiled span loops per interleaved round "
-              "(one thread, warm, each over the same 131072-pixel span, state set up by its own setup "
-              "outside the timed region), sampled in batches until the 95% interval of the median ratio "
-              "excludes 1 or lies within 1 +- 2% (at most 400 rounds); ")
+def _why_not(data, m, trade: str):
+    """Where the scan-line outcome is not 'faster': what the pair trades and what those operations
+    cost on this CPU (float32 latencies), the reason a 2001 argument need not hold here."""
+    t = m.get("scanline")
+    if not isinstance(t, dict) or V.faster(t["ratio"]) == "holds":
+        return
+    ops = _scanline(data, "operations")
+    text = f"the pair trades {trade}"
+    if ops and "sqrt latency" in ops:
+        med = {k: float(np.median(v)) for k, v in ops.items()}
+        text += (f"; on this CPU a float32 square root's latency is {med['sqrt latency']:.2f} ns = "
+                 f"{med['sqrt latency'] / med['div latency']:.2f} divisions = "
+                 f"{med['sqrt latency'] / med['mul latency']:.1f} multiplications (throughput "
+                 f"{med['sqrt throughput'] / med['div throughput']:.2f} divisions), where on the paper's "
+                 "x87 hardware of 2001 it cost tens of cycles, many additions; what a loop saves by "
+                 "dropping one can be less than the operations it adds")
+    m["why_not_faster_here"] = text
+
+
+TIMING_HOW = ("scan-line engine: time(a)/time(b) of the two compiled span loops per round, the two run "
+              "adjacent (A B B A, the next round B A A B; the pairs' order rotated round by round), one "
+              "thread, warm, each over the same 131072-pixel span (`span_px`), state in registers, set up "
+              "by its own setup outside the timed region; sampled in batches until the 95% interval of the "
+              "median ratio lies within 1 +- 2% or excludes 1 (at most 400 rounds); ")
 GL_HOW = ("GL: time of whole frames per interleaved round (bench's harness: warm-up, order rotated, "
           "ctx.finish() + perf_counter). ")
-RULE_HOW = ("Faster: the interval wholly below 1; slower: wholly above; equal: within 1 +- 2%.")
+RULE_HOW = ("Equal: the interval within 1 +- 2% (checked first); faster: wholly below 1; slower: wholly above.")
 
 
-def _faster(claim, data, pair, statement, section, variants=()):
+def _faster(claim, data, pair, statement, section, variants=(), trade=None):
     per, m = {}, {}
     for label, t in data["gl"]["timing"].items():
         if pair not in t["ratios"]:
@@ -114,7 +134,11 @@ def _faster(claim, data, pair, statement, section, variants=()):
         m[key] = _timed(data, vpair)
     m["gpu"] = data.get("gpu") or GPU_NOT_MEASURED
     m["outcome_by_engine"] = {e: V.OUTCOME[v] for e, v in per.items()}
+    if trade:
+        _why_not(data, m, trade)
     how = TIMING_HOW + GL_HOW + RULE_HOW + (" The variants beside 'scanline' are reported, not voted." if variants else "")
+    if not per:
+        return record(claim, section, statement, ("conditional", "not timed here (no numba, no GL pair)"), m, how)
     return record(claim, section, statement, V.across_engines(per), m, how)
 
 
@@ -122,14 +146,16 @@ def reflection_faster_than_duff(data):
     return _faster("reflection-faster-than-duff", data, "reflection/duff",
                    "Reflection shading is faster than Duff's method in the inner loop: it trades the square "
                    "root for 1 addition (4 add 1 div against 3 add 1 div 1 sqrt), at the price of more setup "
-                   "per scan line.", "4", (("scanline_eq34", "reflection/duff eq34"),))
+                   "per scan line.", "4", (("scanline_eq34", "reflection/duff eq34"),),
+                   "a square root for one addition")
 
 
 def hybrid_faster_than_phong(data):
     return _faster("hybrid-faster-than-phong", data, "hybrid/phong",
                    "Hybrid shading (Gouraud diffuse, square-root-free specular: 5 add 1 div) is a very fast "
                    "method, faster than the paper's Phong shading (Duff's method with Eq. 34 highlights: "
-                   "4 add 1 sub 3 mul 1 div 1 sqrt).", "3, 7", (("scanline_vector_phong", "hybrid/vector-phong"),))
+                   "4 add 1 sub 3 mul 1 div 1 sqrt).", "3, 7", (("scanline_vector_phong", "hybrid/vector-phong"),),
+                   "a square root and 3 multiplications for 1 addition")
 
 
 def _single(claim, data, pair, statement, section, untimed):
@@ -243,14 +269,17 @@ def wrap_axis_fails(data):
 def interpolate_f_minus_p(data):
     f = data["fp"]
     ops_a, ops_b = f["counts"]["interpolate_F_minus_P"], f["counts"]["interpolate_P_then_subtract"]
-    m = {"counts_per_pixel": f["counts"], "scanline": _timed(data, "fp/p-then-subtract")}
+    m = {"counts_per_pixel": f["counts"], "scanline": _timed(data, "fp/p-then-subtract"),
+         "scanline_no_normalize": _timed(data, "fp/p-then-subtract raw")}
     t = m["scanline"]["ratio"] if isinstance(m["scanline"], dict) else None
     return record("interpolate-f-minus-p", "5",
                   "Interpolating F - P directly is faster than interpolating P and then subtracting it from F.",
                   V.cheaper(ops_a, ops_b, t), m,
-                  "operations counted per pixel while each recurrence runs; time: the engine's vector loop "
-                  "with one point light, F - P advanced against F - P formed from the advanced P. "
-                  + TIMING_HOW + RULE_HOW)
+                  "operations counted per pixel while each recurrence runs; time: two minimal loops with one "
+                  "point light, the vector and its step in registers, that differ only in the claim: F - P "
+                  "advanced (3 adds) against P advanced and F - P formed (3 adds, 3 subs), each then "
+                  "normalizing L and taking N.L (the variant 'scanline_no_normalize': N.L of the unnormalized "
+                  "L, the 3 subtractions against fewer other operations). " + TIMING_HOW + RULE_HOW)
 
 
 def break_even_span(data):
@@ -298,9 +327,11 @@ TROUBLE_DEG = 45.0
 def wrap_faster_than_normalize(data):
     statement = ("Wrapping L about S (Eq. 36) and V about v (Eq. 38) is faster than normalizing F - P and "
                  "E - P per pixel (Sections 5.1, 6).")
-    per, m = {}, {"scanline": _timed(data, "wrap/normalize")}
-    if isinstance(m["scanline"], dict):
-        per["scan-line engine"] = V.faster(m["scanline"]["ratio"])
+    per, m = {}, {"scanline": _timed(data, "wrap/normalize"), "scanline_eq38": _timed(data, "wrap-view/normalize")}
+    for key, label in (("scanline", "scan-line Eq. 36 (L about S)"), ("scanline_eq38", "scan-line Eq. 38 (V about v)")):
+        if isinstance(m[key], dict):
+            per[label] = V.faster(m[key]["ratio"])
+    _why_not(data, m, "a square root for 5 additions, 3 subtractions and 4 multiplications (Eq. 36)")
     g = data["gl"]["vectors"]                           # measure() always times the GL pair
     m["gl_demo"] = {"engine": f"GL, {data['machine']['renderer']}", "ratio": g["ratio"], "scene": g["scene"],
                     "size": g["size"], "pair": "phong --vectors reflect / exact (point light, local viewer)"}
@@ -309,8 +340,20 @@ def wrap_faster_than_normalize(data):
     m["outcome_by_engine"] = {e: V.OUTCOME[v] for e, v in per.items()}
     verdict = V.across_engines(per)
     return record("wrap-faster-than-normalize", "5.1, 6", statement, verdict, m,
-                  "scan-line engine: its vector loop with one point light, L' by Eq. 36 against L = (F - P)/|F - P| "
-                  "(Eq. 35), the same loop otherwise; " + TIMING_HOW + GL_HOW + RULE_HOW)
+                  "scan-line engine, two pairs, each voting: 'scanline' L' by Eq. 36 about S against "
+                  "L = (F - P)/|F - P| (Eq. 35), F - P advanced in both; 'scanline_eq38' V' by Eq. 38 about the "
+                  "paper's v = [0, 0, -1] (v's zero components drop two additions, two products of H.v and two "
+                  "subtractions of -v) against V = (E - P)/|E - P|; each loop then takes N.L' and does nothing "
+                  "else (no spot base, no S.L). The condition names which pair holds. "
+                  + TIMING_HOW + GL_HOW + RULE_HOW)
+
+
+def spot_recurrence_faster(data):
+    statement = ("With a single point light the lighting calculations are faster: the spot factor S.L' by "
+                 "Eq. 37, 2(H.S)^2/(H.H) - 1 with H.S and H.H advanced by recurrences, costs no square root, "
+                 "against S.L/|L| (Section 5.1, the abstract).")
+    return _faster("spot-recurrence-faster", data, "spot-eq37/normalize", statement, "5.1", (),
+                   "a square root for 2 multiplications and 1 subtraction")
 
 
 def eq34_equals_eq17(data):
@@ -456,7 +499,8 @@ CLAIMS = (prop21, duff_op_count, hybrid_op_count, reflection_op_count, reflectio
           hybrid_faster_than_phong, eq34_faster_than_eq33, reflection_indistinguishable, spot_narrower_eq37,
           blinn_needs_higher_exponent, interpolate_f_minus_p, wrap_axis_fails, break_even_span,
           wrap_faster_than_normalize, eq34_equals_eq17, nh_advantage_small, previous_vector_avoids_failure,
-          wrap_fails_near_opposite, view_axis_best, f1_normalized_edges, division_slower_than_multiplication)
+          wrap_fails_near_opposite, view_axis_best, f1_normalized_edges, division_slower_than_multiplication,
+          spot_recurrence_faster)
 
 
 # --- one line of numbers per claim (measured["summary"]: README table, page) ------
@@ -523,7 +567,7 @@ def _s_wrap(m):
 def _s_fp(m):
     c = m["counts_per_pixel"]
     return (f"{sum(c['interpolate_F_minus_P'].values()):g} vs {sum(c['interpolate_P_then_subtract'].values()):g} "
-            f"operations per pixel; " + _s_timed(m))
+            f"operations per pixel; " + _s_timed(m) + "; " + _s_timed(m, "scanline_no_normalize", "without L's normalization"))
 
 
 def _s_break_even(m):
@@ -545,7 +589,7 @@ SUMMARIES = {
     "eq34-faster-than-eq33": _s_timed, "reflection-indistinguishable": _s_indist,
     "spot-narrower-eq37": _s_spot, "blinn-needs-higher-exponent": _s_blinn, "wrap-axis-fails": _s_wrap,
     "interpolate-f-minus-p": _s_fp, "break-even-span": _s_break_even,
-    "wrap-faster-than-normalize": _s_faster,
+    "wrap-faster-than-normalize": _s_faster, "spot-recurrence-faster": _s_faster,
     "eq34-equals-eq17": lambda m: "max |Eq. 34 - Eq. 17| = {eq34_vs_eq17:.1e}, |Eq. 34 - Eq. 33| = {eq34_vs_eq33:.1e}"
                                   .format(**m["max_abs_difference"]) + f" over {m['spans']} spans (float64)",
     "nh-advantage-small": lambda m: f"Eq. 34 - N.H: {_fmt_counts(m['counts_eq34_minus_nh'])} per pixel; " + _s_timed(m),

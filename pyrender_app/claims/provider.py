@@ -12,7 +12,7 @@ reports its scan-line part as "not yet measured", it never guesses them):
                     per pixel of the compiled pixel loop (scanline/mix.py)
     "pairs":        {pair of PAIRS: {"ratios": [time(a)/time(b) per interleaved round],
                                      "decided": "different" | "equivalent" | None,
-                                     "loops": [the timed function a, b]}}
+                                     "loops": [the timed function a, b], "span_px": pixels a run}}
     "rounds":       rounds the pairs took to decide
     "ns_per_pixel": {loop: median ns per pixel}
     "break_even":   {"rounds": [span length where reflection's setup pays back, per round],
@@ -33,8 +33,11 @@ PAIRS = {
     "hybrid/vector-phong": ("hybrid (Eq. 23-26, Gouraud diffuse)", "N normalized per pixel (Eq. 2, 9)"),
     "eq34/eq33": ("Duff + Eq. 34", "Duff + Eq. 33"),
     "nh/rv": ("Duff + Blinn's N.H", "Duff + Eq. 34's R.V"),
-    "fp/p-then-subtract": ("F - P interpolated", "P interpolated, then F - P"),
+    "fp/p-then-subtract": ("F - P interpolated, L normalized", "P interpolated, then F - P, L normalized"),
+    "fp/p-then-subtract raw": ("F - P interpolated, N.L", "P interpolated, then F - P, N.L"),
     "wrap/normalize": ("L' wrapped about S (Eq. 36)", "L = (F - P)/|F - P| (Eq. 35)"),
+    "wrap-view/normalize": ("V' wrapped about v = [0, 0, -1] (Eq. 38)", "V = (E - P)/|E - P|"),
+    "spot-eq37/normalize": ("S.L' by Eq. 37 (recurrences)", "S.L/|L| (recurrences)"),
 }
 KEYS = ("engine", "mix", "pairs", "rounds", "ns_per_pixel", "break_even", "operations", "span_lengths", "accuracy")
 

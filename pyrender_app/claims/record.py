@@ -60,16 +60,17 @@ def interval(summary: dict) -> list:
 
 
 def faster(summary: dict, equivalence: float = EQUIVALENCE) -> str:
-    """'holds' when the ratio is below 1 with 95% confidence (the interval wholly below 1),
-    'fails' when above 1 with that confidence, 'equal' when the interval lies within
-    1 +- equivalence (no difference that large), else 'tie' (undecided)."""
+    """'equal' when the interval lies within 1 +- equivalence (checked first: an effect under
+    2% is not there, however tight its interval), 'holds' when the ratio is below 1 with 95%
+    confidence (the interval wholly below 1), 'fails' when above 1 with that confidence, else
+    'tie' (undecided)."""
     lo, hi = interval(summary)
+    if 1.0 - equivalence <= lo and hi <= 1.0 + equivalence:
+        return "equal"
     if hi < 1.0:
         return "holds"
     if lo > 1.0:
         return "fails"
-    if 1.0 - equivalence <= lo and hi <= 1.0 + equivalence:
-        return "equal"
     return "tie"
 
 

@@ -1,11 +1,12 @@
 """The scan-line engine's measurements for `pyrender-app claims`
 (pyrender_app/claims/provider.py: the contract of the dict).
 
-The paper's setting: one directional light and an infinite viewer. Timings are
-controlled pairs (looptime.py): two span loops that differ only in what a claim
-is about, each over the same long span with its state set up by its own setup,
-one thread, warm, rounds interleaved, sampled until each pair's interval
-decides. The break-even span times setup + loop over spans of many lengths
+The paper's setting: one directional light and an infinite viewer (Sections
+5-6: one point light, the view vector). Timings are controlled pairs
+(looptime.py): two span loops that differ only in what a claim is about, each
+over the same long span with its state set up by its own setup, one thread,
+warm, the pair's loops adjacent in each round (A B B A, B A A B), sampled
+until each pair's interval decides. The break-even span times setup + loop over spans of many lengths
 (the very setup the counter counts) and the span lengths are those the engine
 draws on the demo and at 1080p. Accuracy: the engine's own image of a sphere
 that fills the frame against float64 phong evaluated on the engine's pixels
@@ -50,7 +51,7 @@ def _span(loop: str) -> str:
 
 def pairs() -> dict:
     """pair name (provider.PAIRS) -> (loop a, loop b) of looptime: time(a) / time(b)."""
-    from ..scanline.looptime import FP_LOOP, NORMALIZE_LOOP, PSUB_LOOP, WRAP_LOOP
+    from ..scanline import looptime as T
     s = _span
     return {
         "reflection/duff": (s("reflection-diffuse"), s("duff-diffuse")),
@@ -59,8 +60,11 @@ def pairs() -> dict:
         "hybrid/vector-phong": (s(M.HYBRID.name), s("phong-vector")),
         "eq34/eq33": (s("duff-eq34"), s(M.DUFF_EQ33.name)),
         "nh/rv": (s("duff-blinn"), s("duff-eq34")),
-        "fp/p-then-subtract": (FP_LOOP, PSUB_LOOP),
-        "wrap/normalize": (WRAP_LOOP, NORMALIZE_LOOP),
+        "fp/p-then-subtract": (T.FP_LOOP, T.PSUB_LOOP),
+        "fp/p-then-subtract raw": (T.FP_RAW_LOOP, T.PSUB_RAW_LOOP),
+        "wrap/normalize": (T.WRAP_LOOP, T.NORMALIZE_LOOP),
+        "wrap-view/normalize": (T.WRAP_VIEW_LOOP, T.NORMALIZE_VIEW_LOOP),
+        "spot-eq37/normalize": (T.SPOT37_LOOP, T.SPOT_NORMALIZE_LOOP),
     }
 
 

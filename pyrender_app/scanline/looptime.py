@@ -4,13 +4,15 @@ Each paper loop (kernels.py) runs over one long span (drift.py's span from N1
 to N2 under one directional light, an infinite viewer), its state set up by
 its own setup function and restored before each run, outside the timed
 region: what is timed is the per-pixel recurrence and nothing of
-rasterization, span setup, pow or the material. The vector loop's variants
-(one point light: F - P advanced or formed from P; L normalized or wrapped)
-run the engine's vector_span over the same span.
+rasterization, span setup, pow or the material. Sections 5-6's pairs (one
+point light: F - P advanced or formed from P; L normalized or wrapped by Eq.
+36, V by Eq. 38; the spot factor by Eq. 37 or normalized) run kernels.py's
+minimal loops for them (POINT_LOOPS) over the same span length.
 
-`time_pairs` interleaves the loops of every pair round by round (the order
-rotated each round: interleave.py, as every timer here) and keeps sampling until every pair's ratio is decided
-(its 95% interval excludes 1, or lies within +-EQUIVALENCE of 1) or MAX_ROUNDS.
+`time_pairs` runs each pair's two loops adjacent in a round (A B B A, then B A A B),
+the pairs' order rotated each round (interleave.py, as every timer here), and keeps
+sampling until every pair's ratio is decided (its 95% interval lies within
++-EQUIVALENCE of 1, or excludes 1) or MAX_ROUNDS.
 `span_costs` times setup + loop over many spans of each length, for the
 break-even span: the same setup code that is counted.
 """
@@ -26,13 +28,24 @@ from ..interleave import interleave
 from . import drift as D
 from . import kernels as K
 
-SPAN_PX = 1 << 17          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%
-VECTOR_PX = 1 << 14        # the vector loop's span: ~0.3 ms too at ~16 ns per pixel (a run much longer
-                           # than a scheduler slice is often cut by another process on a busy machine)
+SPAN_PX = 1 << 17          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%; every pair's span
 MIN_ROUNDS, BATCH, MAX_ROUNDS = 15, 10, 400
 EQUIVALENCE = 0.02         # a ratio whose 95% interval lies within 1 +- 2% shows no difference
-FP_LOOP, PSUB_LOOP = "vector_span: F - P interpolated", "vector_span: P interpolated, then F - P"
-NORMALIZE_LOOP, WRAP_LOOP = "vector_span: L = (F - P)/|F - P| (Eq. 35)", "vector_span: L' by Eq. 36"
+
+# Sections 5-6's loops (kernels.py: point_setup's and spot_setup's loops), minimal, state in
+# registers: loop id -> (span function, what its state holds)
+FP_LOOP, PSUB_LOOP = "point: F - P advanced, L normalized", "point: P advanced, L = F - P, normalized"
+FP_RAW_LOOP, PSUB_RAW_LOOP = "point: F - P advanced, N.L", "point: P advanced, L = F - P, N.L"
+NORMALIZE_LOOP, WRAP_LOOP = "point: L = (F - P)/|F - P| (Eq. 35)", "point: L' by Eq. 36 about S"
+NORMALIZE_VIEW_LOOP, WRAP_VIEW_LOOP = "view: V = (E - P)/|E - P|", "view: V' by Eq. 38 about v = [0, 0, -1]"
+SPOT37_LOOP, SPOT_NORMALIZE_LOOP = "spot: S.L' by Eq. 37, recurrences", "spot: S.L/|L|, recurrences"
+POINT_LOOPS = {
+    FP_LOOP: ("normalize_span", "light"), PSUB_LOOP: ("normalize_psub_span", "p"),
+    FP_RAW_LOOP: ("fp_raw_span", "light"), PSUB_RAW_LOOP: ("psub_raw_span", "p"),
+    NORMALIZE_LOOP: ("normalize_span", "light"), WRAP_LOOP: ("wrap_light_span", "light"),
+    NORMALIZE_VIEW_LOOP: ("normalize_span", "view"), WRAP_VIEW_LOOP: ("wrap_view_span", "view"),
+    SPOT37_LOOP: ("spot_eq37_span", "spot"), SPOT_NORMALIZE_LOOP: ("spot_normalize_span", "spot"),
+}
 
 
 def _paper_args(span, n, dt):
@@ -47,31 +60,38 @@ def _inputs(n):
     return D.N1, kN, D.FACE, D.L, D.V, D.HB, float(D.L @ D.V), D.I0, D.DI / (n - 1)
 
 
-# Section 5's point light in the engine's vector loop: F camera-relative, an infinite
-# viewer, the span's P running from P0 by dP
+# Section 5's point light along one span: F camera-relative, P from P0 by DP per pixel, L = F - P
+# scaled by 1/|F - P0| (as --vectors reflect scales it per triangle: near unit length, so the
+# wrap is accurate); S a spot axis 15 degrees off L. The view (Section 6): the paper's axes, the
+# viewer looking along +z, so E - P is near v = [0, 0, -1]; E - P scaled by 1/|P0v|.
 F_POINT, P0, DP = np.array([0.8, 0.9, 1.2]), np.array([-0.3, 0.1, -1.5]), np.array([4e-6, 1e-6, -2e-6])
+P0_VIEW = np.array([0.25, -0.1, 1.6])
 
 
-def _vector_args(n, dt, psub=False, wrap=False):
-    """vector_span's arguments for one point light, phong's N', the phong highlight."""
-    S = (F_POINT - P0) / np.linalg.norm(F_POINT - P0)          # the wrap axis: toward F from the span
-    args = K.vector_span_args(dt, K.PHONG, True, False, wrap, False, N=D.N1, dN=(D.N2 - D.N1) / (n - 1),
-                              nf=D.FACE, vdir=D.V, EP=-P0, dEP=-DP, FP=[F_POINT - P0], dFP=[-DP], spot=[0],
-                              S=[S], axis=[S], kpos=[1.0], sexp=[0.0], psub=psub, Fp=[F_POINT], idf=[0.5],
-                              didf=[0.0])
-    return K.jit(K.vector_span), (n,), tuple(args.values()), 3
+def _unit(v):
+    return v / np.linalg.norm(v)
 
 
-def _length(loop, n):
-    return n if loop in K.SPAN_ID else max(n // (SPAN_PX // VECTOR_PX), 2)
+def point_state(loop: str, n: int, dt) -> tuple:
+    """(span function name, its state) of a POINT_LOOPS loop over an n-pixel span."""
+    span, kind = POINT_LOOPS[loop]
+    k = 1.0 / np.linalg.norm(F_POINT - P0)
+    L0, dL = k * (F_POINT - P0), -k * DP * (SPAN_PX / n)    # the same path over any n
+    c, s = math.cos(math.radians(15.0)), math.sin(math.radians(15.0))
+    S = _unit(c * _unit(L0) + s * _unit(np.cross(L0, [0.0, 1.0, 0.0])))
+    X0, dX, F = {"light": (L0, dL, F_POINT), "spot": (L0, dL, F_POINT), "p": (k * P0, -dL, k * F_POINT),
+                 "view": (-P0_VIEW / np.linalg.norm(P0_VIEW), -DP * (SPAN_PX / n) / np.linalg.norm(P0_VIEW),
+                          F_POINT)}[kind]
+    st = np.zeros(K.STATE)
+    (K.spot_setup if kind == "spot" else K.point_setup)(n, X0, dX, D.FACE, S, F, st)
+    return span, st.astype(dt)
 
 
 def _args(loop, n, dt):
-    """(compiled loop, head arguments, state, number of (1, n) outputs) for one span of n pixels."""
-    if loop in (FP_LOOP, PSUB_LOOP):
-        return _vector_args(n, dt, psub=loop == PSUB_LOOP)
-    if loop in (NORMALIZE_LOOP, WRAP_LOOP):
-        return _vector_args(n, dt, wrap=loop == WRAP_LOOP)
+    """(compiled loop, head arguments, state, number of (n,) outputs) for one span of n pixels."""
+    if loop in POINT_LOOPS:
+        span, st = point_state(loop, n, dt)
+        return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), 2
     return _paper_args(loop, n, dt)
 
 
@@ -79,59 +99,81 @@ def _fresh(state):
     return tuple(s.copy() if isinstance(s, np.ndarray) else s for s in state)
 
 
-def _outs(loop, n, k, dt):
-    shape = (n,) if loop in K.SPAN_ID else (1, n)
-    return [np.zeros(shape, dt) for _ in range(k)]
+def _outs(n, k, dt):
+    return [np.zeros(n, dt) for _ in range(k)]
+
+
+def _timer(loops, n, dt):
+    """ns(loop): one timed run of the loop's compiled function over an n-pixel span, its state
+    restored outside the timed region; every loop compiled and run once first."""
+    setups = {lp: _args(lp, n, dt) for lp in loops}
+    outs = {lp: _outs(n, k, dt) for lp, (_, _, _, k) in setups.items()}
+    for lp, (fn, head, st, _) in setups.items():
+        fn(*head, *_fresh(st), *outs[lp])                      # compile / load, touch the pages
+
+    def ns(lp):
+        fn, head, st, _ = setups[lp]
+        args = _fresh(st)
+        t0 = time.perf_counter()
+        fn(*head, *args, *outs[lp])
+        return (time.perf_counter() - t0) / head[0] * 1e9
+    return ns
 
 
 def time_loops(loops, rounds: int, precision: str = "float32", n: int = SPAN_PX, samples=None) -> dict:
     """{loop: [ns per pixel, one per round]}: each loop's compiled function over an n-pixel
     span, rounds interleaved with the order rotated; `samples` (the same dict) is extended."""
     dt = np.float32 if precision == "float32" else np.float64
-    setups = {lp: _args(lp, _length(lp, n), dt) for lp in loops}
-    outs = {lp: _outs(lp, _length(lp, n), k, dt) for lp, (_, _, _, k) in setups.items()}
-    for lp, (fn, head, st, _) in setups.items():
-        fn(*head, *_fresh(st), *outs[lp])                      # compile / load, touch the pages
-
-    def ns(lp):
-        fn, head, st, _ = setups[lp]
-        args = _fresh(st)                                      # restored outside the timed region
-        t0 = time.perf_counter()
-        fn(*head, *args, *outs[lp])
-        return (time.perf_counter() - t0) / head[0] * 1e9
-
-    return interleave(loops, rounds, ns, samples=samples)
+    return interleave(loops, rounds, _timer(loops, n, dt), samples=samples)
 
 
 def decided(summary: dict, equivalence: float = EQUIVALENCE) -> str | None:
-    """'different' when the ratio's 95% interval excludes 1, 'equivalent' when it lies within
-    1 +- equivalence, None while neither (sample more)."""
+    """'equivalent' when the ratio's 95% interval lies within 1 +- equivalence (checked first: a
+    0.4% effect with a tight interval is no difference), 'different' when it excludes 1, None
+    while neither (sample more)."""
+    if "ci95" not in summary:                                  # too few rounds for a 95% interval
+        return None
     lo, hi = summary["ci95"]
-    if hi < 1.0 or lo > 1.0:
-        return "different"
     if 1.0 - equivalence <= lo and hi <= 1.0 + equivalence:
         return "equivalent"
+    if hi < 1.0 or lo > 1.0:
+        return "different"
     return None
 
 
 def time_pairs(pairs: dict, summarize, precision: str = "float32", min_rounds=MIN_ROUNDS,
-               max_rounds=MAX_ROUNDS) -> dict:
-    """{pair: {"ratios": per-round a/b, "decided": 'different' | 'equivalent' | None}} for
-    pairs {name: (loop a, loop b)}: every loop of every pair in each round, sampled in
-    batches until every pair is decided or max_rounds. summarize(ratios) -> {"ci95": [lo, hi], ...}
+               max_rounds=MAX_ROUNDS, n: int = SPAN_PX) -> dict:
+    """{pair: {"ratios": per-round a/b, "decided": 'different' | 'equivalent' | None, "loops",
+    "span_px"}} for pairs {name: (loop a, loop b)}, sampled in batches until every pair is
+    decided or max_rounds. Within a round each pair runs adjacent, A B B A (then B A A B the next
+    round: a drift within the four runs falls on both alike), its ratio (A + A)/(B + B); the pairs'
+    order rotates from round to round (interleave.py). summarize(ratios) -> {"ci95": [lo, hi], ...}
     (the claims' ratio_summary: this package imports nothing of the claims)."""
+    dt = np.float32 if precision == "float32" else np.float64
     loops = tuple(dict.fromkeys(x for ab in pairs.values() for x in ab))
-    samples = time_loops(loops, min_rounds, precision)
+    ns = _timer(loops, n, dt)
+    each = {lp: [] for lp in loops}
+    runs = dict.fromkeys(pairs, 0)
+
+    def ratio(name):
+        a, b = pairs[name]
+        flip, runs[name] = runs[name] % 2, runs[name] + 1
+        t = {a: 0.0, b: 0.0}
+        for lp in ((b, a, a, b) if flip else (a, b, b, a)):
+            x = ns(lp)
+            t[lp] += x
+            each[lp].append(x)
+        return t[a] / t[b]
+
+    ratios = interleave(pairs, min_rounds, ratio)
     while True:
-        out = {}
-        for name, (a, b) in pairs.items():
-            r = [x / y for x, y in zip(samples[a], samples[b]) if y > 0]
-            out[name] = {"ratios": r, "decided": decided(summarize(r)), "loops": [a, b]}
-        rounds = len(samples[loops[0]])
+        out = {name: {"ratios": r, "decided": decided(summarize(r)), "loops": list(pairs[name]), "span_px": n}
+               for name, r in ratios.items()}
+        rounds = len(next(iter(ratios.values())))
         if all(v["decided"] for v in out.values()) or rounds >= max_rounds:
-            return {"pairs": out, "ns_per_pixel": {lp: float(np.median(v)) for lp, v in samples.items()},
+            return {"pairs": out, "ns_per_pixel": {lp: float(np.median(v)) for lp, v in each.items()},
                     "rounds": rounds}
-        time_loops(loops, BATCH, precision, samples=samples)
+        interleave(pairs, BATCH, ratio, samples=ratios)
 
 
 # --- setup + loop per span, for the break-even span -----------------------------
@@ -194,14 +236,15 @@ def break_even_rounds(costs: dict, slow_setup: str, fast_setup: str) -> list:
 
 # --- a division against a multiplication (Section 4.2) --------------------------
 
-OP_LOOPS = {"mul latency": ("mul_chain", 1), "div latency": ("div_chain", 1),
-            "mul throughput": ("mul_streams", 8), "div throughput": ("div_streams", 8)}
+OP_LOOPS = {"mul latency": ("mul_chain", 1), "div latency": ("div_chain", 1), "sqrt latency": ("sqrt_chain", 1),
+            "mul throughput": ("mul_streams", 8), "div throughput": ("div_streams", 8),
+            "sqrt throughput": ("sqrt_streams", 8)}
 OP_STEPS = 1 << 16
 
 
 def time_operations(rounds: int) -> dict:
-    """{name: [ns per float32 operation, one per round]}: a dependent chain x = x * a (or / a)
-    gives the latency, 8 independent chains the throughput (LLVM may pack those into one
+    """{name: [ns per float32 operation, one per round]}: a dependent chain x = x * a (or / a,
+    or sqrt(x): why a square-root trade may not pay on this CPU) gives the latency, 8 independent chains the throughput (LLVM may pack those into one
     vector instruction, for the multiplication and the division alike); interleaved rounds."""
     fns = {k: (K.jit(getattr(K, f)), per) for k, (f, per) in OP_LOOPS.items()}
     x, a = np.float32(1.0), np.float32(1.0000001)

@@ -62,21 +62,24 @@ def _loop_blocks(body: list) -> dict:
     return {b: ls for b, ls in blocks.items() if reaches(b, b)}
 
 
-def ir_of(span: str, dtype=np.float32) -> str:
-    """Optimized LLVM IR of kernels.`span`, compiled afresh for state of `dtype`."""
+def ir_of(span: str, dtype=np.float32, st=None) -> str:
+    """Optimized LLVM IR of kernels.`span`, compiled afresh for state of `dtype`; st: its state
+    (None: the paper loop's own setup on counts.span_inputs)."""
     f = K.jit(getattr(K, span), cache=False)
     from .counts import span_inputs
     n = 64
-    m, k, face, L, V, H, LV, i0, di = span_inputs(n)
-    st = np.zeros(K.STATE, dtype)
-    K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
+    if st is None:
+        m, k, face, L, V, H, LV, i0, di = span_inputs(n)
+        st = np.zeros(K.STATE, dtype)
+        K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
+    st = np.asarray(st, dtype)
     f(n, st, np.asarray(K.CONSTANTS, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
     return f.inspect_llvm(f.signatures[0])
 
 
-def per_pixel(span: str, outputs: int, dtype=np.float32) -> dict:
+def per_pixel(span: str, outputs: int, dtype=np.float32, st=None) -> dict:
     """{fadd, fsub, fmul, fdiv, sqrt, select, fcmp} per pixel of the compiled pixel loop."""
-    ir = ir_of(span, dtype)
+    ir = ir_of(span, dtype, st)
     t = "float" if dtype == np.float32 else "double"
     main = [body for name, body in _functions(ir).items() if span in name and "cpython" not in name
             and "cfunc" not in name]
