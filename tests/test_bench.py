@@ -149,3 +149,16 @@ def test_relative_time_pairs_samples_of_the_same_round():
     # same-round ratios 1, 2, 0.55 -> median 1 (a ratio of the medians would say 10 / 5 = 2)
     assert bench.paired_ratio([1.0, 10.0, 11.0], [1.0, 5.0, 20.0]) == pytest.approx(1.0)
     assert bench.paired_ratio([3.0, 3.3], [1.5, 1.65]) == pytest.approx(2.0)
+
+
+def test_a_difference_the_timer_did_not_resolve_is_never_reported_as_0():
+    # the inner loop's ns/pixel is a difference of two frame times' medians: noise makes it <= 0
+    # for a loop as short as Gouraud's under load; it was clamped and printed as "0.00 ns/pixel"
+    from pyrender_app.commands.bench import _cell
+    from pyrender_app.scanline.engine import _per, _unresolved
+    assert _per(-2e-6, 1000) is None and _per(0.0, 1000) is None
+    assert _per(3e-6, 1000) == pytest.approx(3.0)
+    assert _per(1.0, 0) is None
+    assert _unresolved([-2e-6, 1e-6, 0.5e-6], 1000) == ("below the timer's resolution: the median difference "
+                                                        "is not above 0 (rounds -2.00 to 1.00 ns)")
+    assert _cell(None, 8, ".2f", True).strip() == "<res" and _cell(None, 8, ".2f").strip() == "-"

@@ -96,8 +96,9 @@ def run(args) -> int:
     return 0
 
 
-def _cell(v, width: int, fmt: str) -> str:
-    return f"{'-':>{width}}" if v is None else f"{v:>{width}{fmt}}"
+def _cell(v, width: int, fmt: str, unresolved: bool = False) -> str:
+    """A number, '<res' where the timer did not resolve it (a note line says more), '-' for none."""
+    return f"{'<res' if unresolved else '-':>{width}}" if v is None else f"{v:>{width}{fmt}}"
 
 
 def run_scanline(args, s) -> int:
@@ -137,6 +138,8 @@ def run_scanline(args, s) -> int:
         entry["spans"], entry["pixels"] = t[n]["spans"], t[n]["pixels"]
         if "note" in t[n]:
             entry["note"] = t[n]["note"]
+        if "unresolved" in t[n]:
+            entry["unresolved"] = t[n]["unresolved"]
         methods[n] = entry
     result = {
         "renderer": describe(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
@@ -157,10 +160,16 @@ def run_scanline(args, s) -> int:
     print(f"{result['renderer']} | {w}x{h}, {args.repeats} rounds, covered {covered / (w * h):.0%}")
     print(f"{'method':<18}{'frame ms':>9}{'x phong':>9}{'ns/px':>8}{'setup ns/span':>15}{'max_abs':>10}{'flip':>8}")
     for n, m in methods.items():
-        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}{_cell(m['ns_per_pixel'], 8, '.2f')}"
-              f"{_cell(m['setup_ns_per_span'], 15, '.1f')}{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
+        low = m.get("unresolved", {})
+        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}"
+              f"{_cell(m['ns_per_pixel'], 8, '.2f', 'ns_per_pixel' in low)}"
+              f"{_cell(m['setup_ns_per_span'], 15, '.1f', 'setup_ns_per_span' in low)}"
+              f"{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
     notes = {m["note"] for m in methods.values() if "note" in m}
     for note in notes:
         print(f"note: {note}")
+    for n, m in methods.items():
+        for key, why in m.get("unresolved", {}).items():
+            print(f"note: {n} {key} {why}")
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0

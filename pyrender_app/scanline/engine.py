@@ -499,15 +499,18 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
     for m in methods:
         med = {mode: float(np.median(v)) for mode, v in times[m].items()}
         spans, pixels = (int(x) for x in counts[m])   # of mode 0
-        out[m] = {
-            "frame_ms": med[0] * 1e3,
-            "ns_per_pixel": _per(med[1] - med[2], pixels),
-            "combine_ns_per_pixel": _per(med[0] - med[1], pixels),
-            "setup_ns_per_span": _per(med[2] - med[3], spans),
-            "spans": spans, "pixels": pixels,
-            "rounds": [_per(a - b, pixels) for a, b in zip(times[m][1], times[m][2])] if pixels else [],
+        diffs = {"ns_per_pixel": (1, 2, pixels), "combine_ns_per_pixel": (0, 1, pixels),
+                 "setup_ns_per_span": (2, 3, spans)}
+        out[m] = {key: _per(med[a] - med[b], count) for key, (a, b, count) in diffs.items()}
+        out[m].update({
+            "frame_ms": med[0] * 1e3, "spans": spans, "pixels": pixels,
+            "rounds": [(a - b) / pixels * 1e9 for a, b in zip(times[m][1], times[m][2])] if pixels else [],
             "frame_rounds_ms": [t * 1e3 for t in times[m][0]],
-        }
+        })
+        unresolved = {key: _unresolved([x - y for x, y in zip(times[m][a], times[m][b])], count)
+                      for key, (a, b, count) in diffs.items() if count and out[m][key] is None}
+        if unresolved:
+            out[m]["unresolved"] = unresolved
         if not pixels:
             out[m]["note"] = NOTHING_MEASURED
     return out
@@ -518,8 +521,18 @@ NOTHING_MEASURED = ("nothing measured per pixel or per span: the frame shades no
 
 
 def _per(seconds: float, count: int) -> float | None:
-    """ns per item of a time difference (clamped at 0: noise can make it negative); None for no items."""
-    return max(seconds, 0.0) / count * 1e9 if count else None
+    """ns per item of a time difference of medians; None for no items, and None where the
+    difference is not above 0: the timer did not resolve it (noise, or a loop shorter than the
+    spread of the frame times), and a 0 the loop did not take is never reported."""
+    ns = seconds / count * 1e9 if count else 0.0
+    return ns if ns > 0 else None
+
+
+def _unresolved(diffs: list, count: int) -> str:
+    """What is said in place of a difference the timer did not resolve: the rounds' range."""
+    ns = sorted(d / count * 1e9 for d in diffs)
+    return (f"below the timer's resolution: the median difference is not above 0 (rounds "
+            f"{ns[0]:.2f} to {ns[-1]:.2f} ns)")
 
 
 def frames_per_sample(scene, options: Options, target_s: float, most: int) -> int:
