@@ -1,9 +1,11 @@
-"""The README table "What the paper claims, and what we measured", from a claims.json.
+"""The README table "What the paper claims, and what we measured", and docs/claims.md's table of
+the timed pairs, from one claims.json.
 
-    python benchmarks/claims_table.py OUT/claims.json              # print the table
-    python benchmarks/claims_table.py OUT/claims.json [--gpu GPU/claims.json] --write README.md
+    python benchmarks/claims_table.py OUT/claims.json              # print the README table
+    python benchmarks/claims_table.py OUT/claims.json [--gpu GPU/claims.json] --write README.md --write docs/claims.md
 
---write replaces what lies between the two marker lines in that file. The GPU
+--write replaces what lies between a file's marker lines: the README table between BEGIN and
+END, the timed pairs' table between PAIRS_BEGIN and PAIRS_END (a file may hold either or both). The GPU
 column says "not measured" unless --gpu names the claims.json of a run on a GPU
 (one whose GL renderer is not a software rasterizer: llvmpipe's timings are
 never a GPU's; such a file is refused).
@@ -23,6 +25,8 @@ from pyrender_app.claims.record import NOT_MEASURED  # noqa: E402
 
 BEGIN = "<!-- claims table: benchmarks/claims_table.py -->"
 END = "<!-- end of claims table -->"
+PAIRS_BEGIN = "<!-- claims pairs: benchmarks/claims_table.py -->"
+PAIRS_END = "<!-- end of claims pairs -->"
 
 
 def _cell(text: str) -> str:
@@ -83,13 +87,40 @@ def table(doc: dict, gpu_doc: dict | None = None) -> str:
     return "\n".join([head, ""] + rows)
 
 
-def write_between_markers(path: Path, text: str) -> None:
+def pairs_table(doc: dict) -> str:
+    """Every timed scan-line pair of the run: the claim, what a and b are, the ratio, its interval,
+    the rounds, the span timed and the outcome, with the run's date and machine."""
+    m = doc["machine"]
+    rows = [f"From the run of {doc['date']} ({m['cpu']}, {m['cores']} cores"
+            + (f", load average {m['load_average'][0]}-{m['load_average'][1]}" if m.get("load_average") else "")
+            + f"; {doc['engines']['scanline']}), the same claims.json as the README's table.", "",
+            "| claim | pair | a | b | a / b (95% CI) | rounds | span px | outcome |", "|---|---|---|---|---|---|---|---|"]
+    for c in doc["claims"]:
+        for key, v in c["measured"].items():
+            if not (key == "scanline" or key.startswith("scanline_")) or not isinstance(v, dict) or "ratio" not in v:
+                continue
+            r = v["ratio"]
+            ci = r.get("ci95") or [r["min"], r["max"]]
+            lo, hi = ci
+            outcome = ("equal within 2%" if 0.98 <= lo and hi <= 1.02 else "faster" if hi < 1 else
+                       "slower" if lo > 1 else "undecided")
+            rows.append("| " + " | ".join(_cell(x) for x in (
+                f"`{c['id']}`", key, v["what"]["a"], v["what"]["b"], f"{r['median']:.3f} ({lo:.3f}-{hi:.3f})",
+                r["rounds"], v.get("span_px") or "-", outcome)) + " |")
+    return "\n".join(rows)
+
+
+def write_between_markers(path: Path, texts: dict) -> None:
+    """texts: {(begin, end): text}; each replaces what lies between its markers where the file has them."""
     old = path.read_text()
-    if BEGIN not in old or END not in old:
-        raise SystemExit(f"{path}: no {BEGIN} ... {END} markers")
-    start, end = old.index(BEGIN) + len(BEGIN), old.index(END)
+    found = [(b, e) for b, e in texts if b in old and e in old]
+    if not found:
+        raise SystemExit(f"{path}: none of the markers {[b for b, _ in texts]}")
+    for b, e in found:
+        start, end = old.index(b) + len(b), old.index(e)
+        old = old[:start] + "\n" + texts[b, e] + "\n" + old[end:]
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(old[:start] + "\n" + text + "\n" + old[end:])
+    tmp.write_text(old)
     tmp.replace(path)
 
 
@@ -97,10 +128,11 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("claims")
     ap.add_argument("--gpu", help="claims.json of a run on a GPU")
-    ap.add_argument("--write", help="a file with the table's marker lines (README.md)")
+    ap.add_argument("--write", action="append", help="a file with marker lines (README.md, docs/claims.md); repeatable")
     a = ap.parse_args()
-    t = table(json.loads(Path(a.claims).read_text()), json.loads(Path(a.gpu).read_text()) if a.gpu else None)
-    if a.write:
-        write_between_markers(Path(a.write), t)
-    else:
+    doc = json.loads(Path(a.claims).read_text())
+    t = table(doc, json.loads(Path(a.gpu).read_text()) if a.gpu else None)
+    for path in a.write or ():
+        write_between_markers(Path(path), {(BEGIN, END): t, (PAIRS_BEGIN, PAIRS_END): pairs_table(doc)})
+    if not a.write:
         print(t)

@@ -520,6 +520,9 @@ def test_claims_json_has_the_contract_keys(claims_run):
     assert all(f"id='{i}'" in html for i in IDS) and html.count("data:image/png;base64,") >= 5
     assert not list(out.glob(".*.tmp*"))
     assert sorted(f.name for f in out.iterdir()) == ["claims.html", "claims.json"]   # no scratch left
+    # stderr is a pipe here, not a terminal: a line per step says the run is alive
+    steps = [ln for ln in p.stderr.splitlines() if ln.startswith("claims: step ")]
+    assert len(steps) >= 6 and steps[0].startswith("claims: step 1/")
 
 
 def test_claims_out_naming_a_file_exits_2(tmp_path):
@@ -540,8 +543,8 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     assert "`test renderer`" in t and "test cpu" in t
     rows = [r for r in t.splitlines() if r.startswith("| `")]
     assert len(rows) == len(IDS)
-    timed = [r for r in rows if r.startswith(("| `reflection-faster-than-duff`", "| `hybrid-faster-than-phong`"))]
-    assert timed and all(r.rstrip(" |").endswith("not measured") for r in timed)
+    timed_rows = [r for r in rows if r.startswith(("| `reflection-faster-than-duff`", "| `hybrid-faster-than-phong`"))]
+    assert timed_rows and all(r.rstrip(" |").endswith("not measured") for r in timed_rows)
     gpu = copy.deepcopy(doc)
     with pytest.raises(SystemExit, match="software rasterizer"):
         claims_table.table(doc, dict(gpu, machine=dict(base["machine"], renderer="llvmpipe (LLVM 15)")))
@@ -551,10 +554,16 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     row = next(r for r in with_gpu.splitlines() if r.startswith("| `hybrid-faster-than-phong`"))
     assert row.rstrip(" |").endswith("holds; demo: 0.900")
     readme = tmp_path / "README.md"
-    readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n")
-    claims_table.write_between_markers(readme, t)
+    readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n"
+                      f"{claims_table.PAIRS_BEGIN}\nSTALE PAIR\n{claims_table.PAIRS_END}\n")
+    timed_doc = dict(doc, claims=C.evaluate(changed(base, ["scanline"], timed({"spot-eq37/normalize": [0.5] * 8}))))
+    pairs = claims_table.pairs_table(timed_doc)
+    claims_table.write_between_markers(readme, {(claims_table.BEGIN, claims_table.END): t,
+                                                (claims_table.PAIRS_BEGIN, claims_table.PAIRS_END): pairs})
     text = readme.read_text()
-    assert "STALE ROW" not in text and text.startswith("a\n") and text.endswith("b\n") and "`prop-2.1`" in text
+    assert "STALE ROW" not in text and text.startswith("a\n") and "`prop-2.1`" in text
+    assert "STALE PAIR" not in text and "| `spot-recurrence-faster` | scanline | S.L' by Eq. 37" in text
+    assert "0.500 (0.500-0.500) | 8 |" in text and text.endswith(f"{claims_table.PAIRS_END}\n")
 
 
 def _cluster(v, f, cells):

@@ -116,6 +116,7 @@ def _finite(x):
 def run_claims(args) -> int:
     out = check_out_dir(args.out)
     started = datetime.datetime.now(datetime.timezone.utc)
+    plain = not sys.stderr.isatty()   # a log or a pipe: a line per step instead of the bar
     with _progress() as bar:
         task = bar.add_task("claims", total=STEPS)
 
@@ -125,6 +126,9 @@ def run_claims(args) -> int:
             step.calls += 1
             bar.update(task, description=label)
             bar.refresh()
+            if plain:
+                elapsed = (datetime.datetime.now(datetime.timezone.utc) - started).total_seconds()
+                print(f"claims: step {step.calls}/{STEPS} at {elapsed:.0f} s: {label}", file=sys.stderr, flush=True)
 
         step.calls = 0
         data = measure(getattr(args, "repeats", REPEATS), step)

@@ -14,6 +14,7 @@ import numpy as np
 from ..shading import methods as M
 from ..output import report as R
 from ..atomic import staged_folder, write_bytes, write_text
+from ..analysis.bench import _progress
 from ..analysis.comparison import accuracy, picture_names, previous_set, report as make_report, setup
 from ..output.images import png_bytes, write_png
 from ..analysis.metrics import coverage, nice_scale
@@ -24,9 +25,12 @@ from ..offscreen import OffscreenRenderer
 def run(args) -> int:
     s = setup(args)
 
-    with OffscreenRenderer() as api, api.gl() as renderer:   # the Python API's renderer, as pa.compare
-        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight,
-                                engine=s.engine, precision=s.precision)
+    # a progress bar on stderr when it is a terminal: the float64 reference and a method each take seconds
+    with _progress(len(s.names), "compare") as bar, OffscreenRenderer() as api, api.gl() as renderer:
+        task = bar.add_task(f"compare ({s.engine}, {len(s.names)} methods)", total=len(s.names)) if bar else None
+        advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
+        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
+                                engine=s.engine, precision=s.precision)   # the Python API's renderer, as pa.compare
         w, h = renderer.size
     report = make_report(s.scene, results, s.names, (w, h), s.engine, s.precision)
     files = {"reference": "reference.png", "grid": "grid.png"}
