@@ -69,3 +69,19 @@ def run_env(**extra) -> dict:
     env["PYTHONPATH"] = os.pathsep.join([str(REPO)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     env.update(extra)
     return env
+
+
+def point_colours(fig, names) -> dict:
+    """{method: the one colour (hex) of its points in every panel of fig} (AssertionError if two)."""
+    from matplotlib.colors import to_hex
+
+    seen = {}
+    for ax in fig.axes:
+        for c in ax.collections:                      # scatter
+            if c.get_label() in names:
+                seen.setdefault(c.get_label(), set()).add(to_hex(c.get_facecolor()[0]))
+        for c in ax.containers:                       # errorbar: its data line
+            if c.get_label() in names:
+                seen.setdefault(c.get_label(), set()).add(to_hex(c.lines[0].get_color()))
+    assert all(len(v) == 1 for v in seen.values()), seen
+    return {n: v.pop() for n, v in seen.items()}

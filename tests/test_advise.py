@@ -11,7 +11,7 @@ import math
 import subprocess
 
 import pytest
-from helpers import APP, REPO, run_env
+from helpers import APP, REPO, point_colours, run_env
 
 import pyrender_app as pa
 from pyrender_app import cli
@@ -172,19 +172,3 @@ def test_one_colour_per_method_in_advise_and_bench_plots():
                              "max_abs_error": errors[n], "flip_mean": errors[n]} for n in names}}
     for fig in (advise_figure(adv), figure(bench)):
         assert point_colours(fig, names) == {n: METHOD_COLOURS[n] for n in names}
-
-
-def point_colours(fig, names) -> dict:
-    """{method: the one colour (hex) of its points in every panel of fig} (AssertionError if two)."""
-    from matplotlib.colors import to_hex
-
-    seen = {}
-    for ax in fig.axes:
-        for c in ax.collections:                      # scatter
-            if c.get_label() in names:
-                seen.setdefault(c.get_label(), set()).add(to_hex(c.get_facecolor()[0]))
-        for c in ax.containers:                       # errorbar: its data line
-            if c.get_label() in names:
-                seen.setdefault(c.get_label(), set()).add(to_hex(c.lines[0].get_color()))
-    assert all(len(v) == 1 for v in seen.values()), seen
-    return {n: v.pop() for n, v in seen.items()}

@@ -639,3 +639,40 @@ def test_without_numba_the_scanline_parts_are_not_measured(monkeypatch):
 
     monkeypatch.setitem(sys.modules, "numba", None)
     assert measure_scanline(repeats=1) is None
+
+
+def test_the_accuracy_time_figure_one_colour_one_unit_labels_inside_near_the_top(base):
+    # the claims page's one picture of what accuracy costs: GL frames and scan-line loops, each
+    # method in its one colour in both panels, x relative to that engine's phong, every label
+    # inside the figure, and the figure above the table of claims
+    from helpers import point_colours
+
+    from pyrender_app.claims import page
+    from pyrender_app.output.plots import METHOD_COLOURS
+    names = ["phong", "duff", "hybrid", "reflection"]
+    data = changed(base, ["gl", "timing", "demo", "relative_to_phong"],
+                   {"phong": 1.0, "duff": 0.98, "hybrid": 0.9, "reflection": 1.05, "gouraud": 0.6})
+    data["gl"]["accuracy"]["cases"]["demo"] = {"triangles": 400, "methods": {
+        n: {"flip_mean": f, "max_abs_error": f} for n, f in (("duff", 0.0), ("hybrid", 0.04), ("reflection", 0.01),
+                                                             ("gouraud", 0.2))}}
+    data["scanline"] = {"ns_per_pixel": {"phong_vector_span": 10.0, "duff_eq34_span": 3.0, "hybrid_span": 2.0,
+                                         "reflection_eq34_span": 2.5},
+                        "accuracy": {n: {"flip_mean": f, "max_abs_error": f} for n, f in
+                                     (("phong", 0.0), ("duff", 0.0), ("hybrid", 0.04), ("reflection", 0.01))}}
+    gl, sl = (dict(p[2]) for p in page.error_time_points(data))
+    assert gl["phong"][0] == sl["phong"][0] == 1.0 and sl["duff"][0] == pytest.approx(0.3)
+    fig = page.error_time_figure(data)
+    assert point_colours(fig, names + ["gouraud"]) == {n: METHOD_COLOURS[n] for n in names + ["gouraud"]}
+    renderer = fig.canvas.get_renderer()
+    frame = fig.bbox
+    for ax in fig.axes:
+        labels = [t for t in ax.texts if t.get_text()]
+        assert labels
+        for t in labels:
+            b = t.get_window_extent(renderer)
+            assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+    doc = {"claims": C.evaluate(data), "machine": dict(base["machine"]), "date": "today", "seconds": 1.0,
+           "engines": {"gl": "test renderer", "scanline": "test", "gpu": "not measured"}}
+    html = page.html(doc, data)
+    assert html.index("id='accuracy-time'") < html.index("<table>")
+

@@ -22,9 +22,11 @@ COLOURS = {"holds": "#1a7f37", "fails": "#cf222e", "conditional": "#9a6700"}
 def _figure(w=10, h=3.8):
     import matplotlib
     matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(w, h), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)   # a renderer to measure labels with (plots.label_points)
     return fig, fig.subplots(1, 2)
 
 
@@ -125,32 +127,55 @@ def _loop_of(name: str) -> str | None:
     return M.LOOPS[loop].span if loop else None
 
 
-def error_time_plot(data: dict) -> str:
-    # points named in a legend, not annotated: close points (duff, duff-eq33) cannot overprint their names
-    fig, (a, b) = _figure()
+def error_time_points(data: dict) -> list:
+    """[(panel title, x label, {method: (time relative to that engine's phong, mean FLIP)})]: GL
+    frames on the demo, and the scan-line engine's inner loops (each method's loop in the timing
+    scene's setting against phong's loop), one x unit for both."""
     t = data["gl"]["timing"]["demo"]["relative_to_phong"]
     acc = data["gl"]["accuracy"]["cases"]["demo"]["methods"]
-    for name in t:
-        a.scatter([t[name]], [acc[name]["flip_mean"] if name in acc else 0.0], label=name)   # phong: the reference
-    a.legend(fontsize=8)
-    a.set_xlabel("time relative to phong (GL engine, demo)")
-    a.set_ylabel("mean FLIP against float64 phong")
-    a.set_title(f"GL: {data['machine']['renderer']}", fontsize=9)
+    gl = {n: (t[n], acc[n]["flip_mean"] if n in acc else 0.0) for n in t}   # phong: the reference, 0
+    panels = [(f"GL engine, demo: {data['machine']['renderer']}", "frame time / phong's (GL, demo)", gl)]
     engine = data.get("scanline") or {}
     s, s_acc = engine.get("ns_per_pixel") or {}, engine.get("accuracy") or {}
-    shown = [(n, s[_loop_of(n)], s_acc[n]["flip_mean"]) for n in s_acc if _loop_of(n) in s]
-    if shown:
-        for name, ns, flip in shown:
-            b.scatter([ns], [flip], label=f"{name} ({_loop_of(name)})")
-        b.legend(fontsize=8)
-        b.set_xlabel("ns per pixel of the inner loop alone (scan-line engine, 1 thread)")
-        b.set_ylabel("mean FLIP against float64 phong")
-    else:
-        b.text(0.5, 0.5, "scan-line engine:\nnot measured", ha="center", va="center", transform=b.transAxes)
-        b.set_xticks([])
-        b.set_yticks([])
-    b.set_title("scan-line engine")
-    return _png(fig)
+    base = s.get(_loop_of(M.PHONG.name))
+    shown = {n: (s[_loop_of(n)] / base, s_acc[n]["flip_mean"]) for n in s_acc if base and _loop_of(n) in s}
+    panels.append(("scan-line engine: inner loops alone, 1 thread",
+                   "inner-loop time per pixel / phong's (scan-line)", shown))
+    return panels
+
+
+def error_time_figure(data: dict):
+    """What accuracy costs in time on both engines: mean FLIP against time relative to that
+    engine's phong, each method in its one colour (output/plots.py) in both panels, named beside
+    its point (labels kept apart and inside the frame)."""
+    from ..output.plots import label_points, method_colour
+
+    fig, axes = _figure(10, 4.2)
+    panels = []
+    for ax, (title, xlabel, pts) in zip(axes, error_time_points(data)):
+        ax.set_title(title, fontsize=9)
+        if not pts:
+            ax.text(0.5, 0.5, "not measured", ha="center", va="center", transform=ax.transAxes)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
+        names = list(pts)
+        x, y = [pts[n][0] for n in names], [pts[n][1] for n in names]
+        for n in names:
+            ax.scatter([pts[n][0]], [pts[n][1]], s=30, color=method_colour(n), label=n, zorder=3)
+        ax.axvline(1.0, color="grey", lw=0.6, ls=":")
+        ax.margins(x=0.25, y=0.18)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("mean FLIP against float64 phong")
+        ax.grid(True, alpha=0.3)
+        panels.append((ax, x, y, names))
+    fig.suptitle("What accuracy costs in time: left of 1 is faster than phong, up is less accurate", fontsize=10)
+    label_points(fig, panels, fig.dpi)
+    return fig
+
+
+def error_time_plot(data: dict) -> str:
+    return _png(error_time_figure(data))
 
 
 def refinement_plot(data: dict) -> str:
@@ -171,7 +196,6 @@ def refinement_plot(data: dict) -> str:
 PLOTS = {"spot-narrower-eq37": lambda d: spot_plot(d["spot"]),
          "blinn-needs-higher-exponent": lambda d: blinn_plot(d["blinn"]),
          "wrap-axis-fails": lambda d: wrap_plot(d["wrap"]),
-         "hybrid-faster-than-phong": error_time_plot,
          "reflection-indistinguishable": refinement_plot}
 
 
@@ -186,6 +210,9 @@ def html(doc: dict, data: dict) -> str:
              f"GL renderer <code>{H.escape(m['renderer'])}</code>; scan-line engine: "
              f"{H.escape(doc['engines']['scanline'])}; GPU: {H.escape(doc['engines']['gpu'])}. {doc['date']}, "
              f"{doc['seconds']} s.</p>",
+             "<h2 id='accuracy-time'>What accuracy costs in time</h2>",
+             f"<img style='max-width:100%' alt='mean FLIP against time relative to phong, GL and scan-line' "
+             f"src='data:image/png;base64,{error_time_plot(data)}'>",
              "<table><tr><th>claim</th><th>section</th><th>verdict</th><th>why: the condition, or the "
              "numbers behind it</th></tr>"]
     for c in doc["claims"]:
@@ -202,6 +229,9 @@ def html(doc: dict, data: dict) -> str:
             parts.append(f"<p><b>Condition:</b> {H.escape(cond)}</p>")
         parts.append(f"<p><b>Measured:</b> {H.escape(c['measured'].get('summary', ''))}</p>")
         parts.append(f"<p><b>How:</b> {H.escape(c['how'])}</p>")
+        if c["id"] == "hybrid-faster-than-phong":
+            parts.append("<p>Every method's error against its time on both engines: "
+                         "<a href='#accuracy-time'>the figure at the top</a>.</p>")
         if c["id"] in PLOTS:
             parts.append(f"<img style='max-width:100%' src='data:image/png;base64,{PLOTS[c['id']](data)}'>")
         parts.append(f"<details><summary>measured</summary><pre>{H.escape(json.dumps(c['measured'], indent=1))}"

@@ -116,11 +116,11 @@ def figure(result: dict):
         ax.grid(True, alpha=0.3)
     fig.suptitle(f"{result.get('scene', '')} {result['width']}x{result['height']} on {result['renderer']}",
                  fontsize=10)
-    _label_points(fig, [(ax, x, y, names) for ax, y in panels], dpi)
+    label_points(fig, [(ax, x, y, names) for ax, y in panels], dpi)
     return fig
 
 
-def _label_points(fig, panels, dpi):
+def label_points(fig, panels, dpi):
     """Name each point (points that nearly coincide share one label), the labels kept apart
     and inside the frame; panels: (axes, x, y, names)."""
     fig.canvas.draw()
@@ -183,7 +183,7 @@ def advise_figure(result: dict):
     verdict = f"choice: {c}" if c is not None else f"no method within budget; most accurate: {result['most_accurate']}"
     fig.suptitle(f"advise, {result['engine']} {result['width']}x{result['height']}: {verdict}\n"
                  f"{result['renderer']}", fontsize=9)
-    _label_points(fig, [(ax, x, y, names)], dpi)
+    label_points(fig, [(ax, x, y, names)], dpi)
     return fig
 
 
