@@ -72,7 +72,7 @@ def table(doc: dict, gpu_doc: dict | None = None) -> str:
             f"{'' if is_gpu(m['renderer']) else '(a software rasterizer on the CPU, not a GPU)'}; "
             f"scan-line engine: {doc['engines']['scanline']}. "
             f"Regenerate: `pyrender-app claims --out out/claims && python benchmarks/claims_table.py "
-            f"out/claims/claims.json --write README.md`."
+            f"out/claims/claims.json --write README.md --write docs/claims.md`."
             + (f" GPU column: `{gpu_doc['machine']['renderer']}`, {gpu_doc['date']}." if gpu_doc else
                " GPU: not measured."))
     rows = ["| claim | section | verdict | measured here | scan-line engine | GPU |", "|---|---|---|---|---|---|"]
