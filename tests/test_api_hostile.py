@@ -383,8 +383,11 @@ def test_bench_of_an_off_screen_mesh_reports_null_not_numbers(tmp_path):
         assert p.returncode == 0, p.stderr
         results[name] = json.loads((tmp_path / name / "bench.json").read_text())["methods"]["phong"]
     on, off = results["on"], results["off"]
-    assert on["pixels"] > 100 and on["ns_per_pixel"] is not None and on["setup_ns_per_span"] is not None
-    assert "note" not in on
+    # in view: a time, or (a 32x24 frame under load) null with the timer's resolution named, never 0
+    assert on["pixels"] > 100
+    for key in ("ns_per_pixel", "setup_ns_per_span"):
+        assert (on[key] or 0) > 0 or "below the timer's resolution" in on["unresolved"][key], key
+    assert "note" not in on and "unresolved" not in off
     assert off["pixels"] == 0 and off["spans"] == 0
     assert off["ns_per_pixel"] is None and off["setup_ns_per_span"] is None and off["combine_ns_per_pixel"] is None
     assert off["ns_per_pixel_min_max"] is None and "nothing measured" in off["note"]
