@@ -57,6 +57,9 @@ def __getattr__(name: str):
     if name == "__version__":   # read from the metadata on first use: the one place it is written
         globals()[name] = value = version()
         return value
+    if name == "testing":   # pa.testing: assert_images_close and golden files (docs/testing.md)
+        from importlib import import_module
+        return import_module(".testing", __name__)
     module = _API.get(name)
     if module is None:
         raise AttributeError(f"module 'pyrender_app' has no attribute {name!r}")

@@ -119,3 +119,12 @@ DEPTH_BITS = 24
 # is rescaled by a power of two (exact in floating point) to extent ~1 before
 # shading, so guard floors in the shaders act at the same relative size.
 SCALE_FREE_OCTAVES = 6
+
+# --- golden pictures (pyrender_app.testing; docs/testing.md: choosing tolerances) ---
+# The defaults when a check names no tolerance. Measured on the demo at 320x240, an exact
+# method against its float64 twin differs by <= 1.4e-5 (rmse 5e-7) on llvmpipe; llvmpipe
+# against softpipe (a second GL) by <= 6.9e-4 (rmse 3.5e-6) at the 2 of 28008 pixels whose
+# centre lies on a triangle edge. 2e-3 is half an 8-bit step; the rmse catches a broad shift
+# that stays under max_abs everywhere (ka 1% off moves the demo by 4e-4).
+GOLDEN_MAX_ABS = 2e-3
+GOLDEN_RMSE = 1e-4
