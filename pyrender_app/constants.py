@@ -121,10 +121,12 @@ DEPTH_BITS = 24
 SCALE_FREE_OCTAVES = 6
 
 # --- golden pictures (pyrender_app.testing; docs/testing.md: choosing tolerances) ---
-# The defaults when a check names no tolerance. Measured on the demo at 320x240, an exact
-# method against its float64 twin differs by <= 1.4e-5 (rmse 5e-7) on llvmpipe; llvmpipe
-# against softpipe (a second GL) by <= 6.9e-4 (rmse 3.5e-6) at the 2 of 28008 pixels whose
-# centre lies on a triangle edge. 2e-3 is half an 8-bit step; the rmse catches a broad shift
-# that stays under max_abs everywhere (ka 1% off moves the demo by 4e-4).
+# The default max_abs, when a check names no tolerance: half an 8-bit step. Measured on the
+# demo, an exact method differs from its float64 twin by <= 1.4e-5 on llvmpipe (320x240),
+# and from softpipe (a second GL) by <= 6.9e-4 pixel by pixel, 3.7e-4 within GOLDEN_SHIFT.
 GOLDEN_MAX_ABS = 2e-3
-GOLDEN_RMSE = 1e-4
+# Where two GLs place an edge differently (a pixel centre on an edge falls to the far surface
+# on one: 0.25 at 1 of 7004 pixels at 160x120), a pixel may take any value within the range
+# of the other image's pixels this close to it.
+GOLDEN_SHIFT = 1
+MAX_GOLDEN_SHIFT = 3

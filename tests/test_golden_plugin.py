@@ -101,7 +101,8 @@ def test_a_fresh_folder_update_pass_fail_and_a_missing_golden(folder):
     r = _run(folder)
     r.assert_outcomes(failed=1)
     first = _error_line(r, "AssertionError: torus.png:")
-    m = re.search(r"torus\.png: (\d+) of (\d+) covered pixels differ by more than 0\.002; "
+    m = re.search(r"torus\.png: (\d+) of (\d+) covered pixels differ by more than 0\.002 \(edges may move 1 "
+                  r"pixel\); "
                   r"the largest difference is ([0-9.e-]+) at x=(\d+), y=(\d+); expected, actual and difference "
                   r"pictures in (\S+)$", first)
     assert m, first
@@ -178,6 +179,7 @@ def test_dotdot(golden): golden.check(disc(), "..")
 def test_negative(golden): golden.check(disc(), "d", max_abs=-1e-3)
 def test_nan_tolerance(golden): golden.check(disc(), "e", flip=float("nan"))
 def test_eight_bit(golden): golden.check(disc(), "eight")
+def test_shift(golden): golden.check(disc(), "f", shift=1.5)
 ''')
     rec = pytester.inline_run(*QUIET, "--golden-report-dir", "rep")
     failed = {r.nodeid.split("::")[1]: r for r in rec.getfailures()}
@@ -193,6 +195,7 @@ def test_eight_bit(golden): golden.check(disc(), "eight")
         "test_dotdot": "golden.check: name: expected a file name without a folder",
         "test_negative": "golden.check: max_abs: expected a number >= 0 or None, got -0.001",
         "test_nan_tolerance": "golden.check: flip: expected a number >= 0 or None, got nan",
+        "test_shift": "golden.check: shift: expected a whole number of pixels in [0, 3], got 1.5",
         "test_eight_bit": "golden.check: golden/eight.png: expected a 16-bit linear RGBA PNG as --update-golden writes it, "
                           "got 8-bit RGBA: write it again with --update-golden",
     }
@@ -261,7 +264,8 @@ def test_write(golden):
     rec = pytester.inline_run(*QUIET)
     rec.assertoutcome(failed=1)
     msg = rec.getfailures()[0].longrepr.reprcrash.message
-    assert "1 of " in msg and ", 1 covered in one image only; the largest difference is 1 at x=0, y=0" in msg
+    assert "black.png: 1 of 46 covered pixels differ by more than 0.002 (edges may move 1 pixel), 1 covered in " \
+        "one image only; the largest difference is 1 at x=0, y=0" in msg
 
 
 def test_the_plugin_loads_without_numpy_gl_or_matplotlib():

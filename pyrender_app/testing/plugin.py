@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from ..constants import GOLDEN_SHIFT
+
 GOLDEN_DIR = "golden"          # beside each test file, unless the ini option golden_dir names one
 REPORT_DIR = "golden-report"   # under the rootdir: a failure's expected / actual / difference pictures
 _STATE = pytest.StashKey()
@@ -93,21 +95,24 @@ class Golden:
         """The golden file that check(rgba, name) compares with."""
         return self.folder / _name(name)
 
-    def check(self, rgba, name: str, *, max_abs=None, rmse=None, flip=None, update: bool = True) -> None:
+    def check(self, rgba, name: str, *, max_abs=None, rmse=None, flip=None, shift: int = GOLDEN_SHIFT,
+              update: bool = True) -> None:
         """Compare `rgba` (float (H, W, 4) as render returns) with the golden picture `name`, over
-        the pixels either covers; no tolerance given: the defaults (docs/testing.md). Under
+        the pixels either covers, a pixel matched within `shift` pixels; no tolerance given:
+        max_abs 2e-3 (docs/testing.md). Under
         --update-golden, a missing golden or one that no longer matches is written instead.
         update=False: a check that never writes its golden (another check, or another source,
         such as a float64 reference, writes it)."""
         __tracebackhide__ = True
         from ..errors import InputError
         from . import assertion as A
-        from .png16 import read_golden, write_golden
+        from .png16 import quantize, read_golden, to_float, write_golden
 
         where = "golden.check"
         file = _name(name)
-        actual = A.image(where, "rgba", rgba)
-        bounds = A.tolerances(where, max_abs, rmse, flip)
+        # at the golden's 16 bits, so that a render equal to the one written passes even max_abs=0
+        actual = to_float(quantize(A.image(where, "rgba", rgba)))
+        bounds, shift = A.tolerances(where, max_abs, rmse, flip), A.shift_pixels(where, shift)
         if not isinstance(update, bool):
             raise InputError(where, f"update: expected True or False, got {update!r}")
         path, report = self.folder / file, self._report / file[:-4]
@@ -130,7 +135,7 @@ class Golden:
                     raise InputError(where, f"{self._shown(path)}: {e.what}") from None
         if updating:
             if expected is not None and expected.shape == actual.shape and \
-                    not A.measure(actual, expected, bounds).failed:
+                    not A.measure(actual, expected, bounds, shift).failed:
                 state.unchanged += 1
                 return
             self.folder.mkdir(parents=True, exist_ok=True)
@@ -144,7 +149,7 @@ class Golden:
                                  f"`pytest --update-golden {shlex.quote(nodeid)}` writes it from this render "
                                  f"(the render is {self._shown(report / 'actual.png')})")
         A.same_size(where, actual, expected, f"golden picture {self._shown(path)}")
-        A.check(actual, expected, bounds, report, label=f"{file}: ", shown=self._shown(report))
+        A.check(actual, expected, bounds, shift, report, label=f"{file}: ", shown=self._shown(report))
         A.remove_pictures(report, self._root)
 
     def _shown(self, path: Path) -> str:
