@@ -268,6 +268,27 @@ def test_write(golden):
         "one image only; the largest difference is 1 at x=0, y=0" in msg
 
 
+def test_the_ini_options_move_the_goldens_and_the_report(pytester, monkeypatch):
+    pytester.makeini("[pytest]\ngolden_dir = pictures\ngolden_report_dir = out/report\n")
+    sub = pytester.mkpydir("sub")
+    (sub / "test_ini.py").write_text(ARRAYS + '''
+import os
+def test_a(golden): golden.check(disc(level=float(os.environ.get("LEVEL", "0.5"))), "a")
+def test_reader(golden): golden.check(disc(), "never", update=False)
+''')
+    rec = pytester.inline_run(*QUIET, "--update-golden")
+    rec.assertoutcome(passed=1, failed=1)
+    assert "golden picture pictures/never.png does not exist: this check does not write it (update=False)" in \
+        rec.getfailures()[0].longrepr.reprcrash.message
+    assert sorted(p.name for p in (pytester.path / "pictures").iterdir()) == ["a.png"]
+    monkeypatch.setenv("LEVEL", "0.9")
+    rec = pytester.inline_run(*QUIET, "-k", "test_a")
+    rec.assertoutcome(failed=1)
+    assert "pictures in out/report/sub/test_ini/a" in rec.getfailures()[0].longrepr.reprcrash.message
+    assert sorted(p.name for p in (pytester.path / "out/report/sub/test_ini/a").iterdir()) == \
+        ["actual.png", "difference.png", "expected.png"]
+
+
 def test_the_plugin_loads_without_numpy_gl_or_matplotlib():
     """pytest imports the plugin in every run of any project in this environment."""
     code = ("import sys, pyrender_app.testing.plugin; "

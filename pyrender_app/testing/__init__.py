@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-_API = {"assert_images_close": "assertion", "read_golden": "png16", "write_golden": "png16"}
-__all__ = sorted(_API)
+__all__ = ["assert_images_close", "read_golden", "write_golden"]
 
 if TYPE_CHECKING:
     from .assertion import assert_images_close
@@ -17,15 +16,16 @@ if TYPE_CHECKING:
 
 
 def __getattr__(name: str):
-    module = _API.get(name)
-    if module is None:
+    if name == "assert_images_close":
+        from .assertion import assert_images_close as value
+    elif name in ("read_golden", "write_golden"):
+        from . import png16
+        value = getattr(png16, name)
+    else:
         raise AttributeError(f"module 'pyrender_app.testing' has no attribute {name!r}")
-    from importlib import import_module
-
-    value = getattr(import_module(f".{module}", __name__), name)
     globals()[name] = value
     return value
 
 
 def __dir__() -> list:
-    return sorted(set(globals()) | set(_API))
+    return sorted(set(globals()) | set(__all__))

@@ -145,8 +145,9 @@ class Golden:
             return
         if expected is None:
             A.write_actual(report, actual)
-            raise AssertionError(f"golden picture {self._shown(path)} does not exist: "
-                                 f"`pytest --update-golden {shlex.quote(nodeid)}` writes it from this render "
+            how = (f"`pytest --update-golden {shlex.quote(nodeid)}` writes it from this render" if update else
+                   "this check does not write it (update=False): the check or source that writes it has not run")
+            raise AssertionError(f"golden picture {self._shown(path)} does not exist: {how} "
                                  f"(the render is {self._shown(report / 'actual.png')})")
         A.same_size(where, actual, expected, f"golden picture {self._shown(path)}")
         A.check(actual, expected, bounds, shift, report, label=f"{file}: ", shown=self._shown(report))
