@@ -73,8 +73,7 @@ def _name(name) -> str:
     bad = not isinstance(name, str) or not name or name in (".", "..") or "\0" in name or \
         any(s in name for s in ("/", "\\", os.sep, os.altsep or "/"))
     if bad:
-        raise InputError("golden.check", f"name: expected a file name without a folder (letters, digits, "
-                                         f"'-', '_', '.'), got {name!r}")
+        raise InputError("golden.check", f"name: expected a file name without a folder, got {name!r}")
     return name if name.endswith(".png") else name + ".png"
 
 
@@ -99,10 +98,9 @@ class Golden:
               update: bool = True) -> None:
         """Compare `rgba` (float (H, W, 4) as render returns) with the golden picture `name`, over
         the pixels either covers, a pixel matched within `shift` pixels; no tolerance given:
-        max_abs 2e-3 (docs/testing.md). Under
-        --update-golden, a missing golden or one that no longer matches is written instead.
-        update=False: a check that never writes its golden (another check, or another source,
-        such as a float64 reference, writes it)."""
+        max_abs 2e-3 (docs/testing.md). Under --update-golden, a missing golden or one that no
+        longer matches is written instead. update=False: a check that never writes its golden
+        (another check, or another source such as a float64 reference, writes it)."""
         __tracebackhide__ = True
         from ..errors import InputError
         from . import assertion as A
