@@ -14,7 +14,7 @@ import numpy as np
 
 from ..shading import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
-from ..analysis.bench import MAX_FRAMES, SCANLINE_SAMPLE_S, WARMUP_ROUNDS, _progress, diffuse_directional, frames_for, layers_for, paired_ratio, summary, table, time_variants
+from ..analysis.bench import WARMUP_ROUNDS, _progress, diffuse_directional, gl_samples, paired_ratio, scanline_samples, summary, table, time_variants
 from ..analysis.comparison import accuracy, setup
 from ..shading.options import Options
 from ..gl.platforms import create_context, gl_version_string, renderer_string
@@ -33,7 +33,6 @@ def run(args) -> int:
     w, h = renderer.size
     base = M.REFERENCE
     timed = s.names if base in s.names else (base,) + s.names
-    variants = {n: (renderer, renderer.prepare(s.scene, Options(n, s.vectors, s.highlight))[1]) for n in timed}
 
     spec_variants = {}
     if not args.no_specialization:
@@ -42,14 +41,13 @@ def run(args) -> int:
         spec_variants = {"specialized": (plain, plain.prepare(plain_scene, Options(base))[1]),
                          "uber": (plain, plain.prepare(plain_scene, Options(base, uber=True))[1])}
 
-    layers = getattr(args, "layers", None) or layers_for(renderer, variants[base][1])
-    frames = args.frames or frames_for(renderer, variants[base][1], layers)
     total = len(s.names) + args.repeats * (2 if spec_variants else 1)
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
-        samples = time_variants(variants, args.repeats, frames, advance, layers)
+        samples, frames, layers = gl_samples(renderer, s.scene, s.names, s.vectors, s.highlight, args.repeats,
+                                             args.frames, getattr(args, "layers", None), advance)
         spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
                         if spec_variants else None)
 
@@ -98,16 +96,16 @@ def run(args) -> int:
     return 0
 
 
-def _cell(v, width: int, fmt: str) -> str:
-    return f"{'-':>{width}}" if v is None else f"{v:>{width}{fmt}}"
+def _cell(v, width: int, fmt: str, unresolved: bool = False) -> str:
+    """A number, '<res' where the timer did not resolve it (a note line says more), '-' for none."""
+    return f"{'<res' if unresolved else '-':>{width}}" if v is None else f"{v:>{width}{fmt}}"
 
 
 def run_scanline(args, s) -> int:
     """The scan-line engine's bench: whole frames timed round by round as GL's are,
     plus each method's inner loop alone (ns per shaded pixel) and span setup
     (pyrender_app/scanline/engine.py: timings)."""
-    from .. import scanline
-    from ..scanline.engine import describe, frames_per_sample, round_ratios
+    from ..scanline.engine import describe, round_ratios
 
     ctx = create_context()
     renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
@@ -119,8 +117,7 @@ def run_scanline(args, s) -> int:
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
         acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
                             engine=s.engine, precision=s.precision)
-        per_sample = args.frames or frames_per_sample(s.scene, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
-        t = scanline.timings(s.scene, timed, s.options(base), args.repeats, per_sample=per_sample)
+        t, per_sample = scanline_samples(s.scene, s.names, s.options(base), args.repeats, args.frames)
         if advance:
             advance()
     h, w = ref.shape[:2]
@@ -141,6 +138,8 @@ def run_scanline(args, s) -> int:
         entry["spans"], entry["pixels"] = t[n]["spans"], t[n]["pixels"]
         if "note" in t[n]:
             entry["note"] = t[n]["note"]
+        if "unresolved" in t[n]:
+            entry["unresolved"] = t[n]["unresolved"]
         methods[n] = entry
     result = {
         "renderer": describe(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
@@ -161,10 +160,16 @@ def run_scanline(args, s) -> int:
     print(f"{result['renderer']} | {w}x{h}, {args.repeats} rounds, covered {covered / (w * h):.0%}")
     print(f"{'method':<18}{'frame ms':>9}{'x phong':>9}{'ns/px':>8}{'setup ns/span':>15}{'max_abs':>10}{'flip':>8}")
     for n, m in methods.items():
-        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}{_cell(m['ns_per_pixel'], 8, '.2f')}"
-              f"{_cell(m['setup_ns_per_span'], 15, '.1f')}{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
+        low = m.get("unresolved", {})
+        print(f"{n:<18}{m['median_ms']:>9.2f}{m['relative_to_phong']:>9.3f}"
+              f"{_cell(m['ns_per_pixel'], 8, '.2f', 'ns_per_pixel' in low)}"
+              f"{_cell(m['setup_ns_per_span'], 15, '.1f', 'setup_ns_per_span' in low)}"
+              f"{m['max_abs_error']:>10.2g}{m['flip_mean']:>8.4f}")
     notes = {m["note"] for m in methods.values() if "note" in m}
     for note in notes:
         print(f"note: {note}")
+    for n, m in methods.items():
+        for key, why in m.get("unresolved", {}).items():
+            print(f"note: {n} {key} {why}")
     print(f"wrote {s.out / 'bench.json'} and {s.out / 'error_vs_time.png'}")
     return 0
