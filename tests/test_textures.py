@@ -102,7 +102,8 @@ def _ray_cast_cells(camera, tilt_deg, cells, texels):
 def test_tilted_checker_shows_the_ray_cast_cell(renderer, engine):
     """A checker (8 x 8 cells of 8 texels) on a quad tilted 70 degrees under a perspective camera:
     on >= 99% of the pixels whose footprint lies inside one cell the picture shows that cell's
-    colour. Screen-linear u, v (no perspective division) bend the cells and fail this."""
+    colour (measured: 100% of 3060 on both engines). Screen-linear u, v (no perspective
+    division, the scan-line engine's other attributes) bend the cells: 54% of the same pixels."""
     cells, texels = 8, 8
     n = cells * texels
     jj, ii = np.mgrid[0:n, 0:n]
@@ -149,8 +150,9 @@ def test_gl_and_scanline_agree_as_closely_textured_as_untextured(renderer, metho
     engine over the pixels both cover away from the edges. The scan-line engine interpolates
     N, E - P and F - P in screen space, GL perspective-correctly; that difference is the
     same with the texture, which only adds the two filters' difference (llvmpipe's 8-bit
-    weights: < 1e-3). Measured max |GL - scan-line| (phong, gouraud, hybrid): untextured
-    0.0155, 0.0155, 0.0138; textured 0.0125, 0.0125, 0.0111 (the texture darkens)."""
+    weights: < 1e-3), so the textured difference may exceed the untextured one by 1e-3 at
+    most. Measured max |GL - scan-line| (phong, gouraud, hybrid): untextured 0.050, 0.030,
+    0.030; textured 0.017, 0.009, 0.009 (the texel, <= 0.8, scales the lit terms down)."""
     diffs = {}
     for name, tex in (("plain", None), ("textured", SMOOTH)):
         scene = _lit_scene(tex) if tex is not None else pa.Scene(
