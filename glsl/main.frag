@@ -19,6 +19,10 @@
 #endif
 
 layout(location = 0) out vec4 f_color;   // linear RGB before clamping; alpha = coverage
+#if EXTRA_OUTPUTS
+// the same draw's depth and object: (view-axis distance, object index + 1); cleared to 0 = nothing
+layout(location = 1) out vec2 f_depth_id;
+#endif
 
 void main() {
 #if MATERIAL_TABLE
@@ -33,4 +37,9 @@ void main() {
     color += accumulate_lights(surface_at_fragment(), view_vector());
 #endif
     f_color = vec4(color, 1.0);
+#if EXTRA_OUTPUTS && OBJECT_IDS
+    f_depth_id = vec2(v_depth, v_object + 1.0);
+#elif EXTRA_OUTPUTS
+    f_depth_id = vec2(v_depth, 1.0);
+#endif
 }

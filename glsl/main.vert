@@ -21,6 +21,12 @@ in float a_material;                // the vertex's object's row of u_materials
 #if VERTEX_ALBEDO
 in vec3 a_albedo;                   // C of the vertex
 #endif
+#if EXTRA_OUTPUTS
+uniform vec3 u_forward;             // the unit view axis, normalize(T - E)
+#if OBJECT_IDS
+in float a_object;                  // the vertex's object's index in the scene
+#endif
+#endif
 #if (NEEDS_H && FRAGMENT_LIGHTING) || VECTORS_REFLECT
 #include "common/triangle_data.glsl"
 #endif
@@ -68,6 +74,12 @@ void main() {
     face_centroid = triangle_value(u_centroids);
 #endif
     gl_Position = clip_position(a_position);
+#if EXTRA_OUTPUTS
+    v_depth = dot(a_position, u_forward);     // (P - E) along the view axis
+#if OBJECT_IDS
+    v_object = a_object;
+#endif
+#endif
 #if NEEDS_N
     v_N = a_normal;                       // interpolated, never normalized here
 #endif

@@ -128,8 +128,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
     r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
                                    "view axis, inf where uncovered")
-    r.add_argument("--srgb", action="store_true",
-                   help="store the PNG's RGB sRGB-encoded (default: linear, as the raw values clamped)")
+    r.add_argument("--linear", action="store_true",
+                   help="store the PNG's RGB linear, as the raw values clamped (default: sRGB-encoded, "
+                        "as image viewers expect)")
+    r.add_argument("--srgb", action="store_true", help="the default, kept for older scripts")
+    r.add_argument("--ids", help="int32 .npy, shape (height, width): the index of the object seen at each "
+                                 "pixel in the scene's objects, -1 where uncovered")
     r.add_argument("--background", type=_color, metavar="R,G,B",
                    help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
                         "opaque (default: transparent)")

@@ -44,6 +44,12 @@ FRAME_MARGIN = 1.05
 # an orthographic camera framing a mesh stands this many bounding radii from its centre:
 # outside the sphere, with near and far bracketing it (the picture does not depend on it)
 ORTHO_FRAME_DISTANCE = 3.0
+# [camera] pose: a camera-to-world matrix is rigid when its rotation's columns are orthonormal
+# and its last row is (0, 0, 0, 1) to this (float32 poses, as datasets store them, are within 1e-7)
+POSE_TOLERANCE = 1e-5
+# [[objects]] pose: an affine object-to-world matrix whose 3x3 part has a smallest singular value
+# below this fraction of its largest flattens the object (its normals lose their direction)
+MIN_POSE_SINGULAR_RATIO = 1e-6
 MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
 MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
 

@@ -114,37 +114,40 @@ class OffscreenRenderer:
     @api("OffscreenRenderer.render")   # keywords that do not bind; the values' checks are in _options
     def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
-               precision: str = DEFAULT_PRECISION, depth: bool = False) -> "np.ndarray | tuple":
+               precision: str = DEFAULT_PRECISION, depth: bool = False, ids: bool = False) -> "np.ndarray | tuple":
         """float32 (height, width, 4): linear RGB before clamping, coverage in alpha, row 0 at the
         top; exactly what `pyrender-app render SCENE --raw` writes for the same scene and options.
 
         method: a name of `pyrender-app methods`; vectors: "exact", "reflect", "reflect-literal" or
         None (the method's default); highlight: "phong" or "blinn"; engine: "gl" or "scanline";
-        precision: "float32" or (scanline only) "float64". depth=True returns (rgba, depth):
-        depth float32 (height, width), the eye-space distance along the view axis in the
-        scene's units, inf where uncovered, row 0 at the top (`render --depth`).
-        Bad values raise InputError.
+        precision: "float32" or (scanline only) "float64". depth=True adds depth: float32
+        (height, width), the eye-space distance along the view axis in the scene's units, inf
+        where uncovered, row 0 at the top (`render --depth`). ids=True adds ids: int32
+        (height, width), the index in scene.objects of the object seen at each pixel, -1 where
+        nothing is (`render --ids`). Returns rgba, (rgba, depth), (rgba, ids) or (rgba, depth, ids);
+        all from the same draw. Bad values raise InputError.
         """
         options = self._options("render", scene, method, vectors, highlight, engine, precision)
-        if not isinstance(depth, (bool, np.bool_)):
-            raise InputError("OffscreenRenderer.render", f"depth: expected True or False, got {show(depth)}")
+        for name, flag in (("depth", depth), ("ids", ids)):
+            if not isinstance(flag, (bool, np.bool_)):
+                raise InputError("OffscreenRenderer.render", f"{name}: expected True or False, got {show(flag)}")
         check_render(scene, options.engine == M.SCANLINE)
         unit = self.unit_scene(scene)
         if options.engine == M.SCANLINE:
-            if not depth:
+            if not (depth or ids):
                 return self._scanline(unit, options)
             from . import scanline
 
-            img, z = scanline.render_depth(unit, options)
+            img, z, obj = scanline.render_outputs(unit, options, bool(depth), bool(ids))
         else:
             with self.gl() as gl:
-                gl.draw_scene(unit, options)
-                if not depth:
+                gl.draw_scene(unit, options, extra=bool(depth or ids))
+                if not (depth or ids):
                     return gl.read()
-                img, z = gl.read(), gl.read_depth(unit)
-        if self._factor != 1.0:
+                img, (z, obj) = gl.read(), gl.read_extra(bool(depth), bool(ids))
+        if depth and self._factor != 1.0:
             z /= np.float32(self._factor)   # back to the scene's own units (exact: a power of two)
-        return img, z
+        return (img, *(a for a, on in ((z, depth), (obj, ids)) if on))
 
     def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,

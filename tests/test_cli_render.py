@@ -94,12 +94,15 @@ def test_alpha_is_coverage_and_rgb_is_zero_outside(tmp_path):
     np.testing.assert_array_equal(png[out, :3], 0)
 
 
-def test_png_is_clamped_linear_8_bit_without_gamma(tmp_path):
+def test_png_is_clamped_8_bit_srgb_by_default_and_linear_with_the_option(tmp_path):
     raw, png, im = render(tmp_path, SPHERE)
     assert im.mode == "RGBA" and png.dtype == np.uint8
-    expected = np.rint(np.clip(raw[..., :3].astype(np.float64), 0.0, 1.0) * 255.0)
-    assert len(np.unique(expected)) > 50  # a real gradient: gamma would move most of it
-    np.testing.assert_array_equal(png[..., :3], expected)
+    x = np.clip(raw[..., :3].astype(np.float64), 0.0, 1.0)
+    srgb = np.rint(255.0 * np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055))   # IEC 61966-2-1
+    assert len(np.unique(srgb)) > 50  # a real gradient: the curve moves most of it
+    assert np.abs(png[..., :3] - srgb).max() <= 1 and (png[..., :3] == srgb).mean() > 0.99   # float32 rounding
+    _, linear, _ = render(tmp_path, SPHERE, "--linear")
+    np.testing.assert_array_equal(linear[..., :3], np.rint(x * 255.0))
 
 
 def test_width_and_height_override_the_scene(tmp_path):

@@ -1,4 +1,4 @@
-"""pa.save_png / pa.to_pil / pa.show and render --srgb / --background / --depth / --version:
+"""pa.save_png / pa.to_pil / pa.show and render --linear / --background / --depth / --version:
 what a user saves and shows, read back with Pillow and compared with the sRGB curve's
 own definition (IEC 61966-2-1), not with this package's encoder."""
 
@@ -46,16 +46,20 @@ def expected_rgb(rgba):
     return np.clip(rgb, 0.0, 1.0)
 
 
-def test_save_png_round_trips_linear_and_transparent_by_default(tmp_path):
+def test_save_png_is_srgb_and_transparent_by_default_and_linear_on_request(tmp_path):
     rgba = image()
     pa.save_png(rgba, tmp_path / "a.png")
     back = np.asarray(Image.open(tmp_path / "a.png"))
     assert back.dtype == np.uint8 and back.shape == (4, 5, 4)
     covered = rgba[..., 3] > 0.5
     np.testing.assert_array_equal(back[..., 3], np.where(covered, 255, 0))
-    assert_8bit(back[covered, :3], np.rint(255 * expected_rgb(rgba))[covered])
+    assert_8bit(back[covered, :3], srgb8(expected_rgb(rgba))[covered])
     # the same bytes as the command line's PNG layout and to_pil's picture
     np.testing.assert_array_equal(np.asarray(pa.to_pil(rgba)), back)
+    pa.save_png(rgba, tmp_path / "lin.png", srgb=False)
+    linear = np.asarray(Image.open(tmp_path / "lin.png"))
+    assert_8bit(linear[covered, :3], np.rint(255 * expected_rgb(rgba))[covered])
+    np.testing.assert_array_equal(np.asarray(pa.to_pil(rgba, srgb=False)), linear)
 
 
 def test_save_png_srgb_and_background(tmp_path):
@@ -123,7 +127,7 @@ def test_render_srgb_background_and_depth_files(tmp_path):
     scene = write_scene(tmp_path, MINIMAL_SCENE)
     raw, png, depth = tmp_path / "o.npy", tmp_path / "o.png", tmp_path / "d.npy"
     assert cli.main(["render", str(scene), "--raw", str(raw), "--output", str(png), "--depth", str(depth),
-                     "--srgb", "--background", "0.1,0.2,0.3"]) == 0
+                     "--background", "0.1,0.2,0.3"]) == 0
     img, pic, z = np.load(raw), np.asarray(Image.open(png)), np.load(depth)
     covered = img[..., 3] > 0.5
     assert_8bit(pic[covered, :3], srgb8(expected_rgb(img))[covered])
@@ -139,11 +143,12 @@ def test_render_srgb_background_and_depth_files(tmp_path):
     np.testing.assert_array_equal(z2, z)
 
 
-@pytest.mark.parametrize("argv", [["--depth", "d.txt"], ["--srgb", "--raw", "o.npy"],
+@pytest.mark.parametrize("argv", [["--depth", "d.txt"], ["--ids", "i.png"], ["--linear", "--raw", "o.npy"],
+                                  ["--srgb", "--linear", "--output", "o.png"],
                                   ["--background", "0.1,0.2"], ["--background", "0,0,2"]])
 def test_bad_picture_options_exit_2_and_write_nothing(tmp_path, capsys, argv):
     scene = write_scene(tmp_path, MINIMAL_SCENE)
-    argv = [str(tmp_path / a) if a.endswith((".npy", ".txt")) else a for a in argv]
+    argv = [str(tmp_path / a) if a.endswith((".npy", ".txt", ".png")) else a for a in argv]
     assert cli.main(["render", str(scene), *argv]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err

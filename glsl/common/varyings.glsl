@@ -27,3 +27,9 @@ VARYING vec3 v_spot_FP[NUM_SPOT_LIGHTS];
 flat VARYING float v_spot_k[NUM_SPOT_LIGHTS];
 #endif
 #endif
+#if EXTRA_OUTPUTS
+VARYING float v_depth;       // distance along the view axis: affine in P, so exact per pixel centre
+#if OBJECT_IDS
+flat VARYING float v_object; // the object's index in the scene
+#endif
+#endif

@@ -1,5 +1,5 @@
-// Viewer screen pass: shows the method's float32 render clamped to [0, 1]
-// (as the PNG stores it, docs/scene-format.md), or its magnified difference from phong as
+// Viewer screen pass: shows the method's float32 render clamped to [0, 1] and
+// sRGB-encoded (as the PNG stores it, docs/scene-format.md), or its magnified difference from phong as
 // a heat map, optionally split with phong on the right. The render targets
 // are the size of the window, so texel = pixel (texelFetch, no filtering); they hold
 // the image's top row first (the renderer's readback layout), the window its bottom row.
@@ -18,6 +18,10 @@ vec3 shown(vec4 c) {
     return mix(rgb, vec3(0.0), bvec3(isnan(c.r), isnan(c.g), isnan(c.b)));  // NaN -> 0, as images.to_rgba8
 }
 
+vec3 srgb_encode(vec3 c) {   // IEC 61966-2-1, as images.srgb_encode
+    return mix(1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, c * 12.92, lessThanEqual(c, vec3(0.0031308)));
+}
+
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     ivec2 t = ivec2(p.x, textureSize(u_main, 0).y - 1 - p.y);
@@ -33,7 +37,7 @@ void main() {
         float e = clamp(max(d.r, max(d.g, d.b)) * u_gain, 0.0, 1.0);
         rgb = texture(u_heat, vec2((e * 255.0 + 0.5) / 256.0, 0.5)).rgb;  // texel centres 0 .. 255
     } else {
-        rgb = shown(s);
+        rgb = srgb_encode(shown(s));
     }
     if (u_split && p.x == u_split_x - 1) rgb = vec3(1.0);  // the divider
     frag_color = vec4(rgb, 1.0);

@@ -89,8 +89,9 @@ def _by_class(lights) -> dict:
     return {cls: [l for l in lights if type(l) is cls] for cls in LIGHT_LAYOUTS}
 
 
-def defines(scene, options: Options) -> tuple:
-    """(defines, chunks) for this scene and options."""
+def defines(scene, options: Options, extra: bool = False) -> tuple:
+    """(defines, chunks) for this scene and options; extra: the draw also writes each pixel's
+    view-axis distance and object index (glsl/main.frag's second output)."""
     rec, uber = options.record, options.uber
     by_class = _by_class(scene.lights)
     counts = {cls: (lay.uber_count if uber else len(by_class[cls])) for cls, lay in LIGHT_LAYOUTS.items()}
@@ -131,6 +132,10 @@ def defines(scene, options: Options) -> tuple:
         d["MATERIAL_TABLE"] = 1   # objects of several materials: a row per vertex (glsl/common/uniforms.glsl)
     if scene.mesh.colors is not None:
         d["VERTEX_ALBEDO"] = 1    # vertex colours: C per vertex
+    if extra:
+        d["EXTRA_OUTPUTS"] = 1    # depth and ids from the same draw; absent otherwise (same keys as before)
+        if len(scene.objects) > 1:
+            d["OBJECT_IDS"] = 1   # an object index per vertex; one object is 0 everywhere
     chunks = {"METHOD_SURFACE": rec.glsl} if frag_lighting else {}
     return d, chunks
 
@@ -172,7 +177,8 @@ def camera_uniforms(scene) -> dict:
     # near/far fitted to the mesh (pyrender_app/scene/depth.py): the depth buffer resolves what is drawn
     view_proj = ROWS_TOP_FIRST @ cam_math.view_projection(fitted_camera(scene, strict=False))
     return {"u_view_proj": view_proj.T.astype("f4"),
-            "u_view_dir": cam_math.view_direction(c).astype("f4")}
+            "u_view_dir": cam_math.view_direction(c).astype("f4"),
+            "u_forward": (-cam_math.view_direction(c)).astype("f4")}
 
 
 def material_table(scene) -> np.ndarray:
@@ -194,9 +200,9 @@ def scene_uniforms(scene, uber: bool = False) -> dict:
     return u
 
 
-def describe(scene, options: Options = Options()) -> Program:
-    """Everything the shading program of (scene, options) needs."""
-    d, chunks = defines(scene, options)
+def describe(scene, options: Options = Options(), extra: bool = False) -> Program:
+    """Everything the shading program of (scene, options) needs (extra: with depth and ids)."""
+    d, chunks = defines(scene, options, extra)
     return Program(d, chunks, scene_uniforms(scene, options.uber))
 
 

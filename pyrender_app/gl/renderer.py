@@ -31,7 +31,8 @@ from .program import describe, gbuffer_program, material_table
 from .shaders import ProgramCache
 
 ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo")   # per vertex, or per corner when de-indexed
-WIDTHS = {"a_material": 1}                               # components of each attribute (3 unless named)
+ID_ATTRIBUTES = ("a_object",)   # per vertex, only in programs that write ids (program.defines: OBJECT_IDS)
+WIDTHS = {"a_material": 1, "a_object": 1}               # components of each attribute (3 unless named)
 MATERIAL_TEXTURE = "u_materials"                         # a scene of several materials: their table
 TRIANGLE_TEXTURES = ("u_face_normals", "u_centroids")   # per triangle: texel gl_VertexID / 3
 CORNER_ID_SHADERS = frozenset({"gbuffer.vert"})          # take the corner from gl_VertexID % 3
@@ -48,9 +49,10 @@ def vertex_values(scene, name: str) -> np.ndarray:
     mesh = scene.mesh
     if name == "a_position":
         return (mesh.positions - np.asarray(scene.camera.position, np.float64)).astype("f4")
-    if name == "a_material":
+    if name in ("a_material", "a_object"):
         counts = [len(o.mesh.positions) for o in scene.objects]
-        return np.repeat(np.asarray(scene.object_material, "f4"), counts)[:, None]
+        rows = scene.object_material if name == "a_material" else range(len(scene.objects))
+        return np.repeat(np.asarray(rows, "f4"), counts)[:, None]
     if name == "a_albedo":
         return scene.vertex_albedo().astype("f4")
     return mesh.normals.astype("f4")
@@ -227,12 +229,14 @@ class Renderer:
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
         self._described = {}        # (id(scene), options) -> (scene, description): the last few
         self.fbo = self._color = self._depth = None
+        self.fbo_extra = self._extra = None   # the target with depth and ids beside the colour
 
     def release(self):
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
         self.objects.release()
         self._vaos, self._geometry = {}, None   # size kept: callers read it after release
         self.fbo = self._color = self._depth = None
+        self.fbo_extra = self._extra = None
         self._described = {}
         if self.programs.objects is self.objects:
             self.programs.release()
@@ -244,8 +248,18 @@ class Renderer:
         self._vaos, self._geometry = {}, None
 
     def _release_target(self):
-        self.objects.free(self.fbo, self._color, self._depth)
+        self.objects.free(self.fbo_extra, self._extra, self.fbo, self._color, self._depth)
         self.fbo = self._color = self._depth = None
+        self.fbo_extra = self._extra = None
+
+    def _extra_target(self):
+        """The target with a second colour attachment (RG float32: view-axis distance and object
+        index + 1) beside the same colour and depth buffers, made on first use at this size."""
+        if self.fbo_extra is None:
+            self._extra = self.objects.make("renderbuffer", self.size, components=2, dtype="f4")
+            self.fbo_extra = self.objects.make("framebuffer", color_attachments=[self._color, self._extra],
+                                               depth_attachment=self._depth)
+        return self.fbo_extra
 
     # -- scene state --------------------------------------------------------
     def use(self, scene) -> None:
@@ -301,8 +315,8 @@ class Renderer:
                              f"interpolated varyings than this GL has (GL_MAX_VARYING_VECTORS = "
                              f"{self.ctx.info.get('GL_MAX_VARYING_VECTORS')}); use fewer") from None
 
-    def program(self, scene, options: Options = Options()):
-        return self._compile(scene, describe(scene, options))
+    def program(self, scene, options: Options = Options(), extra: bool = False):
+        return self._compile(scene, describe(scene, options, extra))
 
     def _vao(self, prog, corner_ids: bool = False):
         """The program's VAO: indexed, unless it takes the corner (corner_ids) or
@@ -311,7 +325,7 @@ class Renderer:
         if entry is None:
             g = self._geometry
             textures = [t for t in TRIANGLE_TEXTURES if t in prog]
-            names = [a for a in ATTRIBUTES if a in prog]
+            names = [a for a in ATTRIBUTES + ID_ATTRIBUTES if a in prog]
             fmt = {a: f"{WIDTHS.get(a, 3)}f" for a in names}
             if corner_ids or textures:
                 vao = self.objects.make("vertex_array", prog, [(g.corner_buffer(a), fmt[a], a) for a in names])
@@ -337,19 +351,20 @@ class Renderer:
             self.programs.uniforms_from[prog.glo] = description
         return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
 
-    def prepare(self, scene, options: Options = Options()):
-        """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
-        return self._prepare(scene, self._describe(scene, options))
+    def prepare(self, scene, options: Options = Options(), extra: bool = False):
+        """Program + VAO with uniforms set: what `draw` needs (bench reuses it); extra: the
+        program also writes depth and ids (read_extra)."""
+        return self._prepare(scene, self._describe(scene, options, extra))
 
-    def _describe(self, scene, options: Options):
+    def _describe(self, scene, options: Options, extra: bool = False):
         """describe(scene, options), kept for the last few (scene, options): scenes are immutable,
         so the same scene object asked again (a render loop) gets the same description without
         the projection, light rows and defines being formed again."""
-        key = (id(scene), options)
+        key = (id(scene), options, extra)
         hit = self._described.get(key)
         if hit is not None and hit[0] is scene:
             return hit[1]
-        description = describe(scene, options)
+        description = describe(scene, options, extra)
         if len(self._described) >= DESCRIPTIONS_KEPT:
             self._described.pop(next(iter(self._described)))
         self._described[key] = (scene, description)   # the scene kept alive: its id stays its own
@@ -366,9 +381,10 @@ class Renderer:
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
 
-    def draw(self, vao):
-        """Clear the target and draw a prepared VAO into it."""
-        self._begin(self.fbo)
+    def draw(self, vao, extra: bool = False):
+        """Clear the target and draw a prepared VAO into it (extra: into the target with depth and
+        ids, for a program prepared with extra)."""
+        self._begin(self._extra_target() if extra else self.fbo)
         for texture, unit in self._vaos[vao.program.glo][1]:
             texture.use(unit)
         vao.render(moderngl.TRIANGLES, vertices=self.vertex_count)
@@ -403,10 +419,22 @@ class Renderer:
         return cam_math.view_distance(2.0 * d.astype(np.float64) - 1.0, fitted_camera(scene, strict=False),
                                       d < 1.0)
 
-    def draw_scene(self, scene, options: Options = Options()) -> None:
-        """Draw (scene, options) into the target (self.fbo), not read back."""
-        _, vao = self.prepare(scene, options)
-        self.draw(vao)
+    def read_extra(self, depth: bool = True, ids: bool = True) -> tuple:
+        """(depth, ids) of the last draw with extra, each None unless asked for: depth float32
+        (H, W) the view-axis distance, inf where nothing was drawn; ids int32 (H, W) the object's
+        index in scene.objects, -1 where nothing was drawn; row 0 at the top."""
+        w, h = self.size
+        data = np.empty((h, w, 2), np.float32)
+        self.fbo_extra.read_into(data, components=2, attachment=1, dtype="f4")
+        covered = data[..., 1] > 0.0
+        z = np.where(covered, data[..., 0], np.float32(np.inf)) if depth else None
+        return z, (data[..., 1].astype(np.int32) - 1 if ids else None)
+
+    def draw_scene(self, scene, options: Options = Options(), extra: bool = False) -> None:
+        """Draw (scene, options) into the target (self.fbo; extra: self.fbo_extra, with depth and
+        ids), not read back."""
+        _, vao = self.prepare(scene, options, extra)
+        self.draw(vao, extra)
 
     def render(self, scene, options: Options = Options()) -> np.ndarray:
         """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""

@@ -1,4 +1,5 @@
-"""Readback arrays -> files (docs/scene-format.md: outputs): PNG clamped, linear unless sRGB is asked for; raw float32."""
+"""Readback arrays -> files (docs/scene-format.md: outputs): PNG clamped and sRGB-encoded unless linear is asked
+for (pictures are for people; raw arrays and every metric stay linear); raw float32."""
 
 from __future__ import annotations
 
@@ -26,12 +27,12 @@ def srgb_encode(linear: np.ndarray) -> np.ndarray:
     return linear
 
 
-def to_rgba8(img: np.ndarray, out: np.ndarray | None = None, srgb: bool = False,
+def to_rgba8(img: np.ndarray, out: np.ndarray | None = None, srgb: bool = True,
              background=None) -> np.ndarray:
     """(H, W, 4) float: RGB clamped to [0, 1] -> 8 bits, alpha = coverage. The defaults are
-    the PNG layout (linear, transparent where uncovered); srgb=True encodes RGB with the
-    sRGB curve, background=(r, g, b) (linear, as every colour) fills uncovered pixels and
-    makes the picture opaque."""
+    the PNG layout (RGB encoded with the sRGB curve, as viewers show it; transparent where
+    uncovered); srgb=False stores the linear values, background=(r, g, b) (linear, as every
+    colour) fills uncovered pixels and makes the picture opaque."""
     rgb = np.nan_to_num(img[..., :3], nan=0.0, posinf=1.0, neginf=0.0)  # the one temporary
     np.clip(rgb, 0.0, 1.0, out=rgb)
     covered = img[..., 3] > 0.5
@@ -56,7 +57,7 @@ def png_bytes(rgba8: np.ndarray) -> bytes:
 
 
 def write_png(path, img: np.ndarray) -> None:
-    """Float (H, W, 4) readback or uint8 (H, W, 3|4) picture, written atomically."""
+    """Float (H, W, 4) readback (sRGB-encoded, to_rgba8) or uint8 (H, W, 3|4) picture, written atomically."""
     data = img if img.dtype == np.uint8 else to_rgba8(img)
     write_bytes(path, png_bytes(data))
 

@@ -2,9 +2,9 @@
 
 `render` returns linear RGB before clamping with coverage in alpha. These turn
 it into 8 bits as the command line's PNG does (docs/scene-format.md: PNG):
-linear and transparent where uncovered by default; srgb=True applies the sRGB
-curve (as pyrender's and three.js's pictures are stored, so they can be set
-side by side); background=(r, g, b), linear like every colour of the scene,
+sRGB-encoded (as pyrender's and three.js's pictures are stored, so they can be
+set side by side) and transparent where uncovered by default; srgb=False stores
+the linear values; background=(r, g, b), linear like every colour of the scene,
 fills the uncovered pixels and makes the picture opaque.
 """
 
@@ -67,7 +67,7 @@ def _srgb(where: str, srgb) -> bool:
     return bool(srgb)
 
 
-def rgba8(rgba, srgb: bool = False, background=None, where: str = "to_pil") -> np.ndarray:
+def rgba8(rgba, srgb: bool = True, background=None, where: str = "to_pil") -> np.ndarray:
     """uint8 (H, W, 4) of a render's image with the given encoding (uint8 input is taken as it is)."""
     a, srgb, bg = _rgba(where, rgba), _srgb(where, srgb), background_color(where, background)
     if a.dtype == np.uint8:
@@ -75,7 +75,7 @@ def rgba8(rgba, srgb: bool = False, background=None, where: str = "to_pil") -> n
     return to_rgba8(a, srgb=srgb, background=bg)
 
 
-def to_pil(rgba, srgb: bool = False, background=None) -> "PIL.Image.Image":
+def to_pil(rgba, srgb: bool = True, background=None) -> "PIL.Image.Image":
     """A PIL.Image (RGBA) of a render's float image: RGB clamped to [0, 1], 8 bits,
     alpha = coverage; srgb and background as save_png."""
     from PIL import Image
@@ -83,12 +83,12 @@ def to_pil(rgba, srgb: bool = False, background=None) -> "PIL.Image.Image":
     return Image.fromarray(rgba8(rgba, srgb, background, "to_pil"), "RGBA")
 
 
-def save_png(rgba, path, srgb: bool = False, background=None) -> None:
+def save_png(rgba, path, srgb: bool = True, background=None) -> None:
     """Write a render's float image as an 8-bit RGBA PNG, whole or not at all.
 
-    Defaults as `render --output`: linear, transparent where uncovered. srgb=True
-    stores sRGB-encoded RGB (what viewers and browsers expect); background=(r, g, b)
-    in [0, 1], linear, fills uncovered pixels (then encoded like the rest)."""
+    Defaults as `render --output`: sRGB-encoded RGB (what viewers and browsers expect),
+    transparent where uncovered. srgb=False stores the linear values (`render --linear`);
+    background=(r, g, b) in [0, 1], linear, fills uncovered pixels (then encoded like the rest)."""
     data = rgba8(rgba, srgb, background, "save_png")
     if not isinstance(path, (str, os.PathLike)):
         raise InputError("save_png", f"path: expected a file name, got {_show_value(path)}")
@@ -100,10 +100,10 @@ def _in_ipython() -> bool:
     return shell is not None and shell.get_ipython() is not None
 
 
-def show(rgba, srgb: bool = False, background=None) -> str:
+def show(rgba, srgb: bool = True, background=None) -> str:
     """Show a render's image: inline in Jupyter or IPython, else in the system's image
     viewer. Returns how it was shown ("inline", "viewer"); raises InputError when
-    neither is available (the message says so). srgb=True looks as pyrender's pictures do."""
+    neither is available (the message says so). sRGB by default, as pyrender's pictures look."""
     data = png_bytes(rgba8(rgba, srgb, background, "show"))
     if _in_ipython():
         from IPython.display import Image, display

@@ -1,6 +1,6 @@
 """The paper's scan-line engine (CPU): its recurrences, counted and compiled.
 
-Importing this package does not import numba: `render`, `render_ids`,
+Importing this package does not import numba: `render`, `render_outputs`, `render_ids`,
 `timings` load the compiled engine (engine.py) on first use, so the GL path
 never pays for it. The Counted numbers (counted.py) stay importable from here.
 """
@@ -27,14 +27,23 @@ def render(scene, options=None, restart=0):
 def render_depth(scene, options=None, restart=0):
     """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis in the scene's
     own units, inf where uncovered); rescaled to unit size for the drawing as render is."""
+    img, z, _ = render_outputs(scene, options, True, False, restart)
+    return img, z
+
+
+def render_outputs(scene, options=None, depth=True, ids=True, restart=0):
+    """(float32 rgba as render, depth as render_depth's or None, int32 (H, W) object index per
+    pixel (scene.objects), -1 where uncovered, or None) from one raster."""
     import numpy as np
 
     from ..scene.scale import unit_factor, unit_scaled
-    from .engine import render_depth as _render_depth
+    from .engine import render_outputs as _render_outputs
     with _ONE_AT_A_TIME:
-        img, z = _render_depth(unit_scaled(scene), _options(options), restart)
+        img, z, obj = _render_outputs(unit_scaled(scene), _options(options), depth, ids, restart)
     factor = unit_factor(scene)
-    return img, (z if factor == 1.0 else z / np.float32(factor))   # exact: a power of two
+    if z is not None and factor != 1.0:
+        z = z / np.float32(factor)   # exact: a power of two
+    return img, z, obj
 
 
 def render_ids(scene, options=None):

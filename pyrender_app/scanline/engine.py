@@ -445,16 +445,32 @@ def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> n
 
 def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0):
     """(float32 rgba as render, float32 (H, W) eye-space distance along the view axis, inf
-    where uncovered): the visible triangle's NDC z plane at each pixel centre, in float64,
-    inverted through the projection (camera.view_distance)."""
+    where uncovered): render_outputs with depth."""
+    img, z, _ = render_outputs(scene, options, True, False, restart)
+    return img, z
+
+
+def render_outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: bool = True, ids: bool = True,
+                   restart=0):
+    """(float32 rgba as render, depth or None, ids or None) from one raster: depth float32
+    (H, W) the visible triangle's NDC z plane at each pixel centre, in float64, inverted
+    through the projection (camera.view_distance), inf where uncovered; ids int32 (H, W)
+    the visible triangle's object (its index in scene.objects), -1 where uncovered."""
     frame = prepare(scene, options, restart)
-    out, ids, _ = run(frame)
-    org, zp = frame.args[4], frame.args[5]
-    rows, cols = np.nonzero(ids >= 0)
-    t = ids[rows, cols]
-    z = np.ones(frame.shape)
-    z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
-    return out.astype(np.float32, copy=False), cam_math.view_distance(z, fitted_camera(scene), ids >= 0)
+    out, tri, _ = run(frame)
+    covered = tri >= 0
+    rows, cols = np.nonzero(covered)
+    t = tri[rows, cols]
+    z = obj = None
+    if depth:
+        org, zp = frame.args[4], frame.args[5]
+        z = np.ones(frame.shape)
+        z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
+        z = cam_math.view_distance(z, fitted_camera(scene), covered)
+    if ids:
+        obj = np.full(frame.shape, -1, np.int32)
+        obj[rows, cols] = scene.face_object()[frame.faces[t]]
+    return out.astype(np.float32, copy=False), z, obj
 
 
 def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):

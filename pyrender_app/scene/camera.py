@@ -1,5 +1,6 @@
 """Look-at and perspective or orthographic projection (as gluLookAt /
-gluPerspective / glOrtho), in float64.
+gluPerspective / glOrtho), or a pinhole camera's intrinsics (as pyrender's
+IntrinsicsCamera) and a camera-to-world pose, in float64.
 
 Shading happens in camera-relative world coordinates: every position is
 stored as P - E (computed in float64, then rounded to float32). A mesh far from
@@ -13,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..constants import FLOAT64_TINY, FRAME_MARGIN, ORTHO_FRAME_DISTANCE
+from ..constants import FLOAT64_TINY, FRAME_MARGIN, ORTHO_FRAME_DISTANCE, POSE_TOLERANCE
 
 
 def look_at_rotation(position, target, up) -> np.ndarray:
@@ -24,6 +25,39 @@ def look_at_rotation(position, target, up) -> np.ndarray:
     s /= np.linalg.norm(s)
     u = np.cross(s, f)
     return np.array([s, u, -f])
+
+
+def pose_problem(m) -> "str | None":
+    """What keeps a 4x4 camera-to-world matrix from being a rigid transform (None: rigid):
+    last row (0, 0, 0, 1), rotation columns orthonormal, determinant +1 (no mirror)."""
+    m = np.asarray(m, np.float64)
+    if np.abs(m[3] - (0.0, 0.0, 0.0, 1.0)).max() > POSE_TOLERANCE:
+        return f"the last row must be [0, 0, 0, 1], got {m[3].tolist()}"
+    r = m[:3, :3]
+    off = float(np.abs(r.T @ r - np.eye(3)).max())
+    if off > POSE_TOLERANCE:
+        return (f"not a rigid transform: the rotation's columns are not orthonormal "
+                f"(|R^T R - I| = {off:.3g} > {POSE_TOLERANCE:g}; a scale belongs in the object's pose)")
+    if np.linalg.det(r) < 0:
+        return "not a rigid transform: the rotation mirrors (determinant -1)"
+    return None
+
+
+def look_from_pose(m) -> dict:
+    """position, target, up of a rigid camera-to-world matrix (OpenGL axes: the camera looks
+    down its -z column with its +y column up): look_at_rotation of these gives the pose back."""
+    m = np.asarray(m, np.float64)
+    eye = m[:3, 3]
+    return {"position": tuple(float(x) for x in eye), "target": tuple(float(x) for x in eye - m[:3, 2]),
+            "up": tuple(float(x) for x in m[:3, 1])}
+
+
+def camera_pose(cam) -> np.ndarray:
+    """4x4 camera-to-world matrix of a camera (columns right, up, back, eye): pyrender's pose."""
+    m = np.eye(4)
+    m[:3, :3] = look_at_rotation(cam.position, cam.target, cam.up).T
+    m[:3, 3] = cam.position
+    return m
 
 
 PROJECTIONS = ("perspective", "orthographic")
@@ -50,8 +84,23 @@ def orthographic(ymag: float, aspect: float, near: float, far: float) -> np.ndar
     ], dtype=np.float64)
 
 
+def intrinsic(fx: float, fy: float, cx: float, cy: float, width: int, height: int, near: float,
+              far: float) -> np.ndarray:
+    """pyrender's IntrinsicsCamera projection: a camera-space point (x, y, z) lands at column
+    u = cx + fx x / (-z) and row v = cy - fy y / (-z), measured from the image's top-left
+    corner (pixel k's centre at k + 0.5); near and far as gluPerspective's."""
+    return np.array([
+        [2.0 * fx / width, 0, 1.0 - 2.0 * cx / width, 0],
+        [0, 2.0 * fy / height, 2.0 * cy / height - 1.0, 0],
+        [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)],
+        [0, 0, -1, 0],
+    ], dtype=np.float64)
+
+
 def projection(cam) -> np.ndarray:
     aspect = cam.width / cam.height
+    if cam.intrinsics is not None:
+        return intrinsic(*cam.intrinsics, cam.width, cam.height, cam.near, cam.far)
     if cam.projection == ORTHOGRAPHIC:
         return orthographic(cam.ymag, aspect, cam.near, cam.far)
     return perspective(cam.fov_y, aspect, cam.near, cam.far)
@@ -86,7 +135,20 @@ def pixels_per_unit(cam, distance: float) -> float:
     """Screen pixels per world unit at `distance` along the view axis (pan follows the cursor)."""
     if cam.projection == ORTHOGRAPHIC:
         return cam.height / (2.0 * cam.ymag)
+    if cam.intrinsics is not None:
+        return cam.intrinsics[1] / distance
     return cam.height / (2.0 * distance * math.tan(math.radians(cam.fov_y) / 2.0))
+
+
+def frame_half_angle(cam) -> float:
+    """The half-angle of the widest cone about the view axis that the view holds (perspective):
+    the narrower of the vertical and horizontal half fields, or with intrinsics the nearest
+    image edge seen from the principal point (<= 0 when the principal point is outside)."""
+    if cam.intrinsics is not None:
+        fx, fy, cx, cy = cam.intrinsics
+        return min(math.atan(min(cx, cam.width - cx) / fx), math.atan(min(cy, cam.height - cy) / fy))
+    half_y = math.radians(cam.fov_y) / 2.0
+    return min(half_y, math.atan(math.tan(half_y) * cam.width / cam.height))
 
 
 def framed(cam, centre, radius: float) -> dict:
@@ -110,8 +172,7 @@ def framed(cam, centre, radius: float) -> dict:
                 "target": tuple(float(x) for x in centre),
                 "ymag": FRAME_MARGIN * radius / min(1.0, cam.width / cam.height),
                 "near": (distance - radius) / 2.0, "far": 2.0 * (distance + radius)}
-    half_y = math.radians(cam.fov_y) / 2.0
-    half = min(half_y, math.atan(math.tan(half_y) * cam.width / cam.height))
+    half = frame_half_angle(cam)
     distance = FRAME_MARGIN * radius / math.sin(half)
     return {"position": tuple(float(x) for x in centre - distance * forward),
             "target": tuple(float(x) for x in centre),

@@ -63,5 +63,9 @@ def unit_scaled(scene):
                                      f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
     if scene.objects.one:
         return replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
-    objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
+    def placed(o):   # the pose's translation is a length; its 3x3 part scales nothing
+        pose = None if o.pose is None else tuple((*row[:3], row[3] * s) if i < 3 else row for i, row in enumerate(o.pose))
+        return replace(o, mesh=o.mesh.scaled(s), pose=pose)
+
+    objects = tuple(placed(o) for o in scene.objects)
     return replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)

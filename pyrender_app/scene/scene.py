@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field, fields, replace
+from types import SimpleNamespace
+from dataclasses import InitVar, dataclass, field, fields, replace
 from typing import ClassVar, Optional
 from pathlib import Path
 
@@ -24,13 +25,13 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
-from .camera import PROJECTIONS
-from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
+from .camera import PROJECTIONS, camera_pose, frame_half_angle, look_from_pose, pose_problem
+from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_POSE_SINGULAR_RATIO, POSE_TOLERANCE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
 from .arguments import api, api_class
 from .budget import check_triangles
 from ..errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_objects, load_mesh, merged, mesh_keys
-from .validate import Reader, key_name, labelled, reader_for, show, show_object
+from .validate import Reader, key_name, labelled, plain, reader_for, show, show_object
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene", "load_objects"]
@@ -178,6 +179,7 @@ def _check_camera(r: Reader) -> dict:
         "projection": r.choice("projection", None, PROJECTIONS),
         "fov_y": r.number("fov_y", None, lo=MIN_FOV_Y, hi=180.0, hi_open=True),
         "ymag": r.number("ymag", None, lo=0.0, hi=MAX_YMAG, lo_open=True),
+        "intrinsics": None if r.raw("intrinsics") is None else r.vector("intrinsics", None, n=4, bound=MAX_COORD),
         "width": r.integer("width", None, 1, MAX_SIZE),
         "height": r.integer("height", None, 1, MAX_SIZE),
         "near": r.number("near", None, lo=0.0, hi=MAX_DEPTH, lo_open=True),
@@ -189,6 +191,8 @@ def _check_camera(r: Reader) -> dict:
         r.fail("ymag", f"{cam['ymag']:g} is too small: the projection overflows float32")
     if cam["far"] <= cam["near"]:
         r.fail("far", f"must be greater than near ({cam['near']:g}), got {cam['far']:g}")
+    if cam["intrinsics"] is not None:
+        _check_intrinsics(r, cam)
     fwd = np.subtract(cam["target"], cam["position"])
     if not np.linalg.norm(fwd) > 0:
         r.fail("target", "must differ from position")
@@ -197,16 +201,52 @@ def _check_camera(r: Reader) -> dict:
     return cam
 
 
+def _check_intrinsics(r: Reader, cam: dict) -> None:
+    fx, fy, cx, cy = cam["intrinsics"]
+    for name, f, size in (("fx", fx, cam["width"]), ("fy", fy, cam["height"])):
+        if not f > 0:
+            r.fail("intrinsics", f"{name} must be positive, got {f:g}")
+        if 2.0 * f / size > MAX_FOCAL:
+            r.fail("intrinsics", f"{name} = {f:g} is too large: the projection overflows float32")
+    if cam["projection"] != PROJECTIONS[0]:
+        r.fail("intrinsics", f"a pinhole camera's; projection = \"{cam['projection']}\" takes ymag")
+    if cam["frame"] and frame_half_angle(SimpleNamespace(**cam)) <= 0:
+        r.fail("frame", f"true needs the principal point ({cx:g}, {cy:g}) inside the {cam['width']}x"
+                        f"{cam['height']} image")
+
+
+_POSED = ("position", "target", "up")   # the keys a camera pose stands in place of
+
+
+def _place_by_pose(cam, pose) -> None:
+    """Camera(pose=M): position, target and up from the rigid matrix M, which they must not contradict."""
+    r = reader_for(cam, "[camera]", {"pose": pose})
+    m = r.matrix("pose", bound=MAX_COORD)
+    problem = pose_problem(m)
+    if problem:
+        r.fail("pose", problem)
+    for key in _POSED:
+        if plain(getattr(cam, key)) != list(Camera.__dataclass_fields__[key].default):
+            r.fail("pose", f"give pose or position/target/up, not both ({key} is given too)")
+    if cam.frame:
+        r.fail("pose", "a pose places the camera: frame = true would move it (leave frame off)")
+    for key, v in look_from_pose(m).items():
+        object.__setattr__(cam, key, v)
+
+
 @api_class
 @dataclass(frozen=True)
 class Camera:
     """[camera]: look-at and projection (as gluLookAt / gluPerspective / glOrtho).
     projection "perspective" takes fov_y (degrees, vertical), "orthographic" ymag (half
     the view's height in world units, as pyrender's OrthographicCamera); each ignores
-    the other's key. viewer "infinite" (V constant) or "local" (V = E - P). frame=True
-    places the camera to fit the mesh: it looks at the mesh's bounding-sphere centre from
-    the direction of position relative to target, at the distance (perspective) or ymag
-    (orthographic) where the sphere fits the view (docs/scene-format.md)."""
+    the other's key. intrinsics (fx, fy, cx, cy) in pixels, pyrender's IntrinsicsCamera, stand
+    in place of fov_y (docs/scene-format.md: intrinsics). pose, a 4x4 rigid camera-to-world
+    matrix (OpenGL axes, as pyrender's camera pose), stands in place of position/target/up,
+    which it sets (camera_to_world gives it back). viewer "infinite" (V constant) or "local"
+    (V = E - P). frame=True places the camera to fit the mesh: it looks at the mesh's
+    bounding-sphere centre from the direction of position relative to target, at the
+    distance (perspective) or ymag (orthographic) where the sphere fits the view."""
     position: tuple = (0.0, 0.0, 3.0)
     target: tuple = (0.0, 0.0, 0.0)
     up: tuple = (0.0, 1.0, 0.0)
@@ -219,9 +259,19 @@ class Camera:
     far: float = 100.0
     viewer: str = "infinite"
     frame: bool = False
+    intrinsics: Optional[tuple] = None   # (fx, fy, cx, cy) in pixels: in place of fov_y
+    pose: InitVar[Optional[tuple]] = None   # 4x4 camera-to-world: sets position, target, up
 
-    def __post_init__(self):
+    def __post_init__(self, pose):
+        if pose is not None:
+            _place_by_pose(self, pose)
         _check(self, "[camera]", _check_camera)
+
+    @property
+    def camera_to_world(self) -> np.ndarray:
+        """4x4 float64 camera-to-world matrix (OpenGL axes: right, up, back, eye as columns), the
+        pose the render uses: a given pose back, re-orthonormalized."""
+        return camera_pose(self)
 
 
 def _check_lights(where: str, lights) -> tuple:
@@ -247,12 +297,29 @@ def require_scene(where: str, scene) -> None:
         raise InputError(where, f"scene: expected a pyrender_app.Scene, got {show_object(scene)}{hint}")
 
 
+def _object_pose(obj, pose) -> tuple:
+    """[[objects]] pose checked: an affine 4x4 (last row 0 0 0 1) whose 3x3 part is invertible
+    well enough to turn normals (a rotation, scale, shear or mirror, and a translation)."""
+    r = reader_for(obj, "[objects]", {"pose": pose})
+    m = r.matrix("pose", bound=MAX_COORD)
+    a = np.asarray(m, np.float64)
+    if np.abs(a[3] - (0.0, 0.0, 0.0, 1.0)).max() > POSE_TOLERANCE:
+        r.fail("pose", f"not an affine transform: the last row must be [0, 0, 0, 1], got {list(m[3])}")
+    sv = np.linalg.svd(a[:3, :3], compute_uv=False)
+    if not sv[-1] > MIN_POSE_SINGULAR_RATIO * sv[0]:
+        r.fail("pose", "not invertible: its 3x3 part flattens the object (smallest singular value "
+                       f"{sv[-1]:.3g} of largest {sv[0]:.3g})")
+    return m
+
+
 @api_class
 @dataclass(frozen=True)
 class Object:
-    """[[objects]]: a mesh and its own material (None: the scene's [material])."""
+    """[[objects]]: a mesh, its own material (None: the scene's [material]) and its pose, a 4x4
+    object-to-world matrix (None: the mesh as it is). `placed` is the mesh in the world."""
     mesh: Mesh
     material: Optional[Material] = None
+    pose: Optional[tuple] = None
 
     def __post_init__(self):
         if not isinstance(self.mesh, Mesh):
@@ -262,6 +329,12 @@ class Object:
         if self.material is not None and not isinstance(self.material, Material):
             raise InputError("Object", f"material: expected a pyrender_app.Material or None, "
                                        f"got {show_object(self.material)}")
+        placed = self.mesh
+        if self.pose is not None:
+            object.__setattr__(self, "pose", _object_pose(self, self.pose))
+            r = reader_for(self, "[objects]", {})
+            placed = self.mesh.posed(np.asarray(self.pose, np.float64), f"{r.file}: {r.where}")
+        object.__setattr__(self, "placed", placed)
 
 
 class _Objects(tuple):
@@ -357,13 +430,18 @@ class Scene:
         held.one = mesh is not None
         if len(objects) > 1:
             check_triangles(sum(len(o.mesh.faces) for o in objects), f"{where}: objects")
-        held.merged = merged([o.mesh for o in objects])
+        held.merged = merged([o.placed for o in objects])
         return held
 
     def face_material(self) -> np.ndarray:
         """(F,) int32: each triangle's index into `materials` (all 0 for one material)."""
         counts = [len(o.mesh.faces) for o in self.objects]
         return np.repeat(np.asarray(self.object_material, np.int32), counts)
+
+    def face_object(self) -> np.ndarray:
+        """(F,) int32: each triangle's object, its index in `objects` (ids, docs/api.md)."""
+        counts = [len(o.mesh.faces) for o in self.objects]
+        return np.repeat(np.arange(len(self.objects), dtype=np.int32), counts)
 
     def vertex_albedo(self) -> "np.ndarray | None":
         """(V, 3) float64: each vertex's C, its vertex colour or else its object's material colour;
@@ -381,7 +459,7 @@ class Scene:
 
     def with_materials(self, **changes) -> "Scene":
         """The scene with material keys changed in every material (the default and each object's)."""
-        objects = tuple(Object(o.mesh, None if o.material is None else replace(o.material, **changes))
+        objects = tuple(replace(o, material=None if o.material is None else replace(o.material, **changes))
                         for o in self.objects)
         if self.objects.one:
             return replace(self, material=replace(self.material, **changes))
@@ -400,7 +478,10 @@ class Scene:
         return replace(self, lights=lights)
 
     def with_camera(self, **changes) -> "Scene":
-        """The scene with camera keys changed."""
+        """The scene with camera keys changed; a pose replaces position/target/up (and frame)."""
+        if changes.get("pose") is not None:
+            defaults = Camera.__dataclass_fields__
+            changes = {**{k: defaults[k].default for k in _POSED}, "frame": False, **changes}
         return replace(self, camera=replace(self.camera, **changes))
 
 
@@ -417,7 +498,7 @@ def _table(file, doc, key, required=False) -> dict:
 
 def _build(cls, file: str, table: dict, where: str, keys=None):
     """cls(**table) with its keyword check naming the file and table; unknown keys are errors."""
-    own = [f.name for f in fields(cls)]
+    own = [f.name for f in fields(cls)] + [k for k in ("pose",) if k in cls.__dataclass_fields__]   # InitVars
     Reader(file, table, where).finish(set(own) if keys is None else keys)
     with labelled(file, where):
         return cls(**{k: v for k, v in table.items() if k in own})
@@ -462,13 +543,18 @@ _PROJECTION_KEY = {PROJECTIONS[0]: "fov_y", PROJECTIONS[1]: "ymag"}
 
 def _read_camera(file, doc) -> Camera:
     table = _table(file, doc, "camera")
+    for key, instead in (("pose", _POSED), ("intrinsics", ("fov_y",))):
+        both = [k for k in instead if k in table]
+        if key in table and both:
+            raise InputError(file, f"[camera].{key}: stands in place of {'/'.join(instead)}; "
+                                   f"give one or the other, not both ({both[0]} is given too)")
     projection = table.get("projection", PROJECTIONS[0])
     if projection in _PROJECTION_KEY:
         for other, key in _PROJECTION_KEY.items():
             if other != projection and key in table:
                 raise InputError(file, f"[camera].{key}: applies to projection = \"{other}\"; "
                                        f"a {projection} camera takes {_PROJECTION_KEY[projection]}")
-    return _build(Camera, file, table, "[camera]")
+    return _build(Camera, file, table, "[camera]", {f.name for f in fields(Camera)} | {"pose"})
 
 
 def _with_colour(default: Material, color) -> Material | None:
@@ -502,7 +588,14 @@ def _read_objects(file, doc, base: Path, default: Material) -> dict:
         if material is not None and not isinstance(material, dict):
             raise InputError(file, f"{where}.material: expected a table, got {show(material)}")
         own = None if material is None else _build(Material, file, material, f"{where}.material")
-        objects += [Object(m, own if own is not None else _with_colour(default, c)) for m, c in _read_mesh(file, t, base, where)]
+        pose = t.pop("pose", None)
+        placing = [k for k in ("translate", "scale", "rotate") if k in t]
+        if pose is not None and placing:
+            raise InputError(file, f"{where}.pose: stands in place of translate/scale/rotate; give one or "
+                                   f"the other, not both ({placing[0]} is given too)")
+        parts = _read_mesh(file, t, base, where)
+        with labelled(file, where):
+            objects += [Object(m, own if own is not None else _with_colour(default, c), pose) for m, c in parts]
     return {"objects": tuple(objects)}
 
 

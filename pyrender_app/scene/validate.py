@@ -119,6 +119,20 @@ class Reader:
                       f"{show(list(v))} is too short to have a direction (length < {MIN_DIRECTION_LENGTH:g})")
         return v
 
+    def matrix(self, key, n=4, bound=math.inf):
+        """n x n numbers as n rows (the TOML array of arrays, a nested list or numpy array),
+        each finite and |each| <= bound: a tuple of row tuples."""
+        v = self.raw(key)
+        if (not isinstance(v, list) or len(v) != n or any(not isinstance(row, list) or len(row) != n for row in v)
+                or any(isinstance(x, bool) or not isinstance(x, (int, float)) for row in v for x in row)):
+            self.fail(key, f"expected {n} rows of {n} numbers, got {show(v)}")
+        m = tuple(tuple(as_float(x) for x in row) for row in v)
+        if not all(math.isfinite(x) for row in m for x in row):
+            self.fail(key, "every entry must be finite")
+        if any(abs(x) > bound for row in m for x in row):
+            self.fail(key, f"entries must lie within [-{bound:g}, {bound:g}] (float32 precision)")
+        return m
+
     def choice(self, key, default, options):
         v = self.raw(key, default)
         if v not in options:

@@ -1,0 +1,287 @@
+"""Cameras as vision users give them ([camera] intrinsics and pose, [[objects]] pose) and object
+ids, on both engines, against a float64 ray cast through the same K written here (not the
+package's projection), and against pyrender's IntrinsicsCamera."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import pyrender_app as pa
+from helpers import PYTHON, write_scene
+from pyrender_app import cli
+
+W, H = 96, 64
+K = (88.0, 64.0, 55.3, 27.8)            # fx != fy, principal point off centre (centre: 48, 32)
+
+
+def look(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
+    """A 4x4 camera-to-world pose (OpenGL axes: columns right, up, back, eye)."""
+    back = np.subtract(eye, target) / np.linalg.norm(np.subtract(eye, target))
+    right = np.cross(up, back)
+    right /= np.linalg.norm(right)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = right, np.cross(back, right), back, eye
+    return m
+
+
+CAMERA_POSE = look((1.2, 0.9, 3.4), (0.1, -0.1, 0.0))
+# two spheres, the second scaled, sheared a little and placed nearer: they overlap on screen
+POSES = (np.array([[1.0, 0, 0, -0.5], [0, 1.0, 0, 0.1], [0, 0, 1.0, -0.4], [0, 0, 0, 1]]),
+         np.array([[0.6, 0.1, 0, 0.45], [0, 0.5, 0, -0.2], [0, 0, 0.7, 0.6], [0, 0, 0, 1]]))
+
+
+def sphere() -> pa.Mesh:
+    import trimesh
+
+    tm = trimesh.creation.icosphere(subdivisions=2)
+    return pa.Mesh(np.asarray(tm.vertices), np.asarray(tm.faces))
+
+
+def posed_scene() -> pa.Scene:
+    m = sphere()
+    return pa.Scene(objects=[pa.Object(m, pose=p) for p in POSES],
+                    lights=[pa.DirectionalLight(direction=(0.3, -0.5, -1.0))],
+                    camera=pa.Camera(intrinsics=K, pose=CAMERA_POSE, width=W, height=H, near=0.1, far=20.0))
+
+
+def ray_cast(triangles, objects, pose, k, width, height):
+    """float64 ray per pixel centre through K (u = cx + fx x/(-z), v = cy - fy y/(-z), pixel k's
+    centre at k + 0.5), Moller-Trumbore against every triangle: (covered, depth along the
+    view axis, object id of the nearest hit)."""
+    fx, fy, cx, cy = k
+    u, v = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    d_cam = np.stack([(u - cx) / fx, -(v - cy) / fy, -np.ones_like(u)], -1).reshape(-1, 3)
+    d = d_cam @ pose[:3, :3].T
+    o = pose[:3, 3]
+    best = np.full(len(d), np.inf)
+    ids = np.full(len(d), -1)
+    for (a, b, c), obj in zip(triangles, objects):
+        e1, e2 = b - a, c - a
+        p = np.cross(d, e2)
+        det = p @ e1
+        if abs(det).max() == 0:
+            continue
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / det
+            s = o - a
+            bu = (p @ s) * inv
+            q = np.cross(s, e1)
+            bv = (d @ q) * inv
+            t = (e2 @ q) * inv
+        hit = (det > 0) & (bu >= 0) & (bv >= 0) & (bu + bv <= 1) & (t > 0) & (t < best)   # front faces only
+        best[hit], ids[hit] = t[hit], obj
+    covered = np.isfinite(best)
+    return covered.reshape(height, width), best.reshape(height, width), ids.reshape(height, width)
+
+
+def expected(scene):
+    mesh = scene.mesh
+    tri = mesh.positions[mesh.faces]
+    objects = scene.face_object()
+    # t along d, whose camera-space z is -1: t is the depth along the view axis itself
+    return ray_cast([tuple(t) for t in tri], objects, CAMERA_POSE, K, W, H)
+
+
+def iou(a, b) -> float:
+    return (a & b).sum() / (a | b).sum()
+
+
+def interior(mask):
+    """Pixels whose 3x3 neighbourhood is all inside the mask (no silhouette edge)."""
+    m = mask.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            m &= np.roll(np.roll(mask, dy, 0), dx, 1)
+    return m
+
+
+@pytest.mark.parametrize("engine", ["gl", "scanline"])
+def test_intrinsics_and_poses_cover_what_a_ray_cast_through_k_covers(engine):
+    scene = posed_scene()
+    covered, depth, ids = expected(scene)
+    with pa.OffscreenRenderer() as r:
+        rgba, z, got = r.render(scene, engine=engine, depth=True, ids=True)
+    drawn = rgba[..., 3] > 0
+    assert covered.sum() > 0.15 * W * H and iou(drawn, covered) >= 0.99
+    # the principal point matters: the same scene through a centred K covers something else
+    centred = pa.Scene(objects=scene.objects, lights=scene.lights,
+                       camera=pa.Camera(intrinsics=(K[0], K[1], W / 2, H / 2), pose=CAMERA_POSE, width=W,
+                                        height=H, near=0.1, far=20.0))
+    with pa.OffscreenRenderer() as r:
+        assert iou(r.render(centred, engine=engine)[..., 3] > 0, covered) < 0.9
+    np.testing.assert_array_equal(got >= 0, drawn)               # ids >= 0 exactly where alpha > 0
+    np.testing.assert_array_equal(np.isfinite(z), drawn)
+    both = interior(covered) & interior(drawn)
+    # depth at the pixel centre, in float32 (GL: a varying; scan-line: the NDC z plane inverted)
+    np.testing.assert_allclose(z[both], depth[both], rtol=2e-4)
+    # the nearer object's id where the spheres overlap: both ids are seen, the second in front
+    assert set(np.unique(ids[covered])) == {0, 1}
+    assert (got[both] == ids[both]).mean() >= 0.99
+
+
+def test_one_mesh_scene_is_object_zero_and_cli_ids_match_the_api(tmp_path):
+    text = ('[mesh]\nprimitive = "icosphere"\nsubdivisions = 2\n[[lights]]\ntype = "directional"\n'
+            'direction = [0.0, 0.0, -1.0]\n[camera]\nwidth = 40\nheight = 30\n'
+            f'intrinsics = [40.0, 36.0, 22.0, 14.0]\npose = {json.dumps(look((0, 0, 3.0), (0, 0, 0)).tolist())}\n')
+    path = write_scene(tmp_path, text)
+    ids_file = tmp_path / "ids.npy"
+    assert cli.main(["render", str(path), "--ids", str(ids_file), "--output", str(tmp_path / "o.png")]) == 0
+    ids = np.load(ids_file)
+    assert ids.dtype == np.int32 and ids.shape == (30, 40)
+    with pa.OffscreenRenderer() as r:
+        rgba, api_ids = r.render(pa.load_scene(path), ids=True)
+    np.testing.assert_array_equal(ids, api_ids)
+    assert set(np.unique(ids)) == {-1, 0}
+    np.testing.assert_array_equal(ids == 0, rgba[..., 3] > 0)
+
+
+def test_a_pose_is_kept_and_framing_with_intrinsics_fits_the_mesh():
+    cam = pa.Camera(intrinsics=K, pose=CAMERA_POSE, width=W, height=H)
+    np.testing.assert_allclose(cam.camera_to_world, CAMERA_POSE, atol=1e-12)
+    scene = pa.Scene(mesh=sphere(), lights=[pa.DirectionalLight(direction=(0, 0, -1))],
+                     camera=pa.Camera(intrinsics=K, width=W, height=H, frame=True))
+    with pa.OffscreenRenderer() as r:
+        alpha = r.render(scene)[..., 3] > 0
+    rows, cols = np.flatnonzero(alpha.any(1)), np.flatnonzero(alpha.any(0))
+    assert rows[0] > 0 and cols[0] > 0 and rows[-1] < H - 1 and cols[-1] < W - 1   # whole, inside the view
+    # the nearest edge from the principal point (cy = 27.8 rows to the top) is what it fits
+    assert rows[0] < 3
+    # with_camera(pose=) replaces position/target/up and turns framing off
+    moved = scene.with_camera(pose=CAMERA_POSE)
+    assert not moved.camera.frame and moved.camera.position == tuple(CAMERA_POSE[:3, 3])
+
+
+ROTATE_NOT_RIGID = np.diag([2.0, 1.0, 1.0, 1.0]).tolist()
+
+
+@pytest.mark.parametrize("camera, message", [
+    ({"intrinsics": [0.0, 50.0, 10.0, 10.0]}, "[camera].intrinsics: fx must be positive, got 0"),
+    ({"intrinsics": [50.0, -1.0, 10.0, 10.0]}, "[camera].intrinsics: fy must be positive"),
+    ({"intrinsics": [50.0, 50.0, 10.0]}, "[camera].intrinsics: expected 4 numbers"),
+    ({"intrinsics": [50.0, 50.0, 10.0, 10.0], "fov_y": 30.0}, "[camera].intrinsics: stands in place of fov_y"),
+    ({"intrinsics": [50.0, 50.0, 10.0, 10.0], "projection": "orthographic"}, "[camera].intrinsics: a pinhole"),
+    ({"pose": ROTATE_NOT_RIGID}, "[camera].pose: not a rigid transform"),
+    ({"pose": np.diag([1.0, 1.0, -1.0, 1.0]).tolist()}, "[camera].pose: not a rigid transform: the rotation mirrors"),
+    ({"pose": np.eye(4).tolist(), "position": [0.0, 0.0, 3.0]}, "[camera].pose: stands in place of position"),
+    ({"pose": np.eye(4).tolist(), "frame": True}, "[camera].pose: a pose places the camera"),
+    ({"pose": [[1.0, 0.0], [0.0, 1.0]]}, "[camera].pose: expected 4 rows of 4 numbers"),
+])
+def test_bad_cameras_are_one_line_naming_the_key_from_file_and_api(tmp_path, capsys, camera, message):
+    import tomli_w
+
+    body = tomli_w.dumps({"mesh": {"primitive": "icosphere"}, "lights": [{"type": "directional",
+                                                                          "direction": [0.0, 0.0, -1.0]}],
+                          "camera": {"width": 32, "height": 24, **camera}})
+    path = write_scene(tmp_path, body)
+    assert cli.main(["render", str(path), "--output", str(tmp_path / "o.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"scene.toml: {message}" in err, err
+    assert not (tmp_path / "o.png").exists()
+    if "stands in place" in message:   # the file's keys; the API's words for the same below
+        return
+    with pytest.raises(pa.InputError, match=None) as e:
+        pa.Camera(width=32, height=24, **camera)
+    assert str(e.value).startswith(f"Camera: {message}"), str(e.value)
+
+
+def test_api_pose_with_position_names_the_key():
+    with pytest.raises(pa.InputError, match=r"Camera: \[camera\]\.pose: give pose or position/target/up, "
+                                            r"not both \(position is given too\)"):
+        pa.Camera(pose=np.eye(4), position=(1.0, 2.0, 3.0))
+
+
+@pytest.mark.parametrize("pose, message", [
+    ([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 0.0, 0], [0, 0, 0, 1]], "pose: not invertible"),
+    ([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [0, 0.5, 0, 1]], "pose: not an affine transform"),
+])
+def test_bad_object_poses_name_the_key(tmp_path, capsys, pose, message):
+    import tomli_w
+
+    body = tomli_w.dumps({"objects": [{"primitive": "icosphere", "pose": pose}],
+                          "lights": [{"type": "directional", "direction": [0.0, 0.0, -1.0]}],
+                          "camera": {"width": 32, "height": 24}})
+    path = write_scene(tmp_path, body)
+    assert cli.main(["render", str(path), "--output", str(tmp_path / "o.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"scene.toml: [objects][0].{message}" in err, err
+    with pytest.raises(pa.InputError, match=r"^Object: \[objects\]\." + message):
+        pa.Object(sphere(), pose=pose)
+
+
+def test_object_pose_with_translate_is_refused(tmp_path, capsys):
+    import tomli_w
+
+    body = tomli_w.dumps({"objects": [{"primitive": "icosphere", "pose": np.eye(4).tolist(), "scale": 2.0}],
+                          "lights": [{"type": "directional", "direction": [0.0, 0.0, -1.0]}]})
+    assert cli.main(["render", str(write_scene(tmp_path, body)), "--output", str(tmp_path / "o.png")]) == 2
+    assert "[objects][0].pose: stands in place of translate/scale/rotate" in capsys.readouterr().err
+
+
+def test_a_mirroring_object_pose_keeps_front_faces_front():
+    mirrored = np.diag([-1.0, 1.0, 1.0, 1.0])
+    plain = pa.Scene(mesh=sphere(), lights=[pa.DirectionalLight(direction=(0, 0, -1))],
+                     camera=pa.Camera(width=32, height=24))
+    flipped = pa.Scene(objects=[pa.Object(sphere(), pose=mirrored)], lights=plain.lights, camera=plain.camera)
+    with pa.OffscreenRenderer() as r:
+        a, b = r.render(plain), r.render(flipped)
+    # a sphere mirrored in x is the same sphere: the same pixels, none culled
+    np.testing.assert_array_equal(a[..., 3], b[..., 3])
+    np.testing.assert_allclose(a[..., :3], b[..., :3][:, ::-1], atol=2e-3)   # the mirror image
+
+
+PYRENDER_SCRIPT = r"""
+import json, sys
+import numpy as np, trimesh, pyrender
+spec = json.loads(sys.stdin.read())
+scene = pyrender.Scene()
+tm = trimesh.creation.icosphere(subdivisions=2)
+for pose in spec["poses"]:
+    scene.add(pyrender.Mesh.from_trimesh(tm, smooth=False), pose=np.array(pose))
+fx, fy, cx, cy = spec["k"]
+cam = pyrender.IntrinsicsCamera(fx=fx, fy=fy, cx=cx, cy=cy, znear=0.1, zfar=20.0)
+scene.add(cam, pose=np.array(spec["camera"]))
+r = pyrender.OffscreenRenderer(spec["width"], spec["height"])
+depth = r.render(scene, flags=pyrender.RenderFlags.DEPTH_ONLY)
+r.delete()
+np.save(spec["out"], depth)
+"""
+
+
+def test_agrees_with_pyrenders_intrinsics_camera(tmp_path):
+    """pyrender renders in a child process (its EGL display would be terminated beside ours):
+    the same meshes, poses and K. Its depth buffer is multisampled and resolved, so a pixel's
+    depth is a sample up to ~half a pixel from the centre: it is compared on interior pixels
+    within the depth's own change over one pixel, and the silhouettes within their edge."""
+    pytest.importorskip("pyrender")
+    spec = {"poses": [p.tolist() for p in POSES], "k": K, "camera": CAMERA_POSE.tolist(), "width": W,
+            "height": H, "out": str(tmp_path / "pyrender.npy")}
+    env = {**os.environ, "PYOPENGL_PLATFORM": "egl"}
+    p = subprocess.run([PYTHON, "-c", PYRENDER_SCRIPT], input=json.dumps(spec), env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    theirs = np.load(spec["out"])
+    with pa.OffscreenRenderer() as r:
+        _, ours, ids = r.render(posed_scene(), depth=True, ids=True)
+    mine, other = np.isfinite(ours), theirs > 0
+    # their sample may fall on the other side of an edge within a pixel of it, nowhere else
+    edge = ~(interior(mine) | interior(~mine))
+    assert ((mine ^ other) & ~edge).sum() == 0 and (mine ^ other).sum() <= 0.5 * edge.sum()
+    # depth: on pixels a pixel away from every silhouette, one object's own included where it
+    # passes in front of the other (ids alike in the 3x3), within the depth's change over a pixel
+    inside = interior(mine) & interior(other) & (interior(ids == 0) | interior(ids == 1))
+    step = np.zeros_like(ours)
+    for axis in (0, 1):
+        d = np.abs(np.diff(ours, axis=axis, append=np.take(ours, [-1], axis=axis)))
+        step = np.maximum(step, np.where(np.isfinite(d), d, 0.0))
+    assert inside.sum() > 500
+    steps = (np.abs(ours - theirs) / (step + 1e-4 * ours))[inside]
+    # measured: median 0.39 of a pixel's change (their sample ~0.4 px from the centre), 95% within
+    # 1.7, 99% within 2.5; a few pixels beyond, next to where one sphere passes in front of the
+    # other, are not explained by the sample offset alone (left open in docs/scene-format.md)
+    assert np.median(steps) <= 0.5 and np.percentile(steps, 95) <= 2.0 and np.percentile(steps, 99) <= 3.0
