@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/method_pictures.py [--scene assets/demo.toml] [--width 320 --height 240]
 
 For each method of the registry, with its default options: the picture the real
-renderer draws (RGB clamped to [0, 1], 8-bit, no gamma, alpha = coverage, as
+renderer draws (RGB clamped to [0, 1], 8-bit, sRGB-encoded, alpha = coverage, as
 `render` writes it, shown on the background grey), and its difference from the float64 evaluation of
 phong (reference.py), max over the three clamped channels, shown as a heat
 map from 0 (black) to DIFF_SCALE (and above: white-yellow). Prints the

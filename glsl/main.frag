@@ -20,8 +20,11 @@
 
 layout(location = 0) out vec4 f_color;   // linear RGB before clamping; alpha = coverage
 #if EXTRA_OUTPUTS
-// the same draw's depth and object: (view-axis distance, object index + 1); cleared to 0 = nothing
-layout(location = 1) out vec2 f_depth_id;
+// the same draw's depth and object, each cleared to 0 where nothing is drawn: 1 / the view-axis
+// distance and the object's index + 1; the readback turns them into inf / the distance and -1 /
+// the index, each in place in the array it returns (renderer.read_extra)
+layout(location = 1) out float f_inverse_depth;
+layout(location = 2) out float f_object;
 #endif
 
 void main() {
@@ -38,8 +41,10 @@ void main() {
 #endif
     f_color = vec4(color, 1.0);
 #if EXTRA_OUTPUTS && OBJECT_IDS
-    f_depth_id = vec2(v_depth, v_object + 1.0);
+    f_inverse_depth = 1.0 / v_depth;
+    f_object = v_object + 1.0;
 #elif EXTRA_OUTPUTS
-    f_depth_id = vec2(v_depth, 1.0);
+    f_inverse_depth = 1.0 / v_depth;
+    f_object = 1.0;
 #endif
 }

@@ -285,3 +285,15 @@ def test_agrees_with_pyrenders_intrinsics_camera(tmp_path):
     # 1.7, 99% within 2.5; a few pixels beyond, next to where one sphere passes in front of the
     # other, are not explained by the sample offset alone (left open in docs/scene-format.md)
     assert np.median(steps) <= 0.5 and np.percentile(steps, 95) <= 2.0 and np.percentile(steps, 99) <= 3.0
+
+
+def test_colour_alone_compiles_the_program_it_compiled_before_and_ids_add_their_own():
+    from pyrender_app.gl.program import describe
+    from pyrender_app.shading.options import Options
+
+    scene = posed_scene()
+    plain, extra = describe(scene, Options()), describe(scene, Options(), extra=True)
+    assert not {"EXTRA_OUTPUTS", "OBJECT_IDS"} & set(plain.defines)
+    assert extra.defines == {**plain.defines, "EXTRA_OUTPUTS": 1, "OBJECT_IDS": 1} and extra.key != plain.key
+    one = describe(pa.Scene(mesh=sphere(), lights=scene.lights, camera=scene.camera), Options(), extra=True)
+    assert "OBJECT_IDS" not in one.defines   # one object: id 0 everywhere, no attribute

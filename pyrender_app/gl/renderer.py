@@ -248,16 +248,17 @@ class Renderer:
         self._vaos, self._geometry = {}, None
 
     def _release_target(self):
-        self.objects.free(self.fbo_extra, self._extra, self.fbo, self._color, self._depth)
+        self.objects.free(self.fbo_extra, *(self._extra or ()), self.fbo, self._color, self._depth)
         self.fbo = self._color = self._depth = None
         self.fbo_extra = self._extra = None
 
     def _extra_target(self):
-        """The target with a second colour attachment (RG float32: view-axis distance and object
-        index + 1) beside the same colour and depth buffers, made on first use at this size."""
+        """The target with two more colour attachments (float32: 1 / the view-axis distance, and
+        the object's index + 1; 0 where nothing is drawn) beside the same colour and depth buffers,
+        made on first use at this size."""
         if self.fbo_extra is None:
-            self._extra = self.objects.make("renderbuffer", self.size, components=2, dtype="f4")
-            self.fbo_extra = self.objects.make("framebuffer", color_attachments=[self._color, self._extra],
+            self._extra = [self.objects.make("renderbuffer", self.size, components=1, dtype="f4") for _ in range(2)]
+            self.fbo_extra = self.objects.make("framebuffer", color_attachments=[self._color, *self._extra],
                                                depth_attachment=self._depth)
         return self.fbo_extra
 
@@ -424,11 +425,19 @@ class Renderer:
         (H, W) the view-axis distance, inf where nothing was drawn; ids int32 (H, W) the object's
         index in scene.objects, -1 where nothing was drawn; row 0 at the top."""
         w, h = self.size
-        data = np.empty((h, w, 2), np.float32)
-        self.fbo_extra.read_into(data, components=2, attachment=1, dtype="f4")
-        covered = data[..., 1] > 0.0
-        z = np.where(covered, data[..., 0], np.float32(np.inf)) if depth else None
-        return z, (data[..., 1].astype(np.int32) - 1 if ids else None)
+        z = obj = None
+        # each read straight into the array returned and turned in place: no second array, whose
+        # fresh pages cost more than the pass itself (docs/benchmarks.md: depth and ids)
+        if depth:   # 1 / (1 / d): within 2 float32 roundings of d; 1 / 0 = inf where nothing is
+            z = np.empty((h, w), np.float32)
+            self.fbo_extra.read_into(z, components=1, attachment=1, dtype="f4")
+            with np.errstate(divide="ignore"):
+                np.reciprocal(z, out=z)
+        if ids:     # index + 1 as float32, read into the int32 array's own bytes, then converted there
+            obj = np.empty((h, w), np.int32)
+            self.fbo_extra.read_into(obj, components=1, attachment=2, dtype="f4")
+            np.subtract(obj.view(np.float32), 1.0, out=obj, casting="unsafe")
+        return z, obj
 
     def draw_scene(self, scene, options: Options = Options(), extra: bool = False) -> None:
         """Draw (scene, options) into the target (self.fbo; extra: self.fbo_extra, with depth and
