@@ -36,6 +36,13 @@ POSES = (np.array([[1.0, 0, 0, -0.5], [0, 1.0, 0, 0.1], [0, 0, 1.0, -0.4], [0, 0
          np.array([[0.6, 0.1, 0, 0.45], [0, 0.5, 0, -0.2], [0, 0, 0.7, 0.6], [0, 0, 0, 1]]))
 
 
+# pyrender keeps a node's pose as translation, rotation and scale (a shear is lost): against it
+# the second sphere is turned 30 degrees about y and scaled (0.6, 0.5, 0.7) instead
+_C, _S = np.cos(np.radians(30)), np.sin(np.radians(30))
+TRS_POSES = (POSES[0], np.array([[_C, 0, _S, 0.45], [0, 1, 0, -0.2], [-_S, 0, _C, 0.6], [0, 0, 0, 1]])
+             @ np.diag([0.6, 0.5, 0.7, 1.0]))
+
+
 def sphere() -> pa.Mesh:
     import trimesh
 
@@ -43,9 +50,9 @@ def sphere() -> pa.Mesh:
     return pa.Mesh(np.asarray(tm.vertices), np.asarray(tm.faces))
 
 
-def posed_scene() -> pa.Scene:
+def posed_scene(poses=POSES) -> pa.Scene:
     m = sphere()
-    return pa.Scene(objects=[pa.Object(m, pose=p) for p in POSES],
+    return pa.Scene(objects=[pa.Object(m, pose=p) for p in poses],
                     lights=[pa.DirectionalLight(direction=(0.3, -0.5, -1.0))],
                     camera=pa.Camera(intrinsics=K, pose=CAMERA_POSE, width=W, height=H, near=0.1, far=20.0))
 
@@ -255,11 +262,12 @@ np.save(spec["out"], depth)
 
 def test_agrees_with_pyrenders_intrinsics_camera(tmp_path):
     """pyrender renders in a child process (its EGL display would be terminated beside ours):
-    the same meshes, poses and K. Its depth buffer is multisampled and resolved, so a pixel's
-    depth is a sample up to ~half a pixel from the centre: it is compared on interior pixels
-    within the depth's own change over one pixel, and the silhouettes within their edge."""
+    the same meshes, poses and K. Its depth buffer is multisampled and resolved to one sample
+    per pixel, which is not at the pixel centre (llvmpipe's 4x sample 0 lies 1/8 px left of and
+    3/8 px below it): so depth is compared on pixels a pixel away from every silhouette, within
+    the depth's change over half a pixel along each axis, and coverage within the silhouette."""
     pytest.importorskip("pyrender")
-    spec = {"poses": [p.tolist() for p in POSES], "k": K, "camera": CAMERA_POSE.tolist(), "width": W,
+    spec = {"poses": [p.tolist() for p in TRS_POSES], "k": K, "camera": CAMERA_POSE.tolist(), "width": W,
             "height": H, "out": str(tmp_path / "pyrender.npy")}
     env = {**os.environ, "PYOPENGL_PLATFORM": "egl"}
     p = subprocess.run([PYTHON, "-c", PYRENDER_SCRIPT], input=json.dumps(spec), env=env, capture_output=True,
@@ -267,24 +275,23 @@ def test_agrees_with_pyrenders_intrinsics_camera(tmp_path):
     assert p.returncode == 0, p.stderr[-2000:]
     theirs = np.load(spec["out"])
     with pa.OffscreenRenderer() as r:
-        _, ours, ids = r.render(posed_scene(), depth=True, ids=True)
+        _, ours, ids = r.render(posed_scene(TRS_POSES), depth=True, ids=True)
     mine, other = np.isfinite(ours), theirs > 0
     # their sample may fall on the other side of an edge within a pixel of it, nowhere else
     edge = ~(interior(mine) | interior(~mine))
     assert ((mine ^ other) & ~edge).sum() == 0 and (mine ^ other).sum() <= 0.5 * edge.sum()
-    # depth: on pixels a pixel away from every silhouette, one object's own included where it
-    # passes in front of the other (ids alike in the 3x3), within the depth's change over a pixel
+    # a pixel away from every silhouette, one sphere's in front of the other included
     inside = interior(mine) & interior(other) & (interior(ids == 0) | interior(ids == 1))
-    step = np.zeros_like(ours)
-    for axis in (0, 1):
-        d = np.abs(np.diff(ours, axis=axis, append=np.take(ours, [-1], axis=axis)))
-        step = np.maximum(step, np.where(np.isfinite(d), d, 0.0))
     assert inside.sum() > 500
-    steps = (np.abs(ours - theirs) / (step + 1e-4 * ours))[inside]
-    # measured: median 0.39 of a pixel's change (their sample ~0.4 px from the centre), 95% within
-    # 1.7, 99% within 2.5; a few pixels beyond, next to where one sphere passes in front of the
-    # other, are not explained by the sample offset alone (left open in docs/scene-format.md)
-    assert np.median(steps) <= 0.5 and np.percentile(steps, 95) <= 2.0 and np.percentile(steps, 99) <= 3.0
+    slope = np.zeros_like(ours)   # per axis, the larger change to a neighbour, summed over the axes
+    finite = np.where(mine, ours, 0.0)   # inf - inf off the mesh: those pixels are not compared
+    for axis in (0, 1):
+        fwd = np.abs(np.diff(finite, axis=axis, append=np.take(finite, [-1], axis=axis)))
+        bwd = np.abs(np.diff(finite, axis=axis, prepend=np.take(finite, [0], axis=axis)))
+        slope += np.maximum(fwd, bwd)
+    # measured: at most 0.73 of that bound; K off by OpenCV's half pixel reaches 1.19, a shear
+    # (which pyrender drops) ~20
+    assert np.all(np.abs(ours - theirs)[inside] <= 0.5 * slope[inside] + 1e-4 * ours[inside])
 
 
 def test_colour_alone_compiles_the_program_it_compiled_before_and_ids_add_their_own():
