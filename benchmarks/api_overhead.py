@@ -17,9 +17,6 @@ triangles), one directional light.
 
 from __future__ import annotations
 
-import argparse
-import datetime
-import os
 import statistics
 import sys
 import time
@@ -30,7 +27,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from api_vs_pyrender import SCENE, SPOT  # noqa: E402  (the same scene as the pyrender comparison)
-from core import DOCS, fmt, machine, spread  # noqa: E402
+from core import fmt, publish, rounds_args, spread  # noqa: E402
 
 import moderngl  # noqa: E402
 
@@ -133,32 +130,16 @@ def report(res: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--rounds", type=int, default=15)
-    p.add_argument("--frames", type=int, default=40)
-    p.add_argument("--write-docs", action="store_true")
-    a = p.parse_args(argv)
     import tempfile
 
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    res = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-           "machine": machine(), "load": load, "rounds": a.rounds, "frames": a.frames, "sizes": {}}
+    a, res = rounds_args(__doc__, 40, argv)
+    res["sizes"] = {}
     with tempfile.TemporaryDirectory() as tmp:
         for w, h in SIZES:
             m = res["sizes"][f"{w}x{h}"] = measure(w, h, a.rounds, a.frames if w < 1000 else max(a.frames // 8, 3),
                                                    Path(tmp))
             res["renderer"], res["triangles"] = m["info"]["renderer"], m["info"]["triangles"]
-    text = report(res)
-    print(text)
-    if a.write_docs:
-        doc = DOCS.read_text()
-        block = f"{START}\n{text}\n{END}"
-        if START in doc:
-            doc = doc.split(START)[0] + block + doc.split(END, 1)[1]
-        else:
-            doc = doc.rstrip() + f"\n\n{SECTION}\n\n{block}\n"
-        DOCS.write_text(doc)
-    return 0
+    return publish(report(res), a.write_docs, SECTION, START, END)
 
 
 if __name__ == "__main__":

@@ -289,6 +289,40 @@ def report(res) -> str:
 END = "<!-- end of core numbers -->"
 
 
+def rounds_args(doc: str, frames: int, argv=None):
+    """--rounds, --frames, --write-docs of an interleaved-rounds benchmark, and what a report
+    states before its numbers (date, machine, load average before the run, rounds, frames)."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--rounds", type=int, default=15)
+    p.add_argument("--frames", type=int, default=frames)
+    p.add_argument("--write-docs", action="store_true")
+    a = p.parse_args(argv)
+    facts = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+             "machine": machine(), "load": ", ".join(f"{x:.2f}" for x in os.getloadavg()),
+             "rounds": a.rounds, "frames": a.frames}
+    return a, facts
+
+
+def write_block(section: str, start: str, end: str, text: str) -> None:
+    """docs/benchmarks.md with the text between the markers start and end replaced, or the
+    section appended with them at the end of the page when the markers are not there yet."""
+    doc = DOCS.read_text()
+    block = f"{start}\n{text}\n{end}"
+    if start in doc:
+        doc = doc.split(start)[0] + block + doc.split(end, 1)[1]
+    else:
+        doc = doc.rstrip() + f"\n\n{section}\n\n{block}\n"
+    DOCS.write_text(doc)
+
+
+def publish(text: str, write: bool, section: str, start: str, end: str) -> int:
+    """Print a benchmark's report and, with --write-docs, put it in docs/benchmarks.md (write_block)."""
+    print(text)
+    if write:
+        write_block(section, start, end, text)
+    return 0
+
+
 def write_docs(text: str):
     """Replace what lies between PLACEHOLDER and END in our section; prose around them stays."""
     doc = DOCS.read_text()

@@ -15,9 +15,6 @@ ratio to colour alone (the figure to quote on a shared machine).
 
 from __future__ import annotations
 
-import argparse
-import datetime
-import os
 import statistics
 import sys
 import tempfile
@@ -26,7 +23,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from api_vs_pyrender import SCENE, SPOT  # noqa: E402  (the same scene as the pyrender comparison)
-from core import DOCS, fmt, machine, spread  # noqa: E402
+from core import fmt, publish, rounds_args, spread  # noqa: E402
 
 import pyrender_app as pa  # noqa: E402
 from pyrender_app.gl.platforms import renderer_string  # noqa: E402
@@ -95,27 +92,10 @@ def report(res: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--rounds", type=int, default=15)
-    p.add_argument("--frames", type=int, default=20)
-    p.add_argument("--write-docs", action="store_true")
-    a = p.parse_args(argv)
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    a, res = rounds_args(__doc__, 20, argv)
     with tempfile.TemporaryDirectory() as tmp:
-        m = measure(a.rounds, a.frames, Path(tmp))
-    res = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-           "machine": machine(), "load": load, "rounds": a.rounds, "frames": a.frames, "m": m}
-    text = report(res)
-    print(text)
-    if a.write_docs:
-        doc = DOCS.read_text()
-        block = f"{START}\n{text}\n{END}"
-        if START in doc:
-            doc = doc.split(START)[0] + block + doc.split(END, 1)[1]
-        else:
-            doc = doc.rstrip() + f"\n\n{SECTION}\n\n{block}\n"
-        DOCS.write_text(doc)
-    return 0
+        res["m"] = measure(a.rounds, a.frames, Path(tmp))
+    return publish(report(res), a.write_docs, SECTION, START, END)
 
 
 if __name__ == "__main__":
