@@ -114,6 +114,7 @@ def test_intrinsics_and_poses_cover_what_a_ray_cast_through_k_covers(engine):
     covered, depth, ids = expected(scene)
     with pa.OffscreenRenderer() as r:
         rgba, z, got = r.render(scene, engine=engine, depth=True, ids=True)
+        np.testing.assert_array_equal(rgba, r.render(scene, engine=engine))   # the same colour, extras or not
     drawn = rgba[..., 3] > 0
     assert covered.sum() > 0.15 * W * H and iou(drawn, covered) >= 0.99
     # the principal point matters: the same scene through a centred K covers something else
@@ -206,6 +207,7 @@ def test_api_pose_with_position_names_the_key():
 @pytest.mark.parametrize("pose, message", [
     ([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 0.0, 0], [0, 0, 0, 1]], "pose: not invertible"),
     ([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [0, 0.5, 0, 1]], "pose: not an affine transform"),
+    ([[50.0, 0, 0, 1e8], [0, 50.0, 0, 0], [0, 0, 50.0, 0], [0, 0, 0, 1]], "pose: vertex 1 lies at"),
 ])
 def test_bad_object_poses_name_the_key(tmp_path, capsys, pose, message):
     import tomli_w

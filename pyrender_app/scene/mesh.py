@@ -168,7 +168,7 @@ class Mesh:
         """The same mesh with every position multiplied by s (normals unchanged)."""
         return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors)
 
-    def posed(self, pose: np.ndarray, where: str) -> "Mesh":
+    def posed(self, pose: np.ndarray, where: str, key: str) -> "Mesh":
         """The mesh placed by an invertible affine 4x4 object-to-world matrix: positions by it,
         normals by its inverse transpose (renormalized), and a mirroring pose (negative
         determinant) reverses each triangle's corners, so front faces stay counter-clockwise."""
@@ -177,7 +177,7 @@ class Mesh:
         big = ~(np.abs(v).max(axis=1) <= MAX_COORD) if len(v) else np.zeros(0, bool)
         if np.any(big):
             i = int(np.flatnonzero(big)[0])
-            raise InputError(where, f"pose: vertex {i} lies at {show(v[i].tolist())} once placed: "
+            raise InputError(where, f"{key}: vertex {i} lies at {show(v[i].tolist())} once placed: "
                                     f"coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
         n = unit_rows(self.normals @ np.linalg.inv(a))[0]
         f = self.faces[:, ::-1] if np.linalg.det(a) < 0 else self.faces

@@ -11,6 +11,7 @@ Ranges come from pyrender_app/constants.py.
 
 from __future__ import annotations
 
+import inspect
 import math
 import os
 from types import SimpleNamespace
@@ -333,7 +334,7 @@ class Object:
         if self.pose is not None:
             object.__setattr__(self, "pose", _object_pose(self, self.pose))
             r = reader_for(self, "[objects]", {})
-            placed = self.mesh.posed(np.asarray(self.pose, np.float64), f"{r.file}: {r.where}")
+            placed = self.mesh.posed(np.asarray(self.pose, np.float64), r.file, f"{r.where}.pose")
         object.__setattr__(self, "placed", placed)
 
 
@@ -498,7 +499,7 @@ def _table(file, doc, key, required=False) -> dict:
 
 def _build(cls, file: str, table: dict, where: str, keys=None):
     """cls(**table) with its keyword check naming the file and table; unknown keys are errors."""
-    own = [f.name for f in fields(cls)] + [k for k in ("pose",) if k in cls.__dataclass_fields__]   # InitVars
+    own = list(inspect.signature(cls).parameters)   # the constructor's keywords: fields and InitVars (pose)
     Reader(file, table, where).finish(set(own) if keys is None else keys)
     with labelled(file, where):
         return cls(**{k: v for k, v in table.items() if k in own})
@@ -554,7 +555,7 @@ def _read_camera(file, doc) -> Camera:
             if other != projection and key in table:
                 raise InputError(file, f"[camera].{key}: applies to projection = \"{other}\"; "
                                        f"a {projection} camera takes {_PROJECTION_KEY[projection]}")
-    return _build(Camera, file, table, "[camera]", {f.name for f in fields(Camera)} | {"pose"})
+    return _build(Camera, file, table, "[camera]")
 
 
 def _with_colour(default: Material, color) -> Material | None:
