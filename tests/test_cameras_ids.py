@@ -268,7 +268,6 @@ def test_agrees_with_pyrenders_intrinsics_camera(tmp_path):
     per pixel, which is not at the pixel centre (llvmpipe's 4x sample 0 lies 1/8 px left of and
     3/8 px below it): so depth is compared on pixels a pixel away from every silhouette, within
     the depth's change over half a pixel along each axis, and coverage within the silhouette."""
-    pytest.importorskip("pyrender")
     spec = {"poses": [p.tolist() for p in TRS_POSES], "k": K, "camera": CAMERA_POSE.tolist(), "width": W,
             "height": H, "out": str(tmp_path / "pyrender.npy")}
     env = {**os.environ, "PYOPENGL_PLATFORM": "egl"}
