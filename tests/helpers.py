@@ -50,6 +50,15 @@ def viewer_scene(width: int, height: int) -> str:
                       camera=f'position = [0.0, 0.4, 2.8]\nwidth = {width}\nheight = {height}\nviewer = "local"')
 
 
+def srgb_curve(linear):
+    """The sRGB transfer function (IEC 61966-2-1) of linear values in [0, 1], in float64, written
+    from the standard (not the package's encoder): what a picture for people stores."""
+    import numpy as np
+
+    x = np.asarray(linear, np.float64)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.maximum(x, 0.0) ** (1 / 2.4) - 0.055)
+
+
 def write_scene(directory, text: str, name: str = "scene.toml") -> Path:
     """Write scene TOML text into directory (mesh paths are relative to it); return the path."""
     path = Path(directory) / name

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from helpers import APP, PYTHON, run_env, write_scene
+from helpers import APP, PYTHON, run_env, srgb_curve, write_scene
 from pyrender_app import cli
 from pyrender_app.shading import methods as M
 
@@ -98,7 +98,7 @@ def test_png_is_clamped_8_bit_srgb_by_default_and_linear_with_the_option(tmp_pat
     raw, png, im = render(tmp_path, SPHERE)
     assert im.mode == "RGBA" and png.dtype == np.uint8
     x = np.clip(raw[..., :3].astype(np.float64), 0.0, 1.0)
-    srgb = np.rint(255.0 * np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055))   # IEC 61966-2-1
+    srgb = np.rint(255.0 * srgb_curve(x))   # IEC 61966-2-1, from the standard
     assert len(np.unique(srgb)) > 50  # a real gradient: the curve moves most of it
     assert np.abs(png[..., :3] - srgb).max() <= 1 and (png[..., :3] == srgb).mean() > 0.99   # float32 rounding
     _, linear, _ = render(tmp_path, SPHERE, "--linear")

@@ -13,14 +13,13 @@ import pytest
 from PIL import Image
 
 import pyrender_app as pa
-from helpers import APP, MINIMAL_SCENE, write_scene
+from helpers import APP, MINIMAL_SCENE, srgb_curve, write_scene
 from pyrender_app import cli
 
 
 def srgb8(linear):
     """8-bit sRGB of linear values in [0, 1]: the standard's piecewise curve, in float64."""
-    x = np.asarray(linear, np.float64)
-    return np.rint(255.0 * np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)).astype(np.uint8)
+    return np.rint(255.0 * srgb_curve(linear)).astype(np.uint8)
 
 
 def assert_8bit(actual, expected):

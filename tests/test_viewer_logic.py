@@ -23,7 +23,7 @@ from pyrender_app.viewer import logic as logic
 from pyrender_app.shading.options import Options
 from pyrender_app.scene.scene import Camera, DirectionalLight, PointLight, SpotLight
 
-from helpers import viewer_scene
+from helpers import srgb_curve, viewer_scene
 
 TOL8 = 1.0 / 255.0
 
@@ -299,7 +299,7 @@ def _reference(ctx, scene, options):
     return np.clip(ref[..., :3], 0, 1), covered, covered & ~edge_mask(tri)
 
 
-def test_plain_view_is_the_methods_picture(ctx, pipeline):
+def test_plain_view_is_the_methodssrgb_curve(ctx, pipeline):
     from pyrender_app.viewer.window import BACKGROUND
 
     for method in ("phong", "unnormalized", "gouraud"):
@@ -307,7 +307,7 @@ def test_plain_view_is_the_methods_picture(ctx, pipeline):
         img = _shown(ctx, pipeline, state)
         ref, covered, inner = _reference(ctx, pipeline.scene, Options(method))
         assert inner.sum() > 0.2 * inner.size
-        assert np.abs(img - ref)[inner].max() <= TOL8, method
+        assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8, method
         assert np.abs(img[~covered] - np.round(np.array(BACKGROUND) * 255) / 255).max() < 1e-6
 
 
@@ -362,13 +362,13 @@ def test_split_view(ctx, pipeline):
     left, right = inner.copy(), inner.copy()
     left[:, half - 1:] = False
     right[:, :half] = False
-    assert np.abs(img - ru)[left].max() <= TOL8
-    assert np.abs(img - rp)[right].max() <= TOL8
+    assert np.abs(img - srgb_curve(ru))[left].max() <= TOL8
+    assert np.abs(img - srgb_curve(rp))[right].max() <= TOL8
     assert np.all(img[:, half - 1] == 1.0)  # the divider
     assert np.abs(ru - rp)[left].max() > 0.05 and np.abs(ru - rp)[right].max() > 0.05  # the halves can tell
 
 
-def test_camera_and_size_changes_reach_the_picture(ctx, pipeline):
+def test_camera_and_size_changes_reach_thesrgb_curve(ctx, pipeline):
     """Orbit re-uploads the camera-relative vertices; a resize re-creates the targets."""
     from dataclasses import replace
 
@@ -381,7 +381,7 @@ def test_camera_and_size_changes_reach_the_picture(ctx, pipeline):
     pipeline.set_scene(scene)
     img = _shown(ctx, pipeline, state)
     ref, _, inner = _reference(ctx, scene, Options("phong"))
-    assert np.abs(img - ref)[inner].max() <= TOL8
+    assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
     old, _, _ = _reference(ctx, replace(scene, camera=replace(scene.camera, position=(0.0, 0.4, 2.8),
                                                               target=(0.0, 0.0, 0.0), up=(0.0, 1.0, 0.0))),
                            Options("phong"))
@@ -391,7 +391,7 @@ def test_camera_and_size_changes_reach_the_picture(ctx, pipeline):
     pipeline.set_scene(scene)
     img = _shown(ctx, pipeline, state)
     ref, _, inner = _reference(ctx, scene, Options("phong"))
-    assert img.shape == (80, 64, 3) and np.abs(img - ref)[inner].max() <= TOL8
+    assert img.shape == (80, 64, 3) and np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
 
 
 def test_help_overlay_covers_only_its_box(ctx, pipeline):

@@ -111,7 +111,7 @@ if __name__ == "__main__" and sys.argv[1:2] == ["--drive"]:
 
 # --- the tests --------------------------------------------------------------------
 
-from helpers import APP, PYTHON, run_env, viewer_scene, write_scene  # noqa: E402
+from helpers import APP, PYTHON, run_env, srgb_curve, viewer_scene, write_scene  # noqa: E402
 from optional import GLX, XVFB, require  # noqa: E402
 
 SCENE = viewer_scene(W, H)
@@ -175,11 +175,6 @@ def _reference(ctx, scene, method):
     return np.clip(ref[..., :3], 0, 1), covered, covered & ~edge_mask(tri)
 
 
-def _shown(linear):
-    """The shaded picture as the window shows it: sRGB-encoded (IEC 61966-2-1), as the PNG stores it."""
-    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.maximum(linear, 0.0) ** (1 / 2.4) - 0.055)
-
-
 @pytest.fixture(scope="module")
 def scene(scene_path):
     from pyrender_app.scene.scene import load_scene
@@ -201,7 +196,7 @@ def test_window_shows_each_methods_picture(driven, ctx, scene):
         assert covered.mean() > 0.2                                   # not blank
         assert np.abs(img[~covered] - _background()).max() < 1e-6     # background as set
         assert np.abs(img[covered] - _background()).max(axis=-1).mean() > 0.1  # covered pixels differ from it
-        assert np.abs(img - _shown(ref))[inner].max() <= TOL8, method
+        assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8, method
     # switching the method changed the pixels, as much as the methods differ
     diff = np.abs(_shot(out, "unnormalized") - _shot(out, "phong"))[refs["phong"][2]].max()
     assert diff > 0.05
@@ -279,8 +274,8 @@ def _assert_split(img, ctx, scene, method):
     left, right = inner.copy(), inner.copy()
     left[:, half - 1:] = False
     right[:, :half] = False
-    assert np.abs(img - _shown(rm))[left].max() <= TOL8
-    assert np.abs(img - _shown(rp))[right].max() <= TOL8
+    assert np.abs(img - srgb_curve(rm))[left].max() <= TOL8
+    assert np.abs(img - srgb_curve(rp))[right].max() <= TOL8
     return half
 
 
@@ -303,7 +298,7 @@ def test_mouse_orbit_zoom_and_the_screenshot_key(driven, ctx, scene):
     moved = scene.with_camera(position=tuple(cam["position"]), target=tuple(cam["target"]), up=tuple(cam["up"]))
     img = _shot(out, "orbit")
     ref, _, inner = _reference(ctx, moved, "phong")
-    assert np.abs(img - _shown(ref))[inner].max() <= TOL8
+    assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
     assert np.abs(img - _shot(out, "phong")).max() > 0.1
     # `p` saved what the window showed in that frame
     (saved,) = record["orbit"]["saved"]
@@ -320,7 +315,7 @@ def test_resize_renders_at_the_new_size(driven, ctx, scene):
     moved = scene.with_camera(position=tuple(cam["position"]), target=tuple(cam["target"]),
                               up=tuple(cam["up"])).with_size(120, 90)
     ref, _, inner = _reference(ctx, moved, "phong")
-    assert np.abs(img - _shown(ref))[inner].max() <= TOL8
+    assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
     assert record["closing"]  # q closes the window
 
 
@@ -338,7 +333,7 @@ def test_cli_frames_screenshot_saves_the_window(display, ctx, scene, scene_path,
     img = np.asarray(Image.open(shot), float) / 255
     assert img.shape == (H, W, 3)
     ref, covered, inner = _reference(ctx, scene, "unnormalized")
-    assert np.abs(img - _shown(ref))[inner].max() <= TOL8
+    assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
     assert np.abs(img[~covered] - _background()).max() < 1e-6
 
 
@@ -371,7 +366,7 @@ def test_cli_no_display_scripted_capture_draws_headless(ctx, scene, scene_path, 
     assert len(lines) == 1 and "headless window" in lines[0]
     img = np.asarray(Image.open(shot), float) / 255
     ref, covered, inner = _reference(ctx, scene, "unnormalized")
-    assert np.abs(img - _shown(ref))[inner].max() <= TOL8
+    assert np.abs(img - srgb_curve(ref))[inner].max() <= TOL8
     assert np.abs(img[~covered] - _background()).max() < 1e-6
 
 
