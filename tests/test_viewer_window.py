@@ -200,7 +200,8 @@ def test_window_shows_each_methods_picture(driven, ctx, scene):
     # switching the method changed the pixels, as much as the methods differ
     diff = np.abs(_shot(out, "unnormalized") - _shot(out, "phong"))[refs["phong"][2]].max()
     assert diff > 0.05
-    assert diff == pytest.approx(np.abs(refs["unnormalized"][0] - refs["phong"][0])[refs["phong"][2]].max(),
+    shown = {m: srgb_curve(refs[m][0]) for m in ("unnormalized", "phong")}   # the pictures, as encoded
+    assert diff == pytest.approx(np.abs(shown["unnormalized"] - shown["phong"])[refs["phong"][2]].max(),
                                  abs=2 * TOL8)
 
 
@@ -243,7 +244,7 @@ def test_the_scanline_engine_runs_live_with_its_median_time_and_float64_error(dr
     # and the window shows the scan-line picture (screen-space interpolation), not the GL one
     shown = _shot(out, "scanline")
     covered = img[..., 3] > 0.5
-    assert np.abs(shown - np.clip(img[..., :3], 0, 1))[covered].max() <= TOL8
+    assert np.abs(shown - srgb_curve(np.clip(img[..., :3], 0, 1)))[covered].max() <= TOL8
 
 
 def test_diff_view_is_a_heat_map_of_the_difference(driven, ctx, scene):
