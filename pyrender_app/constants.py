@@ -71,6 +71,7 @@ POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it 
 # --- counts on the command line ---------------------------------------------------
 MAX_REPEATS = 1000        # timed rounds (bench, claims): 31 take minutes; 1000 a working day
 MAX_COUNT = 1_000_000     # any other count (--frames, --layers)
+BENCH_REPEATS = 15        # bench's and advise's default timed rounds: medians steady to a few % on llvmpipe
 
 # --- the Python API's GL contexts (docs/api.md) --------------------------------
 # Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making
@@ -125,3 +126,14 @@ DEPTH_BITS = 24
 # is rescaled by a power of two (exact in floating point) to extent ~1 before
 # shading, so guard floors in the shaders act at the same relative size.
 SCALE_FREE_OCTAVES = 6
+
+# --- golden pictures (pyrender_app.testing; docs/testing.md: choosing tolerances) ---
+# The default max_abs, when a check names no tolerance: half an 8-bit step. Measured on the
+# demo, an exact method differs from its float64 twin by <= 1.4e-5 on llvmpipe (320x240),
+# and from softpipe (a second GL) by <= 6.9e-4 pixel by pixel, 3.7e-4 within GOLDEN_SHIFT.
+GOLDEN_MAX_ABS = 2e-3
+# Where two GLs place an edge differently (a pixel centre on an edge falls to the far surface
+# on one: 0.25 at 1 of 7004 pixels at 160x120), a pixel may take any value within the range
+# of the other image's pixels this close to it.
+GOLDEN_SHIFT = 1
+MAX_GOLDEN_SHIFT = 3

@@ -18,7 +18,8 @@ IDS = ("prop-2.1", "duff-op-count", "hybrid-op-count", "reflection-op-count", "r
        "hybrid-faster-than-phong", "eq34-faster-than-eq33", "reflection-indistinguishable", "spot-narrower-eq37",
        "blinn-needs-higher-exponent", "interpolate-f-minus-p", "wrap-axis-fails", "break-even-span",
        "wrap-faster-than-normalize", "eq34-equals-eq17", "nh-advantage-small", "previous-vector-avoids-failure",
-       "wrap-fails-near-opposite", "view-axis-best", "f1-normalized-edges", "division-slower-than-multiplication")
+       "wrap-fails-near-opposite", "view-axis-best", "f1-normalized-edges", "division-slower-than-multiplication",
+       "spot-recurrence-faster")
 
 
 def ratios(median, lo=None, hi=None):
@@ -202,6 +203,57 @@ def test_f_minus_p_verdict_follows_count_and_time(base):
     r = C.interpolate_f_minus_p(slow)
     # an interval wholly above 1 reads slower, not "within the spread"
     assert r["verdict"] == "conditional" and "slower" in r["measured"]["condition"]
+
+
+def test_a_small_effect_with_a_tight_interval_is_equal_not_slower():
+    # within 1 +- 2% is checked before faster/slower: a 0.4% effect is not there (docs/claims.md)
+    from pyrender_app.scanline import looptime as T
+    tight = V.ratio_summary(list(np.linspace(1.003, 1.005, 31)))
+    assert tight["ci95"][0] > 1.0
+    assert V.faster(tight) == "equal" and T.decided(tight) == "equivalent"
+    assert V.faster(V.ratio_summary(list(np.linspace(1.03, 1.05, 31)))) == "fails"
+
+
+def test_a_pairs_loops_run_adjacent_a_b_b_a_then_b_a_a_b(monkeypatch):
+    # time_pairs' schedule, with a timer that records instead of timing
+    from pyrender_app.scanline import looptime as T
+    log = []
+    monkeypatch.setattr(T, "_timer", lambda loops, n, dt: lambda lp: log.append(lp) or 1.0)
+    out = T.time_pairs({"p": ("a", "b"), "q": ("c", "d")}, V.ratio_summary, min_rounds=2, max_rounds=2)
+    assert log == list("abbacddc") + list("dccdbaab")       # the pairs' order rotates too
+    assert out["pairs"]["p"]["ratios"] == [1.0, 1.0] and out["pairs"]["p"]["span_px"] == T.SPAN_PX
+
+
+def _ops(sqrt_ns, div_ns=1.0, mul_ns=0.25):
+    return {"mul latency": [mul_ns] * 6, "div latency": [div_ns] * 6, "sqrt latency": [sqrt_ns] * 6,
+            "mul throughput": [mul_ns / 4] * 6, "div throughput": [div_ns / 4] * 6, "sqrt throughput": [sqrt_ns / 4] * 6}
+
+
+def test_wrap_verdict_says_which_of_its_two_pairs_holds(base):
+    both = changed(base, ["scanline"], timed({"wrap/normalize": [0.8] * 8, "wrap-view/normalize": [0.7] * 8}))
+    both = changed(both, ["gl", "vectors", "ratio"], ratios(0.8))
+    assert verdict(C.wrap_faster_than_normalize, both) == "holds"
+    one = changed(base, ["scanline"], timed({"wrap/normalize": [1.2] * 8, "wrap-view/normalize": [0.7] * 8},
+                                            operations=_ops(1.1)))
+    one = changed(one, ["gl", "vectors", "ratio"], ratios(0.8))
+    r = C.wrap_faster_than_normalize(one)
+    assert r["verdict"] == "conditional"
+    cond = r["measured"]["condition"]
+    assert "holds on scan-line Eq. 38" in cond and "scan-line Eq. 36 (L about S) (slower)" in cond
+    assert r["measured"]["scanline_eq38"]["loops"]["a"].startswith("view: V' by Eq. 38")
+    # a verdict that does not hold here says why: the square root is cheap on this CPU
+    assert "1.10 divisions" in r["measured"]["why_not_faster_here"]
+
+
+def test_spot_recurrence_verdict_follows_its_pair(base):
+    assert verdict(C.spot_recurrence_faster, base) == "conditional"         # not timed: said so
+    fast = changed(base, ["scanline"], timed({"spot-eq37/normalize": [0.8, 0.82, 0.81] * 3}))
+    r = C.spot_recurrence_faster(fast)
+    assert r["verdict"] == "holds" and r["measured"]["scanline"]["loops"]["b"] == "spot: S.L/|L|, recurrences"
+    assert "why_not_faster_here" not in r["measured"]
+    slow = changed(base, ["scanline"], timed({"spot-eq37/normalize": [1.1, 1.12, 1.11] * 3}, operations=_ops(0.9)))
+    r = C.spot_recurrence_faster(slow)
+    assert r["verdict"] == "fails" and "square root for 2 multiplications" in r["measured"]["why_not_faster_here"]
 
 
 def test_break_even_verdict_weighs_the_span_lengths(base):
@@ -468,6 +520,9 @@ def test_claims_json_has_the_contract_keys(claims_run):
     assert all(f"id='{i}'" in html for i in IDS) and html.count("data:image/png;base64,") >= 5
     assert not list(out.glob(".*.tmp*"))
     assert sorted(f.name for f in out.iterdir()) == ["claims.html", "claims.json"]   # no scratch left
+    # stderr is a pipe here, not a terminal: a line per step says the run is alive
+    steps = [ln for ln in p.stderr.splitlines() if ln.startswith("claims: step ")]
+    assert len(steps) >= 6 and steps[0].startswith("claims: step 1/")
 
 
 def test_claims_out_naming_a_file_exits_2(tmp_path):
@@ -488,8 +543,8 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     assert "`test renderer`" in t and "test cpu" in t
     rows = [r for r in t.splitlines() if r.startswith("| `")]
     assert len(rows) == len(IDS)
-    timed = [r for r in rows if r.startswith(("| `reflection-faster-than-duff`", "| `hybrid-faster-than-phong`"))]
-    assert timed and all(r.rstrip(" |").endswith("not measured") for r in timed)
+    timed_rows = [r for r in rows if r.startswith(("| `reflection-faster-than-duff`", "| `hybrid-faster-than-phong`"))]
+    assert timed_rows and all(r.rstrip(" |").endswith("not measured") for r in timed_rows)
     gpu = copy.deepcopy(doc)
     with pytest.raises(SystemExit, match="software rasterizer"):
         claims_table.table(doc, dict(gpu, machine=dict(base["machine"], renderer="llvmpipe (LLVM 15)")))
@@ -499,10 +554,16 @@ def test_readme_table_names_the_machine_and_never_a_gpu_timing(base, tmp_path):
     row = next(r for r in with_gpu.splitlines() if r.startswith("| `hybrid-faster-than-phong`"))
     assert row.rstrip(" |").endswith("holds; demo: 0.900")
     readme = tmp_path / "README.md"
-    readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n")
-    claims_table.write_between_markers(readme, t)
+    readme.write_text(f"a\n{claims_table.BEGIN}\nSTALE ROW\n{claims_table.END}\nb\n"
+                      f"{claims_table.PAIRS_BEGIN}\nSTALE PAIR\n{claims_table.PAIRS_END}\n")
+    timed_doc = dict(doc, claims=C.evaluate(changed(base, ["scanline"], timed({"spot-eq37/normalize": [0.5] * 8}))))
+    pairs = claims_table.pairs_table(timed_doc)
+    claims_table.write_between_markers(readme, {(claims_table.BEGIN, claims_table.END): t,
+                                                (claims_table.PAIRS_BEGIN, claims_table.PAIRS_END): pairs})
     text = readme.read_text()
-    assert "STALE ROW" not in text and text.startswith("a\n") and text.endswith("b\n") and "`prop-2.1`" in text
+    assert "STALE ROW" not in text and text.startswith("a\n") and "`prop-2.1`" in text
+    assert "STALE PAIR" not in text and "| `spot-recurrence-faster` | scanline | S.L' by Eq. 37" in text
+    assert "0.500 (0.500-0.500) | 8 |" in text and text.endswith(f"{claims_table.PAIRS_END}\n")
 
 
 def _cluster(v, f, cells):
@@ -578,3 +639,40 @@ def test_without_numba_the_scanline_parts_are_not_measured(monkeypatch):
 
     monkeypatch.setitem(sys.modules, "numba", None)
     assert measure_scanline(repeats=1) is None
+
+
+def test_the_accuracy_time_figure_one_colour_one_unit_labels_inside_near_the_top(base):
+    # the claims page's one picture of what accuracy costs: GL frames and scan-line loops, each
+    # method in its one colour in both panels, x relative to that engine's phong, every label
+    # inside the figure, and the figure above the table of claims
+    from helpers import point_colours
+
+    from pyrender_app.claims import page
+    from pyrender_app.output.plots import METHOD_COLOURS
+    names = ["phong", "duff", "hybrid", "reflection"]
+    data = changed(base, ["gl", "timing", "demo", "relative_to_phong"],
+                   {"phong": 1.0, "duff": 0.98, "hybrid": 0.9, "reflection": 1.05, "gouraud": 0.6})
+    data["gl"]["accuracy"]["cases"]["demo"] = {"triangles": 400, "methods": {
+        n: {"flip_mean": f, "max_abs_error": f} for n, f in (("duff", 0.0), ("hybrid", 0.04), ("reflection", 0.01),
+                                                             ("gouraud", 0.2))}}
+    data["scanline"] = {"ns_per_pixel": {"phong_vector_span": 10.0, "duff_eq34_span": 3.0, "hybrid_span": 2.0,
+                                         "reflection_eq34_span": 2.5},
+                        "accuracy": {n: {"flip_mean": f, "max_abs_error": f} for n, f in
+                                     (("phong", 0.0), ("duff", 0.0), ("hybrid", 0.04), ("reflection", 0.01))}}
+    gl, sl = (dict(p[2]) for p in page.error_time_points(data))
+    assert gl["phong"][0] == sl["phong"][0] == 1.0 and sl["duff"][0] == pytest.approx(0.3)
+    fig = page.error_time_figure(data)
+    assert point_colours(fig, names + ["gouraud"]) == {n: METHOD_COLOURS[n] for n in names + ["gouraud"]}
+    renderer = fig.canvas.get_renderer()
+    frame = fig.bbox
+    for ax in fig.axes:
+        labels = [t for t in ax.texts if t.get_text()]
+        assert labels
+        for t in labels:
+            b = t.get_window_extent(renderer)
+            assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+    doc = {"claims": C.evaluate(data), "machine": dict(base["machine"]), "date": "today", "seconds": 1.0,
+           "engines": {"gl": "test renderer", "scanline": "test", "gpu": "not measured"}}
+    html = page.html(doc, data)
+    assert html.index("id='accuracy-time'") < html.index("<table>")
+
