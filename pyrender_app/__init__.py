@@ -27,11 +27,13 @@ _API = {
     "Object": "scene.scene", "load_objects": "scene.scene", "Mesh": "scene.mesh", "OffscreenRenderer": "offscreen", "compare": "analysis.comparison",
     "InputError": "errors", "NoOpenGLError": "errors",
     "save_png": "output.pictures", "to_pil": "output.pictures", "show": "output.pictures",
+    "render_many": "batch.run",
 }
 __all__ = sorted(_API)
 
 if TYPE_CHECKING:   # for type checkers and editors; at run time __getattr__ imports lazily
     from .analysis.comparison import compare
+    from .batch.run import render_many
     from .errors import InputError, NoOpenGLError
     from .scene.mesh import Mesh
     from .offscreen import OffscreenRenderer

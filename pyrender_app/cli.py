@@ -165,6 +165,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
 
+    ba = sub.add_parser("batch", help="many renders from a jobs file (JSON Lines) on worker processes or a "
+                                      "dask cluster: DIR/NAME.png|.depth.npy|.ids.npy and DIR/manifest.jsonl")
+    ba.add_argument("jobs", metavar="JOBS.jsonl",
+                    help="one job a line: {\"name\", \"scene\", \"method\", \"camera\", \"width\", \"height\", "
+                         "\"outputs\", ...} (docs/batch.md); scene paths relative to this file")
+    ba.add_argument("--out", required=True, help="output folder (created if missing); a rerun skips the jobs "
+                                                 "its manifest.jsonl says are done")
+    ba.add_argument("--workers", type=_positive, default=None,
+                    help="worker processes, each with one renderer (default: the CPUs)")
+    ba.add_argument("--executor", choices=("local", "dask"), default="local",
+                    help="local: a process pool here (default); dask: a dask.distributed cluster "
+                         "(pip install 'pyrender_app[cluster]')")
+    ba.add_argument("--address", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
+                                      "default: a local cluster of --workers processes")
+
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
     cl.add_argument("--repeats", type=_repeats, default=31,

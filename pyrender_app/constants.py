@@ -119,3 +119,19 @@ DEPTH_BITS = 24
 # is rescaled by a power of two (exact in floating point) to extent ~1 before
 # shading, so guard floors in the shaders act at the same relative size.
 SCALE_FREE_OCTAVES = 6
+
+# --- batch (docs/batch.md) ----------------------------------------------------------
+# A jobs file is read whole and validated before any job runs: one job is ~200 bytes,
+# so 256 MiB is ~1M jobs, their checks a few seconds.
+MAX_JOBS_BYTES = 256 << 20
+# A job's name is the stem of its files: with ".depth.npy" and the temp file's
+# prefix and suffix (atomic.py, ~20 bytes) it stays under a file system's 255.
+MAX_JOB_NAME_BYTES = 200
+# Scenes a batch worker keeps loaded (its most recent): jobs come grouped by scene,
+# so one is the common case; two let a worker on a shared cluster alternate.
+BATCH_SCENES_KEPT = 2
+# A job whose worker process died (a crash, the OOM killer) is run again this many
+# times, each time in a fresh worker, before it is recorded as failed.
+BATCH_RETRIES = 1
+# Off a terminal, one progress line on stderr this often (seconds).
+BATCH_PROGRESS_SECONDS = 5.0

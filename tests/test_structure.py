@@ -24,7 +24,7 @@ LAYERS = (
     ("offscreen",),                                         # the API's renderer: one engine dispatch
     ("analysis",),                                          # metrics, compare, bench, stress
     ("output",),                                            # pictures, pages, plots
-    ("viewer", "claims"),
+    ("viewer", "claims", "batch"),
     ("commands", "cli", "__main__", "__init__"),            # the package face and the command line
 )
 
