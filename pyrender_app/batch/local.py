@@ -52,7 +52,8 @@ def _context():
     if "forkserver" not in methods:
         return multiprocessing.get_context("spawn")
     ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload(["pyrender_app.batch.worker"])
+    # trimesh (the mesh loader's library) takes ~1-2 s to import: once in the server, not per worker
+    ctx.set_forkserver_preload(["pyrender_app.batch.worker", "trimesh"])
     return ctx
 
 

@@ -66,7 +66,11 @@ def start(engines=()) -> float:
     """Make this process's renderer and take its GL context now, so that a pool's start-up is
     paid before its first job; with "scanline" among `engines`, load the engine (numba's cache).
     Returns the seconds it took."""
+    from ..atomic import deferred_interrupts
+
     t = time.perf_counter()
+    with deferred_interrupts():   # the mesh loader's library (trimesh swallows a signal while it imports)
+        import trimesh  # noqa: F401
     s = state()
     with s.renderer.gl():
         pass
