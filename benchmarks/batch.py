@@ -4,11 +4,11 @@
 
 Every job renders spot.obj (../shared/meshes) from its own camera position on an orbit (framed by
 `[camera] frame`) with phong under one directional light and writes NAME.png + NAME.depth.npy.
-Each variant is one fresh run of the local executor (pyrender_app/batch/local.py, the code
-`batch` runs, its manifest included) into an empty folder, timed from before the jobs file is
-read to the last record: the pool's start-up (processes, imports, GL contexts) is in the wall
-clock, and reported apart with the first job of each worker (program compile, scene load) and
-the steady state after them. pyrender 0.1.45 (its own venv: pip install pyrender==0.1.45;
+Each variant is one fresh process running the local executor (pyrender_app/batch/local.py, the
+code `batch` runs, its manifest included) into an empty folder, timed from its start to its end:
+the pool's start-up (the process's imports, the fork server, the workers, their GL contexts) is
+in the wall clock, and reported apart (start-up: to the last worker ready), with the first job
+of each worker (program compile, scene load) and the steady state after them. pyrender 0.1.45 (its own venv: pip install pyrender==0.1.45;
 PYOPENGL_PLATFORM=egl) runs the same jobs in one loop, from the same camera poses, writing the
 same files (RGBA PNG through PIL at the same settings, np.save of its depth). Variants of a size
 are interleaved round by round (pyrender_app/interleave.py); medians of the rounds.
@@ -81,29 +81,39 @@ def poses(jobs: Path) -> list:
     return out
 
 
-def ours(jobs: Path, workers: int, out: Path) -> dict:
-    """One batch run of the local pool: wall clock, start-up, first jobs, steady images/s."""
-    from pyrender_app.batch import local
-    from pyrender_app.batch.jobs import read_jobs
-    from pyrender_app.batch.manifest import Manifest
+OURS = r"""
+import json, sys, time
+t0 = time.perf_counter()   # the process's start: its imports are in the wall clock, as pyrender's are
+from pyrender_app.batch import local
+from pyrender_app.batch.jobs import read_jobs
+from pyrender_app.batch.manifest import Manifest
+jobs, out, workers = sys.argv[1], sys.argv[2], int(sys.argv[3])
+todo = read_jobs(jobs)
+manifest = Manifest(out)
+ready, ends = [], []
+def record(rec):
+    assert rec["status"] == "done", rec
+    manifest.append(rec)
+    ends.append(time.perf_counter() - t0)
+local.run(todo, out, workers, None, record, lambda seconds: ready.append(time.perf_counter() - t0))
+print(json.dumps({"ready": ready, "ends": ends}))
+"""
 
+
+def ours(jobs: Path, workers: int, out: Path) -> dict:
+    """One batch run of the local pool (pyrender_app/batch/local.py, as `batch` runs it) in a fresh
+    process: wall clock, start-up (to the last worker ready), first jobs, steady images/s."""
     out.mkdir()
     t0 = time.perf_counter()
-    todo = read_jobs(jobs)
-    manifest = Manifest(out)
-    ready, ends = [], []
-
-    def record(rec):
-        assert rec["status"] == "done", rec
-        manifest.append(rec)
-        ends.append(time.perf_counter())
-
-    local.run(todo, out, workers, None, record, lambda seconds: ready.append(time.perf_counter()))
+    p = subprocess.run([sys.executable, "-c", OURS, str(jobs), str(out), str(workers)], capture_output=True,
+                       text=True, check=True)
     wall = time.perf_counter() - t0
-    w = min(workers, len(todo))
+    res = json.loads(p.stdout)
+    ready, ends = res["ready"], res["ends"]
+    w = min(workers, len(ends))
     first = ends[w - 1]   # by then every worker has (about) finished its first job
-    return {"wall": wall, "images_per_s": len(todo) / wall, "startup": max(ready) - t0,
-            "first_jobs": first - max(ready), "steady_images_per_s": (len(todo) - w) / (ends[-1] - first) if len(todo) > w else math.nan}
+    return {"wall": wall, "images_per_s": len(ends) / wall, "startup": max(ready), "first_jobs": first - max(ready),
+            "steady_images_per_s": (len(ends) - w) / (ends[-1] - first) if len(ends) > w else math.nan}
 
 
 PYRENDER = r"""
