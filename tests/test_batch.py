@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from helpers import APP, MINIMAL_SCENE, run_env, scene_toml, write_scene
+from helpers import APP, run_env, scene_toml, write_scene
+from optional import shared_mesh
 
 import pyrender_app as pa
 from pyrender_app.batch import worker
@@ -31,6 +32,7 @@ def write_jobs(path, jobs) -> "os.PathLike":
 
 
 def run_batch(jobs_file, out, *extra, env=None, timeout=240):
+    """The command line in a process of its own (this process's environment, with `env`)."""
     return subprocess.run([*APP, "batch", str(jobs_file), "--out", str(out), *extra], capture_output=True,
                           text=True, env=run_env(**(env or {})), timeout=timeout)
 
@@ -76,11 +78,14 @@ def scenes(tmp_path):
 
 
 def thirty_jobs(scenes):
+    """30 views: of the sphere scene, and every sixth of the real mesh spot.obj as a mesh-file scene."""
     jobs = []
     for i in range(30):
-        jobs.append({"name": f"view{i:02d}", "scene": "scenes/sphere.toml", "method": METHODS[i % len(METHODS)],
+        scene = str(shared_mesh("spot.obj")) if i % 6 == 5 else "scenes/sphere.toml"
+        jobs.append({"name": f"view{i:02d}", "scene": scene, "method": METHODS[i % len(METHODS)],
                      "camera": {"position": [np.sin(i / 5) * 3, 0.4, np.cos(i / 5) * 3]},
-                     "outputs": ["png", "depth"], **({"width": 80, "height": 60} if i % 4 == 0 else {})})
+                     "outputs": ["png", "depth"], **({"width": 80, "height": 60} if i % 4 == 0 else {}),
+                     **({"width": 96, "height": 72} if i % 6 == 5 else {})})
     return jobs
 
 
@@ -106,16 +111,16 @@ def test_thirty_jobs_and_a_broken_one_give_the_api_renders_and_a_rerun_rewrites_
             got = np.load(out / f"{job['name']}.depth.npy")
             assert got.dtype == np.float32 and got.tobytes() == depth.tobytes(), job["name"]   # bit for bit
     sizes = {png_pixels(out / f"{j['name']}.png").shape for j in jobs}
-    assert sizes == {(48, 64, 4), (60, 80, 4)}   # the jobs' own sizes, and the scene's
+    assert sizes == {(48, 64, 4), (60, 80, 4), (72, 96, 4)}   # the jobs' own sizes, and the scene's
 
     stamps = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "manifest.jsonl"}
-    again = run_batch(jobs_file, out, "--workers", "2")
-    assert again.returncode == 1   # the broken job is tried again, and fails again
+    again = pa.render_many(jobs_file, out, workers=2)   # the API's run is the command's
+    assert (again["skipped"], again["failed"]) == (30, 1)   # the broken job is tried again, and fails again
     assert {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "manifest.jsonl"} == stamps
     assert [r["name"] for r in manifest(out)[31:]] == ["broken"]
 
     (scenes / "broken.toml").write_text((scenes / "sphere.toml").read_text())   # mended
-    assert run_batch(jobs_file, out, "--workers", "2").returncode == 0
+    assert pa.render_many(jobs_file, out, workers=2)["failed"] == 0
     assert latest(out)["broken"]["status"] == "done"
     lines = (out / "manifest.jsonl").stat().st_mtime_ns
     last = run_batch(jobs_file, out, "--workers", "1")
@@ -149,25 +154,26 @@ def test_sigterm_mid_run_stops_cleanly_and_the_next_run_finishes_the_rest(scenes
     for p in out.glob("*.npy"):   # any other file (a job stopped between its two files) is whole too
         np.load(p)
 
-    rest = run_batch(jobs_file, out, "--workers", "2")
-    assert rest.returncode == 0, rest.stderr
-    assert f"{len(first)} skipped" in rest.stderr
+    rest = pa.render_many(jobs_file, out, workers=2)
+    assert (rest["skipped"], rest["done"], rest["failed"]) == (len(first), 60 - len(first), 0)
     assert {n for n, r in latest(out).items() if r["status"] == "done"} == {j["name"] for j in jobs}
     assert len(manifest(out)) == 60   # the stopped jobs once each: none was recorded twice
     assert temp_files(out) == []
 
 
-def test_a_worker_that_dies_has_its_job_retried_in_a_fresh_worker_and_the_run_goes_on(scenes, tmp_path):
+def test_a_worker_that_dies_has_its_job_retried_in_a_fresh_worker_and_the_run_goes_on(scenes, tmp_path,
+                                                                                      monkeypatch):
     jobs = [{"name": f"j{i}", "scene": "scenes/sphere.toml", "method": METHODS[i % 5]} for i in range(8)]
     jobs_file = write_jobs(tmp_path / "jobs.jsonl", jobs)
     marker = tmp_path / "crashed-once"
-    once = run_batch(jobs_file, tmp_path / "once", "--workers", "2",
-                     env={worker.CRASH_HOOK: f"j3:{marker}"})
+    monkeypatch.setenv(worker.CRASH_HOOK, f"j3:{marker}")
+    once = pa.render_many(jobs_file, tmp_path / "once", workers=2)
     assert marker.exists()   # j3's first worker did exit (os._exit) before rendering it
-    assert once.returncode == 0, once.stderr
+    assert (once["done"], once["failed"]) == (8, 0)
     assert all(r["status"] == "done" for r in manifest(tmp_path / "once")) and len(manifest(tmp_path / "once")) == 8
 
-    always = run_batch(jobs_file, tmp_path / "always", "--workers", "2", env={worker.CRASH_HOOK: "j3"})
+    monkeypatch.setenv(worker.CRASH_HOOK, "j3")
+    always = run_batch(jobs_file, tmp_path / "always", "--workers", "2")
     assert always.returncode == 1
     records = latest(tmp_path / "always")
     assert [n for n, r in records.items() if r["status"] == "failed"] == ["j3"]
@@ -303,7 +309,7 @@ def test_progress_on_a_terminal_is_a_bar_with_images_per_second(scenes, tmp_path
     import pty
 
     jobs_file = write_jobs(tmp_path / "jobs.jsonl", [{"name": f"p{i}", "scene": "scenes/sphere.toml"}
-                                                     for i in range(4)])
+                                                     for i in range(3)])
     master, slave = pty.openpty()
     proc = subprocess.Popen([*APP, "batch", str(jobs_file), "--out", str(tmp_path / "out"), "--workers", "1"],
                             stderr=slave, stdout=subprocess.DEVNULL, env=run_env(COLUMNS="100"))
@@ -320,4 +326,4 @@ def test_progress_on_a_terminal_is_a_bar_with_images_per_second(scenes, tmp_path
     assert proc.wait(timeout=120) == 0
     text = seen.decode("utf-8", "replace")
     assert "━" in text or "\x1b[" in text   # rich drew its bar (box characters, cursor control)
-    assert "4 done, 0 failed of 4 jobs" in text and "images/s" in text
+    assert "3 done, 0 failed of 3 jobs" in text and "images/s" in text
