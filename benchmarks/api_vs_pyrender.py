@@ -27,7 +27,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from core import DOCS, Worker, fmt, machine, spread  # noqa: E402  (benchmarks/ is not a package)
+from core import PYRENDER_LOOK_AT, Worker, fmt, machine, replace_block, spread  # noqa: E402  (benchmarks/ is not a package)
 
 SPOT = Path(__file__).resolve().parents[1] / "tests" / "meshes" / "spot.obj"   # the test suite's real mesh
 W, H = 320, 240
@@ -78,15 +78,10 @@ import pyrender
 w, h = int(sys.argv[2]), int(sys.argv[3])
 cam = json.loads(sys.argv[4])
 tm = trimesh.load(sys.argv[1], force="mesh", process=False)
+# LOOK_AT
 scene = pyrender.Scene(ambient_light=[0.05, 0.05, 0.05], bg_color=[0, 0, 0, 0])
 scene.add(pyrender.Mesh.from_trimesh(tm, smooth=True))
-eye, target, up = (np.array(cam[k], float) for k in ("eye", "target", "up"))
-back = eye - target
-back /= np.linalg.norm(back)
-right = np.cross(up, back)
-right /= np.linalg.norm(right)
-pose = np.eye(4)
-pose[:3, 0], pose[:3, 1], pose[:3, 2], pose[:3, 3] = right, np.cross(back, right), back, eye
+pose = look_at(cam["eye"], cam["target"], cam["up"])
 scene.add(pyrender.PerspectiveCamera(yfov=np.radians(45.0), aspectRatio=w / h, znear=cam["near"],
                                      zfar=cam["far"]), pose=pose)
 scene.add(pyrender.DirectionalLight(color=np.ones(3), intensity=1.0), pose=pose)  # travels along -back
@@ -111,7 +106,8 @@ def measure(rounds: int, frames: int, pyrender_python: str, tmp: Path) -> dict:
     forward = [-1.0, -0.4, -2.0]
     scene.write_text(SCENE.format(mesh=SPOT, forward=forward, w=W, h=H))
     ours = Worker([sys.executable, "-c", OURS, str(scene)])
-    theirs = Worker([pyrender_python, "-c", PYRENDER, str(SPOT), str(W), str(H), json.dumps(ours.info)],
+    script = PYRENDER.replace("# LOOK_AT", PYRENDER_LOOK_AT)
+    theirs = Worker([pyrender_python, "-c", script, str(SPOT), str(W), str(H), json.dumps(ours.info)],
                     {"PYOPENGL_PLATFORM": "egl", "PYTHONPATH": ""})
     workers = {"pa.OffscreenRenderer": ours, "pyrender 0.1.45": theirs}
     times = {k: [] for k in workers}
@@ -151,13 +147,7 @@ def report(res: dict) -> str:
 
 
 def write_docs(text: str) -> None:
-    doc = DOCS.read_text()
-    block = f"{START}\n\n{text.strip()}\n\n{END}"
-    if START in doc:
-        doc = doc[:doc.index(START)] + block + doc[doc.index(END) + len(END):]
-    else:
-        doc = doc.rstrip() + f"\n\n{SECTION}\n\n{block}\n"
-    DOCS.write_text(doc)
+    replace_block(START, END, SECTION, text)
 
 
 def main(argv=None) -> int:

@@ -31,7 +31,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from core import DOCS, machine, spread  # noqa: E402  (benchmarks/ is not a package)
+from api_vs_pyrender import SCENE  # noqa: E402  (benchmarks/ is not a package)
+from core import PYRENDER_LOOK_AT, machine, replace_block, spread  # noqa: E402
 
 from pyrender_app.interleave import interleave  # noqa: E402
 
@@ -39,19 +40,7 @@ SPOT = Path(__file__).resolve().parents[1].parent / "shared" / "meshes" / "spot.
 START, END = "<!-- batch numbers: benchmarks/batch.py -->", "<!-- end of batch numbers -->"
 SECTION = "## batch: images per second"
 
-SCENE = """
-[mesh]
-path = "{mesh}"
-normals = "smooth"
-[[lights]]
-type = "directional"
-direction = [-1.0, -0.4, -2.0]
-[camera]
-frame = true
-position = [1.0, 0.4, 2.0]
-width = {w}
-height = {h}
-"""
+
 
 
 def orbit(i: int, n: int) -> list:
@@ -61,7 +50,8 @@ def orbit(i: int, n: int) -> list:
 
 def write_jobs(tmp: Path, w: int, h: int, n: int) -> Path:
     scene = tmp / f"spot-{w}x{h}.toml"
-    scene.write_text(SCENE.format(mesh=SPOT, w=w, h=h))
+    # the light travels along the first camera's view direction, as api_vs_pyrender.py's
+    scene.write_text(SCENE.format(mesh=SPOT, forward=[-1.0, -0.4, -2.0], w=w, h=h))
     jobs = tmp / f"jobs-{w}x{h}.jsonl"
     jobs.write_text("".join(json.dumps({"name": f"v{i:04d}", "scene": scene.name, "outputs": ["png", "depth"],
                                         "camera": {"position": orbit(i, n)}}) + "\n" for i in range(n)))
@@ -131,15 +121,9 @@ cams = json.loads(sys.stdin.read())
 tm = trimesh.load(mesh, force="mesh", process=False)
 scene = pyrender.Scene(ambient_light=[0.05, 0.05, 0.05], bg_color=[0, 0, 0, 0])
 scene.add(pyrender.Mesh.from_trimesh(tm, smooth=True))
+# LOOK_AT
 def pose(c):
-    eye, target, up = (np.array(c[k], float) for k in ("eye", "target", "up"))
-    back = eye - target
-    back /= np.linalg.norm(back)
-    right = np.cross(up, back)
-    right /= np.linalg.norm(right)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = right, np.cross(back, right), back, eye
-    return m
+    return look_at(c["eye"], c["target"], c["up"])
 c0 = cams[0]
 cam = scene.add(pyrender.PerspectiveCamera(yfov=np.radians(c0["fov_y"]), aspectRatio=w / h, znear=c0["near"],
                                            zfar=c0["far"]), pose=pose(c0))
@@ -183,7 +167,8 @@ print(json.dumps({"startup": start, "ends": [e - t0 for e in ends], "marks": mar
 def theirs(python: str, w: int, h: int, cams: list, out: Path, stages: bool = False) -> dict:
     out.mkdir()
     t0 = time.perf_counter()
-    p = subprocess.run([python, "-c", PYRENDER, str(SPOT), str(w), str(h), str(out), "1" if stages else "0"],
+    script = PYRENDER.replace("# LOOK_AT", PYRENDER_LOOK_AT)
+    p = subprocess.run([python, "-c", script, str(SPOT), str(w), str(h), str(out), "1" if stages else "0"],
                        input=json.dumps(cams), capture_output=True, text=True, check=True,
                        env={**os.environ, "PYOPENGL_PLATFORM": "egl", "PYTHONPATH": ""})
     wall = time.perf_counter() - t0
@@ -305,16 +290,6 @@ def report(res: dict) -> str:
     return "\n".join(lines)
 
 
-def write_docs(text: str) -> None:
-    doc = DOCS.read_text()
-    block = f"{START}\n\n{text.strip()}\n\n{END}"
-    if START in doc:
-        doc = doc[:doc.index(START)] + block + doc[doc.index(END) + len(END):]
-    else:
-        doc = doc.rstrip() + f"\n\n{SECTION}\n\n{block}\n"
-    DOCS.write_text(doc)
-
-
 def load() -> str:
     return " ".join(open("/proc/loadavg").read().split()[:3]) if os.path.exists("/proc/loadavg") else "?"
 
@@ -338,7 +313,7 @@ def main(argv=None) -> int:
     text = report(res)
     print(text)
     if args.write_docs:
-        write_docs(text)
+        replace_block(START, END, SECTION, text)
     return 0
 
 

@@ -289,6 +289,33 @@ def report(res) -> str:
 END = "<!-- end of core numbers -->"
 
 
+# pyrender's camera-to-world pose of a look-at camera (eye, target, up), as source for the
+# scripts that run in pyrender's own venv (api_vs_pyrender.py, batch.py)
+PYRENDER_LOOK_AT = r"""
+def look_at(eye, target, up):
+    eye, target, up = (np.array(v, float) for v in (eye, target, up))
+    back = eye - target
+    back /= np.linalg.norm(back)
+    right = np.cross(up, back)
+    right /= np.linalg.norm(right)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = right, np.cross(back, right), back, eye
+    return m
+"""
+
+
+def replace_block(start: str, end: str, section: str, text: str) -> None:
+    """In docs/benchmarks.md, replace what lies between the markers `start` and `end` with text;
+    where the markers are missing, append `section` holding them."""
+    doc = DOCS.read_text()
+    block = f"{start}\n\n{text.strip()}\n\n{end}"
+    if start in doc:
+        doc = doc[:doc.index(start)] + block + doc[doc.index(end) + len(end):]
+    else:
+        doc = doc.rstrip() + f"\n\n{section}\n\n{block}\n"
+    DOCS.write_text(doc)
+
+
 def write_docs(text: str):
     """Replace what lies between PLACEHOLDER and END in our section; prose around them stays."""
     doc = DOCS.read_text()

@@ -57,7 +57,8 @@ def api_outputs(renderer, job, tmp_path):
     """What the API gives for a job: its render, and its PNG as pa.save_png writes it."""
     scene = pa.load_scene(job["scene_path"]).with_camera(**job.get("camera", {}))
     scene = scene.with_size(job.get("width"), job.get("height"))
-    rgba, depth = renderer.render(scene, method=job.get("method", "phong"), depth=True)
+    rgba, depth = renderer.render(scene, method=job.get("method", "phong"), engine=job.get("engine", "gl"),
+                                  depth=True)
     pa.save_png(rgba, tmp_path / "api.png")
     return png_pixels(tmp_path / "api.png"), depth
 
@@ -78,14 +79,16 @@ def scenes(tmp_path):
 
 
 def thirty_jobs(scenes):
-    """30 views: of the sphere scene, and every sixth of the real mesh spot.obj as a mesh-file scene."""
+    """30 views: of the sphere scene, every sixth of the real mesh spot.obj as a mesh-file scene,
+    two on the scan-line engine."""
     jobs = []
     for i in range(30):
         scene = str(shared_mesh("spot.obj")) if i % 6 == 5 else "scenes/sphere.toml"
         jobs.append({"name": f"view{i:02d}", "scene": scene, "method": METHODS[i % len(METHODS)],
                      "camera": {"position": [np.sin(i / 5) * 3, 0.4, np.cos(i / 5) * 3]},
                      "outputs": ["png", "depth"], **({"width": 80, "height": 60} if i % 4 == 0 else {}),
-                     **({"width": 96, "height": 72} if i % 6 == 5 else {})})
+                     **({"width": 96, "height": 72} if i % 6 == 5 else {}),
+                     **({"engine": "scanline"} if i in (7, 8) else {})})
     return jobs
 
 

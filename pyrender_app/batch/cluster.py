@@ -52,8 +52,8 @@ def run(jobs, out, workers, address, hook, record, started=lambda seconds: None)
     client, cluster = _client(address, min(workers, len(jobs)))
     futures, pending = [], {}
     try:
-        engines = tuple(sorted({j.engine for j in jobs}))
-        for seconds in client.run(worker.start, engines).values():   # each worker's renderer, before the jobs
+        precisions = worker.scanline_precisions(jobs)
+        for seconds in client.run(worker.start, precisions).values():   # each worker's renderer, before the jobs
             started(seconds)
         run_id = uuid.uuid4().hex[:12]
         # jobs in scene order: dask hands a free worker the oldest task, so a worker's

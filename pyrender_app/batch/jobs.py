@@ -137,7 +137,7 @@ def job(where: str, record, base: Path) -> Job:
                camera=_camera(where, record.get("camera")),
                width=_size(where, "width", record.get("width")),
                height=_size(where, "height", record.get("height")),
-               outputs=_outputs(where, record.get("outputs")))
+               outputs=_outputs(where, record.get("outputs")), where=where)
 
 
 def _add(jobs: list, seen: dict, j: "Job") -> None:
@@ -170,13 +170,8 @@ def read_jobs(path) -> list:
         except (json.JSONDecodeError, RecursionError) as e:
             what = e.msg if isinstance(e, json.JSONDecodeError) else "nested too deeply"
             raise InputError(where, f"not JSON ({what}): one job a line, a JSON object") from None
-        _add(jobs, seen, _with_where(job(where, record, base), where))
+        _add(jobs, seen, job(where, record, base))
     return jobs
-
-
-def _with_where(j: Job, where: str) -> Job:
-    object.__setattr__(j, "where", where)
-    return j
 
 
 def from_records(records, where: str = "render_many") -> list:
@@ -187,5 +182,5 @@ def from_records(records, where: str = "render_many") -> list:
         raise InputError(where, f"jobs: expected a jobs file or a list of job dicts, got {show(records)}") from None
     jobs, seen = [], {}
     for i, r in enumerate(items):
-        _add(jobs, seen, _with_where(job(f"{where}: jobs[{i}]", r, Path(".")), f"{where}: jobs[{i}]"))
+        _add(jobs, seen, job(f"{where}: jobs[{i}]", r, Path(".")))
     return jobs

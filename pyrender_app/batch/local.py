@@ -17,6 +17,7 @@ from multiprocessing.connection import wait
 
 from ..constants import BATCH_RETRIES
 from ..errors import NoOpenGLError
+from . import worker
 from .manifest import remove_temp_files
 
 # a worker's own GL work ends within this once SIGTERM reaches it; after it, SIGKILL
@@ -24,15 +25,14 @@ STOP_SECONDS = 30.0
 START_FAILURES = 3   # workers that die before they are ready, in a row, before the run gives up
 
 
-def _worker_main(conn, out, hook, engines):
+def _worker_main(conn, out, hook, precisions):
     """The worker process: start the renderer, then run jobs until told to stop."""
     from ..atomic import install_signal_handlers
-    from . import worker
 
     install_signal_handlers()   # SIGTERM unwinds like Ctrl-C: a file being written is removed
     try:
         try:
-            seconds = worker.start(engines)
+            seconds = worker.start(precisions)
         except NoOpenGLError as e:
             conn.send(("nogl", str(e)))
             return
@@ -109,8 +109,8 @@ def run(jobs, out, workers, hook, record, started=lambda seconds: None) -> None:
     """Run `jobs` on `workers` processes; `record(rec)` is called here as each job finishes
     (its manifest record), `started(seconds)` as each worker is ready."""
     ctx = _context()
-    engines = tuple(sorted({j.engine for j in jobs}))
-    args = (str(out), hook, engines)
+    precisions = worker.scanline_precisions(jobs)
+    args = (str(out), hook, precisions)
     queue = _Queue(jobs)
     pool = [_Worker(ctx, args) for _ in range(min(workers, len(jobs)))]
     stopped = []   # told to stop: they exit on their own

@@ -20,6 +20,7 @@ from ..offscreen import OffscreenRenderer
 from ..output.images import write_npy
 from ..output.pictures import save_png
 from ..scene.scene import load_scene
+from ..shading import methods as M
 from .jobs import Job
 
 # The test-only hook (docs/batch.md): a job of this name makes its worker process exit at once,
@@ -62,10 +63,15 @@ def state() -> _State:
     return _state
 
 
-def start(engines=()) -> float:
+def scanline_precisions(jobs) -> tuple:
+    """The precisions the scan-line jobs among `jobs` run in (what `start` loads)."""
+    return tuple(sorted({j.precision for j in jobs if j.engine == M.SCANLINE}))
+
+
+def start(precisions=()) -> float:
     """Make this process's renderer and take its GL context now, so that a pool's start-up is
-    paid before its first job; with "scanline" among `engines`, load the engine (numba's cache).
-    Returns the seconds it took."""
+    paid before its first job, and load the scan-line engine in `precisions` from numba's cache
+    (make setup compiled it). Returns the seconds it took."""
     from ..atomic import deferred_interrupts
 
     t = time.perf_counter()
@@ -74,8 +80,10 @@ def start(engines=()) -> float:
     s = state()
     with s.renderer.gl():
         pass
-    if "scanline" in engines:
-        from .. import scanline   # noqa: F401  (imports numba; its functions load from the cache)
+    if precisions:
+        from .. import scanline
+
+        scanline.compile(tuple(precisions))
     return time.perf_counter() - t
 
 
