@@ -176,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="worker processes, each with one renderer (default: the CPUs)")
     ba.add_argument("--executor", choices=("local", "dask"), default="local",
                     help="local: a process pool here (default); dask: a dask.distributed cluster "
-                         "(pip install 'pyrender_app[cluster]')")
+                         "(pip install 'pyrender-app[cluster]')")
     ba.add_argument("--address", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
                                       "default: a local cluster of --workers processes")
 

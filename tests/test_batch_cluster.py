@@ -88,3 +88,18 @@ def test_an_address_where_no_scheduler_answers_is_one_line(jobs_file, tmp_path, 
     with pytest.raises(pa.InputError, match=rf"^--address: no dask scheduler answers at tcp://127.0.0.1:{port} "):
         pa.render_many(jobs_file, tmp_path / "out", executor="dask", address=f"tcp://127.0.0.1:{port}")
     assert not (tmp_path / "out" / "manifest.jsonl").exists()   # nothing ran
+
+
+def test_the_cluster_extra_is_declared_and_installed_by_make():
+    import re
+
+    from helpers import REPO
+
+    try:
+        import tomllib
+    except ModuleNotFoundError:
+        import tomli as tomllib
+    extra = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]["cluster"]
+    assert [e.split(">")[0] for e in extra] == ["distributed"]
+    extras = re.search(r"pip install -q -e '\.\[([\w,]+)\]'", (REPO / "Makefile").read_text()).group(1)
+    assert "cluster" in extras.split(",")

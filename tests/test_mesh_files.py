@@ -4,6 +4,8 @@ indices, the optional format loaders (docs/scene-format.md: files of several par
 
 from __future__ import annotations
 
+import re
+
 import subprocess
 import sys
 
@@ -190,7 +192,8 @@ def test_the_formats_extra_is_declared_and_installed_by_make():
         import tomli as tomllib
     extra = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]["formats"]
     assert {e.split(">")[0] for e in extra} >= {"networkx", "lxml", "pycollada"}
-    assert ".[test,formats]" in (REPO / "Makefile").read_text()
+    extras = re.search(r"pip install -q -e '\.\[([\w,]+)\]'", (REPO / "Makefile").read_text()).group(1)
+    assert "formats" in extras.split(",")
     import collada, lxml, networkx  # noqa: F401  (installed here: CI runs make)
 
 

@@ -27,7 +27,7 @@ def _engine():
         import dask
         import distributed
     except ImportError:
-        raise InputError("--executor dask", "needs dask.distributed: pip install 'pyrender_app[cluster]'") from None
+        raise InputError("--executor dask", "needs dask.distributed: pip install 'pyrender-app[cluster]'") from None
     return dask, distributed
 
 
