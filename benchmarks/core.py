@@ -289,6 +289,21 @@ def report(res) -> str:
 END = "<!-- end of core numbers -->"
 
 
+# pyrender's camera-to-world pose of a look-at camera (eye, target, up), as source for the
+# scripts that run in pyrender's own venv (api_vs_pyrender.py, batch.py)
+PYRENDER_LOOK_AT = r"""
+def look_at(eye, target, up):
+    eye, target, up = (np.array(v, float) for v in (eye, target, up))
+    back = eye - target
+    back /= np.linalg.norm(back)
+    right = np.cross(up, back)
+    right /= np.linalg.norm(right)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = right, np.cross(back, right), back, eye
+    return m
+"""
+
+
 def rounds_args(doc: str, frames: int, argv=None):
     """--rounds, --frames, --write-docs of an interleaved-rounds benchmark, and what a report
     states before its numbers (date, machine, load average before the run, rounds, frames)."""
