@@ -222,22 +222,19 @@ def test_the_command_line_refuses_a_bad_jobs_file_with_status_2_and_one_line(sce
     assert not (tmp_path / "out").exists()
 
 
-def test_ids_are_asked_of_the_api_by_feature(scenes, tmp_path):
-    """Where render has no ids, an ids job fails alone with one line saying so, writing nothing;
-    where it has them, the job writes DIR/NAME.ids.npy equal to render(..., ids=True)."""
-    jobs = [{"name": "with-ids", "scene": str(scenes / "sphere.toml"), "outputs": ["png", "ids"]},
-            {"name": "plain", "scene": str(scenes / "sphere.toml")}]
+def test_ids_and_depth_equal_the_apis_on_both_engines(scenes, tmp_path):
+    """A job's ids and depth are render(..., depth=True, ids=True)'s, bit for bit, on either engine."""
+    jobs = [{"name": f"v-{engine}", "scene": str(scenes / "sphere.toml"), "engine": engine,
+             "outputs": ["png", "depth", "ids"]} for engine in ("gl", "scanline")]
     summary = pa.render_many(jobs, tmp_path / "out", workers=1)
-    if not worker.has_ids():
-        assert summary["done"] == 1 and summary["failed"] == 1
-        assert "'ids' needs render(..., ids=True)" in summary["errors"]["with-ids"]
-        assert not (tmp_path / "out" / "with-ids.png").exists()
-        return
-    assert summary["failed"] == 0
+    assert summary["done"] == 2 and summary["failed"] == 0
     with pa.OffscreenRenderer() as r:
-        _, ids = r.render(pa.load_scene(scenes / "sphere.toml"), ids=True)
-    got = np.load(tmp_path / "out" / "with-ids.ids.npy")
-    assert got.dtype == ids.dtype and np.array_equal(got, ids)
+        for engine in ("gl", "scanline"):
+            rgba, depth, ids = r.render(pa.load_scene(scenes / "sphere.toml"), engine=engine, depth=True, ids=True)
+            got = np.load(tmp_path / "out" / f"v-{engine}.ids.npy")
+            assert got.dtype == np.int32 and np.array_equal(got, ids)
+            assert np.array_equal(got >= 0, rgba[..., 3] > 0) and (got == 0).any()
+            assert np.load(tmp_path / "out" / f"v-{engine}.depth.npy").tobytes() == depth.tobytes()
 
 
 def test_render_many_takes_job_dicts_and_returns_what_happened(scenes, tmp_path, monkeypatch):

@@ -7,7 +7,6 @@ The same `run_job` serves every executor: the local pool's processes and a dask 
 
 from __future__ import annotations
 
-import inspect
 import os
 import threading
 import time
@@ -28,11 +27,6 @@ from .jobs import Job
 # while FILE does not exist (the first attempt makes it), so the retry succeeds.
 CRASH_HOOK = "PYRENDER_APP_BATCH_TEST_CRASH"
 CRASH_STATUS = 70
-
-
-def has_ids() -> bool:
-    """Whether this package's render gives object ids (`render(..., ids=True)`)."""
-    return "ids" in inspect.signature(OffscreenRenderer.render).parameters
 
 
 class _State:
@@ -160,9 +154,6 @@ def run_job(job: Job, out: str, hook: str | None = None) -> dict:
         t = time.perf_counter()
         try:
             _crash_if_asked(job, hook)
-            if "ids" in job.outputs and not has_ids():
-                raise InputError(job.where, "outputs: 'ids' needs render(..., ids=True), which this "
-                                            "pyrender_app does not have: drop 'ids' from the job")
             _write(job, out, *_render(s, job))
             status, error = "done", None
         except Exception as e:   # the job fails; the worker goes on with the next
