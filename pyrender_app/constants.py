@@ -57,9 +57,12 @@ ALWAYS_LINKING_POSITIONAL_LIGHTS = 4
 # --- guard floors (glsl/common/guards.glsl says which hard case needs each) ---
 TINY2 = 1e-30             # smallest squared length we divide by (float32 normals start at 1e-38)
 TINY_DIST2 = 1e-12        # squared-distance floor of the per-triangle scale k = 1/|F - c|: k <= 1e6
-TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
+# floor of a positive pow base, float32's smallest normal (GL flushes below it): pow(0, 0) = 1,
+# not NaN; a base <= 0 with an exponent > 0 gives 0 exactly, not TINY^n (0.42 at n = 0.01)
+TINY = 2.0 ** -126
 ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
 FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
+SINGULAR_SCALE = 1e-12    # a mesh file node's zero scale, as a fraction of its largest, when it turns normals
 POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it (pow_cut = POW_FLOOR^(1/n))
 
 # --- counts on the command line ---------------------------------------------------

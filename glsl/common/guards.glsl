@@ -1,5 +1,5 @@
 // Guards for the denominators of the paper's formulas and for every pow base.
-// Each is one max() or clamp(), branch-free, and only matters in a hard case
+// Each is one max(), clamp() or select, branch-free, and only matters in a hard case
 // of the stress catalogue (pyrender_app/analysis/hardcases.py). The floors are
 // #defines written by the preprocessor from pyrender_app/constants.py, which
 // the float64 twin (pyrender_app/shading/reference.py) reads too.
@@ -19,9 +19,11 @@
 // 1/|E - c|) of reflect vectors: point_light_at_centroid (F = c gives k = inf
 // and k (F - P) = inf or NaN over the whole triangle); k stays <= 1e6.
 
-// TINY: floor of a pow base: pow(0, 0) = exp2(0 * log2(0)) is NaN, so a spot light
-// with exponent 0 lighting a point outside its cone (spot_exponent_zero)
-// needs base >= TINY to give 0^0 = 1.
+// TINY: floor of a pow base, float32's smallest normal: pow(0, 0) = exp2(0 * log2(0))
+// is NaN, so a spot light with exponent 0 lighting a point outside its cone
+// (spot_exponent_zero) needs base >= TINY to give 0^0 = 1; below it GL flushes to 0.
+// A base <= 0 with an exponent > 0 is 0 exactly, whatever the exponent: TINY^0.01
+// is 0.42: a highlight where R.V < 0 at shininess 0.01 (tests/test_pow_exact.py).
 
 // ATTEN_FLOOR: attenuation denominator floor, 1/(c0 + c1 d + c2 d^2): with --vectors reflect
 // the recovered d = (F - P).L' may be negative where L' is far from F - P
@@ -38,8 +40,11 @@ float pow01(float base, float e) { return pow(max(base, 0.0), e); }
 float guard_floor(float x, float lo) { return max(x, lo); }
 // Every base of a power is clamped to [0, 1] first (docs/scene-format.md: shading): R.V a rounding
 // step above 1 (rv_above_one, shininess_10000) would otherwise exceed the
-// largest highlight, and the TINY floor keeps pow(0, 0) = 1.
-float pow01(float base, float e) { return pow(clamp(base, TINY, 1.0), e); }
+// largest highlight, and the TINY floor keeps pow(0, 0) = 1; (base <= 0)^(e > 0) is 0.
+float pow01(float base, float e) {
+    float p = pow(clamp(base, TINY, 1.0), e);
+    return base <= 0.0 && e > 0.0 ? 0.0 : p;
+}
 #endif
 
 // 1/sqrt(x) of a squared length that may be 0: 0 * (1/sqrt(TINY2)) = 0, not NaN.

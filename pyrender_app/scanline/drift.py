@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..constants import TINY
+from ..shading.surfaces import pow01
 from . import kernels as K
 
 N1 = np.array([0.0, 0.6, 0.8])
@@ -52,8 +52,8 @@ def drift(kind, n, shininess=(40.0, 10000.0), restart=0) -> dict:
     d64, s64 = run_span(kind, n, np.float64, restart)
     out = {"n": n, "NL": float(np.abs(d32 - d64).max()), "RV": float(np.abs(s32 - s64).max())}
     for e in shininess:
-        p32 = np.clip(s32, TINY, 1.0) ** e                    # the engines' pow floor
-        p64 = np.clip(s64, TINY, 1.0) ** e
+        p32 = pow01(s32, e)                                   # the engines' pow
+        p64 = pow01(s64, e)
         out[f"pow{e:g}"] = float(np.abs(p32 - p64).max())
     return out
 

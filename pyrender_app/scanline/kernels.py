@@ -889,11 +889,14 @@ def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
                     base = S[k, 0] * lx + S[k, 1] * ly + S[k, 2] * lz
                 f = one
                 if spot[k]:
-                    if base < tiny:
-                        base = tiny
-                    if base > one:
-                        base = one
-                    f = power(base, sexp[k])                   # Warn
+                    if base <= zero and sexp[k] > zero:
+                        f = zero                               # 0^n = 0 at any n > 0, not TINY^n
+                    else:
+                        if base < tiny:
+                            base = tiny
+                        if base > one:
+                            base = one
+                        f = power(base, sexp[k])               # Warn
                 if useatt:
                     dd = (qx * lx + qy * ly + qz * lz) / kk
                     den = att[k, 0] + dd * (att[k, 1] + dd * att[k, 2])

@@ -182,16 +182,21 @@ def surface(n, meth, c, nf, sc):
 
 @jit
 def light_factor(n, c, spot, sexp, useatt, att, kk, sc, fac):
-    """fac = spot^sexp (base clamped to [TINY, 1]) / attenuation(d), d = (F - P).L / k."""
+    """fac = spot^sexp (base clamped to [TINY, 1]; 0 where base <= 0 < sexp) / attenuation(d),
+    d = (F - P).L / k."""
     one = c[0]
     tiny = c[5]
     afloor = c[6]
+    zero = c[7]
     base = sc[R_BASE]
     qx, qy, qz = sc[R_Q], sc[R_Q + 1], sc[R_Q + 2]
     lx, ly, lz = sc[R_L], sc[R_L + 1], sc[R_L + 2]
     if spot:
         for i in range(n):
             b = base[i]
+            if b <= zero and sexp > zero:
+                fac[i] = zero                                  # 0^n = 0 at any n > 0, not TINY^n
+                continue
             if b < tiny:
                 b = tiny
             if b > one:

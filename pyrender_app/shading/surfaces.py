@@ -25,7 +25,7 @@ class NoProbe:
         """A denominator x guarded by max(x, floor)."""
 
     def pow_base(self, base, exponent, where=None):
-        """A base of pow01 (clamped to [TINY, 1])."""
+        """A base of pow01 (clamped to [TINY, 1]; 0 where base <= 0 < exponent)."""
 
     def gate(self, NL):
         """N'.L, whose sign gates the highlight."""
@@ -51,7 +51,9 @@ def safe_normalize(v):
 
 
 def pow01(base, e):
-    return np.clip(base, TINY, 1.0) ** e
+    """base^e with the base clamped to [TINY, 1] (0^0 = 1), and 0 where base <= 0 < e, at any e."""
+    base, e = np.asarray(base), np.asarray(e)
+    return np.where((base <= 0.0) & (e > 0.0), 0.0, np.clip(base, TINY, 1.0) ** e)
 
 
 def eq02_normalize(N):

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import ATTEN_FLOOR, TINY, TINY2
+from ..constants import ATTEN_FLOOR, TINY2
 from ..scene.scene import SpotLight
-from .surfaces import NO_PROBE, dot
+from .surfaces import NO_PROBE, dot, pow01
 
 
 @dataclass(frozen=True)
@@ -93,7 +93,7 @@ def corner_lights(lights: Lights, P, N, V, blinn: bool, shininess, ks, specular:
         if lights.spot[j]:
             base = L @ lights.S[j]
             probe.pow_base(base, lights.exponent[j])
-            f = np.clip(base, TINY, 1.0) ** lights.exponent[j]
+            f = pow01(base, lights.exponent[j])
         if lights.atten_on:
             d = dot(FP, L)
             c0, c1, c2 = lights.atten[j]
@@ -118,7 +118,7 @@ def corner_lights(lights: Lights, P, N, V, blinn: bool, shininess, ks, specular:
         else:
             base = 2.0 * dot(N, V) * NL - dot(L, V)
         probe.pow_base(base, shininess, where=gate)
-        s = np.where(gate & (ks > 0), np.clip(base, TINY, 1.0) ** shininess, 0.0)
+        s = np.where(gate & (ks > 0), pow01(base, shininess), 0.0)
         spec.append(s * f)
     empty = np.zeros(P.shape[:-1] + (0,))
     return (np.stack(diff, -1) if diff else empty), (np.stack(spec, -1) if spec else empty)
