@@ -45,7 +45,12 @@ FRAME_MARGIN = 1.05
 # outside the sphere, with near and far bracketing it (the picture does not depend on it)
 ORTHO_FRAME_DISTANCE = 3.0
 MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
-MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
+# The narrowest orthographic view, as a fraction of the mesh's extent (its bounding box's
+# diagonal): ymag >= MIN_YMAG_RATIO x extent. A mesh's corners then land within 1e6 of the
+# view's half height in clip space; past ~1e8 GL's clipping in float32 loses triangles (a
+# plane filling the view lost half of it at ymag = 1e-8 of its size, at 32x24 and 800x600
+# alike), and the scan-line engine drew none of it at 1e-25. The analogue of MIN_FOV_Y.
+MIN_YMAG_RATIO = 1e-6
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
 UBER_DIRECTIONAL_LIGHTS = 4

@@ -168,6 +168,14 @@ class Mesh:
         """The same mesh with every position multiplied by s (normals unchanged)."""
         return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors)
 
+    def extent(self) -> float:
+        """The diagonal of the bounding box (kept: the arrays are read-only)."""
+        kept = self.__dict__.get("_extent")
+        if kept is None:
+            kept = float(_row_norms((self.positions.max(axis=0) - self.positions.min(axis=0))[None])[0])
+            object.__setattr__(self, "_extent", kept)
+        return kept
+
     def bounding_sphere(self) -> tuple:
         """(centre, radius): centred on the bounding box, through the farthest vertex."""
         centre = (self.positions.min(axis=0) + self.positions.max(axis=0)) / 2.0

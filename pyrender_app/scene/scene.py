@@ -24,8 +24,8 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
-from .camera import PROJECTIONS
-from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
+from .camera import ORTHOGRAPHIC, PROJECTIONS
+from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_YMAG_RATIO, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
 from .arguments import api, api_class
 from .budget import check_triangles
 from ..errors import InputError
@@ -240,6 +240,17 @@ def _check_lights(where: str, lights) -> tuple:
     return lights
 
 
+def min_ymag(mesh: Mesh) -> float:
+    """The smallest orthographic ymag a mesh can be drawn at, in its units (MIN_YMAG_RATIO)."""
+    return MIN_YMAG_RATIO * mesh.extent()
+
+
+def _up3(x: float) -> str:
+    """x to 3 significant digits, rounded up: a lower bound an error message advises."""
+    step = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return f"{math.ceil(x / step) * step:.3g}"
+
+
 def require_scene(where: str, scene) -> None:
     """InputError naming the function unless `scene` is a Scene."""
     if not isinstance(scene, Scene):
@@ -322,6 +333,12 @@ class Scene:
                                             f"{show(tuple(centre.tolist()))}): nothing to frame; set frame = false "
                                             "and place the camera")
             object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
+        if self.camera.projection == ORTHOGRAPHIC:
+            lo = min_ymag(self.mesh)
+            if self.camera.ymag < lo:
+                raise InputError(where, f"{key.format('camera')}.ymag: {self.camera.ymag:g} is too small for a mesh "
+                                        f"{self.mesh.extent():.3g} across: below {MIN_YMAG_RATIO:g} of its extent, "
+                                        f"float32 clipping loses its triangles; raise ymag to at least {_up3(lo)}")
 
     def _held(self, replaced_one: bool, mesh, objects, where: str, key: str) -> _Objects:
         """The objects checked, with their merged mesh. replaced_one: dataclasses.replace gave a

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..scene import camera as cam_math
 from ..shading import methods as M
-from ..constants import MAX_YMAG, MIN_YMAG
+from ..constants import MAX_YMAG
 from ..shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 
 ORBIT_RAD_PER_PX = 0.01
@@ -106,15 +106,16 @@ def pan(cam, dx: float, dy: float, viewport_height: int):
     return replace(cam, position=tuple(float(x) for x in eye), target=tuple(float(x) for x in target))
 
 
-def zoom(cam, steps: float):
+def zoom(cam, steps: float, min_ymag: float = 0.0):
     """Scroll: steps > 0 moves toward the target (distance x 0.9 per step).
 
     The distance stays within [4 near, far / 2] so the target never leaves the
     depth range. Orthographic: moving closer changes nothing on screen, so the
-    view's half height ymag shrinks by the same factor instead.
+    view's half height ymag shrinks by the same factor instead, down to min_ymag
+    (the scene's: scene.min_ymag(mesh)).
     """
     if cam.projection == cam_math.ORTHOGRAPHIC:
-        return replace(cam, ymag=float(np.clip(cam.ymag * ZOOM_PER_STEP ** steps, MIN_YMAG, MAX_YMAG)))
+        return replace(cam, ymag=float(np.clip(cam.ymag * ZOOM_PER_STEP ** steps, min_ymag, MAX_YMAG)))
     d = distance(cam)
     lo, hi = 4.0 * cam.near, 0.5 * cam.far
     new = float(np.clip(d * ZOOM_PER_STEP ** steps, lo, hi))

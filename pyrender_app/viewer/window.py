@@ -31,6 +31,7 @@ from ..output.images import BACKGROUND  # uncovered pixels, as in every opaque p
 from ..shading.options import Options
 from ..gl.renderer import Renderer
 from ..gl.shaders import ProgramCache
+from ..scene.scene import min_ymag
 HEAT_MAP = "inferno"
 NO_DISPLAY_HINT = ("run it on a desktop, or under a virtual X server: "
                    "xvfb-run -a pyrender-app view SCENE (Debian/Ubuntu: apt-get install xvfb)")
@@ -336,7 +337,8 @@ class Viewer:
                                                                      self.world_up)))
 
     def on_scroll(self, x_offset, y_offset):
-        self._set_scene(self.scene.with_camera(**_cam_fields(logic.zoom(self.scene.camera, y_offset))))
+        self._set_scene(self.scene.with_camera(**_cam_fields(logic.zoom(self.scene.camera, y_offset,
+                                                                         min_ymag(self.scene.mesh)))))
 
     def on_resize(self, width, height):
         if width > 0 and height > 0:
