@@ -60,3 +60,16 @@ def test_the_viewer_zoom_stops_at_the_bound():
     cam = logic.zoom(scene.camera, 500.0, min_ymag(scene.mesh))
     assert cam.ymag == pytest.approx(MIN_YMAG_RATIO * 2.0 * np.sqrt(2.0))
     scene.with_camera(ymag=cam.ymag)     # drawable, not refused
+
+
+@pytest.mark.parametrize("ymag", [1e-4, 2e-4])
+def test_no_crack_where_the_guard_band_clips_both_sides_of_an_edge(ymag):
+    """The plane's diagonal runs through the pixel centres (row r, column 27 - r) of a 32x24
+    view; its two triangles reach past the scan-line engine's guard band and are clipped there.
+    Each computed its own crossing of the shared edge, a rounding apart, and both left out the
+    24 pixels on it; the crossing is now the same point from both sides."""
+    scene = _plane_scene(2.0, ymag)
+    with pa.OffscreenRenderer() as r:
+        for precision in ("float32", "float64"):
+            img = r.render(scene, engine="scanline", precision=precision)
+            assert (img[..., 3] > 0).all(), (precision, np.argwhere(img[..., 3] == 0)[:4].tolist())

@@ -92,9 +92,14 @@ def clip_plane(d):
         j = (i + 1) % 3
         pts.append(np.broadcast_to(eye[i], (len(part), 3)))
         ok.append(ins[:, i])
+        # the crossing as a step from the edge's inside corner: a neighbour sharing the edge
+        # (which runs it the other way) gets the same point to the bit, so no pixel centre on
+        # the clipped edge is lost between the two
+        fwd = ins[:, i][:, None]
+        d_in, d_out = np.where(fwd[:, 0], di[:, i], di[:, j]), np.where(fwd[:, 0], di[:, j], di[:, i])
         with np.errstate(divide="ignore", invalid="ignore"):   # an edge not crossing: masked by ok
-            a = di[:, i] / (di[:, i] - di[:, j])
-            pts.append((1.0 - a)[:, None] * eye[i] + a[:, None] * eye[j])
+            a = (d_in / (d_in - d_out))[:, None]
+            pts.append(np.where(fwd, (1.0 - a) * eye[i] + a * eye[j], a * eye[i] + (1.0 - a) * eye[j]))
         ok.append(ins[:, i] != ins[:, j])
     pts, ok = np.stack(pts, 1), np.stack(ok, 1)                # (P, 6, 3), (P, 6)
     first = np.argsort(~ok, axis=1, kind="stable")[:, :4]      # the valid points, in edge order
