@@ -219,17 +219,19 @@ class Mesh:
         return (a + b + c) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
 
 
-def merged(meshes) -> Mesh:
+def merged(meshes, fill) -> Mesh:
     """One mesh of several, their vertices and faces concatenated in order (a scene's objects
-    drawn at once); colours where any has them, the others' rows NaN (the caller fills them)."""
+    drawn at once); colours where any has them, the others' rows their colour in `fill` (one
+    RGB per mesh: its material's), so the merged mesh drawn alone looks as the objects do."""
     meshes = list(meshes)
     if len(meshes) == 1:
         return meshes[0]
     offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
     colors = None
     if any(m.colors is not None for m in meshes):
-        colors = np.concatenate([m.colors if m.colors is not None else np.full((len(m.positions), 3), np.nan)
-                                 for m in meshes])
+        colors = np.concatenate([m.colors if m.colors is not None else
+                                 np.broadcast_to(np.asarray(c, np.float64), (len(m.positions), 3))
+                                 for m, c in zip(meshes, fill)])
     return Mesh._of(np.concatenate([m.positions for m in meshes]), np.concatenate([m.normals for m in meshes]),
                     np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]),
                     " + ".join(m.source for m in meshes[:3]) + (" + ..." if len(meshes) > 3 else ""), colors)
@@ -449,8 +451,9 @@ def file_objects(path: Path, *, normals: str | None = None, translate=(0.0, 0.0,
                                               scale=scale, rotate=rotate, where=label, scene_file=scene_file,
                                               merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
                                               colors=p.colors if vertex_colors else None, table=table)
+            base = p.base_color if vertex_colors or not p.base_from_vertices else None   # colours off: all of them
             out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors),
-                        p.base_color))
+                        base))
         return out
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import OBJ_CHUNK_BYTES, PLY_HEADER_BYTES
+from ..constants import OBJ_CHUNK_BYTES, PLY_HEADER_BYTES, SINGULAR_SCALE
 from ..errors import InputError, warn
 
 # trimesh's optional loaders and the module each needs: the `formats` extra installs them
@@ -35,6 +35,7 @@ class Part:
     colors: "np.ndarray | None"      # (V, 3) vertex colours in [0, 1], or None
     base_color: "tuple | None"       # the part's main colour (linear RGB), or None
     name: str
+    base_from_vertices: bool = False  # base_color is the one colour of all its vertex colours
 
 
 def missing_module(e: BaseException) -> "str | None":
@@ -113,11 +114,27 @@ def _part(tm, matrix: np.ndarray, name: str) -> Part:
         linear = matrix[:3, :3]
         v = v @ linear.T + matrix[:3, 3]
         if n is not None:
-            n = n @ np.linalg.inv(linear)   # normals turn by the inverse transpose
+            n = _normals_turned(n, linear)
         if np.linalg.det(linear) < 0:
             f = f[:, ::-1]                   # a mirroring node keeps the front faces counter-clockwise
     colors, base = _colors(tm)
-    return Part(v, np.ascontiguousarray(f), n, colors, base, name)
+    return Part(v, np.ascontiguousarray(f), n, colors, base, name,
+                base_from_vertices=colors is None and getattr(tm.visual, "kind", None) == "vertex")
+
+
+def _normals_turned(n: np.ndarray, linear: np.ndarray) -> np.ndarray:
+    """Normals turned by the inverse transpose of a node's linear part. A node that flattens its
+    geometry (a scale of 0 on an axis) has no inverse: its normals take their limit as that scale
+    goes to 0 (each zero singular value raised to SINGULAR_SCALE of the largest), so the flat
+    side faces its way and the sides that lost their area keep a direction."""
+    try:
+        return n @ np.linalg.inv(linear)
+    except np.linalg.LinAlgError:
+        u, s, vt = np.linalg.svd(linear)
+        if not s[0] > 0:
+            return n                          # every vertex on one point: nothing to draw
+        s = np.maximum(s, s[0] * SINGULAR_SCALE)
+        return n @ (vt.T / s) @ u.T           # A^-1 = V S^-1 U^T
 
 
 def _colors(tm) -> tuple:

@@ -374,7 +374,8 @@ class Scene:
         held.one = mesh is not None
         if len(objects) > 1:
             check_triangles(sum(len(o.mesh.faces) for o in objects), f"{where}: objects")
-        held.merged = merged([o.mesh for o in objects])
+        held.merged = merged([o.mesh for o in objects],
+                             [(self.material if o.material is None else o.material).color for o in objects])
         return held
 
     def face_material(self) -> np.ndarray:
