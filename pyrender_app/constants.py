@@ -79,6 +79,10 @@ MAX_COUNT = 1_000_000     # any other count (--frames, --layers)
 # and freeing an EGL context leaks ~55 KB in the driver, so 1500 renderers stay flat.
 IDLE_CONTEXTS = 4
 
+# --- pa.show (output/pictures.py) ----------------------------------------------
+SHOW_WAIT_S = 2.0         # xdg-open / open that fails (no viewer for the display) exits within this
+SHOWN_PICTURES = 8        # pictures kept in the temp folder for viewers still reading them
+
 # --- viewer --------------------------------------------------------------------
 ERROR_BLOCK = 16          # the viewer's max-error pass reduces BLOCK x BLOCK pixels per texel
 

@@ -16,15 +16,16 @@ import shutil
 import subprocess
 import sys
 import tempfile
-
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..constants import SHOW_WAIT_S, SHOWN_PICTURES
 from ..errors import InputError
 from .images import png_bytes, to_rgba8
 from ..atomic import write_bytes
-from ..scene.validate import show as _show_value
+from ..scene.validate import file_path, show as _show_value
 
 if TYPE_CHECKING:
     import PIL.Image
@@ -38,6 +39,8 @@ def _rgba(where: str, rgba) -> np.ndarray:
     if a.shape[-1] == 3:   # colour without coverage: covered everywhere
         alpha = np.full(a.shape[:2] + (1,), 255 if a.dtype == np.uint8 else 1.0, a.dtype)
         a = np.concatenate([a, alpha], axis=-1)
+    if 0 in a.shape[:2]:
+        raise InputError(where, f"rgba: the image has no pixels (shape {a.shape}): nothing to make a picture of")
     return a
 
 
@@ -90,9 +93,23 @@ def save_png(rgba, path, srgb: bool = False, background=None) -> None:
     stores sRGB-encoded RGB (what viewers and browsers expect); background=(r, g, b)
     in [0, 1], linear, fills uncovered pixels (then encoded like the rest)."""
     data = rgba8(rgba, srgb, background, "save_png")
-    if not isinstance(path, (str, os.PathLike)):
-        raise InputError("save_png", f"path: expected a file name, got {_show_value(path)}")
-    write_bytes(path, png_bytes(data))
+    target = file_path("save_png", path)
+    try:
+        _check_png_path(target)
+        write_bytes(target, png_bytes(data))
+    except OSError as e:   # no permission, a full disk, a name too long
+        raise InputError("save_png", f"path: cannot write {target} ({e.strerror or e})") from None
+
+
+def _check_png_path(target: Path) -> None:
+    """The file save_png writes, checked as `render --output` checks its own."""
+    text = str(target)
+    if target.is_dir():
+        raise InputError("save_png", f"path: {text} is a folder: name a .png file in it")
+    if not text.lower().endswith(".png"):
+        raise InputError("save_png", f"path: {text} must name a .png file (the picture is PNG)")
+    if not target.parent.is_dir():
+        raise InputError("save_png", f"path: {text}: folder {target.parent} does not exist")
 
 
 def _in_ipython() -> bool:
@@ -114,11 +131,41 @@ def show(rgba, srgb: bool = False, background=None) -> str:
     if opener is None:
         raise InputError("show", "no IPython display and no system image viewer (xdg-open, open) to show "
                                  "the picture: use save_png(rgba, path) and open the file")
-    fd, path = tempfile.mkstemp(prefix="pyrender-app-", suffix=".png")
+    path = _shown_file(data)
+    try:
+        proc = subprocess.Popen([*opener, str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        status = proc.wait(timeout=SHOW_WAIT_S)
+    except subprocess.TimeoutExpired:
+        return "viewer"          # still running: it is the viewer, or it waits on the one it opened
+    except OSError as e:
+        status = e.strerror or str(e)
+    if status != 0:
+        path.unlink(missing_ok=True)
+        raise InputError("show", f"the system image viewer ({opener[0]}) could not open the picture "
+                                 f"({'exit status ' if isinstance(status, int) else ''}{status}): "
+                                 "use save_png(rgba, path) and open the file")
+    return "viewer"
+
+
+def _shown_file(data: bytes) -> Path:
+    """A new PNG in this user's folder of shown pictures, keeping only the SHOWN_PICTURES newest
+    (a viewer opened by an earlier call may still be reading its file)."""
+    folder = Path(tempfile.gettempdir()) / f"pyrender-app-show-{os.getuid() if hasattr(os, 'getuid') else 0}"
+    folder.mkdir(mode=0o700, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix="picture-", suffix=".png", dir=folder)
     with os.fdopen(fd, "wb") as f:
         f.write(data)
-    subprocess.Popen([*opener, path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return "viewer"
+    older = sorted(folder.glob("picture-*.png"), key=_mtime)
+    for old in older[:-SHOWN_PICTURES]:
+        old.unlink(missing_ok=True)
+    return Path(name)
+
+
+def _mtime(path: Path) -> int:
+    try:
+        return path.stat().st_mtime_ns
+    except OSError:       # another process pruned it
+        return 0
 
 
 def _system_viewer():

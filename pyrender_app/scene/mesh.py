@@ -19,7 +19,7 @@ from .arguments import api
 from .budget import check_triangles
 from ..constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
 from ..errors import InputError, warn
-from .validate import Reader, plain, reader_for, show
+from .validate import Reader, file_path, plain, reader_for, show
 
 if TYPE_CHECKING:
     import os
@@ -136,7 +136,7 @@ class Mesh:
         keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (
             ("normals", normals_mode), ("translate", translate), ("scale", scale), ("rotate", rotate),
             ("vertex_colors", vertex_colors))}, "[mesh]"))
-        return load_mesh(path=Path(path), **keys, scene_file=where)
+        return load_mesh(path=file_path(where, path), **keys, scene_file=where)
 
     @classmethod
     def _of(cls, positions, normals, faces, source, colors=None) -> "Mesh":

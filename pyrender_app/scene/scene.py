@@ -12,7 +12,6 @@ Ranges come from pyrender_app/constants.py.
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Optional
 from pathlib import Path
@@ -30,7 +29,7 @@ from .arguments import api, api_class
 from .budget import check_triangles
 from ..errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_objects, load_mesh, merged, mesh_keys
-from .validate import Reader, key_name, labelled, reader_for, show, show_object
+from .validate import Reader, file_path, key_name, labelled, reader_for, show, show_object
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene", "load_objects"]
@@ -639,8 +638,7 @@ def mesh_file_scene(path) -> Scene:
 def load_scene(path) -> Scene:
     """The Scene of a scene file (TOML, docs/scene-format.md), or the default scene of a mesh file
     (mesh_file_scene: any extension trimesh reads); bad input raises InputError."""
-    if not isinstance(path, (str, os.PathLike)):
-        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
+    file_path("load_scene", path)
     if is_mesh_file(path):
         return mesh_file_scene(path)
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
@@ -654,6 +652,7 @@ def load_objects(path, *, vertex_colors: bool = True) -> list:
     material of its own where the file gives none. A file of one part gives one object;
     pyrender_app.Mesh.load merges the parts instead. Bad input raises InputError."""
     where = "load_objects"
+    path = file_path(where, path)
     keys = mesh_keys(Reader(where, {"vertex_colors": vertex_colors}, "[mesh]"))
     return [Object(mesh, _with_colour(Material(), color))
-            for mesh, color in file_objects(Path(path), **keys, scene_file=where)]
+            for mesh, color in file_objects(path, **keys, scene_file=where)]

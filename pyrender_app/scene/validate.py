@@ -11,6 +11,8 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 
@@ -54,6 +56,15 @@ def show_object(v) -> str:
     if type(v).__module__.split(".")[0] not in ("builtins", "numpy", __name__.split(".")[0]):
         return f"a {type(v).__module__.split('.')[0]}.{type(v).__name__}"
     return show(v)
+
+
+def file_path(where: str, path) -> Path:
+    """The API's file argument `path` (a str or os.PathLike naming a file) as a Path, or InputError
+    naming the call `where` (Path() itself raises a bare TypeError on 123, None or bytes)."""
+    text = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None
+    if not isinstance(text, str) or not text:
+        raise InputError(where, f"path: expected a file name, got {show_object(path)}")
+    return Path(text)
 
 
 # --- typed readers: each names the key on failure ---------------------------
