@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import trimesh
 
 import pyrender_app as pa
-
-trimesh = pytest.importorskip("trimesh")
 
 LIGHT = pa.DirectionalLight(direction=(0.0, -0.5, -1.0))
 CAM = pa.Camera(width=40, height=30, frame=True)
