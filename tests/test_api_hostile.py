@@ -578,9 +578,10 @@ def _clip_near_loop(d):
             j = (i + 1) % 3
             if inside[t, i]:
                 poly.append(eye[i])
-            if inside[t, i] != inside[t, j]:
-                a = d[t, i] / (d[t, i] - d[t, j])
-                poly.append((1.0 - a) * eye[i] + a * eye[j])
+            if inside[t, i] != inside[t, j]:   # the crossing stepped from the inside corner
+                k, o = (i, j) if inside[t, i] else (j, i)
+                a = d[t, k] / (d[t, k] - d[t, o])
+                poly.append((1.0 - a) * eye[k] + a * eye[o])
         for k in range(1, len(poly) - 1):
             src.append(np.array([t]))
             weights.append(np.stack([poly[0], poly[k], poly[k + 1]])[None])
