@@ -140,8 +140,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
     r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
                                    "view axis, inf where uncovered")
-    r.add_argument("--srgb", action="store_true",
-                   help="store the PNG's RGB sRGB-encoded (default: linear, as the raw values clamped)")
+    r.add_argument("--linear", action="store_true",
+                   help="store the PNG's RGB linear, as the raw values clamped (default: sRGB-encoded, "
+                        "as image viewers expect)")
+    r.add_argument("--srgb", action="store_true", help="the default, kept for older scripts")
+    r.add_argument("--ids", help="int32 .npy, shape (height, width): the index of the object seen at each "
+                                 "pixel in the scene's objects, -1 where uncovered")
     r.add_argument("--background", type=_color, metavar="R,G,B",
                    help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
                         "opaque (default: transparent)")
@@ -195,6 +199,21 @@ def build_parser() -> argparse.ArgumentParser:
                                   "(method 5, difference heat map, split): for scripted captures")
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
+
+    ba = sub.add_parser("batch", help="many renders from a jobs file (JSON Lines) on worker processes or a "
+                                      "dask cluster: DIR/NAME.png|.depth.npy|.ids.npy and DIR/manifest.jsonl")
+    ba.add_argument("jobs", metavar="JOBS.jsonl",
+                    help="one job a line: {\"name\", \"scene\", \"method\", \"camera\", \"width\", \"height\", "
+                         "\"outputs\", ...} (docs/batch.md); scene paths relative to this file")
+    ba.add_argument("--out", required=True, help="output folder (created if missing); a rerun skips the jobs "
+                                                 "its manifest.jsonl says are done")
+    ba.add_argument("--workers", type=_positive, default=None,
+                    help="worker processes, each with one renderer (default: the CPUs)")
+    ba.add_argument("--executor", choices=("local", "dask"), default="local",
+                    help="local: a process pool here (default); dask: a dask.distributed cluster "
+                         "(pip install 'pyrender-app[cluster]')")
+    ba.add_argument("--address", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
+                                      "default: a local cluster of --workers processes")
 
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")

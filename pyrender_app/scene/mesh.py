@@ -176,6 +176,21 @@ class Mesh:
             object.__setattr__(self, "_extent", kept)
         return kept
 
+    def posed(self, pose: np.ndarray, where: str, key: str) -> "Mesh":
+        """The mesh placed by an invertible affine 4x4 object-to-world matrix: positions by it,
+        normals by its inverse transpose (renormalized), and a mirroring pose (negative
+        determinant) reverses each triangle's corners, so front faces stay counter-clockwise."""
+        a, t = pose[:3, :3], pose[:3, 3]
+        v = self.positions @ a.T + t
+        big = ~(np.abs(v).max(axis=1) <= MAX_COORD) if len(v) else np.zeros(0, bool)
+        if np.any(big):
+            i = int(np.flatnonzero(big)[0])
+            raise InputError(where, f"{key}: vertex {i} lies at {show(v[i].tolist())} once placed: "
+                                    f"coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
+        n = unit_rows(self.normals @ np.linalg.inv(a))[0]
+        f = self.faces[:, ::-1] if np.linalg.det(a) < 0 else self.faces
+        return Mesh._of(v, n, f, self.source, self.colors)
+
     def bounding_sphere(self) -> tuple:
         """(centre, radius): centred on the bounding box, through the farthest vertex."""
         centre = (self.positions.min(axis=0) + self.positions.max(axis=0)) / 2.0
