@@ -52,7 +52,12 @@ POSE_TOLERANCE = 1e-5
 # below this fraction of its largest flattens the object (its normals lose their direction)
 MIN_POSE_SINGULAR_RATIO = 1e-6
 MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
-MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
+# The narrowest orthographic view, as a fraction of the mesh's extent (its bounding box's
+# diagonal): ymag >= MIN_YMAG_RATIO x extent. A mesh's corners then land within 1e6 of the
+# view's half height in clip space; past ~1e8 GL's clipping in float32 loses triangles (a
+# plane filling the view lost half of it at ymag = 1e-8 of its size, at 32x24 and 800x600
+# alike), and the scan-line engine drew none of it at 1e-25. The analogue of MIN_FOV_Y.
+MIN_YMAG_RATIO = 1e-6
 
 # Light counts compiled into the "uber" program (every feature in, switched by uniforms).
 UBER_DIRECTIONAL_LIGHTS = 4
@@ -64,9 +69,12 @@ ALWAYS_LINKING_POSITIONAL_LIGHTS = 4
 # --- guard floors (glsl/common/guards.glsl says which hard case needs each) ---
 TINY2 = 1e-30             # smallest squared length we divide by (float32 normals start at 1e-38)
 TINY_DIST2 = 1e-12        # squared-distance floor of the per-triangle scale k = 1/|F - c|: k <= 1e6
-TINY = 1e-30              # floor of a pow base: pow(0, 0) = 1, not NaN
+# floor of a positive pow base, float32's smallest normal (GL flushes below it): pow(0, 0) = 1,
+# not NaN; a base <= 0 with an exponent > 0 gives 0 exactly, not TINY^n (0.42 at n = 0.01)
+TINY = 2.0 ** -126
 ATTEN_FLOOR = 1e-6        # floor of the attenuation denominator c0 + c1 d + c2 d^2
 FLOAT64_TINY = 1e-300     # a float64 divisor floor where only "not zero" matters
+SINGULAR_SCALE = 1e-12    # a mesh file node's zero scale, as a fraction of its largest, when it turns normals
 POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it (pow_cut = POW_FLOOR^(1/n))
 
 # --- counts on the command line ---------------------------------------------------
@@ -78,6 +86,10 @@ BENCH_REPEATS = 15        # bench's and advise's default timed rounds: medians s
 # Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making
 # and freeing an EGL context leaks ~55 KB in the driver, so 1500 renderers stay flat.
 IDLE_CONTEXTS = 4
+
+# --- pa.show (output/pictures.py) ----------------------------------------------
+SHOW_WAIT_S = 2.0         # xdg-open / open that fails (no viewer for the display) exits within this
+SHOWN_PICTURES = 8        # pictures kept in the temp folder for viewers still reading them
 
 # --- viewer --------------------------------------------------------------------
 ERROR_BLOCK = 16          # the viewer's max-error pass reduces BLOCK x BLOCK pixels per texel

@@ -342,3 +342,16 @@ def test_texture_files_that_are_not_images(tmp_path, scene_from):
                           ("folder.png", "image .*folder.png is a folder")):
         with pytest.raises(InputError, match=r"\[mesh\]\.texture: " + message):
             scene_from(scene_toml({"primitive": "plane", "texture": name}, light))
+
+
+def test_a_posed_object_keeps_its_texture(renderer):
+    """pa.Object(mesh, pose=M): the placed mesh carries the texture and uvs (a shift by 0.5 on x
+    moves the picture by 8 of the 32 pixels)."""
+    img = np.random.default_rng(7).integers(0, 256, (32, 32, 3), dtype=np.uint8)
+    pose = np.eye(4)
+    pose[0, 3] = 0.5
+    mesh = pa.Mesh(QUAD_V, QUAD_F, uvs=QUAD_UV, texture=img)
+    scene = pa.Scene(objects=[pa.Object(mesh, EMISSIVE, pose=pose)], lights=[LIGHT],
+                     camera=pa.Camera(projection="orthographic", ymag=1.0, width=32, height=32))
+    out = renderer.render(scene, method="phong")
+    assert np.abs(out[:, 8:, :3] - srgb_to_linear(img[:, :24] / 255.0)).max() < 2e-3

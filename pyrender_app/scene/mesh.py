@@ -19,7 +19,7 @@ from .arguments import api
 from .budget import check_triangles
 from ..constants import FLOAT64_TINY, MAX_COORD, MAX_MESH_FILE_BYTES, MAX_ROTATE_DEGREES
 from ..errors import InputError, warn
-from .validate import Reader, plain, reader_for, show
+from .validate import Reader, file_path, plain, reader_for, show
 
 if TYPE_CHECKING:
     import os
@@ -150,7 +150,8 @@ class Mesh:
         keys = mesh_keys(Reader(where, {k: plain(v) for k, v in (
             ("normals", normals_mode), ("translate", translate), ("scale", scale), ("rotate", rotate),
             ("vertex_colors", vertex_colors))}, "[mesh]"))
-        return load_mesh(path=Path(path), **keys, scene_file=where, texture=texture_key(texture, where, Path.cwd()))
+        return load_mesh(path=file_path(where, path), **keys, scene_file=where,
+                         texture=texture_key(texture, where, Path.cwd()))
 
     @classmethod
     def _of(cls, positions, normals, faces, source, colors=None, uvs=None, texture=None) -> "Mesh":
@@ -185,6 +186,14 @@ class Mesh:
         return Mesh._of(self.positions * s, self.normals, self.faces, self.source, self.colors, self.uvs,
                         self.texture)
 
+    def extent(self) -> float:
+        """The diagonal of the bounding box (kept: the arrays are read-only)."""
+        kept = self.__dict__.get("_extent")
+        if kept is None:
+            kept = float(_row_norms((self.positions.max(axis=0) - self.positions.min(axis=0))[None])[0])
+            object.__setattr__(self, "_extent", kept)
+        return kept
+
     def posed(self, pose: np.ndarray, where: str, key: str) -> "Mesh":
         """The mesh placed by an invertible affine 4x4 object-to-world matrix: positions by it,
         normals by its inverse transpose (renormalized), and a mirroring pose (negative
@@ -198,7 +207,7 @@ class Mesh:
                                     f"coordinates must lie within [-{MAX_COORD:g}, {MAX_COORD:g}]")
         n = unit_rows(self.normals @ np.linalg.inv(a))[0]
         f = self.faces[:, ::-1] if np.linalg.det(a) < 0 else self.faces
-        return Mesh._of(v, n, f, self.source, self.colors)
+        return Mesh._of(v, n, f, self.source, self.colors, self.uvs, self.texture)
 
     def bounding_sphere(self) -> tuple:
         """(centre, radius): centred on the bounding box, through the farthest vertex."""
@@ -243,17 +252,19 @@ class Mesh:
         return (a + b + c) / 3.0   # as .mean(axis=1), without the (F, 3, 3) copy
 
 
-def merged(meshes) -> Mesh:
+def merged(meshes, fill) -> Mesh:
     """One mesh of several, their vertices and faces concatenated in order (a scene's objects
-    drawn at once); colours where any has them, the others' rows NaN (the caller fills them)."""
+    drawn at once); colours where any has them, the others' rows their colour in `fill` (one
+    RGB per mesh: its material's), so the merged mesh drawn alone looks as the objects do."""
     meshes = list(meshes)
     if len(meshes) == 1:
         return meshes[0]
     offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
     colors = None
     if any(m.colors is not None for m in meshes):
-        colors = np.concatenate([m.colors if m.colors is not None else np.full((len(m.positions), 3), np.nan)
-                                 for m in meshes])
+        colors = np.concatenate([m.colors if m.colors is not None else
+                                 np.broadcast_to(np.asarray(c, np.float64), (len(m.positions), 3))
+                                 for m, c in zip(meshes, fill)])
     uvs = None   # texture coordinates where any is textured, 0 for the others (their texel is 1)
     if any(m.texture is not None for m in meshes):
         uvs = np.concatenate([m.uvs if m.texture is not None else np.zeros((len(m.positions), 2)) for m in meshes])
@@ -484,8 +495,9 @@ def file_objects(path: Path, *, normals: str | None = None, translate=(0.0, 0.0,
                 p.vertices, p.faces, p.normals, normals=normals, translate=translate, scale=scale, rotate=rotate,
                 where=label, scene_file=scene_file, merge=True, name=path.name if len(parts) == 1 else f"part {p.name}",
                 colors=p.colors if vertex_colors else None, table=table, uvs=uvs)
+            base = p.base_color if vertex_colors or not p.base_from_vertices else None   # colours off: all of them
             out.append((Mesh._of(positions, n, f, str(path) if len(parts) == 1 else f"{path}#{p.name}", colors,
-                                 uvs, tex), p.base_color))
+                                 uvs, tex), base))
         return out
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import os
 from types import SimpleNamespace
 from dataclasses import InitVar, dataclass, field, fields, replace
 from typing import ClassVar, Optional
@@ -26,13 +25,13 @@ except ModuleNotFoundError:  # Python 3.10
 
 import numpy as np
 
-from .camera import PROJECTIONS, camera_pose, frame_half_angle, look_from_pose, pose_problem
-from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_POSE_SINGULAR_RATIO, POSE_TOLERANCE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
+from .camera import ORTHOGRAPHIC, PROJECTIONS, camera_pose, frame_half_angle, look_from_pose, pose_problem
+from ..constants import MAX_ATTEN, MAX_COEFF, MAX_COORD, MAX_DEPTH, MAX_FOCAL, MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SECTIONS, MAX_SHININESS, MAX_SIZE, MAX_SPOT_EXPONENT, MAX_SUBDIVISIONS, MAX_YMAG, MIN_FOV_Y, MIN_PARALLEL_SINE, MIN_POSE_SINGULAR_RATIO, MIN_YMAG_RATIO, POSE_TOLERANCE, MIN_PRIMITIVE_SIZE, MIN_SECTIONS
 from .arguments import api, api_class
 from .budget import check_triangles
 from ..errors import InputError
 from .mesh import NORMAL_MODES, PRIMITIVE_ALIASES, PRIMITIVE_KEYS, Mesh, file_objects, load_mesh, merged, mesh_keys
-from .validate import Reader, key_name, labelled, plain, reader_for, show, show_object
+from .validate import Reader, file_path, key_name, labelled, plain, reader_for, show, show_object
 
 __all__ = ["Scene", "Object", "Material", "DirectionalLight", "PointLight", "SpotLight", "Camera", "NORMAL_MODES",
            "VIEWERS", "LIGHT_CLASSES", "load_scene", "parse_scene", "load_objects"]
@@ -291,6 +290,17 @@ def _check_lights(where: str, lights) -> tuple:
     return lights
 
 
+def min_ymag(mesh: Mesh) -> float:
+    """The smallest orthographic ymag a mesh can be drawn at, in its units (MIN_YMAG_RATIO)."""
+    return MIN_YMAG_RATIO * mesh.extent()
+
+
+def _up3(x: float) -> str:
+    """x to 3 significant digits, rounded up: a lower bound an error message advises."""
+    step = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return f"{math.ceil(x / step) * step:.3g}"
+
+
 def require_scene(where: str, scene) -> None:
     """InputError naming the function unless `scene` is a Scene."""
     if not isinstance(scene, Scene):
@@ -396,6 +406,12 @@ class Scene:
                                             f"{show(tuple(centre.tolist()))}): nothing to frame; set frame = false "
                                             "and place the camera")
             object.__setattr__(self, "camera", replace(self.camera, **framed(self.camera, centre, radius)))
+        if self.camera.projection == ORTHOGRAPHIC:
+            lo = min_ymag(self.mesh)
+            if self.camera.ymag < lo:
+                raise InputError(where, f"{key.format('camera')}.ymag: {self.camera.ymag:g} is too small for a mesh "
+                                        f"{self.mesh.extent():.3g} across: below {MIN_YMAG_RATIO:g} of its extent, "
+                                        f"float32 clipping loses its triangles; raise ymag to at least {_up3(lo)}")
 
     def _held(self, replaced_one: bool, mesh, objects, where: str, key: str) -> _Objects:
         """The objects checked, with their merged mesh. replaced_one: dataclasses.replace gave a
@@ -431,7 +447,8 @@ class Scene:
         held.one = mesh is not None
         if len(objects) > 1:
             check_triangles(sum(len(o.mesh.faces) for o in objects), f"{where}: objects")
-        held.merged = merged([o.placed for o in objects])
+        held.merged = merged([o.placed for o in objects],
+                             [(self.material if o.material is None else o.material).color for o in objects])
         return held
 
     def face_material(self) -> np.ndarray:
@@ -760,8 +777,7 @@ def mesh_file_scene(path) -> Scene:
 def load_scene(path) -> Scene:
     """The Scene of a scene file (TOML, docs/scene-format.md), or the default scene of a mesh file
     (mesh_file_scene: any extension trimesh reads); bad input raises InputError."""
-    if not isinstance(path, (str, os.PathLike)):
-        raise InputError("load_scene", f"path: expected a file name, got {show_object(path)}")
+    file_path("load_scene", path)
     if is_mesh_file(path):
         return mesh_file_scene(path)
     from .safe_read import read_scene_text   # bounded: no FIFO, device or huge file; BOM dropped
@@ -775,6 +791,7 @@ def load_objects(path, *, vertex_colors: bool = True) -> list:
     material of its own where the file gives none. A file of one part gives one object;
     pyrender_app.Mesh.load merges the parts instead. Bad input raises InputError."""
     where = "load_objects"
+    path = file_path(where, path)
     keys = mesh_keys(Reader(where, {"vertex_colors": vertex_colors}, "[mesh]"))
     return [Object(mesh, _with_colour(Material(), color))
-            for mesh, color in file_objects(Path(path), **keys, scene_file=where)]
+            for mesh, color in file_objects(path, **keys, scene_file=where)]
