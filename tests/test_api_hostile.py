@@ -440,6 +440,7 @@ def _seeded_cache(tmp_path) -> tuple:
     where.mkdir(parents=True)
     for p in cache.cache_files([cache.HERE / "__pycache__"]):
         shutil.copy2(p, where / p.name)
+    (folder / cache.SOURCES_STAMP).write_text(cache.sources_digest() + "\n")   # built from these sources
     return folder, where
 
 
@@ -458,6 +459,23 @@ def test_damaged_cache_files_are_found_and_only_they_removed(tmp_path):
     data_index = data.name.split(".py")[0] + f".py{sys.version_info[0]}{sys.version_info[1]}.nbi"
     assert removed == sorted({index.name, data.name, data_index})
     assert sorted(p.name for p in cache.cache_files([folder])) == sorted(set(files) - set(removed))
+
+
+def test_a_cache_built_from_other_sources_is_removed_whole(tmp_path):
+    """numba checks a cached function against its own file only, and raster.py's frames inline
+    passes.py's and kernels.py's loops: a cache from other sources of the engine must go."""
+    from pyrender_app.scanline import cache
+
+    folder, where = _seeded_cache(tmp_path)
+    files = cache.cache_files([folder])
+    assert len(files) > 10 and cache.invalidate_stale([folder]) == []    # control: these sources
+    (folder / cache.SOURCES_STAMP).write_text("0" * 64 + "\n")          # as after an edit of passes.py
+    assert sorted(cache.invalidate_stale([folder])) == sorted(files)
+    assert cache.cache_files([folder]) == []
+    assert (folder / cache.SOURCES_STAMP).read_text().strip() == cache.sources_digest()
+    (folder / cache.SOURCES_STAMP).unlink()                              # a cache with no stamp: an older copy's
+    (where / "kernels.old_span.nbi").write_bytes(b"")
+    assert cache.invalidate_stale([folder]) == [where / "kernels.old_span.nbi"]
 
 
 def test_a_damaged_cache_is_one_warning_and_the_same_picture(tmp_path):

@@ -5,10 +5,16 @@ imported, so raster.py calls `configure` before its `import numba`. A cache
 file cut short (a full disk, a killed compile) made every later run fail in
 numba's unpickling until it was deleted: `repair` checks each of the engine's
 cache files first and removes the damaged ones, which numba then rebuilds.
+numba checks a cached function against its own file only, and the frame
+functions in raster.py inline the loops of passes.py and kernels.py: after an
+edit or an upgrade that changed those alone, the cache would hand back the old
+machine code. `invalidate_stale` keeps a digest of every source of the engine
+beside the cache and removes the engine's cache files when it differs.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import pickletools
 import sys
@@ -16,12 +22,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 CACHE_SUFFIXES = (".nbi", ".nbc")   # numba's index and data files
+SOURCES_STAMP = "pyrender_app-scanline.sources"   # the digest of the sources the cache was built from
 
 
 def configure() -> None:
     cache_dir()
     threading_layer()
     repair()
+    invalidate_stale()
 
 
 def threading_layer() -> None:
@@ -86,11 +94,49 @@ def _complete(path: Path) -> bool:
         return False
 
 
-def cache_files(folders=None) -> list:
-    """The engine's numba cache files: beside the package, or under NUMBA_CACHE_DIR."""
+def _folders(folders=None) -> list:
     if folders is None:
         user = os.environ.get("NUMBA_CACHE_DIR")
         folders = [Path(user)] if user else [HERE / "__pycache__"]
+    return [Path(f) for f in folders]
+
+
+def sources_digest() -> str:
+    """sha256 over the engine's sources (every .py of this folder, by name and content)."""
+    h = hashlib.sha256()
+    for p in sorted(HERE.glob("*.py")):
+        h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def invalidate_stale(folders=None) -> list:
+    """Remove the engine's cache files where they were built from other sources than these
+    (numba then compiles afresh), and record these sources' digest; the removed files."""
+    digest, removed = sources_digest(), []
+    for folder in _folders(folders):
+        stamp = folder / SOURCES_STAMP
+        try:
+            if stamp.read_text().strip() == digest:
+                continue
+        except OSError:
+            pass   # no stamp yet: built by an older copy, or nothing built
+        for p in cache_files([folder]):
+            try:
+                p.unlink()
+                removed.append(p)
+            except OSError:
+                pass
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            stamp.write_text(digest + "\n")
+        except OSError:
+            pass   # a read-only cache: numba cannot write there either
+    return removed
+
+
+def cache_files(folders=None) -> list:
+    """The engine's numba cache files: beside the package, or under NUMBA_CACHE_DIR."""
+    folders = _folders(folders)
     stems = tuple(f"{p.stem}." for p in HERE.glob("*.py"))
     return [p for folder in folders if Path(folder).is_dir() for p in Path(folder).rglob("*")
             if p.suffix in CACHE_SUFFIXES and p.name.startswith(stems) and p.is_file()]
