@@ -5,7 +5,9 @@ It keeps the compiled programs (keyed by the program description, so moving
 the camera or changing a light's value compiles nothing) and the mesh's
 buffers (uploaded again only for another mesh or eye, so another method on
 the same scene uploads nothing). `render` returns what `render --raw` writes;
-the command line's `render` is built on `strips`.
+the command line's `render` is built on `strips` and `frame`. Both engines are reached
+through pyrender_app.engine (Engine.render(scene, options) -> Frame), which rescales a
+scene far from unit size and gives its depth back in the scene's own units.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 
 from .shading import methods as M
+from .engine import Engines, GLEngine
 from .scene.arguments import api
 from .scene.budget import check_render
 from .errors import InputError
@@ -25,6 +28,7 @@ from .scene.validate import show
 
 if TYPE_CHECKING:
     from .gl.renderer import Renderer
+    from .engine import Frame
     from .scene.scene import Scene
 
 
@@ -46,8 +50,7 @@ class OffscreenRenderer:
     def __init__(self) -> None:
         self._context = None        # platforms.Context, taken on first use
         self._gl = None
-        self._last = (None, None)   # (scene given, the scene rescaled to unit size)
-        self._factor = 1.0          # the rescaling's power of two
+        self._engines = Engines(None)   # the GL one made on the Renderer once there is one
 
     def __enter__(self) -> "OffscreenRenderer":
         return self
@@ -91,7 +94,7 @@ class OffscreenRenderer:
 
         context, gl = self._context, self._gl
         self._context = self._gl = None
-        self._last = (None, None)
+        self._engines = Engines(None)
         if context is None:
             return
         try:
@@ -102,14 +105,16 @@ class OffscreenRenderer:
             return
         give_back(context)
 
-    def unit_scene(self, scene: "Scene") -> "Scene":
-        """The scene as the renderer shades it: rescaled by a power of two where it is far from unit
-        size (docs/scene-format.md), as the scene loader does; the same object for the same scene."""
-        if self._last[0] is not scene:
-            from .scene.scale import unit_factor, unit_scaled
+    def engines(self) -> Engines:
+        """Both engines (pyrender_app.engine: the one interface), the GL one on this renderer's
+        Renderer: use them with this renderer's context current (`with r.gl():`)."""
+        if self._gl is not None and (self._engines.gl is None or self._engines.gl.renderer is not self._gl):
+            self._engines.gl = GLEngine(self._gl)
+        return self._engines
 
-            self._last, self._factor = (scene, unit_scaled(scene)), unit_factor(scene)
-        return self._last[1]
+    def engine(self, name: str):
+        """engines()[name]."""
+        return self.engines()[name]
 
     @api("OffscreenRenderer.render")   # keywords that do not bind; the values' checks are in _options
     def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
@@ -128,23 +133,17 @@ class OffscreenRenderer:
         options = self._options("render", scene, method, vectors, highlight, engine, precision)
         if not isinstance(depth, (bool, np.bool_)):
             raise InputError("OffscreenRenderer.render", f"depth: expected True or False, got {show(depth)}")
-        check_render(scene, options.engine == M.SCANLINE)
-        unit = self.unit_scene(scene)
-        if options.engine == M.SCANLINE:
-            if not depth:
-                return self._scanline(unit, options)
-            from . import scanline
+        frame = self.frame(scene, options, depth=bool(depth))
+        return (frame.rgba, frame.depth) if depth else frame.rgba
 
-            img, z = scanline.render_depth(unit, options)
-        else:
-            with self.gl() as gl:
-                gl.draw_scene(unit, options)
-                if not depth:
-                    return gl.read()
-                img, z = gl.read(), gl.read_depth(unit)
-        if self._factor != 1.0:
-            z /= np.float32(self._factor)   # back to the scene's own units (exact: a power of two)
-        return img, z
+    def frame(self, scene: "Scene", options: Options, depth: bool = False) -> "Frame":
+        """The engine's Frame (rgba, depth, ids) of a Scene with Options already validated:
+        render and the command line's --depth come here."""
+        check_render(scene, options.engine == M.SCANLINE)
+        if options.engine == M.SCANLINE:
+            return self.engine(M.SCANLINE).render(scene, options, depth=depth)
+        with self.gl():
+            return self.engine(options.engine).render(scene, options, depth=depth)
 
     def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
@@ -154,11 +153,10 @@ class OffscreenRenderer:
         options = self._options("strips", scene, method, vectors, highlight, engine, precision)
         check_render(scene, options.engine == M.SCANLINE)   # the command line's render passes here too
         if options.engine == M.SCANLINE:
-            img = self._scanline(self.unit_scene(scene), options)
+            img = self.engine(M.SCANLINE).render(scene, options).rgba
             return ((top, img[top:top + rows]) for top in range(0, len(img), rows))
-        with self.gl() as gl:
-            gl.draw_scene(self.unit_scene(scene), options)
-            strips = gl.read_strips(rows)
+        with self.gl():
+            strips = self.engine(options.engine).draw(scene, options).read_strips(rows)
         return self._current_each(strips)
 
     def _current_each(self, items: Iterator) -> Iterator:
@@ -176,9 +174,3 @@ class OffscreenRenderer:
         api = f"OffscreenRenderer.{call}"
         require_scene(api, scene)
         return Options(method, vectors, highlight, engine=engine, precision=precision).validate(api=api)
-
-    @staticmethod
-    def _scanline(scene, options: Options) -> np.ndarray:
-        from . import scanline   # numba is imported only here: the GL path never loads it
-
-        return np.ascontiguousarray(scanline.render(scene, options), dtype=np.float32)

@@ -95,7 +95,8 @@ def test_vertex_colours_are_the_diffuse_colour_as_the_reference_computes_it(tmp_
     with pa.OffscreenRenderer() as r:
         for method in ("phong", "gouraud", "hybrid", "reflection"):
             img = r.render(s, method=method)
-            ref = reference_image(r.renderer, r.unit_scene(s), Options(method))
+            with r.gl():
+                ref = r.engine("gl").reference(s, Options(method))
             both = (img[..., 3] > 0) & (ref[..., 3] > 0)
             assert both.sum() > 800
             assert np.abs(img - ref)[both][:, :3].max() < 1e-4, method
@@ -117,7 +118,8 @@ def test_vertex_colours_on_the_scanline_engine(tmp_path):
     with pa.OffscreenRenderer() as r:
         for method in ("phong", "gouraud", "duff"):
             img = r.render(s, method=method, engine="scanline")
-            ref = reference_image(r.renderer, r.unit_scene(s), Options(method))
+            with r.gl():
+                ref = r.engine("gl").reference(s, Options(method))
             both = (img[..., 3] > 0) & (ref[..., 3] > 0)
             assert np.abs(img - ref)[both][:, :3].max() < 2e-2, method
             assert img[both][:, 0].std() > 0.05                     # colours, not one grey

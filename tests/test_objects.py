@@ -85,11 +85,11 @@ def test_objects_apart_render_as_the_union_of_each_alone(renderer, engine, metho
 def test_objects_match_the_float64_reference(renderer):
     """GL phong of three objects of three materials against the float64 evaluation of the same
     scene, which reads each triangle's material itself: float32 rounding only (1e-4)."""
-    from pyrender_app.shading.reference import reference_image
 
     s = _scene(_objects(), POSITIONAL, "local")
     img = renderer.render(s)
-    ref = reference_image(renderer.renderer, renderer.unit_scene(s))
+    with renderer.gl():
+        ref = renderer.engine("gl").reference(s, Options())
     both = (img[..., 3] > 0) & (ref[..., 3] > 0)
     assert both.sum() > 300
     assert np.abs(img[..., :3] - ref[..., :3])[both].max() < 1e-4

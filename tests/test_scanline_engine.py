@@ -315,10 +315,11 @@ def test_hard_cases_render_finite_with_gl_coverage(ctx, tmp_path):
         assert ((img[..., 3] > 0) != gl).sum() <= max(4, 0.01 * gl.sum()), case.name
 
 
-def test_the_engine_called_directly_rescales_as_the_renderer_does(tmp_path):
-    """scanline.render on a scene of size ~1e-7 draws what OffscreenRenderer draws (both rescale
-    by the same power of two); without the rescale the absolute floor of |E - c|^2 in the reflect
-    mode's scale k = 1/|E - c| (1e-12) acts on a local viewer 3e-7 away and the picture changes."""
+def test_the_engine_interface_rescales_a_tiny_scene_exactly(tmp_path):
+    """OffscreenRenderer (through pyrender_app.engine, the one rescale) draws a scene of size ~1e-7
+    as the same scene at unit size (by a power of two), and gives its depth in its own units;
+    without the rescale the absolute floor of |E - c|^2 in the reflect mode's scale k = 1/|E - c|
+    (1e-12) acts on a local viewer 3e-7 away and the picture changes."""
     import dataclasses
 
     import pyrender_app as pa
@@ -331,14 +332,12 @@ def test_the_engine_called_directly_rescales_as_the_renderer_does(tmp_path):
         far=big.camera.far * 2.0 ** -24)
     assert unit_factor(small) != 1.0
     opts = sl("reflection", vectors="reflect")
-    direct = S.render(small, opts)
     with pa.OffscreenRenderer() as r:
-        via = r.render(small, method="reflection", vectors="reflect", engine="scanline")
-    np.testing.assert_array_equal(direct, via)
-    np.testing.assert_array_equal(direct, S.render(big, opts))    # 2^-24 scales exactly back
-    _, z_small = S.render_depth(small, opts)
+        via, z_small = r.render(small, method="reflection", vectors="reflect", engine="scanline", depth=True)
+    np.testing.assert_array_equal(via, S.render(big, opts))    # 2^-24 scales exactly back
     _, z_big = S.render_depth(big, opts)
     np.testing.assert_array_equal(z_small, z_big * np.float32(2.0 ** -24))
+    assert not np.array_equal(S.render(small, opts), via)   # the engine drawn directly: no rescale
 
 
 def test_compile_line_when_numba_compiles_and_only_then(capsys):

@@ -21,7 +21,7 @@ LAYERS = (
     ("scene",),                                             # scene file -> validated Scene
     ("shading",),                                           # the registry, options, float64 twin
     ("gl", "scanline"),                                     # the two engines (neither imports the other)
-    ("offscreen",),                                         # the API's renderer: one engine dispatch
+    ("engine", "offscreen"),                                # the one engine interface; the API's renderer
     ("analysis",),                                          # metrics, compare, bench, stress
     ("output",),                                            # pictures, pages, plots
     ("viewer", "claims"),
@@ -50,6 +50,18 @@ def _imports(name: str, tree, modules) -> set:
         package = []
     found = set()
     for node in ast.walk(tree):
+        # absolute imports of the package (`import pyrender_app`, `from pyrender_app.x import y`) count too
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                parts = alias.name.split(".")
+                if parts[0] == PACKAGE.name:
+                    found.add(".".join(parts[1:]) or "__init__")
+        if isinstance(node, ast.ImportFrom) and not node.level and node.module \
+                and node.module.split(".")[0] == PACKAGE.name:
+            target = ".".join(node.module.split(".")[1:])
+            for alias in node.names:
+                full = f"{target}.{alias.name}" if target else alias.name
+                found.add(full if full in modules else target or "__init__")
         if isinstance(node, ast.ImportFrom) and node.level:
             base = package[: len(package) - node.level + 1] if node.level > 1 else package
             target = ".".join(base + ([node.module] if node.module else []))
@@ -121,3 +133,9 @@ def test_no_module_outside_the_registry_names_a_method():
             continue
         literals = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
         assert not literals & names, f"pyrender_app/{name.replace('.', '/')}.py names {sorted(literals & names)}"
+
+
+def test_the_walk_follows_absolute_imports_of_the_package():
+    tree = ast.parse("import pyrender_app\nfrom pyrender_app.scene import scene\nfrom pyrender_app.gl.renderer import Renderer\n")
+    modules = _modules()
+    assert _imports("scene.arguments", tree, modules) >= {"__init__", "scene.scene", "gl.renderer"}

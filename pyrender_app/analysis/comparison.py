@@ -15,7 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ..shading import methods as M
+from ..engine import GLEngine, ScanlineEngine
 from ..scene.arguments import api
 from ..atomic import check_out_dir
 from ..errors import InputError
@@ -29,8 +32,7 @@ if TYPE_CHECKING:
 
 
 # Where the float64 reference samples the surface: each engine against its own interpolation.
-SAMPLING = {"gl": "perspective-correct (the GL G-buffer's barycentrics)",
-            M.SCANLINE: "screen-space linear, on the scan-line engine's own pixels"}
+SAMPLING = {"gl": GLEngine.sampling, M.SCANLINE: ScanlineEngine.sampling}
 
 
 @dataclass
@@ -120,39 +122,45 @@ def reference_options(highlight: str) -> Options:
     return Options(M.REFERENCE, "exact", highlight)
 
 
-def accuracy(renderer, scene, names, vectors, highlight, progress=None, engine: str = DEFAULT_ENGINE,
-             precision: str = DEFAULT_PRECISION):
-    """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference image.
+def measure(engine, scene, options: Options, ref_options: Options, last=None) -> tuple:
+    """(the engine's float32 image, its float64 reference, what `last` takes next time): how
+    compare, bench and the viewer measure a method. The reference is `ref_options` evaluated in
+    float64 where this engine samples the surface (Engine.reference: GL's G-buffer, the scan-line
+    engine's own raster); last: this call's third value from the same scene, so that a reference
+    the frame's raster does not change is evaluated once."""
+    frame = engine.render(scene, options, faces=engine.own_raster)
+    key = engine.reference_key(frame)
+    if last is not None and (key is None) == (last[0] is None) and (key is None or np.array_equal(key, last[0])):
+        ref = last[1]
+    else:
+        ref = engine.reference(scene, ref_options, frame)
+    return frame.rgba, ref, (key, ref)
 
-    Each engine is measured against the float64 evaluation of its own sampling: GL against the
-    perspective-correct barycentrics of its G-buffer; the scan-line engine against screen-space
-    linear barycentrics on the pixels it covers itself (reference.screen_reference), so that an
-    exact method differs by float32 rounding only. A scan-line entry adds its difference from the
-    perspective-correct reference over the pixels both cover (`perspective_correct`, with the
-    pixels only one covers counted on their own), and the pixels whose coverage differs from its
-    own reference's (docs/scene-format.md: report.json)."""
+
+def accuracy(engines, scene, names, vectors, highlight, progress=None, engine: str = DEFAULT_ENGINE,
+             precision: str = DEFAULT_PRECISION):
+    """{name: (engine's image, report entry, |diff| map, FLIP map)} and the float64 reference image;
+    engines: a pyrender_app.engine.Engines (its GL engine current).
+
+    Each engine is measured against the float64 evaluation of its own sampling (measure): GL
+    against the perspective-correct barycentrics of its G-buffer; the scan-line engine against
+    screen-space linear barycentrics on the pixels it covers itself (reference.screen_reference),
+    so that an exact method differs by float32 rounding only. A scan-line entry adds its
+    difference from the perspective-correct reference over the pixels both cover
+    (`perspective_correct`, with the pixels only one covers counted on their own), and the pixels
+    whose coverage differs from its own reference's (docs/scene-format.md: report.json)."""
     from . import metrics
     from ..scene.budget import check_compare
-    from ..shading.reference import reference_image
 
     check_compare(scene)   # the one frame-budget check of compare, pa.compare and bench
 
     ref_options = reference_options(highlight)
-    gl_ref = ref = reference_image(renderer, scene, ref_options)
-    if engine == M.SCANLINE:
-        from ..scanline import render_ids
-        from ..shading.reference import screen_reference
-    ids_seen = None
+    gl_ref = ref = engines.gl.reference(scene, ref_options)
+    last = (None, gl_ref)
     out = {}
     for name in names:
         options = Options(name, vectors, highlight, engine=engine, precision=precision)
-        if engine == M.SCANLINE:
-            img, ids = render_ids(scene, options)
-            img = img.astype("float32", copy=False)
-            if ids_seen is None or not (ids_seen == ids).all():   # same raster: evaluated once
-                ref, ids_seen = screen_reference(scene, ref_options, ids), ids
-        else:
-            img = renderer.render(scene, options)
+        img, ref, last = measure(engines[engine], scene, options, ref_options, last)
         entry, diff, emap = metrics.evaluate(ref, img)
         if engine == M.SCANLINE:
             entry["coverage_mismatch_pixels"] = metrics.coverage_mismatch(ref, img)
@@ -198,10 +206,9 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     own = renderer is None
     r = OffscreenRenderer() if own else renderer
     try:
-        scene = r.unit_scene(scene)
         with r.gl() as gl:
-            results, _ = accuracy(gl, scene, names, vectors, highlight, engine=engine, precision=precision)
-            return report(scene, results, names, gl.size, engine, precision)
+            results, ref = accuracy(r.engines(), scene, names, vectors, highlight, engine=engine, precision=precision)
+            return report(scene, results, names, (ref.shape[1], ref.shape[0]), engine, precision)
     finally:
         if own:
             r.release()

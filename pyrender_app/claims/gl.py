@@ -17,11 +17,13 @@ PAIRS = {"hybrid/phong": (M.HYBRID.name, M.PHONG.name), "reflection/duff": (M.RE
 
 def timing(ctx, scene, repeats: int, advance=None) -> dict:
     """Per-round ms of each TIMED method, interleaved; paired ratios with their spread."""
+    from ..engine import GLEngine
     from ..gl.renderer import Renderer
 
-    r = Renderer(ctx)
+    gl = GLEngine(Renderer(ctx))
+    r = gl.renderer
     try:
-        variants = {n: (r, r.prepare(scene, Options(n))[1]) for n in TIMED}
+        variants = {n: (r, gl.prepare(scene, Options(n))) for n in TIMED}
         frames = frames_for(r, variants[M.PHONG.name][1])
         samples = time_variants(variants, repeats, frames, advance)
         for _ in range(EXTRA_BATCHES):                  # sample on while a pair's interval decides nothing
@@ -29,7 +31,7 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
                 break
             more = time_variants(variants, repeats, frames)
             samples = {n: samples[n] + more[n] for n in samples}
-        tri, _ = r.gbuffer(scene)
+        tri, _ = gl.gbuffer(scene)
         w, h = r.size
     finally:
         r.release()
@@ -50,11 +52,13 @@ def _pair(samples, a, b):
 def vector_timing(ctx, scene, repeats: int) -> dict:
     """Phong with L and V normalized per fragment (Eq. 35) against wrapped (Eq. 36, 38),
     interleaved: the ratio reflect / exact of each round."""
+    from ..engine import GLEngine
     from ..gl.renderer import Renderer
 
-    r = Renderer(ctx)
+    gl = GLEngine(Renderer(ctx))
+    r = gl.renderer
     try:
-        variants = {v: (r, r.prepare(scene, Options(M.PHONG.name, vectors=v))[1]) for v in ("exact", "reflect")}
+        variants = {v: (r, gl.prepare(scene, Options(M.PHONG.name, vectors=v))) for v in ("exact", "reflect")}
         frames = frames_for(r, variants["exact"][1])
         samples = time_variants(variants, repeats, frames)
         for _ in range(EXTRA_BATCHES):
@@ -71,12 +75,14 @@ def vector_timing(ctx, scene, repeats: int) -> dict:
 def accuracy(ctx, scene, methods=(M.REFLECTION.name,)) -> dict:
     """{method: {max_abs_error, flip_mean, rmse}} against float64 phong, and span lengths."""
     from ..analysis.comparison import accuracy as compare_accuracy
+    from ..engine import Engines
     from ..gl.renderer import Renderer
 
-    r = Renderer(ctx)
+    engines = Engines(Renderer(ctx))
+    r = engines.gl.renderer
     try:
-        results, _ = compare_accuracy(r, scene, methods, None, M.DEFAULT_HIGHLIGHT)
-        tri, _ = r.gbuffer(scene)
+        results, _ = compare_accuracy(engines, scene, methods, None, M.DEFAULT_HIGHLIGHT)
+        tri, _ = engines.gl.gbuffer(scene)
         size = list(r.size)
     finally:
         r.release()

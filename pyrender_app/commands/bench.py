@@ -20,6 +20,7 @@ from ..shading.options import Options
 from ..gl.platforms import create_context, gl_version_string, renderer_string
 from ..output.plots import error_vs_time
 from ..gl.renderer import Renderer
+from ..engine import Engines, GLEngine
 
 
 def run(args) -> int:
@@ -28,19 +29,20 @@ def run(args) -> int:
         return run_scanline(args, s)
 
     ctx = create_context()
-    renderer = Renderer(ctx)
-    renderer.use(s.scene)   # uploads the mesh and checks the size against this GL's limit
-    w, h = renderer.size
+    engines = Engines(Renderer(ctx))   # the GL engine: the draws timed are its prepared ones
+    gl, renderer = engines.gl, engines.gl.renderer
     base = M.REFERENCE
     timed = s.names if base in s.names else (base,) + s.names
-    variants = {n: (renderer, renderer.prepare(s.scene, Options(n, s.vectors, s.highlight))[1]) for n in timed}
+    # the first prepare uploads the mesh and checks the size against this GL's limit
+    variants = {n: (renderer, gl.prepare(s.scene, Options(n, s.vectors, s.highlight))) for n in timed}
+    w, h = renderer.size
 
     spec_variants = {}
     if not args.no_specialization:
         plain_scene = diffuse_directional(s.scene)
-        plain = Renderer(ctx, renderer.programs)
-        spec_variants = {"specialized": (plain, plain.prepare(plain_scene, Options(base))[1]),
-                         "uber": (plain, plain.prepare(plain_scene, Options(base, uber=True))[1])}
+        plain = GLEngine(Renderer(ctx, renderer.programs))
+        spec_variants = {"specialized": (plain.renderer, plain.prepare(plain_scene, Options(base))),
+                         "uber": (plain.renderer, plain.prepare(plain_scene, Options(base, uber=True)))}
 
     layers = getattr(args, "layers", None) or layers_for(renderer, variants[base][1])
     frames = args.frames or frames_for(renderer, variants[base][1], layers)
@@ -48,7 +50,7 @@ def run(args) -> int:
     with _progress(total, "bench") as bar:
         task = bar.add_task(f"bench {w}x{h}", total=total) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance)
+        acc, ref = accuracy(engines, s.scene, s.names, s.vectors, s.highlight, advance)
         samples = time_variants(variants, args.repeats, frames, advance, layers)
         spec_samples = (time_variants(spec_variants, args.repeats, frames, advance, layers)
                         if spec_variants else None)
@@ -79,9 +81,8 @@ def run(args) -> int:
     }
     if spec_samples:
         sp, ub = summary(spec_samples["specialized"]), summary(spec_samples["uber"])
-        plain = spec_variants["specialized"][0]
-        same = float(np.abs(plain.render(plain_scene, Options(base))
-                            - plain.render(plain_scene, Options(base, uber=True))).max())
+        same = float(np.abs(plain.render(plain_scene, Options(base)).rgba
+                            - plain.render(plain_scene, Options(base, uber=True)).rgba).max())
         result["specialization"] = {
             "scene": "the bench scene's mesh and camera, one directional light, ks = 0, infinite viewer",
             "method": base, "specialized_ms": sp["median_ms"], "uber_ms": ub["median_ms"],
@@ -110,17 +111,18 @@ def run_scanline(args, s) -> int:
     from ..scanline.engine import describe, frames_per_sample, round_ratios
 
     ctx = create_context()
-    renderer = Renderer(ctx)                   # for the float64 reference's G-buffer only
+    engines = Engines(Renderer(ctx))           # GL for the float64 reference's G-buffer only
+    unit = engines.scanline.unit(s.scene)[0]   # the scene as the engine draws it: what is timed
     base = M.REFERENCE
     timed = s.names if base in s.names else (base,) + s.names
     with _progress(len(s.names) + 1, "bench") as bar:
         task = bar.add_task(f"bench {s.scene.camera.width}x{s.scene.camera.height} ({M.SCANLINE})",
                             total=len(s.names) + 1) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        acc, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
+        acc, ref = accuracy(engines, s.scene, s.names, s.vectors, s.highlight, advance,
                             engine=s.engine, precision=s.precision)
-        per_sample = args.frames or frames_per_sample(s.scene, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
-        t = scanline.timings(s.scene, timed, s.options(base), args.repeats, per_sample=per_sample)
+        per_sample = args.frames or frames_per_sample(unit, s.options(base), SCANLINE_SAMPLE_S, MAX_FRAMES)
+        t = scanline.timings(unit, timed, s.options(base), args.repeats, per_sample=per_sample)
         if advance:
             advance()
     h, w = ref.shape[:2]

@@ -25,7 +25,7 @@ def run(args) -> int:
     s = setup(args)
 
     with OffscreenRenderer() as api, api.gl() as renderer:   # the Python API's renderer, as pa.compare
-        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight,
+        results, ref = accuracy(api.engines(), s.scene, s.names, s.vectors, s.highlight,
                                 engine=s.engine, precision=s.precision)
         w, h = renderer.size
     report = make_report(s.scene, results, s.names, (w, h), s.engine, s.precision)

@@ -13,35 +13,30 @@ from .counted import Counted, Ops, csqrt  # noqa: F401
 _ONE_AT_A_TIME = threading.RLock()
 
 
-def render(scene, options=None, restart=0):
+def render(scene, options=None, restart=0, strict=True):
     """float32 (H, W, 4) as the GL engine's raw output, attributes linear in screen space;
     options: an options.Options (engine scanline; its precision is the state's);
-    restart = K > 0 sets every span up afresh each K pixels (float32 drift remedy). A scene far
-    from unit size is rescaled by a power of two first, as the loader and OffscreenRenderer do."""
-    from ..scene.scale import unit_scaled
+    restart = K > 0 sets every span up afresh each K pixels (float32 drift remedy).
+    The scene is drawn as given: pyrender_app.engine.ScanlineEngine rescales one far from
+    unit size. strict=False: near/far that cannot be fitted to the mesh are the camera's own."""
     from .engine import render as _render
     with _ONE_AT_A_TIME:
-        return _render(unit_scaled(scene), _options(options), restart)
+        return _render(scene, _options(options), restart, strict)
 
 
-def render_depth(scene, options=None, restart=0):
-    """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis in the scene's
-    own units, inf where uncovered); rescaled to unit size for the drawing as render is."""
-    import numpy as np
-
-    from ..scene.scale import unit_factor, unit_scaled
+def render_depth(scene, options=None, restart=0, strict=True):
+    """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis in the
+    given scene's units, inf where uncovered)."""
     from .engine import render_depth as _render_depth
     with _ONE_AT_A_TIME:
-        img, z = _render_depth(unit_scaled(scene), _options(options), restart)
-    factor = unit_factor(scene)
-    return img, (z if factor == 1.0 else z / np.float32(factor))   # exact: a power of two
+        return _render_depth(scene, _options(options), restart, strict)
 
 
-def render_ids(scene, options=None):
+def render_ids(scene, options=None, strict=True):
     """(rgba in the precision's dtype, mesh face index per pixel, -1 where uncovered)."""
     from .engine import render_ids as _render_ids
     with _ONE_AT_A_TIME:
-        return _render_ids(scene, _options(options))
+        return _render_ids(scene, _options(options), strict)
 
 
 def timings(scene, methods, options=None, repeats=5, restart=0, per_sample=1):

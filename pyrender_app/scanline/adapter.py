@@ -55,7 +55,7 @@ def constant_vectors(scene) -> bool:
                                                              or all(m.ks <= 0 for m in scene.materials))
 
 
-def scene_arrays(scene) -> SceneArrays:
+def scene_arrays(scene, strict: bool = True) -> SceneArrays:
     mesh, cam, ms = scene.mesh, scene.camera, scene.materials
     eye = np.asarray(cam.position, np.float64)
     return SceneArrays(
@@ -64,8 +64,9 @@ def scene_arrays(scene) -> SceneArrays:
         normals=np.asarray(mesh.normals, np.float64),
         faces=np.asarray(mesh.faces, np.int64),
         mesh=mesh,   # n only for the triangles drawn: a whole (F, 3, 3) corner array at 5M is 360 MB
-        # the GL engine's camera: near/far fitted to the mesh (a mesh outside them: exit 2)
-        view_proj=cam_math.view_projection(fitted_camera(scene)),
+        # the GL engine's camera: near/far fitted to the mesh (a mesh outside them: exit 2;
+        # strict=False, the viewer's moving camera: the camera's own, as the GL viewer draws)
+        view_proj=cam_math.view_projection(fitted_camera(scene, strict)),
         view_dir=cam_math.view_direction(cam),
         width=int(cam.width), height=int(cam.height),
         local_viewer=cam.viewer == "local",

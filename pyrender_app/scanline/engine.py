@@ -206,7 +206,7 @@ class Frame:
     faces: np.ndarray     # mesh face index of each rasterized triangle
 
 
-def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> Frame:
+def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, strict=True) -> Frame:
     options.validate()
     rec = M.require_engine(options.method, M.SCANLINE)
     lp = loop_of(rec)
@@ -214,7 +214,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> 
     highlight = lp.highlight or options.highlight
     dt = PRECISIONS[precision]
     vectors = options.resolved_vectors()
-    sa = scene_arrays(scene)
+    sa = scene_arrays(scene, strict)
     lt = sa.lights
     W, H = sa.width, sa.height
     ndir, npos = len(lt.dir_L), len(lt.F)
@@ -436,30 +436,30 @@ def compile_engine(precision: str) -> float:
     return time.perf_counter() - t0
 
 
-def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0) -> np.ndarray:
+def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0, strict=True) -> np.ndarray:
     """float32 (H, W, 4): linear RGB before clamping, coverage in alpha, row 0 at the top.
     restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
-    out, _, _ = run(prepare(scene, options, restart))
+    out, _, _ = run(prepare(scene, options, restart, strict))
     return out.astype(np.float32, copy=False)
 
 
-def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0):
+def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0, strict=True):
     """(float32 rgba as render, float32 (H, W) eye-space distance along the view axis, inf
     where uncovered): the visible triangle's NDC z plane at each pixel centre, in float64,
     inverted through the projection (camera.view_distance)."""
-    frame = prepare(scene, options, restart)
+    frame = prepare(scene, options, restart, strict)
     out, ids, _ = run(frame)
     org, zp = frame.args[4], frame.args[5]
     rows, cols = np.nonzero(ids >= 0)
     t = ids[rows, cols]
     z = np.ones(frame.shape)
     z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
-    return out.astype(np.float32, copy=False), cam_math.view_distance(z, fitted_camera(scene), ids >= 0)
+    return out.astype(np.float32, copy=False), cam_math.view_distance(z, fitted_camera(scene, strict), ids >= 0)
 
 
-def render_ids(scene, options: Options = Options(engine=M.SCANLINE)):
+def render_ids(scene, options: Options = Options(engine=M.SCANLINE), strict=True):
     """(rgba in the precision's dtype, visible triangle per pixel: mesh face index, -1 for none)."""
-    frame = prepare(scene, options)
+    frame = prepare(scene, options, strict=strict)
     out, ids, _ = run(frame)
     faces = frame.faces if len(frame.faces) else np.full(1, -1)   # nothing drawn: every id is -1
     ids = np.where(ids >= 0, faces[np.maximum(ids, 0)], -1)

@@ -2,8 +2,8 @@
 
 `api(name, **types)` wraps a public function, method or class constructor:
 arguments that do not bind (an unknown or missing keyword), a value of the
-wrong type (types: keyword -> a class, the name of a pyrender_app class, None,
-or a tuple of these) and the command line's own option checks (InputError
+wrong type (types: keyword -> a class, None, or a tuple of these) and the
+command line's own option checks (InputError
 "--method: ...") all raise InputError "NAME: keyword: what is wrong", the
 line the command line prints for the same value. Checks of values stay where
 the values are read (validate.py, options.py, the classes' __post_init__).
@@ -23,14 +23,11 @@ def _show(v) -> str:
 
 
 def _classes(spec) -> tuple:
-    """A type spec as (classes, words): "Scene" is pyrender_app.Scene, None is type(None)."""
-    import pyrender_app
-
+    """A type spec as (classes, words): None is type(None). Classes, never names looked up on the
+    package face: this layer must not import the layers above it."""
     specs = spec if isinstance(spec, tuple) else (spec,)
-    classes = tuple(type(None) if s is None else getattr(pyrender_app, s) if isinstance(s, str) else s
-                    for s in specs)
-    words = " or ".join("None" if s is None else f"a pyrender_app.{s}" if isinstance(s, str) else f"a {s.__name__}"
-                        for s in specs)
+    classes = tuple(type(None) if s is None else s for s in specs)
+    words = " or ".join("None" if s is None else f"a {s.__name__}" for s in specs)
     return classes, words
 
 

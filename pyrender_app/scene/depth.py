@@ -12,6 +12,7 @@ still cannot be resolved, or lies wholly outside [near, far], is refused.
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import replace
 
@@ -22,7 +23,8 @@ from ..constants import DEPTH_BITS, DEPTH_FIT_MARGIN, DEPTH_FIT_NEAR
 from ..errors import InputError
 
 
-_last = [None, None]   # ((weakref to the mesh, pose), (zmin, zmax)): the one pose drawn last
+_last = []   # [((weakref to the mesh, pose), (zmin, zmax))]: the poses asked last, newest first
+POSES_KEPT = 2   # the scene as written (the engine's check) and as drawn (rescaled, the renderer's)
 
 
 def _view_depths(mesh, cam) -> tuple:
@@ -31,15 +33,23 @@ def _view_depths(mesh, cam) -> tuple:
     are read-only: the same mesh object has the same vertices); only weakly, so a mesh
     the caller let go of is freed (2M triangles: ~150 MB)."""
     pose = (tuple(cam.position), tuple(cam.target))
-    key = _last[0]
-    if key is not None and key[0]() is mesh and key[1] == pose:
-        return _last[1]
+    for key, depths in _last:
+        if key[0]() is mesh and key[1] == pose:
+            return depths
     eye = np.asarray(cam.position, np.float64)
     forward = np.subtract(cam.target, eye).astype(np.float64)
     forward /= np.linalg.norm(forward)
     z = (mesh.positions - eye) @ forward
-    _last[:] = [(weakref.ref(mesh), pose), (float(z.min()), float(z.max()))]
-    return _last[1]
+    _last[:] = [((weakref.ref(mesh), pose), (float(z.min()), float(z.max())))] + _last[:POSES_KEPT - 1]
+    return _last[0][1]
+
+
+def _rounded_up(x: float) -> str:
+    """x to 3 significant digits, rounded up: advice followed to the letter must pass the check."""
+    text = f"{x:.3g}"
+    while float(text) < x:
+        text = f"{float(text) + 10.0 ** (math.floor(math.log10(x)) - 2):.3g}"
+    return text
 
 
 def fitted_camera(scene, strict: bool = True):
@@ -62,5 +72,5 @@ def fitted_camera(scene, strict: bool = True):
         raise InputError(scene.path, f"[camera].near: {cam.near:g} is too small for a {DEPTH_BITS}-bit depth "
                                      f"buffer to resolve a mesh reaching depth {min(zmax, far):.3g} "
                                      f"(the mesh crosses near, so near cannot be fitted); raise near to at "
-                                     f"least {min(zmax, far) * 2.0 ** -(DEPTH_BITS - 4):.3g}")
+                                     f"least {_rounded_up(min(zmax, far) * 2.0 ** -(DEPTH_BITS - 4))}")
     return replace(cam, near=near, far=far)

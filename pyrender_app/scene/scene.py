@@ -574,16 +574,14 @@ def parse_scene(text: str, file: str = "<scene>", base: Path | None = None) -> S
         if key not in ("mesh", "objects", "material", "lights", "camera"):
             raise InputError(file, f"{key_name(key)}: unknown key (expected mesh or objects, material, lights, camera)")
     base = Path(file).parent if base is None else base
-    from .scale import unit_scaled   # far from unit size: rescaled by 2^k, exactly
-
     material = _read_material(file, doc)
-    return unit_scaled(Scene(
+    return Scene(   # as written: an engine rescales a scene far from unit size (pyrender_app/engine.py)
         path=file,
         material=material,
         lights=_read_lights(file, doc),
         camera=_read_camera(file, doc),
         **_read_objects(file, doc, base, material),
-    ))
+    )
 
 
 # A mesh file given where a scene file goes (docs/scene-format.md: a mesh file as the scene):
@@ -609,13 +607,12 @@ def is_mesh_file(path) -> bool:
 
 def mesh_file_scene(path) -> Scene:
     """The default scene of a mesh file: its objects (its parts, with their base colours, else
-    the default material), MESH_FILE_LIGHTS and MESH_FILE_CAMERA framing every object."""
-    from .scale import unit_scaled
-
+    the default material), MESH_FILE_LIGHTS and MESH_FILE_CAMERA framing every object, in the
+    file's own units."""
     file = str(path)
     objects = tuple(Object(mesh, _with_colour(Material(), color))
                     for mesh, color in file_objects(Path(path), scene_file=file))
-    return unit_scaled(Scene(objects=objects, lights=MESH_FILE_LIGHTS, camera=MESH_FILE_CAMERA, path=file))
+    return Scene(objects=objects, lights=MESH_FILE_LIGHTS, camera=MESH_FILE_CAMERA, path=file)
 
 
 def load_scene(path) -> Scene:

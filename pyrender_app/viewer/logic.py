@@ -279,12 +279,17 @@ def _error_text(e: float) -> str:
     return "NaN" if not math.isfinite(e) else f"{e:.4f}"
 
 
+def _error64_text(e: float) -> str:
+    return "NaN" if not math.isfinite(e) else f"{e:.3g}"   # compare's table prints max_abs so
+
+
 def status_line(state: ViewerState, draw_ms: float | None, frame_ms: float | None,
                 max_error: float | None, median_ms: tuple | None = None,
-                error64: float | None = None) -> str:
+                error64: float | None = None, sampled: str | None = None) -> str:
     """method | engine | vectors | highlight | ms/frame | median of the last frames |
-    max error against phong (float32 vs float32, each frame) | against float64 phong
-    (once the view is still; "..." while it moves). median_ms: (ms, frames)."""
+    max error against phong (float32 vs float32, each frame) | against float64 phong sampled
+    as `compare` samples it for this engine (`sampled`), in compare's format (once the view is
+    still; "..." while it moves). median_ms: (ms, frames)."""
     opts = state.options()
     engine = state.engine + (f" {opts.precision}" if state.engine == M.SCANLINE else "")
     parts = [f"{state.method_index + 1}:{state.method}", engine, f"vectors {opts.resolved_vectors()}",
@@ -296,7 +301,8 @@ def status_line(state: ViewerState, draw_ms: float | None, frame_ms: float | Non
     if max_error is not None:
         parts.append(f"max err vs phong {_error_text(max_error)}")
     if median_ms is not None:
-        parts.append(f"vs float64 phong {'...' if error64 is None else _error_text(error64)}")
+        where = f" ({sampled})" if sampled else ""
+        parts.append(f"vs float64 phong{where} {'...' if error64 is None else _error64_text(error64)}")
     modes = [m for m, on in (("diff x%g" % state.gain, state.diff), ("split", state.split),
                              ("light", state.light_mode)) if on]
     if modes:

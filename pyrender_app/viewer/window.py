@@ -23,13 +23,13 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from ..shading import methods as M
 from . import logic as logic
 from ..constants import ERROR_BLOCK
 from ..errors import InputError, NoOpenGLError
 from ..output.images import BACKGROUND  # uncovered pixels, as in every opaque picture
 from ..shading.options import Options
 from ..gl.renderer import Renderer
+from ..engine import Engines
 from ..gl.shaders import ProgramCache
 HEAT_MAP = "inferno"
 NO_DISPLAY_HINT = ("run it on a desktop, or under a virtual X server: "
@@ -53,6 +53,8 @@ class ViewPipeline:
         self.scene = scene
         # programs are shared: a resize or a new eye re-uploads, but compiles nothing
         self.renderer = Renderer(ctx, self.programs, strict_depth=False)
+        # both engines lenient: a pose near/far cannot be fitted to draws an empty view, not an error
+        self.engines = Engines(self.renderer, strict=False)
         self._targets = []
         self._target_size = None
         self.screen_prog = self.programs.get({}, "viewer/screen.vert", "viewer/screen.frag")
@@ -105,19 +107,18 @@ class ViewPipeline:
         ctx, r = self.ctx, self.renderer
         ctx.finish()
         t0 = time.perf_counter()
-        if options.engine == M.SCANLINE:   # the paper's CPU loops: their image, uploaded
-            from .. import scanline
-
-            self.image = scanline.render(self.scene, options)
-            self.draw_ms = (time.perf_counter() - t0) * 1e3
-            self.main_tex.write(self.image)   # top row first, as the GL engine's targets hold it
-        else:
-            r.draw_scene(self.scene, options)
+        engine, gl = self.engines[options.engine], self.engines.gl
+        if engine is gl:   # drawn into the GL target and copied there: nothing read back
+            gl.draw(self.scene, options)
             ctx.finish()
             self.draw_ms = (time.perf_counter() - t0) * 1e3
             ctx.copy_framebuffer(self.main_fbo, r.fbo)
             self.image = None   # read back from main_tex only when asked (method_image)
-        r.draw_scene(self.scene, reference)
+        else:   # the paper's CPU loops: their image, uploaded
+            self.image = engine.render(self.scene, options).rgba
+            self.draw_ms = (time.perf_counter() - t0) * 1e3
+            self.main_tex.write(self.image)   # top row first, as the GL engine's targets hold it
+        gl.draw(self.scene, reference)
         ctx.copy_framebuffer(self.ref_fbo, r.fbo)
         return self.draw_ms
 
@@ -128,15 +129,17 @@ class ViewPipeline:
             self.image = np.frombuffer(self.main_tex.read(), np.float32).reshape(h, w, 4)
         return self.image
 
-    def error64(self, highlight: str) -> float:
-        """max over covered pixels of |clamp(method) - clamp(float64 phong)|, as compare measures
-        it (the G-buffer and reference.py): seconds on a large view, so asked for only when still."""
+    def error64(self, options: Options, reference: Options) -> tuple:
+        """(max over covered pixels of |clamp(method) - clamp(float64 phong)|, where the reference
+        sampled the surface): compare's own measure (analysis/comparison.measure: the engine's
+        image against the float64 evaluation of its own sampling). Seconds on a large view, so
+        asked for only when still."""
+        from ..analysis.comparison import measure
         from ..analysis.metrics import max_abs_error
-        from ..shading.reference import reference_image
 
-        img = self.method_image()
-        ref = reference_image(self.renderer, self.scene, logic.ViewerState(highlight=highlight).reference_options())
-        return max_abs_error(ref, img)
+        engine = self.engines[options.engine]
+        img, ref, _ = measure(engine, self.scene, options, reference)
+        return max_abs_error(ref, img), engine.sampled
 
     def max_error(self) -> float:
         """max over covered pixels of max-channel |clamp(method) - clamp(phong)| (float32 vs float32)."""
@@ -279,6 +282,7 @@ class Viewer:
         self.status = ""
         self.max_error = None
         self.error64 = None          # against float64 phong, computed once the view is still
+        self.sampled = None          # where that reference sampled the surface (Engine.sampled)
         self.draw_times = []         # the method's last draws (ms), at most MEDIAN_FRAMES
         self.median_ms = None
         self._view = None            # (scene, options) of the last frame, and for how many frames
@@ -357,7 +361,7 @@ class Viewer:
         ms, self.max_error = self.pipeline.frame(self.wnd.fbo, self.state)
         self._measure(ms)
         self.status = logic.status_line(self.state, ms, self.frame_ms, self.max_error,
-                                        (self.median_ms, len(self.draw_times)), self.error64)
+                                        (self.median_ms, len(self.draw_times)), self.error64, self.sampled)
         if self.state.help:
             self.pipeline.overlay(self.wnd.fbo, logic.help_text() + "\n\n" + self.status)
         if now - self._last_title >= self.TITLE_EVERY_S:
@@ -383,7 +387,7 @@ class Viewer:
             self._still, self.error64 = 1, None
         self._view = view
         if self._still == logic.STILL_FRAMES:
-            self.error64 = self.pipeline.error64(self.state.highlight)
+            self.error64, self.sampled = self.pipeline.error64(options, self.state.reference_options())
 
     def read_window(self) -> np.ndarray:
         """uint8 (H, W, 3), top row first: the window's framebuffer as drawn."""
