@@ -4,13 +4,14 @@
 
 One process, one GL context. "api" is `pa.OffscreenRenderer.render(scene,
 method="phong")`, the whole call: argument checks, uniforms, draw, float32 RGBA
-readback with row 0 at the top. "bare" is what a hand-written moderngl program
+readback with row 0 at the top; "frame" is `OffscreenRenderer.frame(scene, options)`,
+the engine interface's call with the Options checked once outside the loop. "bare" is what a hand-written moderngl program
 does for the same picture: the same compiled GLSL (the renderer's own program
 source for this scene, compiled again as its own program), the same vertex
 buffers, uniforms set once outside the loop, and per frame only clear + draw +
 `read_into` a float32 (H, W, 4) array, row order as GL gives it. Both wait for
 the GL (the readback). Timed with time.perf_counter, warmed up, in interleaved
-rounds alternating which goes first; reported: the medians and the per-round
+rounds, the order rotated each round; reported: the medians and the per-round
 ratio api / bare (median, min, max), at 320x240 and 1920x1080, spot.obj (5856
 triangles), one directional light.
 """
@@ -55,12 +56,12 @@ class Bare:
     def __init__(self, r: pa.OffscreenRenderer, scene):
         gl = r.renderer
         ctx = self.ctx = gl.ctx
-        d = describe(r.unit_scene(scene), Options("phong"))
+        unit = r.engine("gl").unit(scene)[0]   # the scene as the GL engine draws it
+        d = describe(unit, Options("phong"))
         src = sources(d.defines, d.vertex, d.fragment, d.chunks)
         self.prog = ctx.program(vertex_shader=src[0], fragment_shader=src[1])
         # GL's own orientation, as a hand-written program has it (the renderer's may differ):
         # the plain look-at and projection, counter-clockwise front faces
-        unit = r.unit_scene(scene)
         proj = view_projection(fitted_camera(unit, strict=False)).T.astype("f4")
         set_uniforms(self.prog, {**d.uniforms, "u_view_proj": proj})
         geo = gl._geometry
@@ -96,15 +97,18 @@ def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
     same_cover = np.mean((ours[..., 3] > 0.5) == (theirs[..., 3] > 0.5))
     both = (ours[..., 3] > 0.5) & (theirs[..., 3] > 0.5)
     assert same_cover > 0.999 and np.abs(ours - theirs)[both].max() < 1e-4, "the bare program draws another picture"
-    runs = {"api": lambda: r.render(scene, method="phong"), "bare": bare.render}
+    options = Options("phong").validate()
+    runs = {"api": lambda: r.render(scene, method="phong"), "bare": bare.render,
+            "frame": lambda: r.frame(scene, options)}
     for f in runs.values():
         for _ in range(5):
             f()
     times = {k: [] for k in runs}
-    ratios = []
+    ratios, frame_ratios = [], []
+    order = list(runs)
     for i in range(rounds):
         this = {}
-        for name in (list(runs) if i % 2 == 0 else list(runs)[::-1]):
+        for name in order[i % len(order):] + order[:i % len(order)]:   # rotated: each goes first in turn
             ts = []
             for _ in range(frames):
                 t = time.perf_counter()
@@ -113,9 +117,11 @@ def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
             this[name] = statistics.median(ts)
             times[name].extend(ts)
         ratios.append(this["api"] / this["bare"])
+        frame_ratios.append(this["frame"] / this["bare"])
     info = {"renderer": renderer_string(r.renderer.ctx), "triangles": len(scene.mesh.faces)}
     r.release()
-    return {"times": {k: spread(v) for k, v in times.items()}, "ratio": spread(ratios), "info": info}
+    return {"times": {k: spread(v) for k, v in times.items()}, "ratio": spread(ratios),
+            "frame_ratio": spread(frame_ratios), "info": info}
 
 
 def report(res: dict) -> str:
@@ -124,11 +130,13 @@ def report(res: dict) -> str:
              "the per-round ratio, both measured side by side, is what counts).",
              f"spot.obj ({res['triangles']} triangles), phong, one directional light, `[camera] frame`; "
              f"{res['rounds']} interleaved rounds of {res['frames']} calls.", "",
-             "| size | `pa.OffscreenRenderer.render` | bare moderngl | api / bare, per round | goal |",
-             "| --- | --- | --- | --- | --- |"]
+             "| size | `pa.OffscreenRenderer.render` | `.frame` (Options made once) | bare moderngl "
+             "| render / bare, per round | frame / bare, per round | goal |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     for size, m in res["sizes"].items():
-        lines.append(f"| {size} | {fmt(m['times']['api'], 'ms', 3)} | {fmt(m['times']['bare'], 'ms', 3)} | "
-                     f"{fmt(m['ratio'], 'x', 3)} | <= 1.1x |")
+        lines.append(f"| {size} | {fmt(m['times']['api'], 'ms', 3)} | {fmt(m['times']['frame'], 'ms', 3)} | "
+                     f"{fmt(m['times']['bare'], 'ms', 3)} | {fmt(m['ratio'], 'x', 3)} | "
+                     f"{fmt(m['frame_ratio'], 'x', 3)} | <= 1.1x |")
     return "\n".join(lines)
 
 

@@ -28,7 +28,7 @@ from .scene.validate import show
 
 if TYPE_CHECKING:
     from .gl.renderer import Renderer
-    from .engine import Frame
+    from .engine import Engine, Frame
     from .scene.scene import Scene
 
 
@@ -112,8 +112,8 @@ class OffscreenRenderer:
             self._engines.gl = GLEngine(self._gl)
         return self._engines
 
-    def engine(self, name: str):
-        """engines()[name]."""
+    def engine(self, name: str) -> "Engine":
+        """engines()[name]: the GL engine ("gl") or the scan-line engine ("scanline")."""
         return self.engines()[name]
 
     @api("OffscreenRenderer.render")   # keywords that do not bind; the values' checks are in _options

@@ -393,13 +393,14 @@ def _scaled(s):
 def test_whole_scene_scaled_renders_the_same(ctx, tmp_path, method, scale):
     """Scaling every length leaves the picture unchanged: within 2e-3 (float32
     rounding of re-derived values; the float64 maths is exactly invariant)."""
+    from pyrender_app.engine import GLEngine
     from pyrender_app.shading.options import Options
     from pyrender_app.gl.renderer import Renderer
 
     imgs = []
     for s in (1.0, scale):
         r = Renderer(ctx)
-        imgs.append(r.render(_scene(tmp_path, _scaled(s)), Options(method)))
+        imgs.append(GLEngine(r).render(_scene(tmp_path, _scaled(s)), Options(method)).rgba)   # the engine rescales
         r.release()
     assert (imgs[0][..., 3] > 0.5).sum() > 300
     assert np.array_equal(imgs[0][..., 3], imgs[1][..., 3])

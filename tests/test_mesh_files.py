@@ -14,7 +14,6 @@ import pyrender_app as pa
 from helpers import APP, run_env, scene_toml
 from pyrender_app.errors import InputError
 from pyrender_app.shading.options import Options
-from pyrender_app.shading.reference import reference_image
 
 trimesh = pytest.importorskip("trimesh")
 

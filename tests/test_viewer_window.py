@@ -217,11 +217,9 @@ def test_status_line_reports_the_error_against_phong(driven, ctx, scene):
 
 
 def test_the_scanline_engine_runs_live_with_its_median_time_and_float64_error(driven, ctx, scene):
-    from pyrender_app.analysis import metrics
+    import pyrender_app as pa
     from pyrender_app import scanline
     from pyrender_app.shading.options import Options
-    from pyrender_app.shading.reference import reference_image
-    from pyrender_app.gl.renderer import Renderer
 
     out, record = driven
     moving, still = record["scanline_moving"], record["scanline"]
@@ -232,13 +230,12 @@ def test_the_scanline_engine_runs_live_with_its_median_time_and_float64_error(dr
     assert f"median {still['median_ms']:.2f} ms of 6" in still["status"]
     # the float64 error waits for the view to stand still ...
     assert moving["error64"] is None and "vs float64 phong ..." in moving["status"]
-    # ... then is the scan-line image's against float64 phong, as compare measures it
+    # ... then is the scan-line image's against float64 phong, as compare measures it: on the
+    # engine's own pixels (screen-space linear), the number compare reports
     img = scanline.render(scene, Options("unnormalized", engine="scanline"))
-    r = Renderer(ctx)
-    expect = metrics.max_abs_error(reference_image(r, scene, Options("phong", "exact")), img)
-    r.release()
-    assert still["error64"] == pytest.approx(expect, abs=1e-5) and expect > 0.05
-    assert f"vs float64 phong {still['error64']:.4f}" in still["status"]
+    expect = pa.compare(scene, methods=["unnormalized"], engine="scanline")["methods"]["unnormalized"]["max_abs_error"]
+    assert still["error64"] == pytest.approx(expect, abs=1e-6) and expect > 0.05
+    assert f"vs float64 phong (screen-space linear) {still['error64']:.3g}" in still["status"]
     assert "7:unnormalized | scanline float32" in still["status"]
     # and the window shows the scan-line picture (screen-space interpolation), not the GL one
     shown = _shot(out, "scanline")

@@ -270,6 +270,8 @@ class Renderer:
                                                      f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
         g = self._geometry
+        if g is not None and g.scene is scene:   # the scene drawn last, again (a render loop): all in place
+            return
         same = g is not None and g.scene.mesh is scene.mesh and g.scene.material_key() == scene.material_key()
         if same and g.scene.materials != scene.materials:   # other values, same layout: the table in place
             g.write_materials(scene)

@@ -52,11 +52,26 @@ def _rounded_up(x: float) -> str:
     return text
 
 
+_fitted = []   # [((weakref to the mesh, the camera, strict), fitted camera)]: the last few, newest first
+FITS_KEPT = 4  # the scene as written and as drawn, each strict (the checks) and not (the projection)
+
+
 def fitted_camera(scene, strict: bool = True):
     """The scene's camera with near/far narrowed to its mesh (a dataclass copy).
 
     strict=False (each frame of the viewer, whose camera moves): what cannot be
-    fitted keeps the camera's own near and far instead of raising."""
+    fitted keeps the camera's own near and far instead of raising. A render loop asks
+    for the same (mesh, camera) several times a call: the copy (whose checks cost ~0.2 ms)
+    is made once and kept (meshes and cameras are immutable)."""
+    for (mesh, cam, s), out in _fitted:
+        if cam is scene.camera and s == strict and mesh() is scene.mesh:
+            return out
+    out = _fit(scene, strict)
+    _fitted[:] = [((weakref.ref(scene.mesh), scene.camera, strict), out)] + _fitted[:FITS_KEPT - 1]
+    return out
+
+
+def _fit(scene, strict: bool):
     cam = scene.camera
     zmin, zmax = _view_depths(scene.mesh, cam)
     if zmax <= cam.near or zmin >= cam.far:
