@@ -57,10 +57,17 @@ class Engine:
     def unit(self, scene: "Scene") -> tuple:
         """(the scene as this engine draws it, the power of two its lengths were multiplied by):
         the one rescale (scene/scale.py), the same object for the same scene."""
-        if self._last[0] is not scene:
-            from .scene.scale import unit_factor, unit_scaled
+        given, unit, factor = self._last
+        if given is not scene:
+            from .scene.scale import Scaled, unit_factor, unit_scaled
 
-            self._last = (scene, unit_scaled(scene), unit_factor(scene))
+            if given is not None and given.objects is scene.objects and given.material == scene.material:
+                # the same objects with another camera or lights (the viewer's every frame):
+                # the scaled meshes are the last ones, so nothing is uploaded again
+                unit = unit_scaled(scene, like=Scaled(unit, factor)) if factor != 1.0 else scene
+            else:
+                unit, factor = unit_scaled(scene), unit_factor(scene)
+            self._last = (scene, unit, factor)
         return self._last[1], self._last[2]
 
     def check(self, scene: "Scene") -> None:

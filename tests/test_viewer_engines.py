@@ -80,3 +80,26 @@ def test_the_viewers_float64_error_is_compares(ctx, tmp_path, shared_spot, engin
     state = logic.ViewerState(engine=engine)
     line = logic.status_line(state, 1.0, None, 0.0, (1.0, 3), error, sampled)
     assert f"vs float64 phong ({sampled}) {error:.3g}" in line
+
+
+def test_a_moving_camera_on_a_millimetre_mesh_uploads_no_new_mesh(ctx, tmp_path):
+    """The viewer's scene changes camera every frame; drawn rescaled (a 4572 mm panel), the
+    rescaled mesh is the last frame's, so only the eye moves (Geometry kept, no upload of a mesh)."""
+    import trimesh
+
+    from pyrender_app.viewer.window import ViewPipeline
+
+    trimesh.creation.box(extents=(4572.0, 3000.0, 10.0)).export(tmp_path / "panel.stl")
+    scene = pa.load_scene(tmp_path / "panel.stl").with_size(64, 48).with_camera(frame=False)
+    p = ViewPipeline(ctx, scene)
+    try:
+        options, reference = Options("phong"), logic.ViewerState().reference_options()
+        p.render_views(options, reference)
+        geometry = p.renderer._geometry
+        cam = logic.orbit(scene.camera, 30.0, 10.0)
+        p.set_scene(scene.with_camera(position=cam.position, target=cam.target, up=cam.up))
+        p.render_views(options, reference)
+        assert p.renderer._geometry is geometry
+        assert (p.method_image()[..., 3] > 0).sum() > 100
+    finally:
+        p.renderer.release()

@@ -35,9 +35,11 @@ def unit_factor(scene) -> float:
     return 1.0 if abs(k) <= SCALE_FREE_OCTAVES else math.ldexp(1.0, k)
 
 
-def unit_scaled(scene):
-    """The scene rescaled by a power of two to extent ~1, or itself when near unit size."""
-    s = unit_factor(scene)
+def unit_scaled(scene, like=None):
+    """The scene rescaled by a power of two to extent ~1, or itself when near unit size.
+    like: the rescaled copy of an earlier scene with the same objects (its camera or lights
+    moved: the viewer): its meshes are taken again, so a moving camera uploads no new mesh."""
+    s = unit_factor(scene) if like is None else like.scale_factor
     if s == 1.0:
         return scene
     vec = lambda v: tuple(float(x) * s for x in v)  # noqa: E731
@@ -61,7 +63,18 @@ def unit_scaled(scene):
                                      f"at {tuple(cam.position)} (or a light) is too far from it for float32 once "
                                      f"the scene is rescaled to a mesh of size ~1 (by {s:g}); bring the camera "
                                      f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
-    if scene.objects.one:
-        return replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
-    objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
-    return replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)
+    if like is not None:
+        out = replace(like.scene, camera=camera, lights=lights, path=scene.path)
+    elif scene.objects.one:
+        out = replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
+    else:
+        objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
+        out = replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)
+    return out
+
+
+class Scaled:
+    """A rescaled scene with its power of two, for unit_scaled(..., like=)."""
+
+    def __init__(self, scene, scale_factor: float) -> None:
+        self.scene, self.scale_factor = scene, scale_factor
