@@ -226,18 +226,21 @@ class Renderer:
         self._geometry = None       # Geometry of the current mesh and eye
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
         self._described = {}        # (id(scene), options) -> (scene, description): the last few
+        self._prepared = None       # (description, geometry, program, vao) of the last prepare
         self.fbo = self._color = self._depth = None
 
     def release(self):
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
         self.objects.release()
         self._vaos, self._geometry = {}, None   # size kept: callers read it after release
+        self._prepared = None
         self.fbo = self._color = self._depth = None
         self._described = {}
         if self.programs.objects is self.objects:
             self.programs.release()
 
     def _release_geometry(self):
+        self._prepared = None
         self.objects.free(*(vao for vao, _ in self._vaos.values()))
         if self._geometry is not None:
             self._geometry.release()
@@ -331,13 +334,24 @@ class Renderer:
 
     def _prepare(self, scene, description):
         self.use(scene)
+        last = self._prepared
+        if last is not None and last[0] is description and last[1] is self._geometry:
+            # the call before drew the same description on the same buffers (a render loop):
+            # its program and VAO, without the program key's sort and the lookups again
+            prog, vao = last[2], last[3]
+            if self.programs.uniforms_from.get(prog.glo) is not description:
+                set_uniforms(prog, description.uniforms)
+                self.programs.uniforms_from[prog.glo] = description
+            return prog, vao
         prog = self._compile(scene, description)
         # a program's uniforms stay set until another description writes them (the cache is
         # shared, so the last writer is kept beside the programs): a repeated call sets none
         if self.programs.uniforms_from.get(prog.glo) is not description:
             set_uniforms(prog, description.uniforms)
             self.programs.uniforms_from[prog.glo] = description
-        return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
+        vao = self._vao(prog, description.vertex in CORNER_ID_SHADERS)
+        self._prepared = (description, self._geometry, prog, vao)
+        return prog, vao
 
     def prepare(self, scene, options: Options = Options()):
         """Program + VAO with uniforms set: what `draw` needs (bench reuses it)."""
