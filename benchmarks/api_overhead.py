@@ -104,24 +104,29 @@ def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
         for _ in range(5):
             f()
     times = {k: [] for k in runs}
+    cpu = {k: [] for k in runs}   # the calling thread's CPU time a call (llvmpipe rasterizes in its own threads)
     ratios, frame_ratios = [], []
     order = list(runs)
     for i in range(rounds):
         this = {}
         for name in order[i % len(order):] + order[:i % len(order)]:   # rotated: each goes first in turn
             ts = []
+            c = time.thread_time()
             for _ in range(frames):
                 t = time.perf_counter()
                 runs[name]()
                 ts.append(1000 * (time.perf_counter() - t))
+            cpu[name].append(1e6 * (time.thread_time() - c) / frames)
             this[name] = statistics.median(ts)
             times[name].extend(ts)
         ratios.append(this["api"] / this["bare"])
         frame_ratios.append(this["frame"] / this["bare"])
     info = {"renderer": renderer_string(r.renderer.ctx), "triangles": len(scene.mesh.faces)}
     r.release()
+    over = {k: [a - b for a, b in zip(cpu[k], cpu["bare"])] for k in ("api", "frame")}   # same round
     return {"times": {k: spread(v) for k, v in times.items()}, "ratio": spread(ratios),
-            "frame_ratio": spread(frame_ratios), "info": info}
+            "frame_ratio": spread(frame_ratios), "cpu_over_bare_us": {k: spread(v) for k, v in over.items()},
+            "info": info}
 
 
 def report(res: dict) -> str:
@@ -137,6 +142,13 @@ def report(res: dict) -> str:
         lines.append(f"| {size} | {fmt(m['times']['api'], 'ms', 3)} | {fmt(m['times']['frame'], 'ms', 3)} | "
                      f"{fmt(m['times']['bare'], 'ms', 3)} | {fmt(m['ratio'], 'x', 3)} | "
                      f"{fmt(m['frame_ratio'], 'x', 3)} | <= 1.1x |")
+    lines += ["", "The calling thread's CPU time a call beyond the bare program's, per round (the Python and",
+              "the GL state the call adds; llvmpipe rasterizes in threads of its own, so this is the part",
+              "of the cost the machine's load does not inflate much):", "",
+              "| size | render - bare | frame - bare |", "| --- | --- | --- |"]
+    for size, m in res["sizes"].items():
+        o = m["cpu_over_bare_us"]
+        lines.append(f"| {size} | {fmt(o['api'], 'us', 0)} | {fmt(o['frame'], 'us', 0)} |")
     return "\n".join(lines)
 
 
