@@ -24,7 +24,7 @@ from .scene.budget import check_render
 from .errors import InputError
 from .shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, Options
 from .scene.scene import require_scene
-from .scene.validate import show
+from .scene.validate import show, show_object
 
 if TYPE_CHECKING:
     from .gl.renderer import Renderer
@@ -133,13 +133,24 @@ class OffscreenRenderer:
         options = self._options("render", scene, method, vectors, highlight, engine, precision)
         if not isinstance(depth, (bool, np.bool_)):
             raise InputError("OffscreenRenderer.render", f"depth: expected True or False, got {show(depth)}")
-        frame = self.frame(scene, options, depth=bool(depth))
+        frame = self._frame(scene, options, bool(depth))
         return (frame.rgba, frame.depth) if depth else frame.rgba
 
     def frame(self, scene: "Scene", options: Options, depth: bool = False) -> "Frame":
-        """The engine's Frame (rgba, depth, ids) of a Scene with Options already validated:
-        render and the command line's --depth come here."""
-        check_render(scene, options.engine == M.SCANLINE)
+        """pyrender_app.engine.Frame (rgba, depth, ids) of a Scene drawn with an Options, the
+        engine interface's own call (`render` is this with its keywords made into the Options);
+        a loop can make the Options once. Bad values raise InputError."""
+        where = "OffscreenRenderer.frame"
+        require_scene(where, scene)
+        if not isinstance(options, Options):
+            raise InputError(where, f"options: expected a pyrender_app.shading.options.Options, "
+                                    f"got {show_object(options)}")
+        if not isinstance(depth, (bool, np.bool_)):
+            raise InputError(where, f"depth: expected True or False, got {show(depth)}")
+        return self._frame(scene, options.validate(api=where), bool(depth))
+
+    def _frame(self, scene: "Scene", options: Options, depth: bool) -> "Frame":
+        check_render(scene, options.engine == M.SCANLINE)   # the scan-line engine takes no GL context
         if options.engine == M.SCANLINE:
             return self.engine(M.SCANLINE).render(scene, options, depth=depth)
         with self.gl():

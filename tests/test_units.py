@@ -174,3 +174,21 @@ def test_a_mesh_outside_near_far_is_named_in_the_files_units(renderer, tmp_path)
     path.write_text(text)
     with pytest.raises(pa.InputError, match=r"depths \[9.04e\+03, 4.73e\+04\], outside near = 100 .. far = 1000: nothing"):
         renderer.render(pa.load_scene(path))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_frame_is_render_with_its_options_made_once(renderer, tmp_path, engine):
+    from pyrender_app.engine import Frame
+    from pyrender_app.shading.options import Options
+
+    path = tmp_path / "plane.toml"
+    path.write_text(_plane_scene_text(1e4, "perspective"))
+    scene = pa.load_scene(path)
+    frame = renderer.frame(scene, Options("phong", engine=engine), depth=True)
+    rgba, depth = renderer.render(scene, method="phong", engine=engine, depth=True)
+    assert isinstance(frame, Frame) and frame.ids is None
+    assert np.array_equal(frame.rgba, rgba) and np.array_equal(frame.depth, depth)
+    with pytest.raises(pa.InputError, match="^OffscreenRenderer.frame: options: expected"):
+        renderer.frame(scene, "phong")
+    with pytest.raises(pa.InputError, match="^OffscreenRenderer.frame: method 'nope' is unknown"):
+        renderer.frame(scene, Options("nope", engine=engine))
