@@ -100,12 +100,15 @@ def test_a_scene_file_is_read_as_written_and_its_depth_is_in_its_units(renderer,
     assert np.abs(rgba - unit).max() <= 1e-5
 
 
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("projection", PROJECTIONS)
 @pytest.mark.parametrize("scale", (1e-4, 1e4))
-def test_the_command_lines_depth_is_in_the_files_units(tmp_path, scale):
+def test_the_command_lines_depth_is_in_the_files_units(tmp_path, scale, projection, engine):
     path = tmp_path / "plane.toml"
-    path.write_text(_plane_scene_text(scale, "perspective"))
+    path.write_text(_plane_scene_text(scale, projection))
     out = tmp_path / "depth.npy"
-    assert main(["render", str(path), "--depth", str(out), "--raw", str(tmp_path / "raw.npy")]) == 0
+    assert main(["render", str(path), "--depth", str(out), "--raw", str(tmp_path / "raw.npy"),
+                 "--engine", engine]) == 0
     depth, rgba = np.load(out), np.load(tmp_path / "raw.npy")
     t, hit = _plane_depth(pa.load_scene(path).camera, half=(3.0 * scale, 3.0 * scale))
     _assert_depth(rgba, depth, t, hit)
@@ -119,10 +122,14 @@ def _stl_4572mm(path):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_a_mesh_file_in_millimetres_as_the_scene(renderer, tmp_path, engine):
+@pytest.mark.parametrize("projection", PROJECTIONS)
+def test_a_mesh_file_in_millimetres_as_the_scene(renderer, tmp_path, engine, projection):
     path = tmp_path / "panel.stl"
     _stl_4572mm(path)
     scene = pa.load_scene(path).with_size(W, H)
+    if projection == "orthographic":   # framed again: ymag in millimetres
+        scene = scene.with_camera(projection=projection)
+        assert scene.camera.ymag > 1500.0
     assert unit_factor(scene) != 1.0   # far from unit size: drawn rescaled
     extent = scene.mesh.positions.max(axis=0) - scene.mesh.positions.min(axis=0)
     assert extent == pytest.approx((4572.0, 3000.0, 10.0))   # millimetres, as written
