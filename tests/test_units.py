@@ -18,10 +18,8 @@ import pyrender_app as pa
 from pyrender_app.cli import main
 from pyrender_app.scene.scale import unit_factor
 
-from test_depth import H, W, _rays
+from test_depth import ENGINES, H, PROJECTIONS, W, _rays, renderer  # noqa: F401  (renderer: its fixture)
 
-ENGINES = ("gl", "scanline")
-PROJECTIONS = ("perspective", "orthographic")
 SCALES = (1e-4, 1.0, 1e4)
 TOL = 1e-4
 
@@ -67,12 +65,6 @@ def _assert_depth(rgba, depth, t, hit):
     assert covered.sum() > 0.9 * hit.sum() > 0 and not np.any(covered & ~hit)
     rel = np.abs(depth[covered] - t[covered]) / t[covered]
     assert rel.max() <= TOL, rel.max()
-
-
-@pytest.fixture(scope="module")
-def renderer():
-    with pa.OffscreenRenderer() as r:
-        yield r
 
 
 @pytest.mark.parametrize("engine", ENGINES)
