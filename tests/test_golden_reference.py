@@ -35,11 +35,9 @@ def _demo():
 def test_the_golden_is_the_float64_twin(golden, offscreen_renderer, method):
     """The writer: the golden is (and under --update-golden becomes) the twin's picture."""
     from pyrender_app.shading.options import Options
-    from pyrender_app.shading.reference import reference_image
 
-    scene = offscreen_renderer.unit_scene(_demo())
-    with offscreen_renderer.gl() as gl:
-        golden.check(reference_image(gl, scene, Options(method)), f"demo-{method}")
+    with offscreen_renderer.gl():   # the twin where the GL engine samples, as the engine draws the scene
+        golden.check(offscreen_renderer.engine("gl").reference(_demo(), Options(method)), f"demo-{method}")
 
 
 @pytest.mark.parametrize("method", METHODS)
