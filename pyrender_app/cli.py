@@ -13,7 +13,8 @@ import sys
 
 from .shading import methods as M
 from .errors import InputError, NoOpenGLError
-from .constants import MAX_COUNT, MAX_REPEATS, MAX_SIZE
+from .analysis.advise import METRICS as ADVISE_METRICS
+from .constants import BENCH_REPEATS, MAX_COUNT, MAX_REPEATS, MAX_SIZE
 from .shading.options import DEFAULT_ENGINE, DEFAULT_PRECISION, PRECISIONS
 from .pipes import quiet_when_closed
 
@@ -53,6 +54,17 @@ def _positive(text: str, most: int = MAX_COUNT) -> int:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
     if v > most:
         raise argparse.ArgumentTypeError(f"at most {most}, got {v}")
+    return v
+
+
+def _budget(text: str) -> float:
+    import math
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v) or v < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
     return v
 
 
@@ -128,8 +140,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
     r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
                                    "view axis, inf where uncovered")
-    r.add_argument("--srgb", action="store_true",
-                   help="store the PNG's RGB sRGB-encoded (default: linear, as the raw values clamped)")
+    r.add_argument("--linear", action="store_true",
+                   help="store the PNG's RGB linear, as the raw values clamped (default: sRGB-encoded, "
+                        "as image viewers expect)")
+    r.add_argument("--srgb", action="store_true", help="the default, kept for older scripts")
+    r.add_argument("--ids", help="int32 .npy, shape (height, width): the index of the object seen at each "
+                                 "pixel in the scene's objects, -1 where uncovered")
     r.add_argument("--background", type=_color, metavar="R,G,B",
                    help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
                         "opaque (default: transparent)")
@@ -139,7 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
     _many_methods_options(b)
-    b.add_argument("--repeats", type=_repeats, default=15, help=f"timed rounds (default 15, at most {MAX_REPEATS})")
+    b.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+                   help=f"timed rounds (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
     b.add_argument("--frames", type=_positive, default=None,
                    help="draws per timed sample (default: enough for ~100 ms)")
     b.add_argument("--no-specialization", action="store_true",
@@ -147,6 +164,24 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--layers", type=_positive, default=None,
                    help="times the mesh is drawn per frame (depth test <=, so every layer is shaded; "
                         "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
+
+    a = sub.add_parser("advise", help="the fastest method within an error budget on this scene and machine: "
+                                      "advise.json and advise.png")
+    a.add_argument("scene", help=SCENE_HELP)
+    a.add_argument("--max-error", type=_budget, required=True, metavar="E",
+                   help="the largest error allowed, in the metric's units (>= 0)")
+    a.add_argument("--metric", choices=ADVISE_METRICS, default=ADVISE_METRICS[0],
+                   help="the error bounded, as compare reports it against float64 phong (default max_abs_error)")
+    a.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
+    a.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
+    a.add_argument("--width", type=_size, help=WIDTH_HELP)
+    a.add_argument("--height", type=_size, help=HEIGHT_HELP)
+    a.add_argument("--out", required=True, help="output folder (created if missing): advise.json and advise.png")
+    a.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+                   help=f"timed rounds, as bench's (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
+    a.add_argument("--frames", type=_positive, default=None,
+                   help="frames per timed sample (default: bench's, enough for ~100 ms on GL)")
+    _engine_options(a)
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
     s.add_argument("--out", required=True, help="output folder (created if missing): stress.json and its page")
@@ -164,6 +199,21 @@ def build_parser() -> argparse.ArgumentParser:
                                   "(method 5, difference heat map, split): for scripted captures")
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
+
+    ba = sub.add_parser("batch", help="many renders from a jobs file (JSON Lines) on worker processes or a "
+                                      "dask cluster: DIR/NAME.png|.depth.npy|.ids.npy and DIR/manifest.jsonl")
+    ba.add_argument("jobs", metavar="JOBS.jsonl",
+                    help="one job a line: {\"name\", \"scene\", \"method\", \"camera\", \"width\", \"height\", "
+                         "\"outputs\", ...} (docs/batch.md); scene paths relative to this file")
+    ba.add_argument("--out", required=True, help="output folder (created if missing); a rerun skips the jobs "
+                                                 "its manifest.jsonl says are done")
+    ba.add_argument("--workers", type=_positive, default=None,
+                    help="worker processes, each with one renderer (default: the CPUs)")
+    ba.add_argument("--executor", choices=("local", "dask"), default="local",
+                    help="local: a process pool here (default); dask: a dask.distributed cluster "
+                         "(pip install 'pyrender-app[cluster]')")
+    ba.add_argument("--address", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
+                                      "default: a local cluster of --workers processes")
 
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
     cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")

@@ -44,6 +44,12 @@ FRAME_MARGIN = 1.05
 # an orthographic camera framing a mesh stands this many bounding radii from its centre:
 # outside the sphere, with near and far bracketing it (the picture does not depend on it)
 ORTHO_FRAME_DISTANCE = 3.0
+# [camera] pose: a camera-to-world matrix is rigid when its rotation's columns are orthonormal
+# and its last row is (0, 0, 0, 1) to this (float32 poses, as datasets store them, are within 1e-7)
+POSE_TOLERANCE = 1e-5
+# [[objects]] pose: an affine object-to-world matrix whose 3x3 part has a smallest singular value
+# below this fraction of its largest flattens the object (its normals lose their direction)
+MIN_POSE_SINGULAR_RATIO = 1e-6
 MAX_YMAG = 1e8            # [camera] ymag (orthographic half height): within the coordinates' range
 MIN_YMAG = 1e-6           # the viewer's orthographic zoom stops here (scenes are shaded at about unit size)
 
@@ -65,6 +71,7 @@ POW_FLOOR = 1e-12         # the scan-line engine computes no highlight below it 
 # --- counts on the command line ---------------------------------------------------
 MAX_REPEATS = 1000        # timed rounds (bench, claims): 31 take minutes; 1000 a working day
 MAX_COUNT = 1_000_000     # any other count (--frames, --layers)
+BENCH_REPEATS = 15        # bench's and advise's default timed rounds: medians steady to a few % on llvmpipe
 
 # --- the Python API's GL contexts (docs/api.md) --------------------------------
 # Contexts of closed renderers kept for the next ones (~0.5 MB each on llvmpipe): making
@@ -130,3 +137,19 @@ GOLDEN_MAX_ABS = 2e-3
 # of the other image's pixels this close to it.
 GOLDEN_SHIFT = 1
 MAX_GOLDEN_SHIFT = 3
+
+# --- batch (docs/batch.md) ----------------------------------------------------------
+# A jobs file is read whole and validated before any job runs: one job is ~200 bytes,
+# so 256 MiB is ~1M jobs, their checks a few seconds.
+MAX_JOBS_BYTES = 256 << 20
+# A job's name is the stem of its files: with ".depth.npy" and the temp file's
+# prefix and suffix (atomic.py, ~20 bytes) it stays under a file system's 255.
+MAX_JOB_NAME_BYTES = 200
+# Scenes a batch worker keeps loaded (its most recent): jobs come grouped by scene,
+# so one is the common case; two let a worker on a shared cluster alternate.
+BATCH_SCENES_KEPT = 2
+# A job whose worker process died (a crash, the OOM killer) is run again this many
+# times, each time in a fresh worker, before it is recorded as failed.
+BATCH_RETRIES = 1
+# Off a terminal, one progress line on stderr this often (seconds).
+BATCH_PROGRESS_SECONDS = 5.0

@@ -77,11 +77,12 @@ class Engine:
 
             fitted_camera(scene)
 
-    def render(self, scene: "Scene", options: Options, depth: bool = False, faces: bool = False) -> Frame:
+    def render(self, scene: "Scene", options: Options, depth: bool = False, ids: bool = False,
+               faces: bool = False) -> Frame:
         """The frame of (scene, options): options an Options already validated for this engine."""
         self.check(scene)
         unit, factor = self.unit(scene)
-        frame = self._render(unit, options, depth, faces)
+        frame = self._render(unit, options, depth, ids, faces)
         if depth and factor != 1.0:   # back to the scene's own units (exact: a power of two)
             frame = Frame(frame.rgba, frame.depth / np.float32(factor), frame.ids, frame.faces)
         return frame
@@ -96,7 +97,7 @@ class Engine:
         """What the reference depends on besides the scene: a frame with the same key has the same."""
         return frame.faces if self.own_raster else None
 
-    def _render(self, unit, options, depth, faces) -> Frame:
+    def _render(self, unit, options, depth, ids, faces) -> Frame:
         raise NotImplementedError
 
     def _reference(self, unit, options, frame) -> np.ndarray:
@@ -129,12 +130,12 @@ class GLEngine(Engine):
         """(triangle id per pixel, barycentrics) of the scene as drawn."""
         return self.renderer.gbuffer(self.unit(scene)[0])
 
-    def _render(self, unit, options, depth, faces) -> Frame:
+    def _render(self, unit, options, depth, ids, faces) -> Frame:
         r = self.renderer
-        r.draw_scene(unit, options)
+        r.draw_scene(unit, options, extra=depth or ids)
         rgba = r.read()
-        return Frame(rgba, r.read_depth(unit) if depth else None,
-                     faces=self.renderer.gbuffer(unit)[0] if faces else None)
+        z, obj = r.read_extra(depth, ids) if depth or ids else (None, None)
+        return Frame(rgba, z, obj, faces=r.gbuffer(unit)[0] if faces else None)
 
     def _reference(self, unit, options, frame) -> np.ndarray:
         from .shading.reference import reference_image
@@ -150,23 +151,23 @@ class ScanlineEngine(Engine):
     sampled = "screen-space linear"
     own_raster = True
 
-    def _render(self, unit, options, depth, faces) -> Frame:
+    def _render(self, unit, options, depth, ids, faces) -> Frame:
         from . import scanline
 
+        z = obj = tri = None
         if faces:
-            rgba, ids = scanline.render_ids(unit, options, strict=self.strict)
-            z = scanline.render_depth(unit, options, strict=self.strict)[1] if depth else None
-            return Frame(np.ascontiguousarray(rgba, dtype=np.float32), z, faces=ids)
-        if depth:
-            rgba, z = scanline.render_depth(unit, options, strict=self.strict)
-            return Frame(np.ascontiguousarray(rgba, dtype=np.float32), z)
-        return Frame(np.ascontiguousarray(scanline.render(unit, options, strict=self.strict), dtype=np.float32))
+            rgba, tri = scanline.render_ids(unit, options, strict=self.strict)
+        if depth or ids:
+            rgba, z, obj = scanline.render_outputs(unit, options, depth, ids, strict=self.strict)
+        elif not faces:
+            rgba = scanline.render(unit, options, strict=self.strict)
+        return Frame(np.ascontiguousarray(rgba, dtype=np.float32), z, obj, tri)
 
     def _reference(self, unit, options, frame) -> np.ndarray:
         from .shading.reference import screen_reference
 
         if frame is None or frame.faces is None:
-            frame = self._render(unit, options, False, True)
+            frame = self._render(unit, options, False, False, True)
         return screen_reference(unit, options, frame.faces)
 
 

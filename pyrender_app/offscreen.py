@@ -119,24 +119,29 @@ class OffscreenRenderer:
     @api("OffscreenRenderer.render")   # keywords that do not bind; the values' checks are in _options
     def render(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,
-               precision: str = DEFAULT_PRECISION, depth: bool = False) -> "np.ndarray | tuple":
+               precision: str = DEFAULT_PRECISION, depth: bool = False, ids: bool = False) -> "np.ndarray | tuple":
         """float32 (height, width, 4): linear RGB before clamping, coverage in alpha, row 0 at the
         top; exactly what `pyrender-app render SCENE --raw` writes for the same scene and options.
 
         method: a name of `pyrender-app methods`; vectors: "exact", "reflect", "reflect-literal" or
         None (the method's default); highlight: "phong" or "blinn"; engine: "gl" or "scanline";
-        precision: "float32" or (scanline only) "float64". depth=True returns (rgba, depth):
-        depth float32 (height, width), the eye-space distance along the view axis in the
-        scene's units, inf where uncovered, row 0 at the top (`render --depth`).
-        Bad values raise InputError.
+        precision: "float32" or (scanline only) "float64". depth=True adds depth: float32
+        (height, width), the eye-space distance along the view axis in the scene's units, inf
+        where uncovered, row 0 at the top (`render --depth`). ids=True adds ids: int32
+        (height, width), the index in scene.objects of the object seen at each pixel, -1 where
+        nothing is (`render --ids`). Returns rgba, (rgba, depth), (rgba, ids) or (rgba, depth, ids);
+        all from the same draw. Bad values raise InputError.
         """
         options = self._options("render", scene, method, vectors, highlight, engine, precision)
-        if not isinstance(depth, (bool, np.bool_)):
-            raise InputError("OffscreenRenderer.render", f"depth: expected True or False, got {show(depth)}")
-        frame = self._frame(scene, options, bool(depth))
-        return (frame.rgba, frame.depth) if depth else frame.rgba
+        for name, flag in (("depth", depth), ("ids", ids)):
+            if not isinstance(flag, (bool, np.bool_)):
+                raise InputError("OffscreenRenderer.render", f"{name}: expected True or False, got {show(flag)}")
+        frame = self._frame(scene, options, bool(depth), bool(ids))
+        if not (depth or ids):
+            return frame.rgba
+        return (frame.rgba, *(a for a, on in ((frame.depth, depth), (frame.ids, ids)) if on))
 
-    def frame(self, scene: "Scene", options: Options, depth: bool = False) -> "Frame":
+    def frame(self, scene: "Scene", options: Options, depth: bool = False, ids: bool = False) -> "Frame":
         """pyrender_app.engine.Frame (rgba, depth, ids) of a Scene drawn with an Options, the
         engine interface's own call (`render` is this with its keywords made into the Options);
         a loop can make the Options once. Bad values raise InputError."""
@@ -145,16 +150,17 @@ class OffscreenRenderer:
         if not isinstance(options, Options):
             raise InputError(where, f"options: expected a pyrender_app.shading.options.Options, "
                                     f"got {show_object(options)}")
-        if not isinstance(depth, (bool, np.bool_)):
-            raise InputError(where, f"depth: expected True or False, got {show(depth)}")
-        return self._frame(scene, options.validate(api=where), bool(depth))
+        for name, flag in (("depth", depth), ("ids", ids)):
+            if not isinstance(flag, (bool, np.bool_)):
+                raise InputError(where, f"{name}: expected True or False, got {show(flag)}")
+        return self._frame(scene, options.validate(api=where), bool(depth), bool(ids))
 
-    def _frame(self, scene: "Scene", options: Options, depth: bool) -> "Frame":
+    def _frame(self, scene: "Scene", options: Options, depth: bool, ids: bool = False) -> "Frame":
         check_render(scene, options.engine == M.SCANLINE)   # the scan-line engine takes no GL context
         if options.engine == M.SCANLINE:
-            return self.engine(M.SCANLINE).render(scene, options, depth=depth)
+            return self.engine(M.SCANLINE).render(scene, options, depth=depth, ids=ids)
         with self.gl():
-            return self.engine(options.engine).render(scene, options, depth=depth)
+            return self.engine(options.engine).render(scene, options, depth=depth, ids=ids)
 
     def strips(self, scene: "Scene", method: str = M.REFERENCE, vectors: str | None = None,
                highlight: str = M.DEFAULT_HIGHLIGHT, engine: str = DEFAULT_ENGINE,

@@ -24,7 +24,7 @@ LAYERS = (
     ("engine", "offscreen"),                                # the one engine interface; the API's renderer
     ("analysis",),                                          # metrics, compare, bench, stress
     ("output",),                                            # pictures, pages, plots
-    ("viewer", "claims", "testing"),                        # the window, the claims, the golden plugin
+    ("viewer", "claims", "testing", "batch"),               # the window, the claims, the golden plugin, many renders
     ("commands", "cli", "__main__", "__init__"),            # the package face and the command line
 )
 

@@ -1,6 +1,6 @@
 """The paper's scan-line engine (CPU): its recurrences, counted and compiled.
 
-Importing this package does not import numba: `render`, `render_ids`,
+Importing this package does not import numba: `render`, `render_outputs`, `render_ids`,
 `timings` load the compiled engine (engine.py) on first use, so the GL path
 never pays for it. The Counted numbers (counted.py) stay importable from here.
 """
@@ -27,9 +27,17 @@ def render(scene, options=None, restart=0, strict=True):
 def render_depth(scene, options=None, restart=0, strict=True):
     """(float32 rgba as render, float32 (H, W) eye-space depth along the view axis in the
     given scene's units, inf where uncovered)."""
-    from .engine import render_depth as _render_depth
+    img, z, _ = render_outputs(scene, options, True, False, restart, strict)
+    return img, z
+
+
+def render_outputs(scene, options=None, depth=True, ids=True, restart=0, strict=True):
+    """(float32 rgba as render, depth as render_depth's or None, int32 (H, W) object index per
+    pixel (scene.objects), -1 where uncovered, or None) from one raster; the scene drawn as given
+    (pyrender_app.engine.ScanlineEngine rescales)."""
+    from .engine import render_outputs as _render_outputs
     with _ONE_AT_A_TIME:
-        return _render_depth(scene, _options(options), restart, strict)
+        return _render_outputs(scene, _options(options), depth, ids, restart, strict)
 
 
 def render_ids(scene, options=None, strict=True):

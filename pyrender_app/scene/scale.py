@@ -64,13 +64,15 @@ def unit_scaled(scene, like=None):
                                      f"the scene is rescaled to a mesh of size ~1 (by {s:g}); bring the camera "
                                      f"and lights nearer, or make the mesh larger ([mesh].scale)") from None
     if like is not None:
-        out = replace(like.scene, camera=camera, lights=lights, path=scene.path)
-    elif scene.objects.one:
-        out = replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
-    else:
-        objects = tuple(replace(o, mesh=o.mesh.scaled(s)) for o in scene.objects)
-        out = replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)
-    return out
+        return replace(like.scene, camera=camera, lights=lights, path=scene.path)
+    if scene.objects.one:
+        return replace(scene, mesh=scene.mesh.scaled(s), camera=camera, lights=lights)
+    def placed(o):   # the pose's translation is a length; its 3x3 part scales nothing
+        pose = None if o.pose is None else tuple((*row[:3], row[3] * s) if i < 3 else row for i, row in enumerate(o.pose))
+        return replace(o, mesh=o.mesh.scaled(s), pose=pose)
+
+    objects = tuple(placed(o) for o in scene.objects)
+    return replace(scene, objects=objects, mesh=None, camera=camera, lights=lights)
 
 
 class Scaled:
