@@ -112,6 +112,11 @@ class OffscreenRenderer:
             self._engines.gl = GLEngine(self._gl)
         return self._engines
 
+    def unit_scene(self, scene: "Scene") -> "Scene":
+        """The scene as the engines draw it (engine.Engine.unit: the one rescale, a power of two
+        where it is far from unit size): for timing loops that prepare draws themselves."""
+        return self._engines.scanline.unit(scene)[0]
+
     def engine(self, name: str) -> "Engine":
         """engines()[name]: the GL engine ("gl") or the scan-line engine ("scanline")."""
         return self.engines()[name]
