@@ -29,7 +29,7 @@ def run(args) -> int:
     with _progress(len(s.names), "compare") as bar, OffscreenRenderer() as api, api.gl() as renderer:
         task = bar.add_task(f"compare ({s.engine}, {len(s.names)} methods)", total=len(s.names)) if bar else None
         advance = (lambda: (bar.advance(task), bar.refresh())) if bar else None
-        results, ref = accuracy(renderer, s.scene, s.names, s.vectors, s.highlight, advance,
+        results, ref = accuracy(api.engines(), s.scene, s.names, s.vectors, s.highlight, advance,
                                 engine=s.engine, precision=s.precision)   # the Python API's renderer, as pa.compare
         w, h = renderer.size
     report = make_report(s.scene, results, s.names, (w, h), s.engine, s.precision)
