@@ -271,6 +271,7 @@ class Renderer:
         self._geometry = None       # Geometry of the current mesh and eye
         self._vaos = {}             # program glo -> (vao, [(texture, unit)])
         self._described = {}        # (id(scene), options) -> (scene, description): the last few
+        self._prepared = None       # (description, geometry, program, vao) of the last prepare
         self.fbo = self._color = self._depth = None
         self.fbo_extra = self._extra = None   # the target with depth and ids beside the colour
 
@@ -278,6 +279,7 @@ class Renderer:
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
         self.objects.release()
         self._vaos, self._geometry = {}, None   # size kept: callers read it after release
+        self._prepared = None
         self.fbo = self._color = self._depth = None
         self.fbo_extra = self._extra = None
         self._described = {}
@@ -285,6 +287,7 @@ class Renderer:
             self.programs.release()
 
     def _release_geometry(self):
+        self._prepared = None
         self.objects.free(*(entry[0] for entry in self._vaos.values()))
         if self._geometry is not None:
             self._geometry.release()
@@ -328,6 +331,8 @@ class Renderer:
                                                      f"({str(e).splitlines()[0]})") from None
             self.size = (w, h)
         g = self._geometry
+        if g is not None and g.scene is scene:   # the scene drawn last, again (a render loop): all in place
+            return
         same = g is not None and g.scene.mesh is scene.mesh and g.scene.material_key() == scene.material_key()
         if same and g.scene.materials != scene.materials:   # other values, same layout: the table in place
             g.write_materials(scene)
@@ -392,13 +397,24 @@ class Renderer:
 
     def _prepare(self, scene, description):
         self.use(scene)
+        last = self._prepared
+        if last is not None and last[0] is description and last[1] is self._geometry:
+            # the call before drew the same description on the same buffers (a render loop):
+            # its program and VAO, without the program key's sort and the lookups again
+            prog, vao = last[2], last[3]
+            if self.programs.uniforms_from.get(prog.glo) is not description:
+                set_uniforms(prog, description.uniforms)
+                self.programs.uniforms_from[prog.glo] = description
+            return prog, vao
         prog = self._compile(scene, description)
         # a program's uniforms stay set until another description writes them (the cache is
         # shared, so the last writer is kept beside the programs): a repeated call sets none
         if self.programs.uniforms_from.get(prog.glo) is not description:
             set_uniforms(prog, description.uniforms)
             self.programs.uniforms_from[prog.glo] = description
-        return prog, self._vao(prog, description.vertex in CORNER_ID_SHADERS)
+        vao = self._vao(prog, description.vertex in CORNER_ID_SHADERS)
+        self._prepared = (description, self._geometry, prog, vao)
+        return prog, vao
 
     def prepare(self, scene, options: Options = Options(), extra: bool = False):
         """Program + VAO with uniforms set: what `draw` needs (bench reuses it); extra: the
