@@ -42,24 +42,35 @@ def api(name: str, **types):
         sig = inspect.signature(f)
         takes = ", ".join(p for p in sig.parameters if p != "self")
 
-        @functools.wraps(f)
-        def call(*args, **kwargs):
+        def bind(args, kwargs):
             try:
-                bound = sig.bind(*args, **kwargs)
+                return sig.bind(*args, **kwargs)
             except TypeError as e:
                 what = str(e).replace(f"{f.__name__}() ", "").replace("__init__() ", "")
                 raise InputError(name, f"{what} (it takes {takes})") from None
-            for key, spec in types.items():
-                if key in bound.arguments:
-                    classes, words = _classes(spec)
-                    if not isinstance(bound.arguments[key], classes):
-                        raise InputError(name, f"{key}: expected {words}, got {_show(bound.arguments[key])}")
+
+        @functools.wraps(f)
+        def call(*args, **kwargs):
+            if types:
+                bound = bind(args, kwargs)
+                for key, spec in types.items():
+                    if key in bound.arguments:
+                        classes, words = _classes(spec)
+                        if not isinstance(bound.arguments[key], classes):
+                            raise InputError(name, f"{key}: expected {words}, got {_show(bound.arguments[key])}")
             try:
                 return f(*args, **kwargs)
             except InputError as e:
                 if not e.where.startswith("--"):
                     raise
                 raise InputError(name, f"{keyword(e.where)}: {e.what}") from None
+            except TypeError:
+                # With no types to check the call is made unbound (binding cost ~30 us of a
+                # 2 ms render loop call): arguments that do not bind fail before the body runs,
+                # and are told as InputError here; a TypeError from inside goes on as it is.
+                if not types:
+                    bind(args, kwargs)
+                raise
         return call
     return wrap
 
