@@ -90,6 +90,15 @@ IDLE_CONTEXTS = 4
 SHOW_WAIT_S = 2.0         # xdg-open / open that fails (no viewer for the display) exits within this
 SHOWN_PICTURES = 8        # pictures kept in the temp folder for viewers still reading them
 
+# --- PNG files (output/images.py) -----------------------------------------------
+# zlib's level for every PNG written: 3, the smallest files of its fast levels (1-3); 4 and
+# up search longer matches and take twice the time for ~25% smaller files
+# (docs/benchmarks.md: PNG encoding).
+PNG_DEFLATE_LEVEL = 3
+# Values encoded to 8 bits at a time: the pass's temporaries (~17 bytes a value) stay in cache.
+ENCODE_CHUNK_VALUES = 1 << 16
+PNG_CHUNK_BYTES = 1 << 30   # IDAT data per chunk: a chunk's length field holds at most 2^31 - 1
+
 # --- viewer --------------------------------------------------------------------
 ERROR_BLOCK = 16          # the viewer's max-error pass reduces BLOCK x BLOCK pixels per texel
 
