@@ -110,12 +110,13 @@ def error_line(e: BaseException) -> str:
 def _render(s: _State, job: Job) -> tuple:
     """(rgba, depth or None, ids or None) of the job, through the public API."""
     scene = s.scene(job.scene)
-    if job.camera:
+    # the camera and the size in one step: each step copies and checks the scene (~1.5 ms a job)
+    size = {k: v for k, v in (("width", job.width), ("height", job.height)) if v is not None}
+    if job.camera or size:
         try:
-            scene = scene.with_camera(**job.camera)
+            scene = scene.with_camera(**{**job.camera, **size})   # width, height over the camera's
         except InputError as e:
             raise InputError(job.scene, f"camera {e.what}" if e.where == "Camera" else str(e)) from None
-    scene = scene.with_size(job.width, job.height)
     want = {k: True for k in ("depth", "ids") if k in job.outputs}
     got = s.renderer.render(scene, job.method, job.vectors, job.highlight, job.engine, job.precision, **want)
     if not want:
