@@ -10,10 +10,13 @@ the pool's start-up (the process's imports, the fork server, the workers, their 
 in the wall clock, and reported apart (start-up: to the last worker ready), with the first job
 of each worker (program compile, scene load) and the steady state after them. pyrender 0.1.45 (its own venv: pip install pyrender==0.1.45;
 PYOPENGL_PLATFORM=egl) runs the same jobs in one loop, from the same camera poses, writing the
-same files (RGBA PNG through PIL at the same settings, np.save of its depth). Variants of a size
+same files (RGBA PNG through PIL at our zlib level, PNG_DEFLATE_LEVEL, np.save of its depth). Variants of a size
 are interleaved round by round (pyrender_app/interleave.py); medians of the rounds.
 The per-image stages (draw until ctx.finish(), readback of colour and of depth, PNG encoding
 and writing, .npy writing) are timed in one process for each renderer, after warm-up.
+Each run's CPU time (its processes and theirs, getrusage) is reported per image and as the
+cores it kept busy (CPU time / wall clock), beside the cores the whole machine was busy (/proc/stat,
+every session): on a shared machine that shows the share a run got.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import datetime
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -34,6 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from api_vs_pyrender import SCENE  # noqa: E402  (benchmarks/ is not a package)
 from core import PYRENDER_LOOK_AT, machine, write_block, spread  # noqa: E402
 
+from pyrender_app.constants import PNG_DEFLATE_LEVEL  # noqa: E402
 from pyrender_app.interleave import interleave  # noqa: E402
 
 SPOT = Path(__file__).resolve().parents[1].parent / "shared" / "meshes" / "spot.obj"
@@ -86,23 +91,43 @@ def record(rec):
     manifest.append(rec)
     ends.append(time.perf_counter() - t0)
 local.run(todo, out, workers, None, record, lambda seconds: ready.append(time.perf_counter() - t0))
+from multiprocessing import forkserver
+forkserver._forkserver._stop()   # waited for, so its CPU time and its workers' count in the parent's
 print(json.dumps({"ready": ready, "ends": ends}))
 """
+
+
+def cpu_seconds() -> float:
+    """User + system CPU time of this process's finished children and theirs."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def machine_busy() -> tuple:
+    """(busy, total) jiffies of every CPU since boot (/proc/stat): every session's work."""
+    f = [int(x) for x in open("/proc/stat").readline().split()[1:]]
+    idle = f[3] + f[4]
+    return sum(f) - idle, sum(f)
+
+
+def busy_cores(before: tuple, after: tuple) -> float:
+    return (after[0] - before[0]) / max(1, after[1] - before[1]) * (os.cpu_count() or 1)
 
 
 def ours(jobs: Path, workers: int, out: Path) -> dict:
     """One batch run of the local pool (pyrender_app/batch/local.py, as `batch` runs it) in a fresh
     process: wall clock, start-up (to the last worker ready), first jobs, steady images/s."""
     out.mkdir()
-    t0 = time.perf_counter()
+    t0, c0, m0 = time.perf_counter(), cpu_seconds(), machine_busy()
     p = subprocess.run([sys.executable, "-c", OURS, str(jobs), str(out), str(workers)], capture_output=True,
                        text=True, check=True)
-    wall = time.perf_counter() - t0
+    wall, cpu, machine_cores = time.perf_counter() - t0, cpu_seconds() - c0, busy_cores(m0, machine_busy())
     res = json.loads(p.stdout)
     ready, ends = res["ready"], res["ends"]
     w = min(workers, len(ends))
     first = ends[w - 1]   # by then every worker has (about) finished its first job
-    return {"wall": wall, "images_per_s": len(ends) / wall, "startup": max(ready), "first_jobs": first - max(ready),
+    return {"wall": wall, "images_per_s": len(ends) / wall, "cpu_per_image": cpu / len(ends), "cores": cpu / wall,
+            "machine_cores": machine_cores, "startup": max(ready), "first_jobs": first - max(ready),
             "steady_images_per_s": (len(ends) - w) / (ends[-1] - first) if len(ends) > w else math.nan}
 
 
@@ -117,6 +142,7 @@ import pyrender
 from PIL import Image
 from OpenGL import GL
 mesh, w, h, out, stages = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5] == "1"
+level = int(sys.argv[6])
 cams = json.loads(sys.stdin.read())
 tm = trimesh.load(mesh, force="mesh", process=False)
 scene = pyrender.Scene(ambient_light=[0.05, 0.05, 0.05], bg_color=[0, 0, 0, 0])
@@ -152,7 +178,7 @@ for i, c in enumerate(cams):
     t_render = time.perf_counter()
     color, depth = r.render(scene, flags)
     t = time.perf_counter()
-    Image.fromarray(color, "RGBA").save(f"{out}/v{i:04d}.png")   # PIL's PNG defaults, as ours
+    Image.fromarray(color, "RGBA").save(f"{out}/v{i:04d}.png", compress_level=level)   # our zlib level
     t2 = time.perf_counter()
     with open(f"{out}/v{i:04d}.depth.npy", "wb") as f:
         np.save(f, depth)
@@ -166,15 +192,17 @@ print(json.dumps({"startup": start, "ends": [e - t0 for e in ends], "marks": mar
 
 def theirs(python: str, w: int, h: int, cams: list, out: Path, stages: bool = False) -> dict:
     out.mkdir()
-    t0 = time.perf_counter()
+    t0, c0, m0 = time.perf_counter(), cpu_seconds(), machine_busy()
     script = PYRENDER.replace("# LOOK_AT", PYRENDER_LOOK_AT)
-    p = subprocess.run([python, "-c", script, str(SPOT), str(w), str(h), str(out), "1" if stages else "0"],
+    p = subprocess.run([python, "-c", script, str(SPOT), str(w), str(h), str(out), "1" if stages else "0",
+                        str(PNG_DEFLATE_LEVEL)],
                        input=json.dumps(cams), capture_output=True, text=True, check=True,
                        env={**os.environ, "PYOPENGL_PLATFORM": "egl", "PYTHONPATH": ""})
-    wall = time.perf_counter() - t0
+    wall, cpu, machine_cores = time.perf_counter() - t0, cpu_seconds() - c0, busy_cores(m0, machine_busy())
     res = json.loads(p.stdout)
     ends = res["ends"]
-    return {"wall": wall, "images_per_s": len(ends) / wall, "startup": res["startup"],
+    return {"wall": wall, "images_per_s": len(ends) / wall, "cpu_per_image": cpu / len(ends), "cores": cpu / wall,
+            "machine_cores": machine_cores, "startup": res["startup"],
             "steady_images_per_s": (len(ends) - 1) / (ends[-1] - ends[0]), "marks": res["marks"],
             "renderer": res["renderer"]}
 
@@ -185,6 +213,7 @@ import numpy as np
 import pyrender_app as pa
 from pyrender_app.batch.jobs import read_jobs
 from pyrender_app.output.images import write_npy
+from pyrender_app.output.pictures import rgba8
 from pyrender_app.gl.platforms import renderer_string
 from pyrender_app.shading.options import Options
 jobs = read_jobs(sys.argv[1])
@@ -192,7 +221,7 @@ out = sys.argv[2]
 base = pa.load_scene(jobs[0].scene)
 r = pa.OffscreenRenderer()
 r.render(base, depth=True)   # warm-up: context, program, upload
-marks = {"render": [], "readback": [], "png": [], "npy": []}
+marks = {"render": [], "readback": [], "codes": [], "png": [], "npy": []}
 for j in jobs:
     scene = base.with_camera(**j.camera)
     unit = r.unit_scene(scene)
@@ -203,11 +232,13 @@ for j in jobs:
         t1 = time.perf_counter()
         img, z = gl.read(), gl.read_depth(unit)
         t2 = time.perf_counter()
-    pa.save_png(img, f"{out}/{j.name}.png")
+    pic = rgba8(img)   # what save_png does first: the same bytes as save_png(img, ...)
+    t2b = time.perf_counter()
+    pa.save_png(pic, f"{out}/{j.name}.png")
     t3 = time.perf_counter()
     write_npy(f"{out}/{j.name}.depth.npy", z)
     t4 = time.perf_counter()
-    for k, a, b in (("render", t, t1), ("readback", t1, t2), ("png", t2, t3), ("npy", t3, t4)):
+    for k, a, b in (("render", t, t1), ("readback", t1, t2), ("codes", t2, t2b), ("png", t2b, t3), ("npy", t3, t4)):
         marks[k].append(b - a)
 with r.gl() as gl:
     name = renderer_string(gl.ctx)
@@ -228,6 +259,7 @@ def ms(xs) -> str:
 
 def measure(args, tmp: Path) -> dict:
     sizes = [(320, 240, args.jobs), (640, 480, args.jobs), (1920, 1080, max(3 * args.workers, args.jobs // 4))]
+    sizes = [s for s in sizes if not args.sizes or f"{s[0]}x{s[1]}" in args.sizes.split(",")]
     counts = sorted({1, 2, args.workers})
     res = {"sizes": {}}
     run = [0]
@@ -265,8 +297,8 @@ def report(res: dict) -> str:
              f"spot.obj (5856 triangles), phong, one directional light, each job its own camera on an orbit; "
              f"PNG + depth per job; {res['rounds']} interleaved rounds, medians.", "",
              "| size | jobs | variant | wall clock, start-up included | start-up | first job a worker | steady "
-             "state | vs 1 worker | vs pyrender loop |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "state | CPU an image | cores: this run / the machine | vs 1 worker | vs pyrender loop |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for size, s in res["sizes"].items():
         v = s["variants"]
         one, py = v["1"]["images_per_s"], v.get("pyrender", {}).get("images_per_s")
@@ -276,7 +308,8 @@ def report(res: dict) -> str:
             sp = x["spread_images_per_s"]
             lines.append(f"| {size} | {s['jobs']} | {name} | {x['images_per_s']:.1f} images/s "
                          f"(min {sp['min']:.1f}, max {sp['max']:.1f}) | {x['startup']:.2f} s | {first} | "
-                         f"{x['steady_images_per_s']:.1f} images/s | {x['images_per_s'] / one:.2f}x | "
+                         f"{x['steady_images_per_s']:.1f} images/s | {1000 * x['cpu_per_image']:.0f} ms | "
+                         f"{x['cores']:.2f} / {x['machine_cores']:.2f} | {x['images_per_s'] / one:.2f}x | "
                          + (f"{x['images_per_s'] / py:.2f}x |" if py else "|"))
     s = res["sizes"].get("640x480", {})
     if "stages_ours" in s:
@@ -284,9 +317,10 @@ def report(res: dict) -> str:
                   "| stage | batch (pa.OffscreenRenderer) | pyrender |", "| --- | --- | --- |"]
         theirs_ = s.get("stages_pyrender", {}).get("marks", {})
         for k, what in (("render", "draw, until the GL finishes"), ("readback", "readback: colour + depth"),
-                        ("png", "PNG: encode + write"), ("npy", "depth .npy: write")):
-            lines.append(f"| {what} | {ms(s['stages_ours']['marks'][k])} | "
-                         f"{ms(theirs_[k]) if k in theirs_ else 'not measured'} |")
+                        ("codes", "float -> 8-bit sRGB codes"), ("png", "PNG: deflate + write"),
+                        ("npy", "depth .npy: write")):
+            theirs_k = ms(theirs_[k]) if k in theirs_ else ("(8 bits from GL)" if k == "codes" else "not measured")
+            lines.append(f"| {what} | {ms(s['stages_ours']['marks'][k])} | {theirs_k} |")
     return "\n".join(lines)
 
 
@@ -300,6 +334,7 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=48, help="jobs at 320x240 and 640x480 (a quarter at 1080p)")
     ap.add_argument("--workers", type=int, default=4, help="N, the third worker count (default 4: 2x the cores)")
     ap.add_argument("--rounds", type=int, default=2, help="interleaved rounds (default 2)")
+    ap.add_argument("--sizes", help="only these sizes, e.g. 640x480 (default: all three)")
     ap.add_argument("--write-docs", action="store_true", help="replace the numbers in docs/benchmarks.md")
     args = ap.parse_args(argv)
     if not SPOT.exists():
@@ -307,7 +342,7 @@ def main(argv=None) -> int:
     before = load()
     with tempfile.TemporaryDirectory() as d:
         res = measure(args, Path(d))
-    s = res["sizes"]["640x480"]
+    s = res["sizes"].get("640x480") or {"stages_ours": {"renderer": "?"}}
     res.update(date=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="minutes"), machine=machine(),
                rounds=args.rounds, load_before=before, load_after=load(), renderer=s["stages_ours"]["renderer"])
     text = report(res)
