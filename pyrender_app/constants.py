@@ -11,6 +11,7 @@ from __future__ import annotations
 
 # --- scene limits (docs/scene-format.md) ------------------------------------
 MAX_SIZE = 16384          # a render target side; GPUs and llvmpipe allow this
+MAX_TEXTURE_SIZE = 16384  # a texture side (texels): GL_MAX_TEXTURE_SIZE of llvmpipe and most GPUs
 # Coordinates (translate, positions, target, mesh vertices after scale and
 # translate) beyond 1e8 in magnitude are out of range: float32 keeps 24 bits, so
 # past 1e8 a vertex cannot be placed to better than ~8 units and squared
@@ -120,6 +121,7 @@ MAX_KEY_PARTS = 16
 # ~70); an OBJ with normals is ~77 bytes of text a triangle: 384 MiB is an OBJ
 # of ~5M triangles, the triangle budget below.
 MAX_MESH_FILE_BYTES = 384 << 20
+MAX_IMAGE_FILE_BYTES = 256 << 20   # a texture image file (read whole, then decoded)
 PLY_HEADER_BYTES = 64 << 10  # a PLY header is read this far for its checks
 OBJ_CHUNK_BYTES = 4 << 20    # the plain-OBJ reader's piece of the file: its text never held whole
 # Triangles in one mesh, checked before a primitive is built and after a file is

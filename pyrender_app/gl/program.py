@@ -132,6 +132,8 @@ def defines(scene, options: Options, extra: bool = False) -> tuple:
         d["MATERIAL_TABLE"] = 1   # objects of several materials: a row per vertex (glsl/common/uniforms.glsl)
     if scene.mesh.colors is not None:
         d["VERTEX_ALBEDO"] = 1    # vertex colours: C per vertex
+    if scene.has_texture():
+        d["TEXTURE"] = 1          # a base-colour texture (glsl/common/texture.glsl); absent: the program as before
     if extra:
         d["EXTRA_OUTPUTS"] = 1    # depth and ids from the same draw; absent otherwise (same keys as before)
         if len(scene.objects) > 1:

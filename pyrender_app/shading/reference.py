@@ -166,8 +166,26 @@ def _stage(scene, mat, surface, P, centroid, vectors, terms, probe):
                 diffuse="diffuse" in terms, specular="specular" in terms, probe=probe)
 
 
-def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
-    """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere)."""
+def texels(scene, t, b) -> "np.ndarray | None":
+    """float64 (K, 3): the base-colour texel at each shaded point (triangles t, barycentrics b),
+    bilinear at uv = sum b_i uv_i, 1 on an untextured object's triangles; None for an untextured scene."""
+    if not scene.has_texture():
+        return None
+    from ..scene.texture import sample_bilinear
+
+    textures, _ = scene.textures()
+    which = scene.face_texture()[t]
+    uv = np.einsum("ki,kij->kj", b, scene.mesh.uvs[scene.mesh.faces[t]])
+    out = np.ones((len(t), 3))
+    for k, texture in enumerate(textures):
+        sel = which == k
+        out[sel] = sample_bilinear(texture, uv[sel])
+    return out
+
+
+def shade(scene, options: Options, tri, bary, probe=NO_PROBE, uv_bary=None) -> np.ndarray:
+    """float64 (H, W, 3) radiance of options.method at every covered pixel (0 elsewhere).
+    uv_bary: the barycentrics texture coordinates interpolate with (default bary)."""
     rec = options.record
     blinn = options.highlight == "blinn"
     mesh = scene.mesh
@@ -181,13 +199,17 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
     albedo = scene.vertex_albedo()
     Cc = None if albedo is None else albedo[corners]          # (K, 3, 3) vertex colours
     mat = Materials(scene, t, None if Cc is None else np.einsum("ki,kij->kj", b, Cc))
+    texel = texels(scene, t, b if uv_bary is None else uv_bary[covered])
+    base_C = mat.C
+    if texel is not None:
+        mat.C = mat.C * texel                                 # C per pixel: ambient and diffuse
     color = mat.ka[:, None] * mat.C                           # ambient
     centroid = Pc.mean(axis=1)
 
     if rec.vertex_terms:
         # Eq. 1 at each corner with exact vectors (the scan-line engine's own formula), then
         # interpolated with b
-        at = mat.at_corners(np.broadcast_to(mat.C[:, None], Pc.shape) if Cc is None else Cc)
+        at = mat.at_corners(np.broadcast_to(base_C[:, None], Pc.shape) if Cc is None else Cc)
         specular = "specular" in rec.vertex_terms and mat.any_specular
         lights = light_arrays(scene, eye)
         V = corner_view(Pc, cam_math.view_direction(scene.camera), scene.camera.viewer == "local",
@@ -196,6 +218,10 @@ def shade(scene, options: Options, tri, bary, probe=NO_PROBE) -> np.ndarray:
         kd = at.kd if "diffuse" in rec.vertex_terms else np.zeros_like(at.kd)
         vc = corner_colours(diff, spec, lights.radiance, at.ka, kd, at.ks, at.C, at.Cs)
         color = np.einsum("ki,kij->kj", b, np.broadcast_to(vc, Pc.shape))
+        if texel is not None:   # the texel times the interpolated ambient + diffuse, not the highlight
+            ad = corner_colours(diff, spec, lights.radiance, at.ka, kd, 0.0 * at.ks, at.C, at.Cs)
+            ad = np.einsum("ki,kij->kj", b, np.broadcast_to(ad, Pc.shape))
+            color = ad * texel + (color - ad)
     if rec.fragment_terms:
         P = np.einsum("ki,kij->kj", b, Pc)
         N = np.einsum("ki,kij->kj", b, Nc)
@@ -220,8 +246,23 @@ def reference_image(renderer, scene, options: Options = Options(), gbuf=None):
 def screen_reference(scene, options: Options, tri) -> np.ndarray:
     """float64 (H, W, 4) as reference_image, on triangle ids `tri` with screen-space linear
     barycentrics: the float64 twin of the scan-line engine's interpolation."""
-    rgb = shade(scene, options, tri, screen_barycentrics(scene, tri))
+    screen = screen_barycentrics(scene, tri)
+    uv_bary = None if not scene.has_texture() else perspective_barycentrics(scene, tri, screen)
+    rgb = shade(scene, options, tri, screen, uv_bary=uv_bary)
     return np.concatenate([rgb, (tri >= 0)[..., None].astype(np.float64)], axis=-1)
+
+
+def perspective_barycentrics(scene, tri, screen) -> np.ndarray:
+    """(H, W, 3) perspective-correct barycentrics of screen-linear ones: b_i / w_i normalized
+    (w_i the corners' clip w), as the scan-line engine divides u/w, v/w by 1/w per pixel."""
+    covered = tri >= 0
+    Pc = scene.mesh.positions[scene.mesh.faces[tri[covered]]] - np.asarray(scene.camera.position, np.float64)
+    vp = cam_math.view_projection(scene.camera)
+    w = Pc @ vp[3, :3] + vp[3, 3]                                              # (K, 3)
+    b = screen[covered] / w
+    out = np.zeros_like(screen)
+    out[covered] = b / b.sum(axis=1, keepdims=True)
+    return out
 
 
 def edge_mask(tri) -> np.ndarray:
