@@ -196,3 +196,20 @@ class OffscreenRenderer:
         api = f"OffscreenRenderer.{call}"
         require_scene(api, scene)
         return Options(method, vectors, highlight, engine=engine, precision=precision).validate(api=api)
+
+
+@contextmanager
+def borrowed(call: str, renderer: "OffscreenRenderer | None") -> "Iterator[OffscreenRenderer]":
+    """The caller's renderer for a block (its context, programs and buffers reused), or a new one
+    released after it where None is given; anything else is InputError naming `call`."""
+    if renderer is not None and not isinstance(renderer, OffscreenRenderer):
+        raise InputError(call, f"renderer: expected a pyrender_app.OffscreenRenderer or None, "
+                               f"got {show_object(renderer)}")
+    if renderer is not None:
+        yield renderer
+        return
+    own = OffscreenRenderer()
+    try:
+        yield own
+    finally:
+        own.release()

@@ -95,9 +95,9 @@ def advise(scene: "Scene", max_error: float, metric: str = DEFAULT_METRIC, engin
     renderer: an OffscreenRenderer to reuse; None makes one. Bad values raise InputError, as
     `pyrender-app advise` exits 2. progress: called after each measured step (a progress bar).
     """
-    from ..offscreen import OffscreenRenderer
+    from ..offscreen import borrowed
     from ..scene.scene import require_scene
-    from ..scene.validate import show, show_object
+    from ..scene.validate import show
     from .comparison import compare
 
     require_scene("advise", scene)
@@ -108,20 +108,12 @@ def advise(scene: "Scene", max_error: float, metric: str = DEFAULT_METRIC, engin
     for key, v, most, none in (("repeats", repeats, MAX_REPEATS, ""), ("frames", frames, MAX_COUNT, " or None")):
         if (v is not None or not none) and (isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= most):
             raise InputError("advise", f"{key}: expected an integer in [1, {most}]{none}, got {show(v)}")
-    if renderer is not None and not isinstance(renderer, OffscreenRenderer):
-        raise InputError("advise", f"renderer: expected a pyrender_app.OffscreenRenderer or None, "
-                                   f"got {show_object(renderer)}")
-    own = renderer is None
-    r = OffscreenRenderer() if own else renderer
-    try:
+    with borrowed("advise", renderer) as r:
         report = compare(scene, None, vectors, highlight, renderer=r, engine=engine, precision=precision)
         if progress:
             progress()
         names = tuple(report["methods"])   # every method the engine runs on this scene
         times, renderer_name = median_times(r, r.unit_scene(scene), names, options, repeats, frames, progress)
-    finally:
-        if own:
-            r.release()
     errors = {n: report["methods"][n][metric] for n in names}
     return decide(metric, budget, engine, renderer_name, errors, times,
                   {"precision": precision, "width": report["width"], "height": report["height"],

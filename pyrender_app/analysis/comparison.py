@@ -191,24 +191,13 @@ def compare(scene: "Scene", methods: "Sequence[str] | str | None" = None, vector
     renderer: an OffscreenRenderer to reuse (its GL context, programs and buffers); None makes one.
     Bad names or options raise InputError, as `pyrender-app compare` exits 2.
     """
-    from ..offscreen import OffscreenRenderer
-
+    from ..offscreen import borrowed
     from ..scene.scene import require_scene
-    from ..scene.validate import show_object
 
     require_scene("compare", scene)
     Options(M.REFERENCE, vectors, highlight, engine=engine, precision=precision).validate(api="compare")
     names = method_names(methods, vectors, highlight, engine, precision, "methods", api="compare")
     names, _ = runnable(scene, names, engine, methods is not None, "compare: methods")
-    if renderer is not None and not isinstance(renderer, OffscreenRenderer):
-        raise InputError("compare", f"renderer: expected a pyrender_app.OffscreenRenderer or None, "
-                                    f"got {show_object(renderer)}")
-    own = renderer is None
-    r = OffscreenRenderer() if own else renderer
-    try:
-        with r.gl() as gl:
-            results, ref = accuracy(r.engines(), scene, names, vectors, highlight, engine=engine, precision=precision)
-            return report(scene, results, names, (ref.shape[1], ref.shape[0]), engine, precision)
-    finally:
-        if own:
-            r.release()
+    with borrowed("compare", renderer) as r, r.gl():
+        results, ref = accuracy(r.engines(), scene, names, vectors, highlight, engine=engine, precision=precision)
+        return report(scene, results, names, (ref.shape[1], ref.shape[0]), engine, precision)
