@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/batch.py --pyrender-python /tmp/pyrender-venv/bin/python [--write-docs]
 
-Every job renders spot.obj (../shared/meshes) from its own camera position on an orbit (framed by
+Every job renders spot.obj (tests/meshes) from its own camera position on an orbit (framed by
 `[camera] frame`) with phong under one directional light and writes NAME.png + NAME.depth.npy.
 Each variant is one fresh process running the local executor (pyrender_app/batch/local.py, the
 code `batch` runs, its manifest included) into an empty folder, timed from its start to its end:
@@ -41,7 +41,8 @@ from core import PYRENDER_LOOK_AT, machine, write_block, spread  # noqa: E402
 from pyrender_app.constants import PNG_DEFLATE_LEVEL  # noqa: E402
 from pyrender_app.interleave import interleave  # noqa: E402
 
-SPOT = Path(__file__).resolve().parents[1].parent / "shared" / "meshes" / "spot.obj"
+from api_vs_pyrender import SPOT  # noqa: E402  (the test suite's real mesh, tests/meshes/spot.obj)
+
 START, END = "<!-- batch numbers: benchmarks/batch.py -->", "<!-- end of batch numbers -->"
 SECTION = "## batch: images per second"
 

@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/depth_ids.py [--rounds 15] [--frames 20] [--write-docs]
 
-One `pa.OffscreenRenderer` renders spot.obj (the shared mesh, framed by `[camera] frame`)
+One `pa.OffscreenRenderer` renders spot.obj (the test suite's real mesh, framed by `[camera] frame`)
 with phong under one directional light, four ways, interleaved round by round
 (pyrender_app/interleave.py: every variant once a round, the order rotated), warmed up:
 `render()` (colour), `render(depth=True)`, `render(depth=True, ids=True)` (the second
