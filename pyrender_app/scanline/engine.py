@@ -419,13 +419,23 @@ def equal_angle_restart(shininess: float) -> int:
     return int(min(max(math.sqrt(EQUAL_ANGLE_TOLERANCE / (n * FLOAT32_EPS)), 2), EQUAL_ANGLE_MAX_PIECE))
 
 
-def run(frame: Frame, mode: int = 0):
-    """raster() on a prepared frame: (rgba (H, W, 4) of the frame's dtype, ids, counts)."""
+def run(frame: Frame, mode: int = 0, target=None):
+    """raster() on a prepared frame: (rgba (H, W, 4) of the frame's dtype, ids, counts).
+
+    target: the (rgba, ids, counts) of an earlier run of this frame, rendered over in place
+    as GL draws into its framebuffer (the raster writes every pixel of rgba and ids in mode 0,
+    so nothing is cleared first); None: new arrays. Modes 1-3 (engine.timings) leave covered
+    pixels of a new rgba at 0 and of a reused one as they were."""
     H, W = frame.shape
-    out = np.zeros((H, W, 4), frame.dtype)
-    ids = np.full((H, W), -1, np.int32)
     nblocks = len(frame.args[8]) - 1
-    counts = np.zeros((nblocks, 2), np.int64)
+    if target is None:
+        out = (np.empty if mode == 0 else np.zeros)((H, W, 4), frame.dtype)
+        ids = np.empty((H, W), np.int32)
+        counts = np.empty((nblocks, 2), np.int64)
+    else:
+        out, ids, counts = target
+        if out.shape != (H, W, 4) or out.dtype != frame.dtype or ids.shape != (H, W) or counts.shape != (nblocks, 2):
+            raise ValueError("run: target is not an earlier run's output of this frame")
     args = list(frame.args)
     cfg = args[10].copy()
     cfg[R.C_MODE] = mode

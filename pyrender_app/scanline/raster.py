@@ -61,6 +61,10 @@ W_SUM, W_LIGHT, W_DIFFUSE, W_ROWS = 0, 3, 6, 7
 V_N, V_DN, V_FACE, V_EP, V_DEP, V_IDF, V_DIDF, V_ROWS = range(8)
 V_RGB, V_DRGB = V_N, V_DN
 
+# the raster's parallel loop: chunks of interleaved row blocks, each with its own scratch
+# (numba's get_num_threads cannot be called there: a ctypes pointer keeps it from the cache)
+CHUNKS = 16
+
 jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 # the span dispatch is inlined into its caller, so a caller that names its loop by a constant
 # (repeat_spans) keeps that branch alone; the setups and loops it calls are compiled once each
@@ -406,8 +410,8 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
            Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, uvp, ttex, texels, tinfo, out, ids, counts):
-    """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
-    visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
+    """Render into out (H, W, 4) (every pixel written in mode 0: 0 where uncovered); ids (H, W)
+    int32 gets the visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
     material table (M, 17), tmat: each triangle's row of it. With cfg[C_TEX]: uvp the
     triangles' (u/w, v/w, 1/w) planes, ttex each one's texture (-1: none), texels the
     textures' linear texels, flat, tinfo their rows (T_*)."""
@@ -418,7 +422,12 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
     nlb = max(nl, 1)
     mode = cfg[C_MODE]
     restart = cfg[C_RESTART]      # > 0: a span is set up afresh every `restart` pixels
-    for b in prange(nblocks):
+    # scratch allocated once per chunk of blocks, not per block (270 blocks' zeroing at 1080p
+    # was ~80 MB of memset a frame); chunk p takes blocks p, p + CHUNKS, ...: interleaved, so
+    # the contiguous range of chunks prange gives each thread covers the whole frame and a
+    # scene whose pixels gather in one part of it still splits evenly over the threads
+    nchunks = min(nblocks, CHUNKS)
+    for p in prange(nchunks):
         depth = np.empty(W, np.float64)
         m = np.empty(A, np.float64)
         k = np.empty(A, np.float64)
@@ -437,64 +446,69 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         w = np.zeros((W_ROWS, W), c.dtype)
         tx = np.ones((W, 3), c.dtype)
         tex = cfg[C_TEX] != 0
-        spans = 0
-        pixels = 0
-        for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
-            tid = ids[y]
-            depth[:] = np.inf
-            yc = y + 0.5
-            for s in range(bin_start[b], bin_start[b + 1]):
-                t = bin_items[s]
-                xl = np.inf
-                xr = -np.inf
-                for e in range(3):
-                    ax_ = xy[t, e, 0]
-                    ay_ = xy[t, e, 1]
-                    bx_ = xy[t, (e + 1) % 3, 0]
-                    by_ = xy[t, (e + 1) % 3, 1]
-                    if (ay_, ax_) > (by_, bx_):   # one order per edge: a shared edge's two
-                        ax_, ay_, bx_, by_ = bx_, by_, ax_, ay_   # triangles get the same bits of xe
-                    if ay_ <= yc < by_:
-                        xe = ax_ + (yc - ay_) * (bx_ - ax_) / (by_ - ay_)
-                        xl = min(xl, xe)
-                        xr = max(xr, xe)
-                if xl >= xr:
+        for b in range(p, nblocks, nchunks):
+            spans = 0
+            pixels = 0
+            for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
+                tid = ids[y]
+                depth[:] = np.inf
+                for i in range(W):
+                    tid[i] = -1
+                yc = y + 0.5
+                for s in range(bin_start[b], bin_start[b + 1]):
+                    t = bin_items[s]
+                    xl = np.inf
+                    xr = -np.inf
+                    for e in range(3):
+                        ax_ = xy[t, e, 0]
+                        ay_ = xy[t, e, 1]
+                        bx_ = xy[t, (e + 1) % 3, 0]
+                        by_ = xy[t, (e + 1) % 3, 1]
+                        if (ay_, ax_) > (by_, bx_):   # one order per edge: a shared edge's two
+                            ax_, ay_, bx_, by_ = bx_, by_, ax_, ay_   # triangles get the same bits of xe
+                        if ay_ <= yc < by_:
+                            xe = ax_ + (yc - ay_) * (bx_ - ax_) / (by_ - ay_)
+                            xl = min(xl, xe)
+                            xr = max(xr, xe)
+                    if xl >= xr:
+                        continue
+                    i0 = max(0, int(math.ceil(xl - 0.5)))
+                    i1 = min(W, int(math.ceil(xr - 0.5)))
+                    for i in range(i0, i1):
+                        z = zp[t, 0] + zp[t, 1] * (i + 0.5 - org[t, 0]) + zp[t, 2] * (yc - org[t, 1])
+                        if z < depth[i] and -1.0 <= z <= 1.0:
+                            depth[i] = z
+                            tid[i] = t
+                if mode == 3:
                     continue
-                i0 = max(0, int(math.ceil(xl - 0.5)))
-                i1 = min(W, int(math.ceil(xr - 0.5)))
-                for i in range(i0, i1):
-                    z = zp[t, 0] + zp[t, 1] * (i + 0.5 - org[t, 0]) + zp[t, 2] * (yc - org[t, 1])
-                    if z < depth[i] and -1.0 <= z <= 1.0:
-                        depth[i] = z
-                        tid[i] = t
-            if mode == 3:
-                continue
-            x = 0
-            while x < W:
-                t = tid[x]
-                if t < 0:
-                    x += 1
-                    continue
-                x1 = x + 1
-                while x1 < W and tid[x1] == t and (restart == 0 or x1 - x < restart):
-                    x1 += 1
-                n = x1 - x
-                dx = x + 0.5 - org[t, 0]
-                dy = yc - org[t, 1]
-                for a in range(A):
-                    m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
-                    k[a] = ap[t, a, 1]
-                shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, mat[tmat[t], M_KS] > 0)
-                if mode == 0:
-                    if tex:
-                        texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
-                    combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
-                spans += 1
-                pixels += n
-                x = x1
-        counts[b, 0] = spans
-        counts[b, 1] = pixels
+                x = 0
+                while x < W:
+                    t = tid[x]
+                    if t < 0:
+                        for a in range(4):
+                            out[y, x, a] = 0.0
+                        x += 1
+                        continue
+                    x1 = x + 1
+                    while x1 < W and tid[x1] == t and (restart == 0 or x1 - x < restart):
+                        x1 += 1
+                    n = x1 - x
+                    dx = x + 0.5 - org[t, 0]
+                    dy = yc - org[t, 1]
+                    for a in range(A):
+                        m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
+                        k[a] = ap[t, a, 1]
+                    shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
+                               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, mat[tmat[t], M_KS] > 0)
+                    if mode == 0:
+                        if tex:
+                            texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
+                        combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
+                    spans += 1
+                    pixels += n
+                    x = x1
+            counts[b, 0] = spans
+            counts[b, 1] = pixels
 
 
 _DUFF_DIFFUSE, _REFLECTION_DIFFUSE = K.SPAN_ID["duff_diffuse_span"], K.SPAN_ID["reflection_diffuse_span"]
