@@ -32,6 +32,7 @@ from ..constants import FLOAT64_TINY, POW_FLOOR, TINY_DIST2   # TINY_DIST2: the 
 from ..errors import InputError
 from ..interleave import interleave
 from . import kernels as K
+from . import powf
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
 from ..shading import methods as M
@@ -381,7 +382,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
     pow_cut = np.where(shin > 0, POW_FLOOR ** (1.0 / np.maximum(shin, FLOAT64_TINY)), 0.0)
     table = np.concatenate([sa.ka[:, None] * sa.color, sa.kd[:, None] * sa.color, sa.ks[:, None] * sa.specular_color,
                             shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None],
-                            sa.color], axis=1)   # raster.M_*
+                            sa.color, inline_pow(dt, shin, pow_cut)[:, None]], axis=1)   # raster.M_*
     texels, tinfo = texture_table(scene, dt)
     args = (W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
             cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
@@ -391,6 +392,20 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
             np.ascontiguousarray(uvp if textured and T else np.zeros((1, 3, 3))),
             np.ascontiguousarray(ttex if textured and T else np.full(1, -1), np.int64), texels, tinfo)
     return Frame(args, (H, W), dt, keep)
+
+
+def inline_pow(dt, shin, cut) -> np.ndarray:
+    """Per material, 1.0 where the raster may take powf.powf for libm's powf: float32, this
+    libm's powf is the one it ports (powf.matches_platform), and every base b the highlight
+    raises (cut < b <= 1) is in the ported path: the exponent n a positive normal float, the
+    cut (as float32) a normal one, n log2(cut) above -125 (the port's range is |n log2 b| < 126)."""
+    if dt is not np.float32 or not powf.matches_platform():
+        return np.zeros(len(shin))
+    tiny = float(np.finfo(np.float32).tiny)
+    n32, cut32 = shin.astype(np.float32).astype(np.float64), cut.astype(np.float32).astype(np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ok = np.isfinite(n32) & (n32 >= tiny) & (cut32 >= tiny) & (n32 * np.log2(np.maximum(cut32, tiny)) > -125.0)
+    return ok.astype(np.float64)
 
 
 def texture_table(scene, dt) -> tuple:

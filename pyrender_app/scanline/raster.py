@@ -31,6 +31,7 @@ from numba import prange  # noqa: E402
 from ..constants import FLOAT64_TINY, TINY2  # noqa: E402
 from . import kernels as K  # noqa: E402
 from .passes import ROWS as SCRATCH_ROWS, vector_passes  # noqa: E402
+from .powf import powf  # noqa: E402
 
 gouraud_span = K.jit(K.gouraud_span)
 for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
@@ -48,8 +49,9 @@ assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
 C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
     C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB, C_SPAN, \
     C_HYBRID, C_SPAN_DIFFUSE, C_TEX, C_OFF_GSPEC = range(24)
-# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks, C
-M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS, M_C = 0, 3, 6, 9, 10, 11, 12, 13, 14
+# a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks, C,
+# 1 where powf.powf stands for libm's pow on every base above the cut (else 0: the libm call)
+M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS, M_C, M_POWF = 0, 3, 6, 9, 10, 11, 12, 13, 14, 17
 # texture table rows (engine.py): offset into the texels, width, height, wrap along u and v (WRAP_*)
 T_OFF, T_W, T_H, T_WRAP_S, T_WRAP_T = range(5)
 WRAP_REPEAT, WRAP_CLAMP, WRAP_MIRROR = range(3)
@@ -335,6 +337,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
     cut = mat[M_CUT]      # bases below it give pow < POW_FLOOR: skipped (powf is most of this loop's time)
     shin = mat[M_SHIN]
     spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
+    inline_pow = mat[M_POWF] != zero   # powf.py's inline powf gives this material's powers to the bit
     hybrid = cfg[C_HYBRID] != 0
     oa = cfg[C_OFF_ALB]
     ar, ag, ab = w[W_SUM], w[W_SUM + 1], w[W_SUM + 2]
@@ -389,7 +392,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
                     b = sj[i]
                     if b > one:
                         b = one
-                    s = math.pow(b, shin) * fj[i]
+                    s = (powf(b, shin) if inline_pow else math.pow(b, shin)) * fj[i]
                     wr[i] += mat[M_KSCS] * s
                     wg[i] += mat[M_KSCS + 1] * s
                     wb[i] += mat[M_KSCS + 2] * s
@@ -412,7 +415,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
            Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, uvp, ttex, texels, tinfo, out, ids, counts):
     """Render into out (H, W, 4) (every pixel written in mode 0: 0 where uncovered); ids (H, W)
     int32 gets the visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
-    material table (M, 17), tmat: each triangle's row of it. With cfg[C_TEX]: uvp the
+    material table (M, 18), tmat: each triangle's row of it. With cfg[C_TEX]: uvp the
     triangles' (u/w, v/w, 1/w) planes, ttex each one's texture (-1: none), texels the
     textures' linear texels, flat, tinfo their rows (T_*)."""
     nblocks = len(bin_start) - 1
