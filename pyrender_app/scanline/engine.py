@@ -564,15 +564,16 @@ def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repea
     per_sample: frames run back to back per timed sample (their mean is the sample),
     so that a small frame's difference of two modes stands above the timer's noise."""
     frames = {m: prepare(scene, replace(options, method=m), restart) for m in methods}
-    for fr in frames.values():
-        run(fr)                                                # compile / load the cache
+    # compile / load the cache; each method's frames are drawn into one set of buffers, as
+    # GL's into its framebuffer (benchmarks/scanline_vs_gl.py)
+    targets = {m: run(fr) for m, fr in frames.items()}
     counts = {}
 
     def seconds(label):
         m, mode = label
         t0 = time.perf_counter()
         for _ in range(per_sample):
-            _, _, c = run(frames[m], mode)
+            _, _, c = run(frames[m], mode, targets[m])
         t = (time.perf_counter() - t0) / per_sample
         if mode == 0:
             counts[m] = c.sum(axis=0)

@@ -29,7 +29,9 @@ import numba  # noqa: E402
 
 from . import kernels as K  # noqa: E402
 
-jit = numba.njit(**K.FLAGS)
+# the passes make no array: compiled without numba's reference counting, so the row views of
+# the scratch they take and pass on cost no atomic count updates (7% of a frame in perf)
+jit = numba.njit(**K.FLAGS, _nrt=False)
 
 # rows of the scratch array `sc` (ROWS x W, the state's dtype), one quantity each
 R_N, R_U, R_E, R_V, R_Q, R_L = 0, 3, 6, 9, 12, 15   # N, N', E - P, V, F - P, L: 3 rows each

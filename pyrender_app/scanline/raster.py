@@ -68,6 +68,9 @@ V_RGB, V_DRGB = V_N, V_DN
 CHUNKS = 16
 
 jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+# a function that makes no array: compiled without numba's reference counting, so the views
+# it takes and passes on cost no atomic count updates (7% of a frame in perf)
+views_only = numba.njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 # the span dispatch is inlined into its caller, so a caller that names its loop by a constant
 # (repeat_spans) keeps that branch alone; the setups and loops it calls are compiled once each
 # (inlining them all into the raster doubled its compile time)
@@ -79,30 +82,36 @@ def _dot(a, b):
 
 
 @jit
-def _unit(v):
+def _unit_into(v, u):
+    """u[0:3] = v / |v|, |v|^2 floored at FLOAT64_TINY (in float64, then u's dtype); no array
+    is made, as nothing a span calls allocates."""
     s = math.sqrt(max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], FLOAT64_TINY))
-    return v / s
+    x, y, z = v[0] / s, v[1] / s, v[2] / s
+    u[0] = x
+    u[1] = y
+    u[2] = z
+
+
+@jit
+def _end(x, y, z, face, how):
+    """One span end's N made unit: normalized (Eq. 2) or wrapped about the face normal (Eq. 27)."""
+    if how == K.MODIFY_NORMALIZE:
+        s = math.sqrt(max(x * x + y * y + z * z, FLOAT64_TINY))
+        return x / s, y / s, z / s
+    hx, hy, hz = face[0] + x, face[1] + y, face[2] + z
+    w = 2.0 * (hx * face[0] + hy * face[1] + hz * face[2]) / max(hx * hx + hy * hy + hz * hz, TINY2)
+    return hx * w - face[0], hy * w - face[1], hz * w - face[2]
 
 
 @jit
 def _modify_ends(m, k, n, face, how):
     """Replace N's span by one between unit end normals: normalized (Eq. 2) or
     wrapped about the face normal (Eq. 27); m, k of N itself."""
-    N1 = m.copy()
-    N2 = m + k * (n - 1)
-    if how == K.MODIFY_NORMALIZE:
-        N1 = _unit(N1)
-        N2 = _unit(N2)
-    else:
-        for N in (N1, N2):
-            H = face + N
-            w = 2.0 * _dot(H, face) / max(_dot(H, H), TINY2)
-            N[:] = H * w - face
-    m[:] = N1
-    if n > 1:
-        k[:] = (N2 - N1) / (n - 1)
-    else:
-        k[:] = 0.0
+    a = _end(m[0], m[1], m[2], face, how)
+    b = _end(m[0] + k[0] * (n - 1), m[1] + k[1] * (n - 1), m[2] + k[2] * (n - 1), face, how)
+    for i in range(3):
+        m[i] = a[i]
+        k[i] = (b[i] - a[i]) / (n - 1) if n > 1 else 0.0
 
 
 @inline
@@ -204,9 +213,11 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
     kN = k[oN:oN + 3]
     if cfg[C_MODIFY] != K.MODIFY_NONE:
         if cfg[C_SURFACE] == K.REFLECTION:
-            Nm = mN - face                      # the slot holds H = n + N (Eq. 28)
-            _modify_ends(Nm, kN, n, face, cfg[C_MODIFY])
-            mN[:] = Nm + face
+            for a in range(3):                  # the slot holds H = n + N (Eq. 28)
+                mN[a] = mN[a] - face[a]
+            _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
+            for a in range(3):
+                mN[a] = mN[a] + face[a]
         else:
             _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
     if kind == K.PAPER_LOOP:
@@ -233,11 +244,11 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
             axis[j, a] = tc[t, 3 + 4 * j + a]
         kpos[j] = tc[t, 6 + 4 * j]
         if prevl:                                              # L'_{-1} = (F - P)/|F - P|
-            axis[j, 0:3] = _unit(m[oF + 3 * j:oF + 3 * j + 3].copy())
+            _unit_into(m[oF + 3 * j:oF + 3 * j + 3], axis[j])
     vs[V_N, 0:3] = mN
     vs[V_DN, 0:3] = kN
     if cfg[C_SURFACE] == K.REFLECTION_PREV:
-        vs[V_FACE, 0:3] = _unit(mN)
+        _unit_into(mN, vs[V_FACE])
     else:
         vs[V_FACE, 0:3] = face
     if cfg[C_LOCAL] != 0:
@@ -256,7 +267,7 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
                       dv, sb, fac, sc)
 
 
-@jit
+@views_only
 def _wrap(i, n, mode):
     """Texel index i wrapped into [0, n) as GL's REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT."""
     if mode == WRAP_REPEAT:
@@ -267,7 +278,7 @@ def _wrap(i, n, mode):
     return 2 * n - 1 - j if j >= n else j
 
 
-@jit
+@views_only
 def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
     """The span's base-colour texels into tx (n, 3): u/w, v/w and 1/w are linear in screen
     space (their planes uvp[t]), stepped per pixel in float64 and divided per pixel (the
@@ -304,7 +315,7 @@ def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
         q += dq
 
 
-@jit
+@views_only
 def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
