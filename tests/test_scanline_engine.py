@@ -208,7 +208,7 @@ def test_timings_run_per_sample_frames_for_each_sample(tmp_path, monkeypatch):
     # a sample is per_sample frames of each mode, so a tiny frame's mode difference is not noise
     from pyrender_app.scanline import engine as E
     calls, real = [], E.run
-    monkeypatch.setattr(E, "run", lambda fr, mode=0: (calls.append(mode), real(fr, mode))[1])
+    monkeypatch.setattr(E, "run", lambda fr, mode=0, target=None: (calls.append(mode), real(fr, mode, target))[1])
     scene = load_toml(tmp_path, MINIMAL_SCENE).with_size(16, 12)
     t = E.timings(scene, ["phong"], sl("phong"), repeats=2, per_sample=3)
     assert calls.count(0) == 1 + 2 * 3 and all(calls.count(m) == 2 * 3 for m in (1, 2, 3))
