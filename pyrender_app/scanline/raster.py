@@ -77,11 +77,6 @@ views_only = numba.njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 @jit
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@jit
 def _unit_into(v, u):
     """u[0:3] = v / |v|, |v|^2 floored at FLOAT64_TINY (in float64, then u's dtype); no array
     is made, as nothing a span calls allocates."""
@@ -191,7 +186,7 @@ def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels
             taylor_span(n, st, c, dv, sb)
 
 
-@jit
+@views_only
 def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
                st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, spec_t):
     """Set up the span from m (attributes at its first pixel) and k (their step per
@@ -229,8 +224,9 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         return
     if kind == K.GOURAUD_LOOP:
         o = cfg[C_OFF_RGB]
-        vs[V_RGB, 0:3] = m[o:o + 3]
-        vs[V_DRGB, 0:3] = k[o:o + 3]
+        for a in range(3):
+            vs[V_RGB, a] = m[o + a]
+            vs[V_DRGB, a] = k[o + a]
         if pixels:
             gouraud_span(n, vs[V_RGB], vs[V_DRGB], rgb)
         return
@@ -245,19 +241,20 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
         kpos[j] = tc[t, 6 + 4 * j]
         if prevl:                                              # L'_{-1} = (F - P)/|F - P|
             _unit_into(m[oF + 3 * j:oF + 3 * j + 3], axis[j])
-    vs[V_N, 0:3] = mN
-    vs[V_DN, 0:3] = kN
+    for a in range(3):                          # element by element: a slice copy may allocate
+        vs[V_N, a] = mN[a]
+        vs[V_DN, a] = kN[a]
+        vs[V_FACE, a] = face[a]
+        if cfg[C_LOCAL] != 0:
+            vs[V_EP, a] = m[oE + a]
+            vs[V_DEP, a] = k[oE + a]
     if cfg[C_SURFACE] == K.REFLECTION_PREV:
         _unit_into(mN, vs[V_FACE])
-    else:
-        vs[V_FACE, 0:3] = face
-    if cfg[C_LOCAL] != 0:
-        vs[V_EP, 0:3] = m[oE:oE + 3]
-        vs[V_DEP, 0:3] = k[oE:oE + 3]
     if cfg[C_SURFACE] == K.HYBRID:
         oI = cfg[C_OFF_IDF]
-        vs[V_IDF, 0:nl] = m[oI:oI + nl]
-        vs[V_DIDF, 0:nl] = k[oI:oI + nl]
+        for a in range(nl):
+            vs[V_IDF, a] = m[oI + a]
+            vs[V_DIDF, a] = k[oI + a]
     spec = cfg[C_SPEC] != 0 and spec_t
     if pixels:
         vector_passes(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
@@ -465,6 +462,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
             pixels = 0
             for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
                 tid = ids[y]
+                orow = out[y]
                 depth[:] = np.inf
                 for i in range(W):
                     tid[i] = -1
@@ -500,7 +498,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     t = tid[x]
                     if t < 0:
                         for a in range(4):
-                            out[y, x, a] = 0.0
+                            orow[x, a] = 0.0
                         x += 1
                         continue
                     x1 = x + 1
@@ -517,7 +515,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     if mode == 0:
                         if tex:
                             texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
-                        combine(cfg, n, out[y], x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
+                        combine(cfg, n, orow, x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
                     spans += 1
                     pixels += n
                     x = x1
