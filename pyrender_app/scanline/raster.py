@@ -55,8 +55,9 @@ M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS, M_C, M_POWF = 0, 3, 6, 9,
 # texture table rows (engine.py): offset into the texels, width, height, wrap along u and v (WRAP_*)
 T_OFF, T_W, T_H, T_WRAP_S, T_WRAP_T = range(5)
 WRAP_REPEAT, WRAP_CLAMP, WRAP_MIRROR = range(3)
-# rows of combine's scratch w: the pixel's r, g, b sums; one light's r, g, b weights; its diffuse factor
-W_SUM, W_LIGHT, W_DIFFUSE, W_ROWS = 0, 3, 6, 7
+# rows of combine's scratch w: the pixel's r, g, b sums; one light's r, g, b weights; its diffuse factor;
+# the powers of its lit pixels (in the order of combine's `lit`)
+W_SUM, W_LIGHT, W_DIFFUSE, W_POW, W_ROWS = 0, 3, 6, 7, 8
 # rows of shade_span's span vectors `vs` (the vector loop's start values and steps): N, its step
 # dN, the face normal (reflection-prev: N'_{-1}), E - P and its step, hybrid's vertex intensities
 # and their steps (one per light); Gouraud's colour and its step take the first two rows
@@ -313,7 +314,7 @@ def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
 
 
 @views_only
-def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
+def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx, lit):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
     with the triangle's row `mat` of the material table (M_* above). A base b with
@@ -351,6 +352,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
     ar, ag, ab = w[W_SUM], w[W_SUM + 1], w[W_SUM + 2]
     wr, wg, wb = w[W_LIGHT], w[W_LIGHT + 1], w[W_LIGHT + 2]
     dd = w[W_DIFFUSE]
+    pw = w[W_POW]
     use_alb = oa > 0 or tex
     if use_alb:   # C per pixel: the vertex colour or the material's, times the texel
         ka = mat[M_KA]
@@ -395,15 +397,31 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
                 wg[i] = dg * dd[i]
                 wb[i] = db * dd[i]
         if spec:
+            # the lit pixels first, then their powers in a loop of nothing else (no branch, each
+            # power independent: the CPU overlaps several), then each added to its pixel
+            cnt = 0
             for i in range(n):
                 if (hybrid or dj[i] > zero) and sj[i] > cut:
-                    b = sj[i]
+                    lit[cnt] = i
+                    cnt += 1
+            if inline_pow:
+                for q in range(cnt):
+                    b = sj[lit[q]]
                     if b > one:
                         b = one
-                    s = (powf(b, shin) if inline_pow else math.pow(b, shin)) * fj[i]
-                    wr[i] += mat[M_KSCS] * s
-                    wg[i] += mat[M_KSCS + 1] * s
-                    wb[i] += mat[M_KSCS + 2] * s
+                    pw[q] = powf(b, shin)
+            else:
+                for q in range(cnt):
+                    b = sj[lit[q]]
+                    if b > one:
+                        b = one
+                    pw[q] = math.pow(b, shin)
+            for q in range(cnt):
+                i = lit[q]
+                s = pw[q] * fj[i]
+                wr[i] += mat[M_KSCS] * s
+                wg[i] += mat[M_KSCS + 1] * s
+                wb[i] += mat[M_KSCS + 2] * s
         r0 = rad[j, 0]
         r1 = rad[j, 1]
         r2 = rad[j, 2]
@@ -456,6 +474,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         sc = np.zeros((SCRATCH_ROWS, W), c.dtype)
         w = np.zeros((W_ROWS, W), c.dtype)
         tx = np.ones((W, 3), c.dtype)
+        lit = np.empty(W, np.int64)
         tex = cfg[C_TEX] != 0
         for b in range(p, nblocks, nchunks):
             spans = 0
@@ -515,7 +534,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                     if mode == 0:
                         if tex:
                             texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
-                        combine(cfg, n, orow, x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx)
+                        combine(cfg, n, orow, x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx, lit)
                     spans += 1
                     pixels += n
                     x = x1
