@@ -58,6 +58,37 @@ def advance(n, a, d, x, y, z):
 
 
 @jit
+def advance_two(n, a, d, x, y, z, b, e, u, v, w):
+    """advance for a, d into x, y, z and for b, e into u, v, w in one loop: six independent
+    chains, so each pixel costs one add's latency, not two."""
+    ax = a[0]
+    ay = a[1]
+    az = a[2]
+    dx = d[0]
+    dy = d[1]
+    dz = d[2]
+    bx = b[0]
+    by = b[1]
+    bz = b[2]
+    ex = e[0]
+    ey = e[1]
+    ez = e[2]
+    for i in range(n):
+        x[i] = ax
+        y[i] = ay
+        z[i] = az
+        u[i] = bx
+        v[i] = by
+        w[i] = bz
+        ax = ax + dx
+        ay = ay + dy
+        az = az + dz
+        bx = bx + ex
+        by = by + ey
+        bz = bz + ez
+
+
+@jit
 def fill(n, a, x, y, z):
     for i in range(n):
         x[i] = a[0]
@@ -276,10 +307,12 @@ def vector_passes(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dE
     one = c[0]
     tiny2 = c[4]
     hybrid = meth == K.HYBRID
-    advance(n, N, dN, sc[R_N], sc[R_N + 1], sc[R_N + 2])
+    if local:                                                  # N and E - P: both chains at once
+        advance_two(n, N, dN, sc[R_N], sc[R_N + 1], sc[R_N + 2], EP, dEP, sc[R_E], sc[R_E + 1], sc[R_E + 2])
+    else:
+        advance(n, N, dN, sc[R_N], sc[R_N + 1], sc[R_N + 2])
     surface(n, meth, c, nf, sc)
     if local:
-        advance(n, EP, dEP, sc[R_E], sc[R_E + 1], sc[R_E + 2])
         if wrapv:                                              # Eq. 38
             wrap(n, c, vdir, sc[R_E], sc[R_E + 1], sc[R_E + 2], sc[R_V], sc[R_V + 1], sc[R_V + 2],
                  sc[R_BASE], False)
