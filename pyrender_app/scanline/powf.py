@@ -78,40 +78,20 @@ def _fma(typingctx, a, b, c):
     return sig, codegen
 
 
-@intrinsic
-def _f32_bits(typingctx, x):
-    sig = types.uint32(types.float32)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(32))
-    return sig, codegen
-
-
-@intrinsic
-def _f32_from_bits(typingctx, i):
-    sig = types.float32(types.uint32)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.FloatType())
-    return sig, codegen
+def _bitcast(src, dst, ir_dst):
+    """An intrinsic reinterpreting a src's bits as dst (asuint / asfloat in glibc's source)."""
+    @intrinsic
+    def cast(typingctx, x):
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], ir_dst)
+        return dst(src), codegen
+    return cast
 
 
-@intrinsic
-def _f64_bits(typingctx, x):
-    sig = types.uint64(types.float64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-    return sig, codegen
-
-
-@intrinsic
-def _f64_from_bits(typingctx, i):
-    sig = types.float64(types.uint64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-    return sig, codegen
+_f32_bits = _bitcast(types.float32, types.uint32, ir.IntType(32))
+_f32_from_bits = _bitcast(types.uint32, types.float32, ir.FloatType())
+_f64_bits = _bitcast(types.float64, types.uint64, ir.IntType(64))
+_f64_from_bits = _bitcast(types.uint64, types.float64, ir.DoubleType())
 
 
 @jit

@@ -505,8 +505,14 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                         continue
                     i0 = max(0, int(math.ceil(xl - 0.5)))
                     i1 = min(W, int(math.ceil(xr - 0.5)))
+                    # the plane's terms read once a span: inside the loop the stores to depth
+                    # and tid kept the compiler from hoisting them (they might alias)
+                    z0 = zp[t, 0]
+                    zx = zp[t, 1]
+                    ox = org[t, 0]
+                    zy = zp[t, 2] * (yc - org[t, 1])
                     for i in range(i0, i1):
-                        z = zp[t, 0] + zp[t, 1] * (i + 0.5 - org[t, 0]) + zp[t, 2] * (yc - org[t, 1])
+                        z = z0 + zx * (i + 0.5 - ox) + zy
                         if z < depth[i] and -1.0 <= z <= 1.0:
                             depth[i] = z
                             tid[i] = t
