@@ -1,55 +1,42 @@
-"""The scenes the claims are measured on, built from scene-file text (docs/scene-format.md),
-so the command needs no file from the repository."""
+"""The scenes the claims are measured on: the demo and the full-screen bench scene read from
+assets/ (shipped in the package as pyrender_app.assets), and scenes built from them."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from ..scene.primitives import icosphere
-from ..scene.scene import parse_scene
+from ..scene.scene import load_scene, parse_scene
 
-# The built-in demo (assets/demo.toml; tests/test_claims.py holds the two equal), in parts:
-# the other scenes here take its material and lights.
-DEMO_MESH = """
-[mesh]
-primitive = "torus"
-major_radius = 1.0
-minor_radius = 0.45
-major_sections = 20
-minor_sections = 10
-"""
-LIGHTING = """
-[material]
-color = [0.85, 0.55, 0.35]
-specular_color = [1.0, 1.0, 1.0]
-ka = 0.05
-kd = 0.7
-ks = 0.5
-shininess = 40.0
 
-[[lights]]
-type = "directional"
-direction = [-0.4, -0.6, -1.0]
-intensity = 0.8
+def asset(name: str) -> Path:
+    """assets/NAME: the installed copy (pyrender_app/assets/) or the checkout's top-level assets/,
+    as gl/shaders.glsl_dir finds glsl/."""
+    here = Path(__file__).resolve().parent.parent
+    for folder in (here / "assets", here.parent / "assets"):
+        if (folder / "demo.toml").is_file():
+            return folder / name
+    from importlib.resources import files
+    return Path(str(files("pyrender_app.assets"))) / name
 
-[[lights]]
-type = "point"
-position = [1.6, 1.2, 1.6]
-attenuation = [1.0, 0.05, 0.02]
-color = [0.9, 0.95, 1.0]
-"""
-DEMO = DEMO_MESH + LIGHTING + """
-[camera]
-position = [0.0, -2.6, 3.0]
-target = [0.0, -0.2, 0.0]
-up = [0.0, 0.0, 1.0]
-fov_y = 45.0
-width = 640
-height = 480
-viewer = "local"
-"""
+
+def _asset_scene(name: str, label: str):
+    """The asset's scene, named `label` in reports (not the path it was installed at)."""
+    return replace(load_scene(asset(name)), path=label)
+
+
+def demo():
+    """The built-in demo, assets/demo.toml."""
+    return _asset_scene("demo.toml", "assets/demo.toml")
+
+
+def fullscreen(w=960, h=540):
+    """The fragment-bound timing scene, assets/bench_fullscreen.toml (a coarse sphere from close by,
+    covering the frame), at a size that keeps a frame near 5 ms on llvmpipe."""
+    return _asset_scene("bench_fullscreen.toml", "assets/bench_fullscreen.toml").with_size(w, h)
 
 
 def _camera(distance: float, w: int, h: int) -> str:
@@ -57,24 +44,20 @@ def _camera(distance: float, w: int, h: int) -> str:
     return f'\n[camera]\nposition = [0.0, 0.0, {distance}]\nwidth = {w}\nheight = {h}\nviewer = "local"\n'
 
 
+def _demo_lit(text: str, file: str, base: Path | None = None):
+    """The mesh and camera of `text` under the demo's material and lights (the light written
+    with them only makes the text a whole scene: the demo's replace it)."""
+    s = parse_scene(text + '[[lights]]\ntype = "directional"\ndirection = [0.0, 0.0, -1.0]\n', file, base)
+    return replace(demo(), mesh=s.mesh, camera=s.camera, path=file)
+
+
 def _icosphere(subdivisions: int) -> str:
     return f'[mesh]\nprimitive = "icosphere"\nsubdivisions = {subdivisions}\n'
 
 
-def demo():
-    return parse_scene(DEMO, "<claims: demo>")
-
-
-def fullscreen(w=960, h=540):
-    """The fragment-bound timing scene: a coarse sphere from close by, covering the frame (as
-    assets/bench_fullscreen.toml), at a size that keeps a frame near 5 ms on llvmpipe."""
-    return parse_scene(_icosphere(1) + LIGHTING + _camera(1.35, w, h), "<claims: fullscreen sphere>")
-
-
 def refined(subdivisions: int, w=240, h=180):
     """The icosphere at a subdivision level: 20 * 4^k triangles."""
-    return parse_scene(_icosphere(subdivisions) + LIGHTING + _camera(3.2, w, h),
-                       f"<claims: icosphere({subdivisions})>")
+    return _demo_lit(_icosphere(subdivisions) + _camera(3.2, w, h), f"<claims: icosphere({subdivisions})>")
 
 
 def blob_obj(subdivisions: int = 3) -> str:
@@ -93,5 +76,4 @@ def blob(folder: Path, w=480, h=480):
     from ..atomic import write_text
 
     write_text(Path(folder) / "blob.obj", blob_obj())
-    return parse_scene('[mesh]\npath = "blob.obj"\n' + LIGHTING + _camera(3.2, w, h), "<claims: blob>",
-                       base=Path(folder))
+    return _demo_lit('[mesh]\npath = "blob.obj"\n' + _camera(3.2, w, h), "<claims: blob>", Path(folder))
