@@ -111,14 +111,14 @@ def _shading_options(p, method_default=M.REFERENCE, scanline_only=True):
 
 def _many_methods_options(p):
     """What compare and bench share: the scene, the methods and how they shade."""
-    p.add_argument("scene", help=SCENE_HELP)
-    p.add_argument("--methods", help="comma-separated method names (default: all the engine runs; "
+    p.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
+    p.add_argument("--methods", metavar="a,b,...", help="comma-separated method names (default: all the engine runs; "
                                      "see `pyrender-app methods`)")
     p.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
     p.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
-    p.add_argument("--width", type=_size, help=WIDTH_HELP)
-    p.add_argument("--height", type=_size, help=HEIGHT_HELP)
-    p.add_argument("--out", required=True, help="output folder (created if missing)")
+    p.add_argument("--width", metavar="W", type=_size, help=WIDTH_HELP)
+    p.add_argument("--height", metavar="H", type=_size, help=HEIGHT_HELP)
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder (created if missing)")
     _engine_options(p)
 
 
@@ -131,20 +131,20 @@ def build_parser() -> argparse.ArgumentParser:
                            help="one of the commands below; `pyrender-app COMMAND --help` lists its options")
 
     r = sub.add_parser("render", help="render one method to PNG and/or raw float32")
-    r.add_argument("scene", help=SCENE_HELP)
+    r.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
     _shading_options(r)
     _engine_options(r)
-    r.add_argument("--width", type=_size, help=WIDTH_HELP)
-    r.add_argument("--height", type=_size, help=HEIGHT_HELP)
-    r.add_argument("--output", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
-    r.add_argument("--raw", help="float32 .npy, shape (height, width, 4)")
-    r.add_argument("--depth", help="float32 .npy, shape (height, width): eye-space distance along the "
+    r.add_argument("--width", metavar="W", type=_size, help=WIDTH_HELP)
+    r.add_argument("--height", metavar="H", type=_size, help=HEIGHT_HELP)
+    r.add_argument("--output", metavar="FILE.png", help="PNG file (default: SCENE-METHOD.png here, unless --raw is given)")
+    r.add_argument("--raw", metavar="FILE.npy", help="float32 .npy, shape (height, width, 4)")
+    r.add_argument("--depth", metavar="FILE.npy", help="float32 .npy, shape (height, width): eye-space distance along the "
                                    "view axis, inf where uncovered")
     r.add_argument("--linear", action="store_true",
                    help="store the PNG's RGB linear, as the raw values clamped (default: sRGB-encoded, "
                         "as image viewers expect)")
     r.add_argument("--srgb", action="store_true", help="the default, kept for older scripts")
-    r.add_argument("--ids", help="int32 .npy, shape (height, width): the index of the object seen at each "
+    r.add_argument("--ids", metavar="FILE.npy", help="int32 .npy, shape (height, width): the index of the object seen at each "
                                  "pixel in the scene's objects, -1 where uncovered")
     r.add_argument("--background", type=_color, metavar="R,G,B",
                    help="fill uncovered pixels with this linear colour, each in [0, 1], and make the PNG "
@@ -155,47 +155,47 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="time each method side by side: bench.json and an error-vs-time plot")
     _many_methods_options(b)
-    b.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+    b.add_argument("--repeats", metavar="N", type=_repeats, default=BENCH_REPEATS,
                    help=f"timed rounds (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
-    b.add_argument("--frames", type=_positive, default=None,
+    b.add_argument("--frames", metavar="N", type=_positive, default=None,
                    help="draws per timed sample (default: enough for ~100 ms)")
     b.add_argument("--no-specialization", action="store_true",
                    help="skip the specialized-vs-uber program measurement")
-    b.add_argument("--layers", type=_positive, default=None,
+    b.add_argument("--layers", metavar="N", type=_positive, default=None,
                    help="times the mesh is drawn per frame (depth test <=, so every layer is shaded; "
                         "default: 1, or enough for ~1 ms where a frame is faster, as on a GPU)")
 
     a = sub.add_parser("advise", help="the fastest method within an error budget on this scene and machine: "
                                       "advise.json and advise.png")
-    a.add_argument("scene", help=SCENE_HELP)
+    a.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
     a.add_argument("--max-error", type=_budget, required=True, metavar="E",
                    help="the largest error allowed, in the metric's units (>= 0)")
     a.add_argument("--metric", choices=ADVISE_METRICS, default=ADVISE_METRICS[0],
                    help="the error bounded, as compare reports it against float64 phong (default max_abs_error)")
     a.add_argument("--vectors", choices=M.VECTOR_MODES, default=None, help=VECTORS_HELP)
     a.add_argument("--highlight", choices=M.HIGHLIGHTS, default=M.DEFAULT_HIGHLIGHT, help=HIGHLIGHT_HELP)
-    a.add_argument("--width", type=_size, help=WIDTH_HELP)
-    a.add_argument("--height", type=_size, help=HEIGHT_HELP)
-    a.add_argument("--out", required=True, help="output folder (created if missing): advise.json and advise.png")
-    a.add_argument("--repeats", type=_repeats, default=BENCH_REPEATS,
+    a.add_argument("--width", metavar="W", type=_size, help=WIDTH_HELP)
+    a.add_argument("--height", metavar="H", type=_size, help=HEIGHT_HELP)
+    a.add_argument("--out", metavar="DIR", required=True, help="output folder (created if missing): advise.json and advise.png")
+    a.add_argument("--repeats", metavar="N", type=_repeats, default=BENCH_REPEATS,
                    help=f"timed rounds, as bench's (default {BENCH_REPEATS}, at most {MAX_REPEATS})")
-    a.add_argument("--frames", type=_positive, default=None,
+    a.add_argument("--frames", metavar="N", type=_positive, default=None,
                    help="frames per timed sample (default: bench's, enough for ~100 ms on GL)")
     _engine_options(a)
 
     s = sub.add_parser("stress", help="every hard case x every method: NaN/Inf and error table")
-    s.add_argument("--out", required=True, help="output folder (created if missing): stress.json and its page")
-    s.add_argument("--methods", help="comma-separated method names (default: all)")
+    s.add_argument("--out", metavar="DIR", required=True, help="output folder (created if missing): stress.json and its page")
+    s.add_argument("--methods", metavar="a,b,...", help="comma-separated method names (default: all)")
 
     v = sub.add_parser("view", help="interactive window (keys: h)")
-    v.add_argument("scene", help=SCENE_HELP)
+    v.add_argument("scene", metavar="SCENE", help=SCENE_HELP)
     _shading_options(v, scanline_only=False)
     _engine_options(v)
-    v.add_argument("--width", type=_size, help="window width in pixels (default: the scene camera's)")
-    v.add_argument("--height", type=_size, help="window height in pixels (default: the scene camera's)")
-    v.add_argument("--frames", type=_positive, help="draw N frames, then exit")
-    v.add_argument("--screenshot", help="with --frames: save what the window shows (PNG)")
-    v.add_argument("--keys", help="mode keys to press before the first frame, e.g. 5ds "
+    v.add_argument("--width", metavar="W", type=_size, help="window width in pixels (default: the scene camera's)")
+    v.add_argument("--height", metavar="H", type=_size, help="window height in pixels (default: the scene camera's)")
+    v.add_argument("--frames", metavar="N", type=_positive, help="draw N frames, then exit")
+    v.add_argument("--screenshot", metavar="FILE.png", help="with --frames: save what the window shows (PNG)")
+    v.add_argument("--keys", metavar="KEYS", help="mode keys to press before the first frame, e.g. 5ds "
                                   "(method 5, difference heat map, split): for scripted captures")
 
     sub.add_parser("methods", help="list the methods with their equations and operation counts")
@@ -205,19 +205,19 @@ def build_parser() -> argparse.ArgumentParser:
     ba.add_argument("jobs", metavar="JOBS.jsonl",
                     help="one job a line: {\"name\", \"scene\", \"method\", \"camera\", \"width\", \"height\", "
                          "\"outputs\", ...} (docs/batch.md); scene paths relative to this file")
-    ba.add_argument("--out", required=True, help="output folder (created if missing); a rerun skips the jobs "
+    ba.add_argument("--out", metavar="DIR", required=True, help="output folder (created if missing); a rerun skips the jobs "
                                                  "its manifest.jsonl says are done")
-    ba.add_argument("--workers", type=_positive, default=None,
+    ba.add_argument("--workers", metavar="N", type=_positive, default=None,
                     help="worker processes, each with one renderer (default: the CPUs)")
     ba.add_argument("--executor", choices=("local", "dask"), default="local",
                     help="local: a process pool here (default); dask: a dask.distributed cluster "
                          "(pip install 'pyrender-app[cluster]')")
-    ba.add_argument("--address", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
+    ba.add_argument("--address", metavar="ADDR", help="with --executor dask: an existing scheduler (tcp://HOST:PORT); "
                                       "default: a local cluster of --workers processes")
 
     cl = sub.add_parser("claims", help="measure the paper's claims: claims.json and claims.html")
-    cl.add_argument("--out", required=True, help="output folder: claims.json and claims.html")
-    cl.add_argument("--repeats", type=_repeats, default=31,
+    cl.add_argument("--out", metavar="DIR", required=True, help="output folder: claims.json and claims.html")
+    cl.add_argument("--repeats", metavar="N", type=_repeats, default=31,
                     help=f"timed rounds per timing (default 31, at most {MAX_REPEATS})")
     return p
 

@@ -1,5 +1,6 @@
 """The README's Python example runs as written, and the command line documents every option:
-a help line for each in `--help`, each in the README's synopsis."""
+a help line for each in `--help`, the README's and docs/cli.md's synopsis and docs/cli.md's
+option tables as benchmarks/cli_docs.py generates them from the parser."""
 
 from __future__ import annotations
 
@@ -8,9 +9,20 @@ import re
 
 from helpers import REPO
 
+import pytest
+
 from pyrender_app.cli import build_parser
 
 README = (REPO / "README.md").read_text()
+CLI_DOC = (REPO / "docs" / "cli.md").read_text()
+
+
+@pytest.fixture(scope="module")
+def cli_docs():
+    import sys
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import cli_docs
+    return cli_docs
 
 
 def _subparsers() -> dict:
@@ -59,3 +71,32 @@ def test_the_readme_method_table_is_measured_at_the_size_make_demo_renders():
     assert f"at {w}x{h}" in " ".join(table.split())
     script = (REPO / "benchmarks" / "method_pictures.py").read_text()
     assert f'"--width", type=int, default={w})' in script and f'"--height", type=int, default={h})' in script
+
+
+REGENERATE = "run: .venv/bin/python benchmarks/cli_docs.py --write README.md --write docs/cli.md"
+
+
+def test_the_synopses_and_option_tables_are_the_parsers(cli_docs):
+    synopsis = cli_docs.synopsis()
+    for name, text in (("README.md", README), ("docs/cli.md", CLI_DOC)):
+        assert cli_docs.between(text, cli_docs.SYNOPSIS_BEGIN, cli_docs.SYNOPSIS_END) == synopsis, \
+            f"{name}'s synopsis is not the parser's: {REGENERATE}"
+    assert cli_docs.between(CLI_DOC, cli_docs.OPTIONS_BEGIN, cli_docs.OPTIONS_END) == cli_docs.options(), \
+        f"docs/cli.md's option tables are not the parser's: {REGENERATE}"
+
+
+def test_an_option_added_to_the_parser_changes_both_documents(cli_docs):
+    # what the test above compares moves with a new option, its choices and its default
+    p = build_parser()
+    before = cli_docs.synopsis(p), cli_docs.options(p)
+    cli_docs.commands(p)["render"].add_argument("--tonemap", choices=("none", "aces"), default="aces",
+                                                help="a new option")
+    after = cli_docs.synopsis(p), cli_docs.options(p)
+    assert "[--tonemap none|aces]" in after[0] and "[--tonemap" not in before[0]
+    assert "| `--tonemap` | `none` `aces` | `aces` | a new option |" in after[1]
+
+
+def test_docs_cli_names_no_option_the_parser_lacks():
+    options = {o for p in _subparsers().values() for a in p._actions for o in a.option_strings}
+    named = set(re.findall(r"(?<![\w-])--[a-z][a-z0-9-]*", CLI_DOC))
+    assert named and named <= options, named - options
