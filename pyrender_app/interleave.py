@@ -3,11 +3,13 @@
 The one protocol of every timer in the package (the GL `bench`, the scan-line loops, setups,
 operations and frame modes): a slow drift of the machine (another process, the clock, the
 cache) then falls on every variant alike instead of on whichever runs first or last, and a
-same-round ratio compares neighbours in time.
+same-round ratio compares neighbours in time (round_ratios). per_sample sizes a sample in frames
+for every timer that runs several frames a sample.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Callable, Hashable, Sequence
 
 
@@ -35,3 +37,16 @@ def interleave(labels: Sequence[Hashable], rounds: int, sample: Callable, *, war
         if after_round is not None and i >= warmup:
             after_round()
     return samples
+
+
+def round_ratios(a: list, b: list) -> list:
+    """a[r] / b[r] per round, rounds whose b is not positive left out (an inner loop
+    timed as a difference of two frame times can come out <= 0 on a tiny frame)."""
+    return [x / y for x, y in zip(a, b) if y > 0]
+
+
+def per_sample(seconds: Callable[[], float], target_s: float, most: int, floor_s: float = 1e-6) -> int:
+    """Frames per timed sample so that one sample lasts about target_s: seconds() (one frame's
+    time) once to compile and warm the caches, then once timed; 1 to `most`."""
+    seconds()
+    return max(1, min(most, math.ceil(target_s / max(seconds(), floor_s))))

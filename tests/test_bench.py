@@ -146,9 +146,39 @@ def test_overdraw_layers_shade_the_same_picture(ctx, tmp_path):
 
 
 def test_relative_time_pairs_samples_of_the_same_round():
+    import statistics
+
+    from pyrender_app.interleave import round_ratios
+
     # same-round ratios 1, 2, 0.55 -> median 1 (a ratio of the medians would say 10 / 5 = 2)
-    assert bench.paired_ratio([1.0, 10.0, 11.0], [1.0, 5.0, 20.0]) == pytest.approx(1.0)
-    assert bench.paired_ratio([3.0, 3.3], [1.5, 1.65]) == pytest.approx(2.0)
+    assert statistics.median(round_ratios([1.0, 10.0, 11.0], [1.0, 5.0, 20.0])) == pytest.approx(1.0)
+    assert round_ratios([3.0, 3.3], [1.5, 1.65]) == pytest.approx([2.0, 2.0])
+    # a round whose base came out <= 0 (a difference of two frame times) is left out, not inf or < 0
+    assert round_ratios([1.0, 2.0, 3.0], [0.5, 0.0, -1.0]) == [2.0]
+
+
+def test_one_timing_protocol_sizes_every_sample_and_takes_every_ratio():
+    # the calibration and the ratio live once, in interleave.py: no timer restates them
+    import re
+
+    from helpers import REPO
+
+    for path in (REPO / "pyrender_app").rglob("*.py"):
+        if path.name == "interleave.py":
+            continue
+        text = path.read_text()
+        where = path.relative_to(REPO)
+        assert not re.search(r"ceil\([A-Za-z_.]*(TARGET|target)[A-Za-z_]* / ", text), f"{where}: a sample calibration"
+        assert not re.search(r"def (paired_ratio|round_ratios|frames_per_sample|per_sample)\b", text), where
+
+
+def test_per_sample_warms_up_then_sizes_a_sample_from_one_timed_frame():
+    from pyrender_app.interleave import per_sample
+
+    times = iter([5.0, 0.003])                           # the first (a compile) is not the one used
+    assert per_sample(lambda: next(times), 0.1, 1000) == 34            # ceil(0.1 / 0.003)
+    assert per_sample(lambda: 0.0, 0.1, 1000) == 1000                  # the floor keeps it finite, `most` caps it
+    assert per_sample(lambda: 1.0, 0.1, 1000) == 1                     # a slow frame: one a sample
 
 
 def test_a_difference_the_timer_did_not_resolve_is_never_reported_as_0():

@@ -36,7 +36,7 @@ from contextlib import nullcontext
 
 import moderngl
 
-from ..interleave import interleave
+from ..interleave import interleave, per_sample
 from ..shading import methods as M
 
 WARMUP_ROUNDS = 2
@@ -78,9 +78,7 @@ def layers_for(renderer, vao) -> int:
 
 def frames_for(renderer, vao, layers: int = 1) -> int:
     """K so that one sample lasts about TARGET_SAMPLE_S."""
-    _draw_frames(renderer, vao, 1, layers)
-    t = _draw_frames(renderer, vao, 1, layers)
-    return max(1, min(MAX_FRAMES, math.ceil(TARGET_SAMPLE_S / max(t, 1e-6))))
+    return per_sample(lambda: _draw_frames(renderer, vao, 1, layers), TARGET_SAMPLE_S, MAX_FRAMES)
 
 
 def time_variants(variants: dict, repeats: int, frames: int, advance=None, layers: int = 1) -> dict:
@@ -118,18 +116,21 @@ def scanline_samples(scene, names, options, repeats: int, frames: int | None = N
     from dataclasses import replace
 
     from .. import scanline
-    from ..scanline.engine import frames_per_sample
+    from ..scanline.engine import prepare, run
 
     base = M.REFERENCE
     timed = tuple(names) if base in names else (base,) + tuple(names)
     options = replace(options, method=base)
-    per_sample = frames or frames_per_sample(scene, options, SCANLINE_SAMPLE_S, MAX_FRAMES)
-    return scanline.timings(scene, timed, options, repeats, per_sample=per_sample), per_sample
+    if not frames:
+        frame = prepare(scene, options)
 
+        def seconds():
+            t0 = time.perf_counter()
+            run(frame)
+            return time.perf_counter() - t0
 
-def paired_ratio(xs: list, base: list) -> float:
-    """Median over rounds of xs[r] / base[r]."""
-    return statistics.median(x / b for x, b in zip(xs, base))
+        frames = per_sample(seconds, SCANLINE_SAMPLE_S, MAX_FRAMES)
+    return scanline.timings(scene, timed, options, repeats, per_sample=frames), frames
 
 
 def summary(ms: list) -> dict:

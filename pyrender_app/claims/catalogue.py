@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..interleave import round_ratios
 from ..shading import methods as M
 
 from . import record as V
@@ -482,8 +483,8 @@ def division_slower_than_multiplication(data):
         return record("division-slower-than-multiplication", "4.2", statement,
                       ("conditional", "not timed here (no numba)"), {"scanline": NOT_MEASURED}, how)
     m = {k: V.ratio_summary(v) for k, v in ops.items()}
-    lat = V.ratio_summary([d / x for d, x in zip(ops["div latency"], ops["mul latency"])])
-    thr = V.ratio_summary([d / x for d, x in zip(ops["div throughput"], ops["mul throughput"])])
+    lat = V.ratio_summary(round_ratios(ops["div latency"], ops["mul latency"]))
+    thr = V.ratio_summary(round_ratios(ops["div throughput"], ops["mul throughput"]))
     m = {"ns": m, "latency_ratio": lat, "throughput_ratio": thr, "much": MUCH_SLOWER}
     lo, hi = V.interval(lat)
     if lo >= MUCH_SLOWER:

@@ -3,11 +3,14 @@ against the float64 evaluation of Phong (compare's)."""
 
 from __future__ import annotations
 
+import statistics
+
 from ..shading import methods as M
 
 import numpy as np
 
-from ..analysis.bench import frames_for, paired_ratio, summary, time_variants
+from ..analysis.bench import frames_for, summary, time_variants
+from ..interleave import round_ratios
 from ..shading.options import Options
 from .record import faster, ratio_summary
 
@@ -38,7 +41,7 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
     return {"scene": scene.path, "size": [w, h], "triangles": len(scene.mesh.faces),
             "covered_fraction": float((tri >= 0).mean()), "frames_per_sample": frames,
             "methods": {n: summary(samples[n]) for n in TIMED},
-            "relative_to_phong": {n: paired_ratio(samples[n], samples[M.PHONG.name]) for n in TIMED},
+            "relative_to_phong": {n: statistics.median(round_ratios(samples[n], samples[M.PHONG.name])) for n in TIMED},
             "ratios": {p: _pair(samples, a, b) for p, (a, b) in PAIRS.items()}}
 
 
@@ -46,7 +49,7 @@ EXTRA_BATCHES = 3
 
 
 def _pair(samples, a, b):
-    return ratio_summary([x / y for x, y in zip(samples[a], samples[b])])
+    return ratio_summary(round_ratios(samples[a], samples[b]))
 
 
 def vector_timing(ctx, scene, repeats: int) -> dict:

@@ -595,22 +595,6 @@ def _unresolved(diffs: list, count: int) -> str:
             f"{ns[0]:.2f} to {ns[-1]:.2f} ns)")
 
 
-def frames_per_sample(scene, options: Options, target_s: float, most: int) -> int:
-    """Frames per timed sample so that one sample of the whole frame lasts about target_s."""
-    fr = prepare(scene, options)
-    run(fr)                                                    # compile / load the cache
-    t0 = time.perf_counter()
-    run(fr)
-    t = time.perf_counter() - t0
-    return max(1, min(most, math.ceil(target_s / max(t, 1e-6))))
-
-
-def round_ratios(a: list, b: list) -> list:
-    """a[r] / b[r] per round, rounds whose b is not positive left out (an inner loop
-    timed as a difference of two frame times can come out <= 0 on a tiny frame)."""
-    return [x / y for x, y in zip(a, b) if y > 0]
-
-
 def describe(options: Options) -> str:
     """What bench.json's `renderer` says of this engine: engine, precision, numba, threads, CPU."""
     import numba
