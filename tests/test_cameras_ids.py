@@ -305,3 +305,32 @@ def test_colour_alone_compiles_the_program_it_compiled_before_and_ids_add_their_
     assert extra.defines == {**plain.defines, "EXTRA_OUTPUTS": 1, "OBJECT_IDS": 1} and extra.key != plain.key
     one = describe(pa.Scene(mesh=sphere(), lights=scene.lights, camera=scene.camera), Options(), extra=True)
     assert "OBJECT_IDS" not in one.defines   # one object: id 0 everywhere, no attribute
+
+
+def test_ndc_to_pixels_lands_where_k_projects_a_point():
+    # the one viewport transform (both engines' rasterizers and the float64 twin use it) after the
+    # package's projection, against the pinhole K written here: u = cx + fx x/(-z), v = cy - fy y/(-z)
+    from pyrender_app.scene.camera import ndc_to_pixels, view_projection
+
+    cam = pa.Camera(intrinsics=K, pose=CAMERA_POSE, width=W, height=H, near=0.1, far=20.0)
+    rng = np.random.default_rng(7)
+    local = np.column_stack([rng.uniform(-1, 1, (50, 2)), -rng.uniform(0.5, 8.0, 50)])   # in front
+    world = local @ CAMERA_POSE[:3, :3].T + CAMERA_POSE[:3, 3]
+    clip = (world - CAMERA_POSE[:3, 3]) @ view_projection(cam)[:, :3].T + view_projection(cam)[:, 3]
+    sx, sy = ndc_to_pixels(clip[:, :3] / clip[:, 3:], W, H)
+    fx, fy, cx, cy = K
+    np.testing.assert_allclose(sx, cx + fx * local[:, 0] / -local[:, 2], atol=1e-9)
+    np.testing.assert_allclose(sy, cy - fy * local[:, 1] / -local[:, 2], atol=1e-9)
+    corners = ndc_to_pixels(np.array([[-1.0, 1.0], [1.0, -1.0]]), W, H)
+    assert corners[0].tolist() == [0.0, W] and corners[1].tolist() == [0.0, H]   # row 0 at the top
+
+
+def test_ndc_to_pixels_is_written_once():
+    import re
+
+    from helpers import REPO
+
+    for path in (REPO / "pyrender_app").rglob("*.py"):
+        if path.as_posix().endswith("scene/camera.py"):
+            continue
+        assert not re.search(r"ndc\[\.\.\., ?0\] \+ 1|1(\.0)? - ndc\[\.\.\., ?1\]", path.read_text()), path

@@ -129,8 +129,7 @@ def screen_triangles(sa, s0: int, W: int, H: int):
     src, Wc, ndc = guard_band(src, Wc, ndc)
     area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
         - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
-    sx = (ndc[..., 0] + 1.0) * 0.5 * W
-    sy = (1.0 - ndc[..., 1]) * 0.5 * H
+    sx, sy = cam_math.ndc_to_pixels(ndc, W, H)
     # the raster covers columns ceil(xl - 0.5) .. ceil(xr - 0.5) - 1 of rows ceil(y0 - 0.5) ..
     # ceil(y1 - 0.5) - 1 (half-open): none in the box, none drawn; a pixel's margin for rounding
     with np.errstate(invalid="ignore"):
@@ -248,8 +247,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
         """One piece's kept triangles: screen corners, depth plane, attribute planes, the
         per-triangle constants and materials (and the attributes' offsets in a plane row)."""
         T = len(keep)
-        sx = (ndc[..., 0] + 1.0) * 0.5 * W                     # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
-        sy = (1.0 - ndc[..., 1]) * 0.5 * H                     # row 0 at the top
+        sx, sy = cam_math.ndc_to_pixels(ndc, W, H)
         xy = np.ascontiguousarray(np.stack([sx, sy], -1))
         del sx, sy
         # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);

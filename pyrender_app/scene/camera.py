@@ -113,6 +113,12 @@ def view_projection(cam) -> np.ndarray:
     return projection(cam) @ view
 
 
+def ndc_to_pixels(ndc, width, height) -> tuple:
+    """(x, y) in pixels of NDC x, y (ndc[..., 0], ndc[..., 1]): GL's viewport transform, the
+    pixel centre i + 0.5 at NDC 2 (i + 0.5) / width - 1, and y flipped so that row 0 is the top."""
+    return (ndc[..., 0] + 1.0) * 0.5 * width, (1.0 - ndc[..., 1]) * 0.5 * height
+
+
 def view_distance(ndc_z, cam, covered) -> np.ndarray:
     """float32 eye-space distance along the view axis (-z_eye) from NDC z in float64,
     inf where not covered: the inverse of the projection's third and fourth rows."""

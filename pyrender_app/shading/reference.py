@@ -289,8 +289,7 @@ def screen_barycentrics(scene, tri) -> np.ndarray:
     clip = np.einsum("ij,kcj->kci", cam_math.view_projection(cam)[:, :3], Pc) \
         + cam_math.view_projection(cam)[:, 3]
     ndc = clip[..., :2] / clip[..., 3:4]
-    sx = (ndc[..., 0] + 1.0) * 0.5 * w
-    sy = (1.0 - ndc[..., 1]) * 0.5 * h
+    sx, sy = cam_math.ndc_to_pixels(ndc, w, h)
     rows, cols = np.nonzero(covered)
     px, py = cols + 0.5, rows + 0.5
     x0, y0 = sx[:, 0], sy[:, 0]
