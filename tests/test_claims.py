@@ -360,7 +360,20 @@ def test_blinn_condition_says_where_the_reasoning_holds(base):
 
 def test_every_claim_is_in_the_catalogue_once(base):
     got = [r["id"] for r in C.evaluate(base)]
-    assert sorted(got) == sorted(IDS) and len(set(got)) == len(got)
+    assert got == list(IDS) and len(set(got)) == len(got)      # in the README table's order
+
+
+def test_every_claim_function_is_listed_with_its_summary(base):
+    # a claim is listed by the decorator that gives it its summary: a public function of the
+    # catalogue taking the measurements that is not listed (so has no summary) fails here
+    import inspect
+
+    public = {f for n, f in vars(C).items() if inspect.isfunction(f) and f.__module__ == C.__name__
+              and not n.startswith("_") and list(inspect.signature(f).parameters) == ["data"]}
+    assert public - {C.evaluate} == set(C.CLAIMS) and len(C.CLAIMS) == len(IDS)
+    for claim, r in zip(C.CLAIMS, C.evaluate(base)):
+        assert isinstance(r["measured"]["summary"], str) and r["measured"]["summary"], claim.__name__
+        assert r["measured"]["summary"] == claim.summary(r["measured"])
 
 
 # --- the mathematics, checked independently ------------------------------------------
