@@ -253,3 +253,16 @@ def test_every_registry_record_names_a_chunk_and_a_float64_surface():
             assert callable(m.surface), m.name
         else:
             assert m.glsl is None and m.surface is None, m.name
+
+
+def test_describe_means_one_thing_the_program_of_a_scene():
+    # one name, one meaning: the text the scan-line engine and `methods` give are
+    # scanline.engine.renderer_name and commands.methods.listing
+    import ast
+
+    from helpers import REPO
+
+    found = {str(p.relative_to(REPO)): n for p in (REPO / "pyrender_app").rglob("*.py")
+             for n in ast.walk(ast.parse(p.read_text())) if isinstance(n, ast.FunctionDef) and n.name == "describe"}
+    assert list(found) == ["pyrender_app/gl/program.py"], found
+    assert ast.unparse(found["pyrender_app/gl/program.py"].returns) == "Program"

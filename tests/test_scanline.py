@@ -123,8 +123,8 @@ def test_counted_numbers_count_each_operation():
 
 
 def test_methods_command_shows_the_counted_loops_beside_the_papers():
-    from pyrender_app.commands.methods import describe
-    out = describe()
+    from pyrender_app.commands.methods import listing
+    out = listing()
     assert ("scan-line loop (phong): duff-eq34, Duff + R.V by Eq. 34: the paper's Phong (Fig. 2): counted "
             "4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts per pixel; paper 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts") in out
     assert "scan-line loop (diffuse): reflection-diffuse, reflection's N'.L (Eq. 30-32): counted 4 adds, 1 divs" in out

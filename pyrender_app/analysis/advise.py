@@ -70,10 +70,10 @@ def median_times(r, scene, names, options: Options, repeats: int, frames: int | 
     from .bench import gl_samples, scanline_samples
 
     if options.engine == M.SCANLINE:
-        from ..scanline.engine import describe
+        from ..scanline.engine import renderer_name
 
         t, _ = scanline_samples(scene, names, options, repeats, frames)
-        return {n: statistics.median(t[n]["frame_rounds_ms"]) for n in names}, describe(options)
+        return {n: statistics.median(t[n]["frame_rounds_ms"]) for n in names}, renderer_name(options)
     from ..gl.platforms import renderer_string
 
     with r.gl() as gl:

@@ -113,7 +113,7 @@ def accuracy(sc, options: Options) -> dict:
 
 def measure(repeats: int, precision: str = "float32", size=SIZE, span_scenes=None) -> dict:
     from ..scanline import looptime as T
-    from ..scanline.engine import describe
+    from ..scanline.engine import renderer_name
 
     options = Options(engine=M.SCANLINE, precision=precision)
     timed = T.time_pairs(pairs(), ratio_summary, precision, min_rounds=max(repeats, 6))
@@ -123,7 +123,7 @@ def measure(repeats: int, precision: str = "float32", size=SIZE, span_scenes=Non
     from .scenes import demo
     scenes_ = span_scenes if span_scenes is not None else {"demo 640x480": demo(), "demo 1920x1080": demo().with_size(1920, 1080)}
     return {
-        "engine": f"{describe(options)}, each inner loop alone on 1 thread",
+        "engine": f"{renderer_name(options)}, each inner loop alone on 1 thread",
         "mix": mix(),
         "pairs": timed["pairs"],
         "rounds": timed["rounds"],

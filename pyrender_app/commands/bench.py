@@ -109,7 +109,7 @@ def run_scanline(args, s) -> int:
     """The scan-line engine's bench: whole frames timed round by round as GL's are,
     plus each method's inner loop alone (ns per shaded pixel) and span setup
     (pyrender_app/scanline/engine.py: timings)."""
-    from ..scanline.engine import describe
+    from ..scanline.engine import renderer_name
 
     ctx = create_context()
     engines = Engines(Renderer(ctx))           # GL for the float64 reference's G-buffer only
@@ -147,7 +147,7 @@ def run_scanline(args, s) -> int:
             entry["unresolved"] = t[n]["unresolved"]
         methods[n] = entry
     result = {
-        "renderer": describe(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
+        "renderer": renderer_name(s.options(base)), "engine": M.SCANLINE, "precision": s.precision,
         "gl_version": f"not used for drawing (the reference's G-buffer: {gl_version_string(ctx)})",
         "width": w, "height": h, "repeats": args.repeats, "methods": methods,
         "scene": str(args.scene), "vectors": s.vectors, "highlight": s.highlight,

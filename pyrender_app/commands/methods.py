@@ -8,7 +8,7 @@ from ..shading import methods as M
 
 
 def run(args) -> int:
-    print(describe())
+    print(listing())
     return 0
 
 
@@ -16,7 +16,7 @@ def _fmt(ops: dict) -> str:
     return ", ".join(f"{ops[k]:g} {k}" for k in M.OPS if ops.get(k)) or "0"
 
 
-def describe() -> str:
+def listing() -> str:
     """What `pyrender-app methods` prints: each method in registry order, then the vector equations."""
     lines = ["per-fragment counts: one directional light, infinite viewer, phong highlight, "
              "as our GLSL is written (rule: pyrender_app/shading/methods.py)"]

@@ -593,7 +593,7 @@ def _unresolved(diffs: list, count: int) -> str:
             f"{ns[0]:.2f} to {ns[-1]:.2f} ns)")
 
 
-def describe(options: Options) -> str:
+def renderer_name(options: Options) -> str:
     """What bench.json's `renderer` says of this engine: engine, precision, numba, threads, CPU."""
     import numba
 
