@@ -130,8 +130,7 @@ def screen_triangles(sa, s0: int, W: int, H: int):
     src, Wc, ndc = guard_band(src, Wc, ndc)
     area = (ndc[:, 1, 0] - ndc[:, 0, 0]) * (ndc[:, 2, 1] - ndc[:, 0, 1]) \
         - (ndc[:, 2, 0] - ndc[:, 0, 0]) * (ndc[:, 1, 1] - ndc[:, 0, 1])
-    sx = (ndc[..., 0] + 1.0) * 0.5 * W
-    sy = (1.0 - ndc[..., 1]) * 0.5 * H
+    sx, sy = cam_math.ndc_to_pixels(ndc, W, H)
     # the raster covers columns ceil(xl - 0.5) .. ceil(xr - 0.5) - 1 of rows ceil(y0 - 0.5) ..
     # ceil(y1 - 0.5) - 1 (half-open): none in the box, none drawn; a pixel's margin for rounding
     with np.errstate(invalid="ignore"):
@@ -249,8 +248,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
         """One piece's kept triangles: screen corners, depth plane, attribute planes, the
         per-triangle constants and materials (and the attributes' offsets in a plane row)."""
         T = len(keep)
-        sx = (ndc[..., 0] + 1.0) * 0.5 * W                     # pixel centre i + 0.5 <-> NDC 2(i+0.5)/W - 1
-        sy = (1.0 - ndc[..., 1]) * 0.5 * H                     # row 0 at the top
+        sx, sy = cam_math.ndc_to_pixels(ndc, W, H)
         xy = np.ascontiguousarray(np.stack([sx, sy], -1))
         del sx, sy
         # attributes at the ORIGINAL corners (vertex lighting as GL's vertex stage);
@@ -621,23 +619,7 @@ def _unresolved(diffs: list, count: int) -> str:
             f"{ns[0]:.2f} to {ns[-1]:.2f} ns)")
 
 
-def frames_per_sample(scene, options: Options, target_s: float, most: int) -> int:
-    """Frames per timed sample so that one sample of the whole frame lasts about target_s."""
-    fr = prepare(scene, options)
-    run(fr)                                                    # compile / load the cache
-    t0 = time.perf_counter()
-    run(fr)
-    t = time.perf_counter() - t0
-    return max(1, min(most, math.ceil(target_s / max(t, 1e-6))))
-
-
-def round_ratios(a: list, b: list) -> list:
-    """a[r] / b[r] per round, rounds whose b is not positive left out (an inner loop
-    timed as a difference of two frame times can come out <= 0 on a tiny frame)."""
-    return [x / y for x, y in zip(a, b) if y > 0]
-
-
-def describe(options: Options) -> str:
+def renderer_name(options: Options) -> str:
     """What bench.json's `renderer` says of this engine: engine, precision, numba, threads, CPU."""
     import numba
 
