@@ -111,7 +111,7 @@ def test_scanline_frame_modes_interleave_and_rotate(monkeypatch):
 
     order = []
     monkeypatch.setattr(E, "prepare", lambda scene, options, restart=0: options.method)
-    monkeypatch.setattr(E, "run", lambda fr, mode=0: order.append((fr, mode)) or (None, None, np.ones((2, 2), np.int64)))
+    monkeypatch.setattr(E, "run", lambda fr, mode=0, target=None: order.append((fr, mode)) or (None, None, np.ones((2, 2), np.int64)))
     out = E.timings(None, ["phong", "duff"], repeats=3)
     timed = order[2:]                                                  # after one compile run per method
     labels = [(m, mode) for m in ("phong", "duff") for mode in range(4)]
