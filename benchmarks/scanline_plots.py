@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/scanline_plots.py [--out docs/images]
 
 scanline-drift.png: max |float32 - float64| along one span against its length
-(pyrender_app/scanline/drift.py: the engine's own compiled loops, both
+(pyrender_app/measure/drift.py: the engine's own compiled loops, both
 precisions), for the diffuse base N'.L, the highlight base R.V and the
 highlight after the power (n = 40), without and with the restart remedy
 (each span set up afresh from float64 every 256 pixels).
@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from pyrender_app.scanline import drift as D
+    from pyrender_app.measure import drift as D
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True)
     for ax, (key, label) in zip(axes, (("NL", "N'.L"), ("RV", "R.V"), ("pow40", "(R.V)^40"))):

@@ -577,7 +577,7 @@ def test_equal_angle_in_float32_is_within_2e3_of_float64_at_1080p(shininess):
 
 
 def test_the_drift_study_measures_equal_angle_in_the_engines_pieces():
-    from pyrender_app.scanline import drift as D
+    from pyrender_app.measure import drift as D
 
     assert "equal_angle_span" in D.KINDS                     # in the drift table with the other loops
     whole = D.drift("equal_angle_span", 1024, shininess=())

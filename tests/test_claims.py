@@ -12,7 +12,7 @@ import pytest
 from helpers import APP, REPO, run_env
 
 from pyrender_app.claims import catalogue as C
-from pyrender_app.claims import counts, maths, provider, record as V, scenes
+from pyrender_app.claims import arithmetic as counts, maths, provider, record as V, scenes
 
 IDS = ("prop-2.1", "duff-op-count", "hybrid-op-count", "reflection-op-count", "reflection-faster-than-duff",
        "hybrid-faster-than-phong", "eq34-faster-than-eq33", "reflection-indistinguishable", "spot-narrower-eq37",
@@ -76,7 +76,7 @@ def verdict(claim, data):
 
 def timed(pairs, **extra):
     """A scan-line provider's dict with these {pair: per-round ratios}."""
-    from pyrender_app.claims.scanline import pairs as loops
+    from pyrender_app.claims.scanline_claims import pairs as loops
     return {"engine": "e", "pairs": {p: {"ratios": r, "decided": "different", "loops": list(loops()[p])}
                                      for p, r in pairs.items()}, **extra}
 
@@ -207,7 +207,7 @@ def test_f_minus_p_verdict_follows_count_and_time(base):
 
 def test_a_small_effect_with_a_tight_interval_is_equal_not_slower():
     # within 1 +- 2% is checked before faster/slower: a 0.4% effect is not there (docs/claims.md)
-    from pyrender_app.scanline import looptime as T
+    from pyrender_app.measure import looptime as T
     tight = V.ratio_summary(list(np.linspace(1.003, 1.005, 31)))
     assert tight["ci95"][0] > 1.0
     assert V.faster(tight) == "equal" and T.decided(tight) == "equivalent"
@@ -216,7 +216,7 @@ def test_a_small_effect_with_a_tight_interval_is_equal_not_slower():
 
 def test_a_pairs_loops_run_adjacent_a_b_b_a_then_b_a_a_b(monkeypatch):
     # time_pairs' schedule, with a timer that records instead of timing
-    from pyrender_app.scanline import looptime as T
+    from pyrender_app.measure import looptime as T
     log = []
     monkeypatch.setattr(T, "_timer", lambda loops, n, dt: lambda lp: log.append(lp) or 1.0)
     out = T.time_pairs({"p": ("a", "b"), "q": ("c", "d")}, V.ratio_summary, min_rounds=2, max_rounds=2)
@@ -472,7 +472,7 @@ def test_mean_span_counts_runs_of_one_triangle():
 # --- the scan-line engine's measurements plug in --------------------------------------
 
 def test_provider_absent_means_not_measured_and_present_means_used(monkeypatch):
-    import pyrender_app.claims.scanline as S
+    import pyrender_app.claims.scanline_claims as S
     monkeypatch.setattr(S, "measure", lambda repeats, precision: {
         "engine": "fake", "pairs": {"eq34/eq33": {"ratios": [0.7] * 6, "decided": "different"}}}, raising=False)
     got = provider.measure_scanline(3)
@@ -607,7 +607,7 @@ def test_reflection_on_a_real_model_of_the_papers_size(ctx, shared_spot):
 
 def test_a_full_provider_leaves_no_scanline_part_unmeasured(base, monkeypatch):
     """What the scan-line engine returns (provider.py's contract) reaches every claim."""
-    import pyrender_app.claims.scanline as S
+    import pyrender_app.claims.scanline_claims as S
 
     rounds = [0.8, 0.82, 0.79, 0.81, 0.8, 0.8]
     full = {"engine": "scanline float32 (fake)",

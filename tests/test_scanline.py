@@ -9,8 +9,7 @@ from hypothesis import strategies as st
 
 from pyrender_app.shading import methods as M
 from pyrender_app.shading import surfaces as ref
-from pyrender_app import scanline as S
-from pyrender_app.scanline import counts as C
+from pyrender_app.measure import opcount as C
 from pyrender_app.scanline import kernels as K
 
 # Forward differences accumulate rounding: after n steps of a quadratic the
@@ -30,7 +29,7 @@ def _run(loop, N1, N2, L, V, n, face=None):
     face = face if face is not None else (N1 + N2) / np.linalg.norm(N1 + N2)
     Hb = (L + V) / np.linalg.norm(L + V)
     st_ = np.zeros(K.STATE)
-    K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, Hb, L @ V, 0.3, 0.01, st_)
+    K.SETUP_OF[span](n, m + face if M.LOOPS[loop].h_slot else m, k, face, L, V, Hb, L @ V, 0.3, 0.01, st_)
     dv, sb = np.zeros(n), np.zeros(n)
     getattr(K, span)(n, st_, np.asarray(K.CONSTANTS), dv, sb)
     N = N1 + np.arange(n)[:, None] * k
@@ -115,11 +114,12 @@ def test_counted_ops_per_pixel_equal_the_papers():
 
 
 def test_counted_numbers_count_each_operation():
-    ops = S.Ops()
-    a, b = S.Counted(2.0, ops), S.Counted(8.0, ops)
-    r = 1 - (a + b) * a / S.csqrt(b)
+    from pyrender_app.measure.counted import Counted, Ops, csqrt
+    ops = Ops()
+    a, b = Counted(2.0, ops), Counted(8.0, ops)
+    r = 1 - (a + b) * a / csqrt(b)
     assert abs(r.v - (1 - 20 / 8 ** 0.5)) < 1e-15
-    assert ops == S.Ops(adds=1, subs=1, muls=1, divs=1, sqrts=1)
+    assert ops == Ops(adds=1, subs=1, muls=1, divs=1, sqrts=1)
 
 
 def test_methods_command_shows_the_counted_loops_beside_the_papers():
@@ -128,3 +128,24 @@ def test_methods_command_shows_the_counted_loops_beside_the_papers():
     assert ("scan-line loop (phong): duff-eq34, Duff + R.V by Eq. 34: the paper's Phong (Fig. 2): counted "
             "4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts per pixel; paper 4 adds, 1 subs, 3 muls, 1 divs, 1 sqrts") in out
     assert "scan-line loop (diffuse): reflection-diffuse, reflection's N'.L (Eq. 30-32): counted 4 adds, 1 divs" in out
+
+
+def test_the_generated_dispatch_runs_each_table_entry_by_its_number():
+    # raster.run_paper_loop is generated from the one table (shading/methods.py LOOPS): branch
+    # LOOP_NUMBER[id] runs that entry's own setup and span, nothing else
+    from pyrender_app.measure.opcount import span_inputs
+    from pyrender_app.scanline import raster as R
+    n = 16
+    m, k, face, L, V, Hb, LV, i0, di = span_inputs(n)
+    c = np.asarray(K.CONSTANTS)
+    assert len(K.SPANS) == len(M.LOOPS) and R.dispatch_source(K.SPANS).count("if s == ") == len(M.LOOPS)
+    for lid, p in M.LOOPS.items():
+        mm = m + face if p.h_slot else m
+        got = [np.zeros(n), np.zeros(n)]
+        R.run_paper_loop.py_func(K.LOOP_NUMBER[lid], n, mm.copy(), k, face, L, V, Hb, LV, i0, di, np.zeros(K.STATE),
+                                 c, *got, True)
+        st_ = np.zeros(K.STATE)
+        want = [np.zeros(n), np.zeros(n)]
+        getattr(K, p.setup)(n, mm.copy(), k, face, L, V, Hb, LV, i0, di, st_)
+        getattr(K, p.span)(n, st_, c, *want)
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1]), lid

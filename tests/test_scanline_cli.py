@@ -107,8 +107,8 @@ def test_render_gl_does_not_import_numba(scene, tmp_path):
 
 def test_the_claims_scanline_measurements_time_the_engine_s_loops_in_pairs():
     from pyrender_app.claims import provider, scenes
-    from pyrender_app.claims import scanline as SC
-    from pyrender_app.scanline import counts as C
+    from pyrender_app.claims import scanline_claims as SC
+    from pyrender_app.measure import opcount as C
     got = provider.check(SC.measure(repeats=3, size=(64, 48), span_scenes={"demo 64x48": scenes.demo().with_size(64, 48)}))
     # the compiled mix of every paper loop is its counted operations
     ir = {"adds": "fadd", "subs": "fsub", "muls": "fmul", "divs": "fdiv", "sqrts": "sqrt"}
@@ -125,14 +125,13 @@ def test_the_claims_scanline_measurements_time_the_engine_s_loops_in_pairs():
 
 
 def test_the_point_light_pairs_compute_what_their_claims_compare():
-    # Sections 5-6's minimal loops (looptime.POINT_LOOPS), float64: F - P advanced equals F - P
+    # Sections 5-6's experiment loops (looptime.POINT_LOOPS), float64: F - P advanced equals F - P
     # formed from the advanced P (to rounding); Eq. 36, Eq. 38 and Eq. 37 are close to the
     # normalized vectors they replace, not equal; every output varies along the span
-    from pyrender_app.scanline import looptime as T
+    from pyrender_app.measure import looptime as T
     out = {}
     for lp in T.POINT_LOOPS:
-        fn, head, st, k = T._args(lp, 512, np.float64)
-        o = T._outs(512, k, np.float64)
+        fn, head, st, o = T._args(lp, 512, np.float64)
         fn(*head, *T._fresh(st), *o)
         out[lp] = o[0]
         assert np.ptp(o[0]) > 1e-6, lp
@@ -143,3 +142,20 @@ def test_the_point_light_pairs_compute_what_their_claims_compare():
         assert 1e-9 < np.abs(out[a] - out[b]).max() < 0.01, a
 
 
+
+
+def test_the_loop_timer_times_the_frames_own_vector_passes():
+    # VECTOR_LOOPS run scanline/passes.vector_passes, the function the raster calls: a point
+    # light's L by Eq. 35 and by Eq. 36 give close, different N'.L; both are timed
+    from pyrender_app.measure import looptime as T
+    from pyrender_app.scanline import passes as P
+    out = {}
+    for lp in T.VECTOR_LOOPS:
+        fn, head, st, o = T._args(lp, 512, np.float64)
+        assert fn is P.vector_passes
+        fn(*head, *T._fresh(st), *o)
+        out[lp] = o[0][0]
+        assert np.ptp(out[lp]) > 1e-6, lp
+    assert 1e-9 < np.abs(out[T.VECTOR_EXACT_LOOP] - out[T.VECTOR_WRAP_LOOP]).max() < 0.01
+    ns = T.time_loops(tuple(T.VECTOR_LOOPS), rounds=2, n=4096)
+    assert all(len(v) == 2 and min(v) > 0 for v in ns.values())

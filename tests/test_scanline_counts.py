@@ -1,4 +1,4 @@
-"""The engine's inner loops (pyrender_app/scanline/kernels.py) as compiled: the
+"""The engine's inner loops (pyrender_app/scanline/kernels.py, passes.py) as compiled: the
 counted loops compute the compiled loops' values, and their counted operations are
 the compiled LLVM IR's (so what is counted is what runs); each timed pair's compiled pixel loops differ
 in their instruction mix exactly as the paper's counts differ; float32 state
@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from pyrender_app.shading import methods as M
-from pyrender_app.scanline import counts as C
+from pyrender_app.measure import opcount as C
 from pyrender_app.scanline import kernels as K
 
-# the timed pairs of `claims` (pyrender_app/claims/scanline.py PAIRS): loop a, loop b
+# the timed pairs of `claims` (pyrender_app/claims/scanline_claims.py pairs): loop a, loop b
 PAIRS = {
     "reflection-faster-than-duff": ("reflection-diffuse", "duff-diffuse"),
     "reflection-faster-than-duff (Eq. 34)": ("reflection-eq34", "duff-eq34"),
@@ -28,8 +28,8 @@ IR_OP = {"adds": "fadd", "subs": "fsub", "muls": "fmul", "divs": "fdiv", "sqrts"
 
 
 def _mix(loop):
-    from pyrender_app.scanline import mix
-    return mix.per_pixel(M.LOOPS[loop].span, 1 if loop.endswith("diffuse") else 2)
+    from pyrender_app.measure import mix
+    return mix.per_pixel(M.LOOPS[loop].span, M.LOOPS[loop].outputs)
 
 
 @pytest.mark.parametrize("claim", list(PAIRS))
@@ -60,16 +60,17 @@ POINT_PAIR_DIFFERENCE = {
 
 
 def _point_mix(loop):
-    from pyrender_app.scanline import looptime as T
-    from pyrender_app.scanline import mix
+    from pyrender_app.measure import looptime as T
+    from pyrender_app.measure import mix
     span, st = T.point_state(loop, 64, np.float64)
-    counted, _, _ = K.count_span(getattr(K, span), 16, T.point_state(loop, 16, np.float64)[1])
+    from pyrender_app.measure import point_loops as PL
+    counted, _, _ = C.count_span(getattr(PL, span), 16, T.point_state(loop, 16, np.float64)[1])
     return mix.per_pixel(span, 1, st=st), C.full(counted)
 
 
 def test_every_timed_pair_is_covered_by_a_compiled_mix_test():
-    from pyrender_app.claims import scanline as SC
-    from pyrender_app.scanline import looptime as T
+    from pyrender_app.claims import scanline_claims as SC
+    from pyrender_app.measure import looptime as T
     covered = {(M.LOOPS[a].span, M.LOOPS[b].span) for a, b in PAIRS.values()} | {
         (M.LOOPS["hybrid"].span, M.LOOPS["phong-vector"].span)}
     for name, (a, b) in SC.pairs().items():
@@ -78,7 +79,7 @@ def test_every_timed_pair_is_covered_by_a_compiled_mix_test():
 
 @pytest.mark.parametrize("pair", list(POINT_PAIR_DIFFERENCE))
 def test_point_light_pairs_compile_to_their_counted_operations_and_differ_only_in_the_claim(pair):
-    from pyrender_app.claims import scanline as SC
+    from pyrender_app.claims import scanline_claims as SC
     a, b = SC.pairs()[pair]
     got = {x: _point_mix(x) for x in (a, b)}
     for x, (mix, counted) in got.items():
@@ -99,7 +100,7 @@ def test_python_default_error_model_would_add_a_test_per_division():
     # why FLAGS picks error_model="numpy": under numba's default every division gets a
     # zero-divisor compare and branch, which the paper's C loops do not have
     import numba
-    from pyrender_app.scanline import mix
+    from pyrender_app.measure import mix
     src = K.duff_eq33_span
     flags = dict(K.FLAGS, cache=False, error_model="python")
     f = numba.njit(**flags)(src)
@@ -114,14 +115,11 @@ def test_python_default_error_model_would_add_a_test_per_division():
 
 
 def test_counted_and_compiled_loops_compute_the_same_values():
-    from pyrender_app.scanline import drift as D
+    from pyrender_app.measure import drift as D
     n = 32
     for span in ("reflection_eq34_span", "duff_eq34_span", "hybrid_span"):
         dv, sb = D.run_span(span, n, np.float64)
-        m, k, face, L, V, H, LV, i0, di = C.span_inputs(n)
-        st = np.zeros(K.STATE)
-        K.SETUP_OF[span](n, m + face if span.startswith("reflection") else m, k, face, L, V, H, LV, i0, di, st)
-        _, cdv, csb = K.count_span(getattr(K, span), n, st)
+        _, cdv, csb = C.count_span(getattr(K, span), n, C.paper_state(span, n))
         np.testing.assert_allclose(dv, [float(v) for v in cdv], rtol=0, atol=1e-15)
         np.testing.assert_allclose(sb, [float(v) for v in csb], rtol=0, atol=1e-15)
 
@@ -130,7 +128,7 @@ def test_counted_and_compiled_loops_compute_the_same_values():
 def test_float32_state_compiles_to_float32_arithmetic(loop):
     # numba promotes float32 with a Python float literal to float64; the loops take
     # their constants from an array of the state's dtype, so none may appear
-    from pyrender_app.scanline import mix
+    from pyrender_app.measure import mix
     ir = mix.ir_of(M.LOOPS[loop].span)
     assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 4
     assert not re.findall(r"f(add|sub|mul|div) double ", ir)
@@ -142,7 +140,7 @@ def test_float32_state_compiles_to_float32_arithmetic(loop):
 # every 256 px keeps spans of any length below 2e-5.
 @pytest.mark.parametrize("kind", ["duff_eq34_span", "hybrid_span", "reflection_eq34_span"])
 def test_float32_drift_within_the_documented_bound(kind):
-    from pyrender_app.scanline import drift as D
+    from pyrender_app.measure import drift as D
     long = D.drift(kind, 4096, shininess=())
     assert max(long["NL"], long["RV"]) < 2e-4
     fixed = D.drift(kind, 16384, shininess=(), restart=256)
@@ -154,23 +152,43 @@ def test_vector_loop_normalizes_once_per_pixel_and_the_wraps_not_at_all():
     # one directional light, infinite viewer: phong and duff take the one square root
     # of Eq. 2 per pixel; reflection, reflection-prev (Eq. 27) and newton take none
     for surface in (K.PHONG, K.DUFF):
-        ops = C.vector_ops_per_pixel(surface)
+        ops = C.vector_ops(surface)
         assert ops["sqrts"] == 1 and ops["divs"] == 1
     for surface in (K.REFLECTION, K.REFLECTION_PREV, K.HYBRID, K.NEWTON):
-        assert C.vector_ops_per_pixel(surface)["sqrts"] == 0
-    assert C.vector_ops_per_pixel(K.REFLECTION_PREV)["adds"] == C.vector_ops_per_pixel(K.REFLECTION)["adds"] + 3
+        assert C.vector_ops(surface)["sqrts"] == 0
+    assert C.vector_ops(K.REFLECTION_PREV)["adds"] == C.vector_ops(K.REFLECTION)["adds"] + 3
 
 
-def test_float32_vector_loop_compiles_to_float32_arithmetic():
-    # the loop of point/spot lights and a local viewer: powf and sqrtf, never double
-    args = K.vector_span_args(np.float32, K.PHONG, True, False, True, True, N=(0.1, 0.2, 0.9),
-                              dN=(0.01, -0.01, 0), EP=(0.1, 0.1, 1), dEP=(0.01, 0, 0), Ldir=[(0.3, 0.4, 0.866)],
-                              FP=[(1, 1, 1)], spot=[1], S=[(0, 0, 1)], axis=[(0, 0, 1)], kpos=[1.0], sexp=[8.0],
-                              att=[(1, 0.1, 0.1)], useatt=True, psub=True, Fp=[(1, 1, 1)], idf=(0.5, 0.5),
-                              didf=(0, 0))                       # psub on: its adds too
-    fresh = K.jit(K.vector_span, cache=False)
-    fresh(16, **args, **{o: np.zeros((2, 16), np.float32) for o in ("dv", "sb", "fac")})
-    ir = fresh.inspect_llvm(fresh.signatures[0])
-    assert len(re.findall(r"f(add|sub|mul|div) float ", ir)) > 50
-    assert not re.findall(r"f(add|sub|mul|div) double ", ir) and "fpext" not in ir
-    assert "@llvm.pow.f32" in ir and "@sqrtf" in ir
+def test_float32_vector_passes_compile_to_float32_arithmetic():
+    # the frame's loop for point/spot lights and a local viewer, every pass it calls compiled
+    # afresh for float32 state: powf and square roots in float32, never double
+    from pyrender_app.measure import mix
+    from pyrender_app.scanline import passes as P
+    v = C.vector_inputs(np.float32, K.PHONG, True, False, True, True, N=(0.1, 0.2, 0.9),
+                        dN=(0.01, -0.01, 0), EP=(0.1, 0.1, 1), dEP=(0.01, 0, 0), Ldir=[(0.3, 0.4, 0.866)],
+                        FP=[(1, 1, 1)], dFP=[(0.01, 0, 0)], spot=[1], S=[(0, 0, 1)], axis=[(0, 0, 1)], kpos=[1.0],
+                        sexp=[8.0], att=[(1, 0.1, 0.1)], useatt=True, idf=(0.5, 0.5), didf=(0, 0))
+    compiled = {}
+    mix.fresh(P.vector_passes, compiled)(16, v, *C.vector_outputs(v, 16, np.float32))
+    ir = "\n".join(f.inspect_llvm(f.signatures[0]) for f in compiled.values() if f.signatures)
+    assert {"advance", "unit", "wrap", "light_factor", "shade", "vector_passes"} <= set(compiled)
+    assert len(re.findall(r"f(add|sub|mul|div) (float|<\d+ x float>) ", ir)) > 50
+    assert not re.findall(r"f(add|sub|mul|div) (double|<\d+ x double>) ", ir) and "fpext" not in ir
+    assert re.search(r"@llvm\.pow\.f32|@powf", ir) and re.search(r"@llvm\.sqrt\.(v\d+)?f32|@sqrtf", ir)
+
+
+def test_the_counted_vector_passes_compute_the_compiled_passes_values():
+    # the counter runs the passes' own Python: in float64 it gives the compiled passes' numbers
+    from pyrender_app.scanline import passes as P
+    kw = dict(N=(0.1, 0.2, 0.9), dN=(0.01, -0.01, 0), EP=(0.1, 0.1, 1), dEP=(0.01, 0, 0), Ldir=[(0.3, 0.4, 0.866)],
+              FP=[(1, 1, 1)], dFP=[(0.01, 0, -0.01)], spot=[1], S=[(0, 0, 1)], axis=[(0, 0, 1)], kpos=[1.0],
+              sexp=[8.0], att=[(1, 0.1, 0.1)], useatt=True, idf=(0.5, 0.5), didf=(0.01, 0.02))
+    n = 24
+    for surface in (K.PHONG, K.HYBRID, K.REFLECTION_PREV):
+        for wrapv in (False, True):
+            v = C.vector_inputs(np.float64, surface, True, False, wrapv, True, **kw)
+            _, counted = C.count_vector(v, n)
+            outs = C.vector_outputs(v, n, np.float64)
+            P.vector_passes(n, C.vector_inputs(np.float64, surface, True, False, wrapv, True, **kw), *outs)
+            for name, c, x in zip(("dv", "sb", "fac"), counted, outs):
+                np.testing.assert_allclose(x, np.vectorize(float)(c), rtol=1e-15, atol=1e-15, err_msg=name)

@@ -217,7 +217,7 @@ def test_timings_run_per_sample_frames_for_each_sample(tmp_path, monkeypatch):
 
 def test_importing_the_gl_path_does_not_import_numba():
     code = ("import sys; import pyrender_app.cli, pyrender_app.gl.renderer, pyrender_app.shading.methods, "
-            "pyrender_app.scanline, pyrender_app.scanline.counts, pyrender_app.shading.options, "
+            "pyrender_app.scanline, pyrender_app.measure.opcount, pyrender_app.shading.options, "
             "pyrender_app.commands.methods; "
             "pyrender_app.commands.methods.describe(); print('numba' in sys.modules)")
     out = subprocess.run([PYTHON, "-c", code], capture_output=True, text=True, check=True)

@@ -21,6 +21,7 @@ LAYERS = (
     ("scene",),                                             # scene file -> validated Scene
     ("shading",),                                           # the registry, options, float64 twin
     ("gl", "scanline"),                                     # the two engines (neither imports the other)
+    ("measure",),                                           # the scan-line engine's lab: counter, timer, mix, drift
     ("engine", "offscreen"),                                # the one engine interface; the API's renderer
     ("analysis",),                                          # metrics, compare, bench, stress
     ("output",),                                            # pictures, pages, plots
@@ -114,6 +115,16 @@ def test_the_engines_do_not_import_each_other_and_the_registry_imports_no_engine
             assert not tops & ({"gl", "scanline"} - {top}), name
         if top in ("shading", "scene"):
             assert not tops & {"gl", "scanline", "offscreen"}, name
+
+
+def test_the_engine_imports_nothing_of_its_lab():
+    # the lab (measure/) counts and times the engine; the engine runs without it
+    modules = _modules()
+    assert any(n.startswith("measure.") for n in modules)             # the lab is there to be kept out
+    for name, tree in modules.items():
+        if name.split(".")[0] == "scanline":
+            lab = {m for m in _imports(name, tree, modules) if m.split(".")[0] == "measure"}
+            assert not lab, f"pyrender_app/{name.replace('.', '/')}.py imports the lab: {sorted(lab)}"
 
 
 def test_only_the_command_line_imports_the_commands():

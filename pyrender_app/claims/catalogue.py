@@ -11,7 +11,7 @@ import numpy as np
 from ..shading import methods as M
 
 from . import record as V
-from .counts import CLAIM_LOOPS
+from .arithmetic import CLAIM_LOOPS
 from .provider import PAIRS
 from .record import NOT_MEASURED, record
 
@@ -49,7 +49,7 @@ def _op_count(claim, data, statement, section):
     measured = {k: inner[k] for k in loops}
     # an operation the paper's count leaves out (hybrid's gate) is shown, and taken off before comparing
     compared = {k: {op: v[op] - unstated.get(k, {}).get(op, 0) for op in v} for k, v in measured.items()}
-    m = {"paper": paper, "measured": measured, "counted_by": "the scan-line engine's own loops (scanline/counts.py)"}
+    m = {"paper": paper, "measured": measured, "counted_by": "the scan-line engine's own loops (measure/opcount.py)"}
     if unstated:
         m["not_in_the_papers_count"] = {k: {op: x for op, x in v.items() if x} for k, v in unstated.items()}
     mix = _scanline(data, "mix")

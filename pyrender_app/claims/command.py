@@ -19,7 +19,7 @@ from pathlib import Path
 from ..atomic import check_out_dir, staged_folder, write_text
 from ..machine import cpu_name
 from . import catalogue, gl, maths, scenes
-from .counts import f_minus_p_counts, inner_counts, setup_counts
+from .arithmetic import f_minus_p_counts, inner_counts, setup_counts
 from .provider import measure_scanline
 
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")

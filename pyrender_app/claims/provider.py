@@ -2,14 +2,14 @@
 
 The claims' scan-line part implements one function
 
-    pyrender_app.claims.scanline.measure(repeats: int, precision: str = "float32") -> dict
+    pyrender_app.claims.scanline_claims.measure(repeats: int, precision: str = "float32") -> dict
 
 and returns a dict with (every key optional; a claim whose numbers are absent
 reports its scan-line part as "not yet measured", it never guesses them):
 
     "engine":       str, e.g. "scanline float32 (numba), <CPU name>"
     "mix":          {loop id of methods.LOOPS: {"fadd", "fsub", "fmul", "fdiv", "sqrt", ...}}
-                    per pixel of the compiled pixel loop (scanline/mix.py)
+                    per pixel of the compiled pixel loop (measure/mix.py)
     "pairs":        {pair of PAIRS: {"ratios": [time(a)/time(b) per interleaved round],
                                      "decided": "different" | "equivalent" | None,
                                      "loops": [the timed function a, b], "span_px": pixels a run}}
@@ -46,10 +46,10 @@ def check(data: dict) -> dict:
     """The provider's dict, its keys checked (a wrong key is an engine bug, said plainly)."""
     unknown = set(data) - set(KEYS)
     if unknown:
-        raise ValueError(f"claims.scanline.measure: unknown keys {sorted(unknown)} (expected {KEYS})")
+        raise ValueError(f"claims.scanline_claims.measure: unknown keys {sorted(unknown)} (expected {KEYS})")
     for pair in data.get("pairs", {}):
         if pair not in PAIRS:
-            raise ValueError(f"claims.scanline.measure: unknown pair {pair!r} (expected {sorted(PAIRS)})")
+            raise ValueError(f"claims.scanline_claims.measure: unknown pair {pair!r} (expected {sorted(PAIRS)})")
     return data
 
 
@@ -59,5 +59,5 @@ def measure_scanline(repeats: int = 15, precision: str = "float32") -> dict | No
         import numba  # noqa: F401  (the engine compiles with it; a GPU image may lack it)
     except ImportError:
         return None
-    from . import scanline
-    return check(scanline.measure(repeats, precision))
+    from . import scanline_claims
+    return check(scanline_claims.measure(repeats, precision))

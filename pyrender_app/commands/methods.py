@@ -3,7 +3,7 @@ scan-line loop's operations counted on the engine's own code."""
 
 from __future__ import annotations
 
-from ..scanline.counts import span_ops
+from ..measure.opcount import span_ops
 from ..shading import methods as M
 
 

@@ -1,13 +1,12 @@
-"""The paper's scan-line engine (CPU): its recurrences, counted and compiled.
+"""The paper's scan-line engine (CPU): its recurrences, compiled by numba.
 
 Importing this package does not import numba: `render`, `render_outputs`, `render_ids`,
 `timings` load the compiled engine (engine.py) on first use, so the GL path
-never pays for it. The Counted numbers (counted.py) stay importable from here.
+never pays for it. The lab that counts, times and studies these loops is
+pyrender_app/measure/, which this package never imports.
 """
 
 import threading
-
-from .counted import Counted, Ops, csqrt  # noqa: F401
 
 # numba's fork-safe threading layer (workqueue, cache.py) takes one parallel launch at a time
 _ONE_AT_A_TIME = threading.RLock()

@@ -8,8 +8,9 @@ cache files first and removes the damaged ones, which numba then rebuilds.
 numba checks a cached function against its own file only, and the frame
 functions in raster.py inline the loops of passes.py and kernels.py: after an
 edit or an upgrade that changed those alone, the cache would hand back the old
-machine code. `invalidate_stale` keeps a digest of every source of the engine
-beside the cache and removes the engine's cache files when it differs.
+machine code. `invalidate_stale` keeps a digest of every source of the engine (and
+of the table of loops its dispatch is generated from) beside the cache and removes
+the engine's cache files when it differs.
 """
 
 from __future__ import annotations
@@ -102,10 +103,15 @@ def _folders(folders=None) -> list:
 
 
 def sources_digest() -> str:
-    """sha256 over the engine's sources (every .py of this folder, by name and content)."""
+    """sha256 over the engine's sources (every .py of this folder, by name and content) and the
+    table's functions in order (shading/methods.py LOOPS), from which the raster's span dispatch
+    is generated (raster.dispatch_source)."""
+    from ..shading.methods import LOOPS
+
     h = hashlib.sha256()
     for p in sorted(HERE.glob("*.py")):
         h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
+    h.update("".join(f"{p.setup} {p.span}\n" for p in LOOPS.values()).encode())
     return h.hexdigest()
 
 

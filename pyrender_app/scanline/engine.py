@@ -34,6 +34,7 @@ from ..interleave import interleave
 from . import kernels as K
 from . import raster as R
 from .adapter import CONSTANT_L_ONLY, scene_arrays
+from .records import Config, RasterInputs
 from ..shading import methods as M
 from ..scene.depth import fitted_camera
 from ..shading import vertex
@@ -56,7 +57,7 @@ FLOAT32_EPS = 2.0 ** -24       # float32's unit roundoff
 @dataclass(frozen=True)
 class Loop:
     """A record's ScanlineLoop with kernels.py's ids resolved: spans maps a highlight key
-    ("diffuse", "phong", "blinn") to the position of its loop in kernels.SPANS."""
+    ("diffuse", "phong", "blinn") to its loop's branch number (kernels.LOOP_NUMBER)."""
     highlight: str | None
     spans: dict
     surface: int | None
@@ -68,7 +69,7 @@ class Loop:
 
 def loop_of(record: M.Method) -> Loop:
     sl = M.require_engine(record.name, M.SCANLINE).scanline
-    spans = {key: K.SPAN_ID[M.LOOPS[loop].span] for key, loop in sl.loops.items()}
+    spans = {key: K.LOOP_NUMBER[loop] for key, loop in sl.loops.items()}
     return Loop(sl.highlight, spans, None if sl.surface is None else getattr(K, sl.surface), sl.gouraud,
                 getattr(K, sl.modify), sl.prev_light, sl.half_blinn_exponent)
 
@@ -205,7 +206,8 @@ def row_bins(sy, H: int):
 @dataclass
 class Frame:
     """Everything raster() takes, built once per (scene, method, options)."""
-    args: tuple
+    inputs: RasterInputs
+    cfg: Config
     shape: tuple
     dtype: type
     faces: np.ndarray     # mesh face index of each rasterized triangle
@@ -234,8 +236,9 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
         raise InputError("--method", f"{method} {CONSTANT_L_ONLY}")
     kind = K.GOURAUD_LOOP if gouraud else K.PAPER_LOOP if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
-    span_name = K.SPANS[span][1].__name__ if kind == K.PAPER_LOOP else ""
-    reflect_slot = span_name.startswith("reflection_") or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
+    paper_loop = K.LOOP_AT[span] if kind == K.PAPER_LOOP else None       # its entry of the one table
+    span_name = paper_loop.span if paper_loop else ""
+    reflect_slot = (paper_loop is not None and paper_loop.h_slot) or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
 
@@ -352,30 +355,23 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = lt.radiance
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    cfg = np.zeros(24, np.int64)
-    cfg[R.C_SPAN] = span if kind == K.PAPER_LOOP else -1
-    # a triangle whose material has no highlight runs the method's diffuse paper loop wherever L is
-    # constant, as the scene of its object alone does (V is then not needed)
-    cfg[R.C_SPAN_DIFFUSE] = lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP or (
-        kind == K.VECTOR_LOOP and npos == 0) else -1
-    cfg[R.C_HYBRID] = hybrid
-    cfg[R.C_PREVL] = lp.prev_light and wrapv
     if restart == 0 and span_name.startswith("equal_angle"):
         restart = equal_angle_restart(float(np.max(sa.shininess)))   # the shiniest material's
-    cfg[R.C_RESTART] = int(restart)
-    cfg[R.C_KIND], cfg[R.C_SPEC], cfg[R.C_BLINN] = kind, spec, blinn
-    cfg[R.C_WRAPV], cfg[R.C_LOCAL], cfg[R.C_NDIR], cfg[R.C_NPOS] = wrapv, local, ndir, npos
-    cfg[R.C_ATT] = lt.atten_on
-    cfg[R.C_OFF_N] = offs["N"]
-    cfg[R.C_OFF_EP] = offs.get("EP", 0)
-    cfg[R.C_OFF_FP] = offs.get("FP", 0)
-    cfg[R.C_OFF_IDF] = offs.get("IDF", 0)
-    cfg[R.C_OFF_RGB] = offs.get("RGB", 0)
-    cfg[R.C_OFF_ALB] = offs.get("ALB", 0)   # > 0 when present: N comes first
-    cfg[R.C_OFF_GSPEC] = offs.get("GSPEC", 0)
-    cfg[R.C_TEX] = textured
-    cfg[R.C_MODIFY] = lp.modify
-    cfg[R.C_SURFACE] = surface
+    cfg = Config(
+        kind=kind, span=span if kind == K.PAPER_LOOP else -1,
+        # a triangle whose material has no highlight runs the method's diffuse paper loop wherever L is
+        # constant, as the scene of its object alone does (V is then not needed)
+        span_diffuse=lp.spans.get("diffuse", -1) if kind == K.PAPER_LOOP or (kind == K.VECTOR_LOOP and npos == 0)
+        else -1,
+        surface=surface, modify=lp.modify,
+        spec=int(spec), blinn=int(blinn), wrapv=int(wrapv), local=int(local), att=int(lt.atten_on),
+        prevl=int(lp.prev_light and wrapv), vertex_diffuse=int(hybrid), tex=int(textured),
+        ndir=ndir, npos=npos,
+        off_n=offs["N"], off_ep=offs.get("EP", 0), off_fp=offs.get("FP", 0), off_idf=offs.get("IDF", 0),
+        off_rgb=offs.get("RGB", 0), off_alb=offs.get("ALB", 0),   # ALB > 0 when present: N comes first
+        off_gspec=offs.get("GSPEC", 0),
+        mode=0, restart=int(restart))
+    cfg = Config(*(int(x) for x in cfg))                         # every field an int64 for numba
     shin = sa.shininess * (0.5 if (blinn and lp.half_blinn_exponent) else 1.0)
     cast = lambda a: np.ascontiguousarray(a, dt)  # noqa: E731
     pow_cut = np.where(shin > 0, POW_FLOOR ** (1.0 / np.maximum(shin, FLOAT64_TINY)), 0.0)
@@ -383,14 +379,16 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
                             shin[:, None], pow_cut[:, None], sa.ka[:, None], sa.kd[:, None], sa.ks[:, None],
                             sa.color], axis=1)   # raster.M_*
     texels, tinfo = texture_table(scene, dt)
-    args = (W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
-            cast(K.CONSTANTS), cast(pad(Ldir, (1, 3))), cast(pad(Hb, (1, 3))), cast(pad(LV, (1,))),
-            cast(v), cast(pad(rad, (1, 3))), pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
-            cast(pad(lt.S, (1, 3))), cast(pad(lt.exponent, (1,))), cast(pad(lt.atten, (1, 3))),
-            cast(table), np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64),
-            np.ascontiguousarray(uvp if textured and T else np.zeros((1, 3, 3))),
-            np.ascontiguousarray(ttex if textured and T else np.full(1, -1), np.int64), texels, tinfo)
-    return Frame(args, (H, W), dt, keep)
+    inputs = RasterInputs(
+        W=W, H=H, rows_per_block=rows_per_block, xy=xy, org=org, zp=zp, ap=ap, tc=tc,
+        bin_start=bin_start, bin_items=bin_items, c=cast(K.CONSTANTS),
+        Ldir=cast(pad(Ldir, (1, 3))), Hb=cast(pad(Hb, (1, 3))), LV=cast(pad(LV, (1,))), vdir=cast(v),
+        rad=cast(pad(rad, (1, 3))), spot=pad(lt.spot.astype(np.int64), (1,)).astype(np.int64),
+        S=cast(pad(lt.S, (1, 3))), sexp=cast(pad(lt.exponent, (1,))), att=cast(pad(lt.atten, (1, 3))),
+        mat=cast(table), tmat=np.ascontiguousarray(mat if T else np.zeros(1, np.int64), np.int64),
+        uvp=np.ascontiguousarray(uvp if textured and T else np.zeros((1, 3, 3))),
+        ttex=np.ascontiguousarray(ttex if textured and T else np.full(1, -1), np.int64), texels=texels, tinfo=tinfo)
+    return Frame(inputs, cfg, (H, W), dt, keep)
 
 
 def texture_table(scene, dt) -> tuple:
@@ -424,14 +422,10 @@ def run(frame: Frame, mode: int = 0):
     H, W = frame.shape
     out = np.zeros((H, W, 4), frame.dtype)
     ids = np.full((H, W), -1, np.int32)
-    nblocks = len(frame.args[8]) - 1
+    nblocks = len(frame.inputs.bin_start) - 1
     counts = np.zeros((nblocks, 2), np.int64)
-    args = list(frame.args)
-    cfg = args[10].copy()
-    cfg[R.C_MODE] = mode
-    args[10] = cfg
     with _compile_notice(frame.dtype):
-        R.raster(*args, out, ids, counts)
+        R.raster(frame.inputs, frame.cfg._replace(mode=mode), out, ids, counts)
     return out, ids, counts
 
 
@@ -482,7 +476,7 @@ def compile_engine(precision: str) -> float:
 
 def render(scene, options: Options = Options(engine=M.SCANLINE), restart=0, strict=True) -> np.ndarray:
     """float32 (H, W, 4): linear RGB before clamping, coverage in alpha, row 0 at the top.
-    restart = K > 0 sets each span up afresh every K pixels (float32 drift, drift.py)."""
+    restart = K > 0 sets each span up afresh every K pixels (float32 drift, measure/drift.py)."""
     out, _, _ = run(prepare(scene, options, restart, strict))
     return out.astype(np.float32, copy=False)
 
@@ -507,7 +501,7 @@ def render_outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: 
     t = tri[rows, cols]
     z = obj = None
     if depth:
-        org, zp = frame.args[4], frame.args[5]
+        org, zp = frame.inputs.org, frame.inputs.zp
         z = np.ones(frame.shape)
         z[rows, cols] = zp[t, 0] + zp[t, 1] * (cols + 0.5 - org[t, 0]) + zp[t, 2] * (rows + 0.5 - org[t, 1])
         z = cam_math.view_distance(z, fitted_camera(scene, strict), covered)

@@ -15,11 +15,17 @@ per light. Pow, the material and the sum over lights come after
 
 Every setup takes the same arguments (n, m, k, face, L, V, Hb, LV, i0, di, st)
 and stores only what its loop reads into `st`; every loop takes
-(n, st, c, dv, sb). The raster, the drift study (drift.py), the loop timer
-(looptime.py) and the operation counter (counts.py) all call these same
-functions: the counter runs them in Python on Counted numbers (kernel calls
-and sqrt rebound to counting versions), so the counted setup and loop are the
-timed ones. Setups compute in the attributes' float64 and round to the
+(n, st, c, dv, sb). Which pairs exist is the one table, shading/methods.py
+LOOPS: each entry names its setup and span function here, SPANS resolves
+them in its order (the raster's dispatch is generated from it:
+raster.run_paper_loop) and each span's docstring ends with the entry's
+counts. The frames run these functions (raster.py), and the lab
+(pyrender_app/measure/: the drift study, the loop timer, the operation
+counter, the instruction mix) runs the same ones: the counter in Python on
+Counted numbers (the calls and sqrt rebound to counting versions), so the
+counted setup and loop are the timed ones and the frames' own. Where L or V
+varies per pixel a frame runs the vector loop instead (passes.py), and the
+lab counts and times that one too. Setups compute in the attributes' float64 and round to the
 state's dtype when they store; loops take their constants from `c`, an array
 of the state's dtype (a float literal would promote float32 state to float64
 in numba): c = [1, 2, 1/2, 3, TINY2, TINY, ATTEN_FLOOR, 0].
@@ -40,7 +46,7 @@ import types
 import numpy as np
 
 from ..constants import ATTEN_FLOOR, FLOAT64_TINY, TINY, TINY2
-from .counted import Counted, Ops, csqrt
+from ..shading.methods import LOOPS
 
 sqrt = math.sqrt
 power = math.pow
@@ -49,7 +55,7 @@ CONSTANTS = (1.0, 2.0, 0.5, 3.0, TINY2, TINY, ATTEN_FLOOR, 0.0)   # reference.py
 FLAGS = dict(cache=True, fastmath=False, error_model="numpy", nogil=True, boundscheck=False)
 STATE = 16                                                    # st's length: the largest setup's
 
-# vector_span's surfaces (N' per pixel)
+# the vector loop's surfaces (N' per pixel, passes.surface)
 PHONG, NEWTON, UNNORMALIZED, DUFF, HYBRID, REFLECTION, REFLECTION_PREV = range(7)
 # raster.shade_span's kinds of span: the vector loop, Gouraud's colours, or one of SPANS
 VECTOR_LOOP, GOURAUD_LOOP, PAPER_LOOP = range(3)
@@ -114,7 +120,7 @@ def duff_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st):
 
 
 def duff_diffuse_span(n, st, c, dv, sb):
-    """Eq. 5-8: I_d = p/sqrt(q); 3 adds, 1 div, 1 sqrt."""
+    """Eq. 5-8: I_d = p/sqrt(q)."""
     p = st[0]
     dp = st[1]
     q = st[2]
@@ -205,7 +211,7 @@ def duff_blinn_span(n, st, c, dv, sb):
 
 
 def duff_eq17_span(n, st, c, dv, sb):
-    """Section 4.2: Duff's p/sqrt(q) and Eq. 17's fast form u/q: 5 adds, 2 divs, 1 sqrt."""
+    """Section 4.2: Duff's p/sqrt(q) and Eq. 17's fast form u/q."""
     p = st[0]
     dp = st[1]
     q = st[2]
@@ -275,7 +281,7 @@ def hybrid_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st):
 
 
 def hybrid_diffuse_span(n, st, c, dv, sb):
-    """Section 3's diffuse alone: the interpolated intensity, 1 add."""
+    """Section 3's diffuse alone: the interpolated intensity."""
     i0 = st[0]
     di = st[1]
     for i in range(n):
@@ -284,8 +290,8 @@ def hybrid_diffuse_span(n, st, c, dv, sb):
 
 
 def hybrid_span(n, st, c, dv, sb):
-    """Section 3: 1 add for the diffuse, R.V = p/q with 4 adds and 1 division (Eq. 23-26),
-    and 1 add for the gate N.L > 0, which the paper leaves out."""
+    """Section 3: the interpolated diffuse, R.V = p/q (Eq. 23-26) and the gate N.L > 0's
+    recurrence."""
     i0 = st[0]
     di = st[1]
     g = st[2]
@@ -420,7 +426,7 @@ def reflection_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st):
 
 
 def reflection_diffuse_span(n, st, c, dv, sb):
-    """Eq. 29-32: N'.L = p/q, 4 adds and 1 division."""
+    """Eq. 29-32: N'.L = p/q."""
     p = st[0]
     dp = st[1]
     d2p = st[2]
@@ -440,7 +446,7 @@ def reflection_diffuse_span(n, st, c, dv, sb):
 
 
 def reflection_eq34_span(n, st, c, dv, sb):
-    """Section 4.3: s = 1/q, I_d = p s, I_s = r s (p s) - L.V: 6 adds, 1 sub, 3 muls, 1 div."""
+    """Section 4.3: s = 1/q, I_d = p s, I_s = r s (p s) - L.V."""
     p = st[0]
     dp = st[1]
     d2p = st[2]
@@ -470,7 +476,7 @@ def reflection_eq34_span(n, st, c, dv, sb):
 
 
 def reflection_blinn_span(n, st, c, dv, sb):
-    """Section 4.3: N'.L = p s and N'.H_b = h s, s = 1/q: 6 adds, 2 muls, 1 div."""
+    """Section 4.3: N'.L = p s and N'.H_b = h s, s = 1/q."""
     p = st[0]
     dp = st[1]
     d2p = st[2]
@@ -498,7 +504,7 @@ def reflection_blinn_span(n, st, c, dv, sb):
 
 
 def reflection_eq17_span(n, st, c, dv, sb):
-    """Section 4.3's fast R.V: p/q (Eq. 30-32) and u/w (Eq. 18-26 on N = H - n): 8 adds, 2 divs."""
+    """Section 4.3's fast R.V: p/q (Eq. 30-32) and u/w (Eq. 18-26 on N = H - n)."""
     p = st[0]
     dp = st[1]
     d2p = st[2]
@@ -712,265 +718,33 @@ def taylor_diffuse_span(n, st, c, dv, sb):
 
 
 # Every (setup, span) pair the raster dispatches on, by position (raster.run_paper_loop).
-SPANS = (
-    (duff_setup, duff_diffuse_span), (duff_rv_setup, duff_eq34_span), (duff_rv_setup, duff_eq33_span),
-    (duff_blinn_setup, duff_blinn_span), (duff_eq17_setup, duff_eq17_span),
-    (hybrid_diffuse_setup, hybrid_diffuse_span), (hybrid_setup, hybrid_span),
-    (hybrid_blinn_setup, hybrid_blinn_span),
-    (reflection_setup, reflection_diffuse_span), (reflection_rv_setup, reflection_eq34_span),
-    (reflection_blinn_setup, reflection_blinn_span), (reflection_eq17_setup, reflection_eq17_span),
-    (phong_vector_setup, phong_vector_span),
-    (equal_angle_setup, equal_angle_diffuse_span), (equal_angle_setup, equal_angle_span),
-    (equal_angle_setup, equal_angle_blinn_span),
-    (taylor_setup, taylor_diffuse_span), (taylor_setup, taylor_span),
-)
+# --- the one table's functions ---------------------------------------------------
+# shading/methods.py LOOPS names each paper loop's setup and span function; here they are
+# resolved, in its order (raster.run_paper_loop's branch numbers), so no second list exists:
+# a name with no function here fails at import.
+
+def _counts(ops: dict) -> str:
+    return ", ".join(f"{v} {k}" for k, v in ops.items() if v) or "nothing"
+
+
+def _resolve(loops):
+    spans = []
+    for lid, p in loops.items():
+        setup, span = globals()[p.setup], globals()[p.span]
+        paper = f"the paper's count {_counts(p.paper)}" if p.paper else "no count in the paper"
+        span.__doc__ = (span.__doc__ or "").rstrip() + (
+            f"\n\n    LOOPS[{lid!r}] (Section {p.section}): {paper}"
+            + (f", plus {_counts(p.unstated)} it leaves out" if p.unstated else "") + " per pixel.")
+        spans.append((setup, span))
+    return tuple(spans)
+
+
+SPANS = _resolve(LOOPS)                          # (setup, span) per loop id, in LOOPS' order
+LOOP_NUMBER = {lid: i for i, lid in enumerate(LOOPS)}   # loop id -> its branch number
+LOOP_AT = tuple(LOOPS.values())                  # branch number -> the loop's table entry
 SPAN_ID = {span.__name__: i for i, (_, span) in enumerate(SPANS)}
 SETUP_OF = {span.__name__: setup for setup, span in SPANS}
-
-
-# --- every method with L and V varying per pixel ------------------------------
-
-def vector_span(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP,
-                ndir, Ldir, npos, FP, dFP, spot, S, axis, kpos, sexp, att, useatt, prevl,
-                psub, Fp, idf, didf, dv, sb, fac):
-    """N (or H = n + N), E - P and each F - P advanced by forward differences
-    (Sections 5, 6: F - P interpolates exactly); L and V normalized (Eq. 35) or
-    wrapped (Eq. 36-38) per pixel; the method's N' per pixel as the GL engine's.
-    prevl (Section 5.1): every positional light's L' wraps the previous pixel's
-    L' (axis[k], set up as normalize(F - P) at the span's start), not S, and
-    the spot base is S.L'. Outputs per light j and pixel i: dv[j, i], sb[j, i]
-    (hybrid's gated, 0 where N.L <= 0), the spot and attenuation factor fac[j, i]. psub (Section 5's alternative, timed by looptime.py): F - P
-    formed per pixel and light from the interpolated E - P = -P and F (camera-relative,
-    in Fp) instead of advancing each F - P."""
-    one = c[0]
-    two = c[1]
-    half = c[2]
-    three = c[3]
-    tiny2 = c[4]
-    tiny = c[5]
-    afloor = c[6]
-    zero = c[7]
-    nx = N[0]
-    ny = N[1]
-    nz = N[2]
-    fx = nf[0]
-    fy = nf[1]
-    fz = nf[2]
-    px = fx       # reflection-prev: N' of the previous pixel (setup: N/|N| at the start)
-    py = fy
-    pz = fz
-    ex = EP[0]
-    ey = EP[1]
-    ez = EP[2]
-    vx = vdir[0]
-    vy = vdir[1]
-    vz = vdir[2]
-    NN = one
-    for i in range(n):
-        if meth == HYBRID:
-            NN = nx * nx + ny * ny + nz * nz
-            if NN < tiny2:
-                NN = tiny2
-            ux = nx
-            uy = ny
-            uz = nz
-        elif meth == REFLECTION:
-            hh = nx * nx + ny * ny + nz * nz
-            if hh < tiny2:
-                hh = tiny2
-            w = two * (nx * fx + ny * fy + nz * fz) / hh       # Eq. 27
-            ux = nx * w - fx
-            uy = ny * w - fy
-            uz = nz * w - fz
-        elif meth == REFLECTION_PREV:
-            hx = px + nx                                       # Section 4.1
-            hy = py + ny
-            hz = pz + nz
-            hh = hx * hx + hy * hy + hz * hz
-            if hh < tiny2:
-                hh = tiny2
-            w = two * (hx * px + hy * py + hz * pz) / hh
-            ux = hx * w - px
-            uy = hy * w - py
-            uz = hz * w - pz
-            px = ux
-            py = uy
-            pz = uz
-        elif meth == NEWTON:
-            t = half * (three - (nx * nx + ny * ny + nz * nz))
-            ux = nx * t
-            uy = ny * t
-            uz = nz * t
-        elif meth == UNNORMALIZED:
-            ux = nx
-            uy = ny
-            uz = nz
-        else:                                                  # phong (Eq. 2), duff (Eq. 5)
-            q = nx * nx + ny * ny + nz * nz
-            if q < tiny2:
-                q = tiny2
-            s = one / sqrt(q)
-            ux = nx * s
-            uy = ny * s
-            uz = nz * s
-        if local:
-            if wrapv:                                          # Eq. 38
-                hx = vdir[0] + ex
-                hy = vdir[1] + ey
-                hz = vdir[2] + ez
-                hh = hx * hx + hy * hy + hz * hz
-                if hh < tiny2:
-                    hh = tiny2
-                w = two * (hx * vdir[0] + hy * vdir[1] + hz * vdir[2]) / hh
-                vx = hx * w - vdir[0]
-                vy = hy * w - vdir[1]
-                vz = hz * w - vdir[2]
-            else:
-                q = ex * ex + ey * ey + ez * ez
-                if q < tiny2:
-                    q = tiny2
-                s = one / sqrt(q)
-                vx = ex * s
-                vy = ey * s
-                vz = ez * s
-        for j in range(ndir + npos):
-            if j < ndir:
-                lx = Ldir[j, 0]
-                ly = Ldir[j, 1]
-                lz = Ldir[j, 2]
-            else:
-                k = j - ndir
-                if psub:
-                    qx = Fp[k, 0] + ex                         # F - P = F + (E - P), E = 0
-                    qy = Fp[k, 1] + ey
-                    qz = Fp[k, 2] + ez
-                else:
-                    qx = FP[k, 0]
-                    qy = FP[k, 1]
-                    qz = FP[k, 2]
-                base = one
-                kk = one
-                if wrapv:
-                    if spot[k] and not prevl:
-                        ax = S[k, 0]
-                        ay = S[k, 1]
-                        az = S[k, 2]
-                    else:
-                        ax = axis[k, 0]
-                        ay = axis[k, 1]
-                        az = axis[k, 2]
-                    hx = ax + qx
-                    hy = ay + qy
-                    hz = az + qz
-                    hh = hx * hx + hy * hy + hz * hz
-                    if hh < tiny2:
-                        hh = tiny2
-                    ha = hx * ax + hy * ay + hz * az
-                    w = two * ha / hh                          # Eq. 36
-                    lx = hx * w - ax
-                    ly = hy * w - ay
-                    lz = hz * w - az
-                    if prevl:
-                        axis[k, 0] = lx                        # H = L'_{n-1} + L_n (Section 5.1)
-                        axis[k, 1] = ly
-                        axis[k, 2] = lz
-                        base = S[k, 0] * lx + S[k, 1] * ly + S[k, 2] * lz
-                    else:
-                        base = two * ha * ha / hh - one        # Eq. 37
-                    kk = kpos[k]
-                else:
-                    q = qx * qx + qy * qy + qz * qz
-                    if q < tiny2:
-                        q = tiny2
-                    s = one / sqrt(q)                          # Eq. 35
-                    lx = qx * s
-                    ly = qy * s
-                    lz = qz * s
-                    base = S[k, 0] * lx + S[k, 1] * ly + S[k, 2] * lz
-                f = one
-                if spot[k]:
-                    if base <= zero and sexp[k] > zero:
-                        f = zero                               # 0^n = 0 at any n > 0, not TINY^n
-                    else:
-                        if base < tiny:
-                            base = tiny
-                        if base > one:
-                            base = one
-                        f = power(base, sexp[k])               # Warn
-                if useatt:
-                    dd = (qx * lx + qy * ly + qz * lz) / kk
-                    den = att[k, 0] + dd * (att[k, 1] + dd * att[k, 2])
-                    if den < afloor:
-                        den = afloor
-                    f = f / den
-                fac[j, i] = f
-            NL = ux * lx + uy * ly + uz * lz
-            if meth == HYBRID:
-                dv[j, i] = idf[j]
-            else:
-                dv[j, i] = NL
-            if spec:
-                if blinn:
-                    bx = lx + vx
-                    by = ly + vy
-                    bz = lz + vz
-                    q = bx * bx + by * by + bz * bz
-                    if q < tiny2:
-                        q = tiny2
-                    NH = (ux * bx + uy * by + uz * bz) / sqrt(q)
-                    if meth == HYBRID:
-                        hpos = NH
-                        if hpos < zero:
-                            hpos = zero
-                        sv = hpos * NH / NN
-                    else:
-                        sv = NH
-                else:
-                    NV = ux * vx + uy * vy + uz * vz
-                    LVj = lx * vx + ly * vy + lz * vz
-                    if meth == HYBRID:
-                        sv = two * NL * NV / NN - LVj          # Eq. 10
-                    else:
-                        sv = two * NV * NL - LVj               # Eq. 9 / 34
-                if meth == HYBRID and NL <= zero:
-                    sv = zero                                  # hybrid's gate: dv is no N'.L
-                sb[j, i] = sv
-        nx = nx + dN[0]
-        ny = ny + dN[1]
-        nz = nz + dN[2]
-        if local or psub:
-            ex = ex + dEP[0]
-            ey = ey + dEP[1]
-            ez = ez + dEP[2]
-        if not psub:
-            for k in range(npos):
-                FP[k, 0] = FP[k, 0] + dFP[k, 0]
-                FP[k, 1] = FP[k, 1] + dFP[k, 1]
-                FP[k, 2] = FP[k, 2] + dFP[k, 2]
-        if meth == HYBRID:
-            for j in range(ndir + npos):
-                idf[j] = idf[j] + didf[j]
-
-
-def vector_span_args(dt, surface=PHONG, spec=True, blinn=False, wrapv=False, local=False, *, N, dN,
-                     nf=(0.0, 0.0, 1.0), vdir=(0.0, 0.0, 1.0), EP=(0.0, 0.0, 0.0), dEP=(0.0, 0.0, 0.0),
-                     Ldir=(), FP=(), dFP=(), spot=(), S=(), axis=(), kpos=(), sexp=(), att=(),
-                     useatt=False, prevl=False, psub=False, Fp=(), idf=(0.0,), didf=(0.0,)) -> dict:
-    """vector_span's arguments after n by name, in its order (outputs dv, sb, fac apart), for
-    the callers outside the raster (the loop timer, the counter, the tests): vectors as
-    triples, one row per light (directional Ldir, positional FP), an empty sequence one zero
-    row (numba wants one); arrays in the state's dtype dt, fresh copies (the loop advances FP,
-    axis and idf in place). passes.vector_passes takes the same names less psub and Fp."""
-    vec = lambda x: np.array(x, dt).reshape(3)                                  # noqa: E731
-    rows = lambda x: np.array(x, dt).reshape(-1, 3) if len(x) else np.zeros((1, 3), dt)   # noqa: E731
-    vals = lambda x: np.array(x, dt).reshape(-1) if len(x) else np.zeros(1, dt)          # noqa: E731
-    return dict(meth=surface, spec=spec, blinn=blinn, wrapv=wrapv, local=local, c=np.asarray(CONSTANTS, dt),
-                N=vec(N), dN=vec(dN), nf=vec(nf), vdir=vec(vdir), EP=vec(EP), dEP=vec(dEP), ndir=len(Ldir),
-                Ldir=rows(Ldir), npos=len(FP), FP=rows(FP), dFP=rows(dFP),
-                spot=np.array(spot, np.int64).reshape(-1) if len(spot) else np.zeros(1, np.int64),
-                S=rows(S), axis=rows(axis), kpos=vals(kpos), sexp=vals(sexp), att=rows(att), useatt=useatt,
-                prevl=prevl, psub=psub, Fp=rows(Fp), idf=vals(idf), didf=vals(didf))
-
+LOOP_OF = {p.span: p for p in LOOPS.values()}    # span function name -> its table entry
 
 def gouraud_span(n, col, dcol, rgb):
     """Gouraud: the vertex colour interpolated (3 adds, one per channel)."""
@@ -987,370 +761,29 @@ def gouraud_span(n, col, dcol, rgb):
 
 
 
-# --- compiled and counted -----------------------------------------------------
+# --- compiled -----------------------------------------------------------------
 
 _COMPILED = {}
 
 
 def _kernel_calls(f, bind):
-    """f's globals with every kernel function it calls replaced by bind(that function)."""
+    """f's globals with every function of its own module it calls replaced by bind(that function)."""
     g = dict(f.__globals__)
     for name in f.__code__.co_names:
         v = g.get(name)
-        if isinstance(v, types.FunctionType) and v.__module__ == __name__:
+        if isinstance(v, types.FunctionType) and v.__module__ == f.__module__:
             g[name] = bind(v)
     return g
 
 
 def jit(f, cache=True, inline=False):
     """f compiled with FLAGS (once per function; the kernels it calls compiled alike).
-    cache=False: a fresh compile whose LLVM IR can be inspected (mix.py); inline: inlined
+    cache=False: a fresh compile whose LLVM IR can be inspected (measure/mix.py); inline: inlined
     where called (the paper loops into the raster's span dispatch)."""
-    key = (f.__name__, cache, inline)
+    key = (f.__module__, f.__name__, cache, inline)
     if key not in _COMPILED:
         import numba
         g = _kernel_calls(f, lambda h: jit(h, cache, inline))
         _COMPILED[key] = numba.njit(**dict(FLAGS, cache=cache, inline="always" if inline else "never"))(
             types.FunctionType(f.__code__, g, f.__name__, f.__defaults__, f.__closure__))
     return _COMPILED[key]
-
-
-def counting(f):
-    """The same code object as `f`, with sqrt counting and the kernels it calls counting too."""
-    g = _kernel_calls(f, counting)
-    g["sqrt"] = csqrt
-    return types.FunctionType(f.__code__, g, f.__name__, f.__defaults__, f.__closure__)
-
-
-def counted(a, ops):
-    """a float or float array as Counted numbers sharing `ops` (arrays become object arrays)."""
-    if isinstance(a, np.ndarray) and a.dtype.kind == "f":
-        o = np.empty(a.shape, object)
-        for idx in np.ndindex(a.shape):
-            o[idx] = Counted(float(a[idx]), ops)
-        return o
-    if isinstance(a, (float, np.floating)):
-        return Counted(float(a), ops)
-    return a
-
-
-def count_span(span, n, st, c=CONSTANTS):
-    """Run a paper loop for n pixels on Counted state `st`; (ops per pixel, dv, sb)."""
-    ops = Ops()
-    dv, sb = np.empty(n, object), np.empty(n, object)
-    counting(span)(n, counted(np.asarray(st, float), ops), counted(np.asarray(c, float), ops), dv, sb)
-    return ops.per_pixel(n), dv, sb
-
-
-def count_setup(setup, n, m, k, face, L, V, Hb, LV, i0=0.0, di=0.0):
-    """Run a setup on Counted inputs; (ops, the state it stores)."""
-    ops = Ops()
-    st = np.zeros(STATE, object)
-    args = [counted(np.asarray(a, float) if not np.isscalar(a) else float(a), ops)
-            for a in (m, k, face, L, V, Hb, LV, i0, di)]
-    counting(setup)(n, *args, st)
-    return {k_: getattr(ops, k_) for k_ in ("adds", "subs", "muls", "divs", "sqrts")}, st
-
-
-def count_ops(f, n, args, outputs=3):
-    """Run vector_span (its arguments after n, floats replaced by Counted numbers sharing
-    one Ops) for n pixels; operations per pixel and its outputs (nl = 1)."""
-    ops = Ops()
-    outs = [np.empty((1, n), object) for _ in range(outputs)]
-    counting(f)(n, *[counted(a, ops) for a in args], *outs)
-    return ops.per_pixel(n), outs
-
-
-# --- one operation's cost: float32 latency (a dependent chain) and throughput (8 chains) --
-
-def mul_chain(n, x, a):
-    for i in range(n):
-        x = x * a
-    return x
-
-
-def div_chain(n, x, a):
-    for i in range(n):
-        x = x / a
-    return x
-
-
-def sqrt_chain(n, x, a):
-    for i in range(n):
-        x = sqrt(x)
-    return x * a
-
-
-def sqrt_streams(n, x, a):
-    x0 = x
-    x1 = x + a
-    x2 = x1 + a
-    x3 = x2 + a
-    x4 = x3 + a
-    x5 = x4 + a
-    x6 = x5 + a
-    x7 = x6 + a
-    for i in range(n):
-        x0 = sqrt(x0)
-        x1 = sqrt(x1)
-        x2 = sqrt(x2)
-        x3 = sqrt(x3)
-        x4 = sqrt(x4)
-        x5 = sqrt(x5)
-        x6 = sqrt(x6)
-        x7 = sqrt(x7)
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
-
-
-def mul_streams(n, x, a):
-    x0 = x
-    x1 = x + a
-    x2 = x1 + a
-    x3 = x2 + a
-    x4 = x3 + a
-    x5 = x4 + a
-    x6 = x5 + a
-    x7 = x6 + a
-    for i in range(n):
-        x0 = x0 * a
-        x1 = x1 * a
-        x2 = x2 * a
-        x3 = x3 * a
-        x4 = x4 * a
-        x5 = x5 * a
-        x6 = x6 * a
-        x7 = x7 * a
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
-
-
-def div_streams(n, x, a):
-    x0 = x
-    x1 = x + a
-    x2 = x1 + a
-    x3 = x2 + a
-    x4 = x3 + a
-    x5 = x4 + a
-    x6 = x5 + a
-    x7 = x6 + a
-    for i in range(n):
-        x0 = x0 / a
-        x1 = x1 / a
-        x2 = x2 / a
-        x3 = x3 / a
-        x4 = x4 / a
-        x5 = x5 / a
-        x6 = x6 / a
-        x7 = x7 / a
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
-
-
-# --- Sections 5-6 in isolation: the claims' controlled pairs for a point light and the view --
-# Each loop holds its state in local scalars, advances the span's vector by forward differences
-# and does the one thing its claim is about, then the same consumer in both loops of a pair
-# (dv = N.L' with N the face's normal): nothing else of the vector loop (no spot base, no S.L,
-# no highlight), so a pair differs only in the claim. Setups: point_setup, spot_setup.
-# State: 0-2 the advanced vector (F - P, E - P, or P), 3-5 its step, 6-8 N, 9-11 S (the wrap
-# axis), 12-14 F, 15 the constant -2 (Eq. 38: 2(H.v) = -2 H_z for v = [0, 0, -1]).
-
-def point_setup(n, X0, dX, N, S, F, st):
-    """The point-light loops' state: X0 and dX the advanced vector's start and step."""
-    for j in range(3):
-        st[j] = X0[j]
-        st[3 + j] = dX[j]
-        st[6 + j] = N[j]
-        st[9 + j] = S[j]
-        st[12 + j] = F[j]
-    st[15] = -2.0
-
-
-def normalize_span(n, st, c, dv, sb):
-    """L = (F - P)/|F - P| (Eq. 35) with F - P advanced (or V = (E - P)/|E - P|): 7 add 9 mul 1 div 1 sqrt."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    one = c[0]
-    for i in range(n):
-        s = one / sqrt(lx * lx + ly * ly + lz * lz)
-        ux = lx * s
-        uy = ly * s
-        uz = lz * s
-        dv[i] = nx * ux + ny * uy + nz * uz
-        lx = lx + dx
-        ly = ly + dy
-        lz = lz + dz
-
-
-def normalize_psub_span(n, st, c, dv, sb):
-    """As normalize_span with P advanced and L = F - P formed per pixel (Section 5): 3 subs more."""
-    px = st[0]
-    py = st[1]
-    pz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    fx = st[12]
-    fy = st[13]
-    fz = st[14]
-    one = c[0]
-    for i in range(n):
-        lx = fx - px
-        ly = fy - py
-        lz = fz - pz
-        s = one / sqrt(lx * lx + ly * ly + lz * lz)
-        ux = lx * s
-        uy = ly * s
-        uz = lz * s
-        dv[i] = nx * ux + ny * uy + nz * uz
-        px = px + dx
-        py = py + dy
-        pz = pz + dz
-
-
-def fp_raw_span(n, st, c, dv, sb):
-    """N.(F - P) with F - P advanced, no normalization: 5 add 3 mul."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    for i in range(n):
-        dv[i] = nx * lx + ny * ly + nz * lz
-        lx = lx + dx
-        ly = ly + dy
-        lz = lz + dz
-
-
-def psub_raw_span(n, st, c, dv, sb):
-    """N.(F - P) with P advanced and F - P formed per pixel: 3 subs more than fp_raw_span."""
-    px = st[0]
-    py = st[1]
-    pz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    fx = st[12]
-    fy = st[13]
-    fz = st[14]
-    for i in range(n):
-        dv[i] = nx * (fx - px) + ny * (fy - py) + nz * (fz - pz)
-        px = px + dx
-        py = py + dy
-        pz = pz + dz
-
-
-def wrap_light_span(n, st, c, dv, sb):
-    """L' = 2H(H.S)/(H.H) - S, H = S + L (Eq. 36), F - P advanced: 12 add 3 sub 13 mul 1 div."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    sx = st[9]
-    sy = st[10]
-    sz = st[11]
-    two = c[1]
-    for i in range(n):
-        hx = sx + lx
-        hy = sy + ly
-        hz = sz + lz
-        t = two * (hx * sx + hy * sy + hz * sz) / (hx * hx + hy * hy + hz * hz)
-        ux = hx * t - sx
-        uy = hy * t - sy
-        uz = hz * t - sz
-        dv[i] = nx * ux + ny * uy + nz * uz
-        lx = lx + dx
-        ly = ly + dy
-        lz = lz + dz
-
-
-def wrap_view_span(n, st, c, dv, sb):
-    """V' = 2H(H.v)/(H.H) - v, H = v + V (Eq. 38) about the paper's v = [0, 0, -1], E - P advanced:
-    v's zero components drop H_x's and H_y's additions, H.v's x and y products and -v's x and
-    y subtractions, so 8 add 1 sub 10 mul 1 div."""
-    vx = st[0]
-    vy = st[1]
-    vz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    mtwo = st[15]
-    one = c[0]
-    for i in range(n):
-        hz = vz - one                                       # H = V + v
-        t = mtwo * hz / (vx * vx + vy * vy + hz * hz)       # 2(H.v)/(H.H), H.v = -H_z
-        ux = vx * t
-        uy = vy * t
-        uz = hz * t + one                                   # - v
-        dv[i] = nx * ux + ny * uy + nz * uz
-        vx = vx + dx
-        vy = vy + dy
-        vz = vz + dz
-
-
-def spot_setup(n, X0, dX, N, S, F, st):
-    """Section 5.1's spot factor along a span, L = F - P linear in x: H = S + L is linear, so
-    H.S (like S.L) is linear and H.H (like L.L) quadratic: forward differences for both pairs."""
-    H0 = [S[j] + X0[j] for j in range(3)]
-    st[0] = dot(H0, S)                  # u = H.S and its step (Eq. 37)
-    st[1] = dot(dX, S)
-    st[2] = dot(H0, H0)                 # q = H.H, its first and second differences
-    st[3] = 2.0 * dot(H0, dX) + dot(dX, dX)
-    st[4] = 2.0 * dot(dX, dX)
-    st[5] = dot(S, X0)                  # p = S.L and its step (the normalized spot factor)
-    st[6] = dot(S, dX)
-    st[7] = dot(X0, X0)                 # q = L.L, its differences
-    st[8] = 2.0 * dot(X0, dX) + dot(dX, dX)
-    st[9] = 2.0 * dot(dX, dX)
-
-
-def spot_eq37_span(n, st, c, dv, sb):
-    """S.L' = 2(H.S)^2/(H.H) - 1 (Eq. 37) by recurrences: 3 add 1 sub 2 mul 1 div."""
-    u = st[0]
-    du = st[1]
-    q = st[2]
-    dq = st[3]
-    d2q = st[4]
-    one = c[0]
-    two = c[1]
-    for i in range(n):
-        dv[i] = two * (u * u) / q - one
-        u = u + du
-        q = q + dq
-        dq = dq + d2q
-
-
-def spot_normalize_span(n, st, c, dv, sb):
-    """S.L/|L| by recurrences (S.L linear, L.L quadratic): 3 add 1 div 1 sqrt."""
-    p = st[5]
-    dp = st[6]
-    q = st[7]
-    dq = st[8]
-    d2q = st[9]
-    for i in range(n):
-        dv[i] = p / sqrt(q)
-        p = p + dp
-        q = q + dq
-        dq = dq + d2q

@@ -1,21 +1,17 @@
 """The frame's vector loop (L and V varying per pixel) as passes over a span.
 
-kernels.vector_span shades a pixel at a time with every option tested inside
-the pixel loop: the form the paper describes and the one the loop timer
-(looptime.py) and the operation counter time and count. A frame runs the
-same arithmetic in passes instead, each over the whole span and each doing
-one thing: the forward differences of N, E - P and F - P (three independent
-chains per pass, so their add latencies overlap), then N' per pixel, V, and
-per light L, its spot and attenuation factor, N'.L and the highlight's base.
-The options are tested once per span, outside the passes, and a pass with no
-dependence between pixels compiles to 8-wide SIMD (vsqrtps, vdivps): float32
-division and square root are IEEE exact element by element, so the passes
-give vector_span's numbers bit for bit (tests/test_scanline_passes.py) at a
-fraction of its time (docs/benchmarks.md, scan-line frames).
+A frame runs this loop wherever L or V varies (point and spot lights, a local
+viewer, the methods without a paper loop), and the lab counts and times this same
+code (pyrender_app/measure/: opcount.vector_ops runs vector_passes' Python on Counted
+numbers, looptime times it compiled). Each pass runs over the whole span and does one
+thing: the forward differences of N, E - P and F - P (three independent chains per
+pass, so their add latencies overlap), then N' per pixel, V, and per light L, its spot
+and attenuation factor, N'.L and the highlight's base. The options are tested once per
+span, outside the passes, and a pass with no dependence between pixels compiles to
+8-wide SIMD (vsqrtps, vdivps; docs/benchmarks.md, scan-line frames).
 
-Every operation is written in vector_span's order (a dot product is
-(x x' + y y') + z z'; a floor is `if q < floor: q = floor`, so a NaN stays
-NaN as there), which is what keeps the two bit-equal.
+A dot product is (x x' + y y') + z z'; a floor is `if q < floor: q = floor`, so a NaN
+stays NaN. sqrt and pow are called through this module's names, which the counter rebinds.
 """
 
 from __future__ import annotations
@@ -30,6 +26,8 @@ import numba  # noqa: E402
 from . import kernels as K  # noqa: E402
 
 jit = numba.njit(**K.FLAGS)
+sqrt = math.sqrt
+power = math.pow
 
 # rows of the scratch array `sc` (ROWS x W, the state's dtype), one quantity each
 R_N, R_U, R_E, R_V, R_Q, R_L = 0, 3, 6, 9, 12, 15   # N, N', E - P, V, F - P, L: 3 rows each
@@ -70,7 +68,7 @@ def unit(n, one, tiny2, x, y, z, ux, uy, uz):
         q = x[i] * x[i] + y[i] * y[i] + z[i] * z[i]
         if q < tiny2:
             q = tiny2
-        s = one / math.sqrt(q)
+        s = one / sqrt(q)
         ux[i] = x[i] * s
         uy[i] = y[i] * s
         uz[i] = z[i] * s
@@ -135,7 +133,7 @@ def wrap_previous(n, c, a, x, y, z, ux, uy, uz, S, base, want_base):
 
 @jit
 def surface(n, meth, c, nf, sc):
-    """N' per pixel from N (rows R_N) into rows R_U, as vector_span's method branches (nf: the
+    """N' per pixel from N (rows R_N) into rows R_U, one branch per method (nf: the
     face normal; reflection-prev's N'_{-1}, left at the span's last N')."""
     one = c[0]
     two = c[1]
@@ -201,7 +199,7 @@ def light_factor(n, c, spot, sexp, useatt, att, kk, sc, fac):
                 b = tiny
             if b > one:
                 b = one
-            fac[i] = math.pow(b, sexp)                         # Warn
+            fac[i] = power(b, sexp)                         # Warn
     else:
         for i in range(n):
             fac[i] = one
@@ -241,7 +239,7 @@ def shade(n, c, spec, blinn, hybrid, sc, dv, sb):
             q = bx * bx + by * by + bz * bz
             if q < tiny2:
                 q = tiny2
-            NH = (ux[i] * bx + uy[i] * by + uz[i] * bz) / math.sqrt(q)
+            NH = (ux[i] * bx + uy[i] * by + uz[i] * bz) / sqrt(q)
             if hybrid:
                 hpos = NH
                 if hpos < zero:
@@ -267,10 +265,16 @@ def shade(n, c, spec, blinn, hybrid, sc, dv, sb):
 
 
 @jit
-def vector_passes(n, meth, spec, blinn, wrapv, local, c, N, dN, nf, vdir, EP, dEP, ndir, Ldir, npos,
-                  FP, dFP, spot, S, axis, kpos, sexp, att, useatt, prevl, idf, didf, dv, sb, fac, sc):
-    """kernels.vector_span's outputs dv, sb, fac (its arguments, psub aside) by passes over
-    the span; sc: scratch (ROWS, >= n) of the state's dtype."""
+def vector_passes(n, v, dv, sb, fac, sc):
+    """The vector loop over an n-pixel span, v a records.VectorSpan: per light j and pixel i,
+    dv[j, i] = N'.L (hybrid: its interpolated intensity), sb[j, i] the highlight's base
+    (hybrid's gated: 0 where N.L <= 0), fac[j, i] the spot and attenuation factor; FP's
+    rows, axis (prevl) and idf are advanced in place. sc: scratch (ROWS, >= n) of the
+    state's dtype."""
+    meth, spec, blinn, wrapv, local, useatt, prevl = v.meth, v.spec, v.blinn, v.wrapv, v.local, v.useatt, v.prevl
+    ndir, npos, c, N, dN, nf, vdir, EP, dEP = v.ndir, v.npos, v.c, v.N, v.dN, v.nf, v.vdir, v.EP, v.dEP
+    Ldir, FP, dFP, spot, S, axis, kpos, sexp, att = v.Ldir, v.FP, v.dFP, v.spot, v.S, v.axis, v.kpos, v.sexp, v.att
+    idf, didf = v.idf, v.didf
     one = c[0]
     tiny2 = c[4]
     hybrid = meth == K.HYBRID

@@ -11,8 +11,8 @@ its recurrence's start values from them in float64 and stores them in the
 state's dtype, and the loop advances them by forward differences: the paper's
 loops once per light (the constant-L case), else the vector loop.
 
-`cfg[C_RESTART]` = K > 0 cuts runs into spans of at most K pixels, each set
-up afresh from float64: the remedy for float32 drift on long spans (drift.py).
+`cfg.restart` (records.Config) = K > 0 cuts runs into spans of at most K pixels, each set
+up afresh from float64: the remedy for float32 drift on long spans (measure/drift.py).
 `mode` skips stages, for the timing hooks (engine.timings): 0 all, 1 no
 combine (pow, material), 2 no inner loop either, 3 visibility only.
 """
@@ -31,23 +31,12 @@ from numba import prange  # noqa: E402
 from ..constants import FLOAT64_TINY, TINY2  # noqa: E402
 from . import kernels as K  # noqa: E402
 from .passes import ROWS as SCRATCH_ROWS, vector_passes  # noqa: E402
+from .records import Scratch, VectorSpan  # noqa: E402
 
 gouraud_span = K.jit(K.gouraud_span)
 for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
     globals()[_setup.__name__] = K.jit(_setup)
     globals()[_span.__name__] = K.jit(_span)
-# run_paper_loop's branches are numbered in this order
-RUN_ORDER = ("duff_diffuse_span", "duff_eq34_span", "duff_eq33_span", "duff_blinn_span", "duff_eq17_span",
-             "hybrid_diffuse_span", "hybrid_span", "hybrid_blinn_span", "reflection_diffuse_span",
-             "reflection_eq34_span", "reflection_blinn_span", "reflection_eq17_span", "phong_vector_span",
-             "equal_angle_diffuse_span", "equal_angle_span", "equal_angle_blinn_span", "taylor_diffuse_span",
-             "taylor_span")
-assert RUN_ORDER == tuple(s.__name__ for _, s in K.SPANS)
-
-# cfg indices (engine.py fills them)
-C_KIND, C_SPEC, C_BLINN, C_WRAPV, C_LOCAL, C_NDIR, C_NPOS, C_ATT, C_OFF_N, C_OFF_EP, \
-    C_OFF_FP, C_OFF_IDF, C_OFF_RGB, C_MODIFY, C_SURFACE, C_MODE, C_RESTART, C_PREVL, C_OFF_ALB, C_SPAN, \
-    C_HYBRID, C_SPAN_DIFFUSE, C_TEX, C_OFF_GSPEC = range(24)
 # a row of the material table (engine.py): ka C, kd C, ks C_s, n, the pow cut POW_FLOOR^(1/n), ka, kd, ks, C
 M_AMB, M_KDC, M_KSCS, M_SHIN, M_CUT, M_KA, M_KD, M_KS, M_C = 0, 3, 6, 9, 10, 11, 12, 13, 14
 # texture table rows (engine.py): offset into the texels, width, height, wrap along u and v (WRAP_*)
@@ -99,127 +88,72 @@ def _modify_ends(m, k, n, face, how):
         k[:] = 0.0
 
 
-@inline
-def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels):
-    """Setup and span loop number s of kernels.SPANS (pixels False: the setup alone)."""
-    if s == 0:
-        duff_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            duff_diffuse_span(n, st, c, dv, sb)
-    elif s == 1:
-        duff_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            duff_eq34_span(n, st, c, dv, sb)
-    elif s == 2:
-        duff_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            duff_eq33_span(n, st, c, dv, sb)
-    elif s == 3:
-        duff_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            duff_blinn_span(n, st, c, dv, sb)
-    elif s == 4:
-        duff_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            duff_eq17_span(n, st, c, dv, sb)
-    elif s == 5:
-        hybrid_diffuse_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            hybrid_diffuse_span(n, st, c, dv, sb)
-    elif s == 6:
-        hybrid_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            hybrid_span(n, st, c, dv, sb)
-    elif s == 7:
-        hybrid_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            hybrid_blinn_span(n, st, c, dv, sb)
-    elif s == 8:
-        reflection_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            reflection_diffuse_span(n, st, c, dv, sb)
-    elif s == 9:
-        reflection_rv_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            reflection_eq34_span(n, st, c, dv, sb)
-    elif s == 10:
-        reflection_blinn_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            reflection_blinn_span(n, st, c, dv, sb)
-    elif s == 11:
-        reflection_eq17_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            reflection_eq17_span(n, st, c, dv, sb)
-    elif s == 12:
-        phong_vector_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            phong_vector_span(n, st, c, dv, sb)
-    elif s == 13:
-        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            equal_angle_diffuse_span(n, st, c, dv, sb)
-    elif s == 14:
-        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            equal_angle_span(n, st, c, dv, sb)
-    elif s == 15:
-        equal_angle_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            equal_angle_blinn_span(n, st, c, dv, sb)
-    elif s == 16:
-        taylor_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            taylor_diffuse_span(n, st, c, dv, sb)
-    elif s == 17:
-        taylor_setup(n, m, k, face, L, V, Hb, LV, i0, di, st)
-        if pixels:
-            taylor_span(n, st, c, dv, sb)
+def dispatch_source(spans) -> str:
+    """run_paper_loop's source: one numbered branch per (setup, span) of kernels.SPANS, that is
+    per entry of the one table (shading/methods.py LOOPS), in its order."""
+    lines = ["def run_paper_loop(s, n, m, k, face, L, V, Hb, LV, i0, di, st, c, dv, sb, pixels):",
+             '    """Setup and span loop number s of kernels.SPANS (pixels False: the setup alone)."""']
+    for i, (setup, span) in enumerate(spans):
+        lines += [f"    {'if' if i == 0 else 'elif'} s == {i}:",
+                  f"        {setup.__name__}(n, m, k, face, L, V, Hb, LV, i0, di, st)",
+                  "        if pixels:",
+                  f"            {span.__name__}(n, st, c, dv, sb)"]
+    return "\n".join(lines) + "\n"
+
+
+# generated, so that adding a loop is its table entry and its functions; compiled under this
+# file's name (numba's cache locates a function by its file; cache.py digests the table too)
+exec(compile(dispatch_source(K.SPANS), __file__, "exec"))   # noqa: S102
+run_paper_loop = inline(run_paper_loop)  # noqa: F821
 
 
 @jit
-def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-               st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, spec_t):
-    """Set up the span from m (attributes at its first pixel) and k (their step per
+def shade_span(inp, cfg, scr, t, n, spec_t):
+    """Set up the span from scr.m (attributes at its first pixel) and scr.k (their step per
     pixel), then run its inner loop: the paper's (one per light), Gouraud's, or the
-    vector loop (as passes, passes.py). spec_t: the triangle's material has a highlight
+    vector loop (as passes, passes.py). inp, cfg, scr: records.RasterInputs, Config, Scratch.
+    spec_t: the triangle's material has a highlight
     (ks > 0): as a GL program of that material alone, none is computed (the method's
     diffuse loop; with constant L, a paper loop even where the scene's V varies)."""
-    kind = cfg[C_KIND]
-    diffuse_only = not spec_t and cfg[C_SPAN_DIFFUSE] >= 0
+    tc, c, Ldir, Hb, LV, vdir = inp.tc, inp.c, inp.Ldir, inp.Hb, inp.LV, inp.vdir
+    m, k, st, vs, FPs, dFPs, axis, kpos = scr.m, scr.k, scr.st, scr.vs, scr.FPs, scr.dFPs, scr.axis, scr.kpos
+    dv, sb, fac, rgb, sc = scr.dv, scr.sb, scr.fac, scr.rgb, scr.sc
+    kind = cfg.kind
+    diffuse_only = not spec_t and cfg.span_diffuse >= 0
     if diffuse_only:
         kind = K.PAPER_LOOP
-    ndir = cfg[C_NDIR]
-    npos = cfg[C_NPOS]
+    ndir = cfg.ndir
+    npos = cfg.npos
     nl = ndir + npos
-    pixels = cfg[C_MODE] < 2
-    oN = cfg[C_OFF_N]
+    pixels = cfg.mode < 2
+    oN = cfg.off_n
     face = tc[t, 0:3]
     mN = m[oN:oN + 3]
     kN = k[oN:oN + 3]
-    if cfg[C_MODIFY] != K.MODIFY_NONE:
-        if cfg[C_SURFACE] == K.REFLECTION:
+    if cfg.modify != K.MODIFY_NONE:
+        if cfg.surface == K.REFLECTION:
             Nm = mN - face                      # the slot holds H = n + N (Eq. 28)
-            _modify_ends(Nm, kN, n, face, cfg[C_MODIFY])
+            _modify_ends(Nm, kN, n, face, cfg.modify)
             mN[:] = Nm + face
         else:
-            _modify_ends(mN, kN, n, face, cfg[C_MODIFY])
+            _modify_ends(mN, kN, n, face, cfg.modify)
     if kind == K.PAPER_LOOP:
-        oI = cfg[C_OFF_IDF]                     # hybrid's vertex intensities (others: unused)
-        s = cfg[C_SPAN_DIFFUSE] if diffuse_only else cfg[C_SPAN]
+        oI = cfg.off_idf                     # hybrid's vertex intensities (others: unused)
+        s = cfg.span_diffuse if diffuse_only else cfg.span
         for j in range(nl):
             run_paper_loop(s, n, mN, kN, face, Ldir[j], vdir, Hb[j], LV[j], m[oI + j], k[oI + j],
                            st, c, dv[j], sb[j], pixels)
         return
     if kind == K.GOURAUD_LOOP:
-        o = cfg[C_OFF_RGB]
+        o = cfg.off_rgb
         vs[V_RGB, 0:3] = m[o:o + 3]
         vs[V_DRGB, 0:3] = k[o:o + 3]
         if pixels:
             gouraud_span(n, vs[V_RGB], vs[V_DRGB], rgb)
         return
-    oE = cfg[C_OFF_EP]
-    oF = cfg[C_OFF_FP]
-    prevl = cfg[C_PREVL] != 0
+    oE = cfg.off_ep
+    oF = cfg.off_fp
+    prevl = cfg.prevl != 0
     for j in range(npos):
         for a in range(3):
             FPs[j, a] = m[oF + 3 * j + a]
@@ -230,23 +164,24 @@ def shade_span(cfg, t, x0, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp,
             axis[j, 0:3] = _unit(m[oF + 3 * j:oF + 3 * j + 3].copy())
     vs[V_N, 0:3] = mN
     vs[V_DN, 0:3] = kN
-    if cfg[C_SURFACE] == K.REFLECTION_PREV:
+    if cfg.surface == K.REFLECTION_PREV:
         vs[V_FACE, 0:3] = _unit(mN)
     else:
         vs[V_FACE, 0:3] = face
-    if cfg[C_LOCAL] != 0:
+    if cfg.local != 0:
         vs[V_EP, 0:3] = m[oE:oE + 3]
         vs[V_DEP, 0:3] = k[oE:oE + 3]
-    if cfg[C_SURFACE] == K.HYBRID:
-        oI = cfg[C_OFF_IDF]
+    if cfg.surface == K.HYBRID:
+        oI = cfg.off_idf
         vs[V_IDF, 0:nl] = m[oI:oI + nl]
         vs[V_DIDF, 0:nl] = k[oI:oI + nl]
-    spec = cfg[C_SPEC] != 0 and spec_t
+    spec = cfg.spec != 0 and spec_t
     if pixels:
-        vector_passes(n, cfg[C_SURFACE], spec, cfg[C_BLINN] != 0, cfg[C_WRAPV] != 0,
-                      cfg[C_LOCAL] != 0, c, vs[V_N], vs[V_DN], vs[V_FACE], vdir, vs[V_EP], vs[V_DEP], ndir,
-                      Ldir, npos, FPs, dFPs, spot, S, axis, kpos, sexp, att, cfg[C_ATT] != 0, prevl,
-                      vs[V_IDF], vs[V_DIDF],
+        vector_passes(n, VectorSpan(meth=cfg.surface, spec=spec, blinn=cfg.blinn != 0, wrapv=cfg.wrapv != 0,
+                                    local=cfg.local != 0, useatt=cfg.att != 0, prevl=prevl, ndir=ndir, npos=npos,
+                                    c=c, N=vs[V_N], dN=vs[V_DN], nf=vs[V_FACE], vdir=vdir, EP=vs[V_EP],
+                                    dEP=vs[V_DEP], Ldir=Ldir, FP=FPs, dFP=dFPs, spot=inp.spot, S=inp.S, axis=axis,
+                                    kpos=kpos, sexp=inp.sexp, att=inp.att, idf=vs[V_IDF], didf=vs[V_DIDF]),
                       dv, sb, fac, sc)
 
 
@@ -306,22 +241,22 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
     b^n < POW_FLOOR = 1e-12 adds nothing (mat[M_CUT] = POW_FLOOR^(1/n)): below float32's resolution of
     any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
     interpolated intensity (already lit and clamped) and its sb comes gated.
-    cfg[C_OFF_ALB] > 0: C is the span's interpolated vertex colour, m + k i at pixel i
+    cfg.off_alb > 0: C is the span's interpolated vertex colour, m + k i at pixel i
     (from float64, as the setup, rounded into alb: the state's dtype).
     In passes over the span (rows of w: W_* above), options tested outside them: the
     passes without pow compile to SIMD; each light's weight is complete before it is
     added, so the sums round as a pixel-at-a-time loop's would."""
     one = c[0]
     zero = c[7]
-    tex = cfg[C_TEX] != 0
-    if cfg[C_KIND] == K.GOURAUD_LOOP and tex:   # the texel times ambient + diffuse, plus the highlight
-        og = cfg[C_OFF_GSPEC]
+    tex = cfg.tex != 0
+    if cfg.kind == K.GOURAUD_LOOP and tex:   # the texel times ambient + diffuse, plus the highlight
+        og = cfg.off_gspec
         for i in range(n):
             for a in range(3):
                 row[x0 + i, a] = rgb[i, a] * tx[i, a] + (m[og + a] + k[og + a] * i)
             row[x0 + i, 3] = one
         return
-    if cfg[C_KIND] == K.GOURAUD_LOOP:
+    if cfg.kind == K.GOURAUD_LOOP:
         for i in range(n):
             row[x0 + i, 0] = rgb[i, 0]
             row[x0 + i, 1] = rgb[i, 1]
@@ -330,9 +265,9 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
         return
     cut = mat[M_CUT]      # bases below it give pow < POW_FLOOR: skipped (powf is most of this loop's time)
     shin = mat[M_SHIN]
-    spec = cfg[C_SPEC] != 0 and mat[M_KS] > 0
-    hybrid = cfg[C_HYBRID] != 0
-    oa = cfg[C_OFF_ALB]
+    spec = cfg.spec != 0 and mat[M_KS] > 0
+    hybrid = cfg.vertex_diffuse != 0
+    oa = cfg.off_alb
     ar, ag, ab = w[W_SUM], w[W_SUM + 1], w[W_SUM + 2]
     wr, wg, wb = w[W_LIGHT], w[W_LIGHT + 1], w[W_LIGHT + 2]
     dd = w[W_DIFFUSE]
@@ -353,7 +288,7 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
             ag[i] = mat[M_AMB + 1]
             ab[i] = mat[M_AMB + 2]
     kd = mat[M_KD]
-    for j in range(cfg[C_NDIR] + cfg[C_NPOS]):
+    for j in range(cfg.ndir + cfg.npos):
         dj = dv[j]
         sj = sb[j]
         fj = fac[j]
@@ -404,20 +339,22 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg, c,
-           Ldir, Hb, LV, vdir, rad, spot, S, sexp, att, mat, tmat, uvp, ttex, texels, tinfo, out, ids, counts):
-    """Render into out (H, W, 4) (zeroed by the caller); ids (H, W) int32 gets the
-    visible triangle (-1: none); counts[block] = (spans, pixels) shaded. mat: the
-    material table (M, 17), tmat: each triangle's row of it. With cfg[C_TEX]: uvp the
-    triangles' (u/w, v/w, 1/w) planes, ttex each one's texture (-1: none), texels the
-    textures' linear texels, flat, tinfo their rows (T_*)."""
+def raster(inp, cfg, out, ids, counts):
+    """Render the frame inp (records.RasterInputs) with its records.Config cfg into out (H, W, 4) (zeroed by the caller);
+    ids (H, W) int32 gets the visible triangle (-1: none); counts[block] = (spans, pixels)
+    shaded. inp.mat: the material table (M, 17), inp.tmat: each triangle's row of it. With
+    cfg.tex: uvp the triangles' (u/w, v/w, 1/w) planes, ttex each one's texture (-1: none),
+    texels the textures' linear texels, flat, tinfo their rows (T_*)."""
+    W, H, rows_per_block, xy, org, zp, ap = inp.W, inp.H, inp.rows_per_block, inp.xy, inp.org, inp.zp, inp.ap
+    bin_start, bin_items, c, rad, mat, tmat = inp.bin_start, inp.bin_items, inp.c, inp.rad, inp.mat, inp.tmat
+    uvp, ttex, texels, tinfo = inp.uvp, inp.ttex, inp.texels, inp.tinfo
     nblocks = len(bin_start) - 1
     A = ap.shape[1]
-    nl = cfg[C_NDIR] + cfg[C_NPOS]
-    npos = max(cfg[C_NPOS], 1)
+    nl = cfg.ndir + cfg.npos
+    npos = max(cfg.npos, 1)
     nlb = max(nl, 1)
-    mode = cfg[C_MODE]
-    restart = cfg[C_RESTART]      # > 0: a span is set up afresh every `restart` pixels
+    mode = cfg.mode
+    restart = cfg.restart      # > 0: a span is set up afresh every `restart` pixels
     for b in prange(nblocks):
         depth = np.empty(W, np.float64)
         m = np.empty(A, np.float64)
@@ -436,7 +373,9 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
         sc = np.zeros((SCRATCH_ROWS, W), c.dtype)
         w = np.zeros((W_ROWS, W), c.dtype)
         tx = np.ones((W, 3), c.dtype)
-        tex = cfg[C_TEX] != 0
+        scr = Scratch(depth=depth, m=m, k=k, st=st, vs=vs, FPs=FPs, dFPs=dFPs, axis=axis, kpos=kpos, dv=dv, sb=sb,
+                      fac=fac, rgb=rgb, alb=alb, sc=sc, w=w, tx=tx)
+        tex = cfg.tex != 0
         spans = 0
         pixels = 0
         for y in range(b * rows_per_block, min(H, (b + 1) * rows_per_block)):
@@ -484,8 +423,7 @@ def raster(W, H, rows_per_block, xy, org, zp, ap, tc, bin_start, bin_items, cfg,
                 for a in range(A):
                     m[a] = ap[t, a, 0] + ap[t, a, 1] * dx + ap[t, a, 2] * dy
                     k[a] = ap[t, a, 1]
-                shade_span(cfg, t, x, y, n, m, k, tc, c, Ldir, Hb, LV, vdir, spot, S, sexp, att,
-                           st, vs, FPs, dFPs, axis, kpos, dv, sb, fac, rgb, sc, mat[tmat[t], M_KS] > 0)
+                shade_span(inp, cfg, scr, t, n, mat[tmat[t], M_KS] > 0)
                 if mode == 0:
                     if tex:
                         texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)

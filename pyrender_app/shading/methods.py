@@ -54,46 +54,72 @@ def _ops(adds=0, subs=0, muls=0, divs=0, sqrts=0) -> dict:
 
 @dataclass(frozen=True)
 class PaperLoop:
-    """One of the scan-line engine's constant-L span loops (one light, an infinite viewer):
-    the kernels.py function that runs its pixels (its setup: kernels.SETUP_OF), the
-    section that writes it, and the paper's stated per-pixel count where it states one.
-    `unstated`: operations the loop does that the paper's count leaves out."""
+    """One of the scan-line engine's constant-L span loops (one light, an infinite viewer), by
+    the names of its two functions in pyrender_app/scanline/kernels.py: `setup` forms the
+    recurrence's start values from the span's first pixel, `span` runs its pixels. `section`
+    writes it, `paper` is its per-pixel count as the paper states it (None: it states none),
+    `unstated` the operations the loop does beyond that count. `highlight`: the base it forms
+    beside N'.L (None: the diffuse value alone; "phong" R.V; "blinn" N'.H_b). `h_slot`: the
+    span's N attribute holds H = n + N (Eq. 28), as reflection's loops read it."""
     section: str
     what: str
+    setup: str
     span: str
     paper: dict | None
     unstated: dict = field(default_factory=dict)
+    highlight: str | None = None
+    h_slot: bool = False
+
+    @property
+    def outputs(self) -> int:
+        """Values the loop writes per pixel: N'.L, and the highlight's base when it has one."""
+        return 1 if self.highlight is None else 2
 
 
-# The one table of the engine's paper loops, keyed by loop id: read by the method
-# records below, by `claims`, by `methods` and by the tests.
+def _loop(section, what, setup, span, paper=None, unstated=None, highlight=None, h_slot=False):
+    return PaperLoop(section, what, setup, span, paper, unstated or {}, highlight, h_slot)
+
+
+# The one table of the engine's paper loops, keyed by loop id, in the engine's dispatch order:
+# the scan-line engine resolves each entry's functions by name (kernels.SPANS) and numbers its
+# dispatch branches by this order (raster.run_paper_loop, generated from it); the method records
+# below, `claims`, `methods`, the operation counter and the tests read the same entries. Adding a
+# loop: one entry here and its two functions in kernels.py.
 LOOPS = {
-    "duff-diffuse": PaperLoop("1.2", "Duff's N.L/|N| (Eq. 3-8)", "duff_diffuse_span", _ops(adds=3, divs=1, sqrts=1)),
-    "duff-blinn": PaperLoop("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", "duff_blinn_span",
-                            _ops(adds=4, muls=2, divs=1, sqrts=1)),
-    "duff-eq17": PaperLoop("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", "duff_eq17_span",
-                           _ops(adds=5, divs=2, sqrts=1)),
-    "duff-eq33": PaperLoop("4.2", "Duff + R.V by Eq. 33", "duff_eq33_span", _ops(adds=4, subs=1, muls=1, divs=2, sqrts=1)),
-    "duff-eq34": PaperLoop("4.2", "Duff + R.V by Eq. 34: the paper's Phong (Fig. 2)", "duff_eq34_span",
-                           _ops(adds=4, subs=1, muls=3, divs=1, sqrts=1)),
-    "hybrid-diffuse": PaperLoop("3", "hybrid's Gouraud diffuse: an interpolated intensity", "hybrid_diffuse_span",
-                                _ops(adds=1)),
-    "hybrid": PaperLoop("3", "hybrid: Gouraud diffuse (1 add) + R.V without a square root (Eq. 23-26)",
-                        "hybrid_span", _ops(adds=5, divs=1), _ops(adds=1)),    # the N.L > 0 gate's recurrence
-    "hybrid-blinn": PaperLoop("3, 4.2", "hybrid with (N.H)^2/(N.N), the exponent halved", "hybrid_blinn_span", None),
-    "reflection-diffuse": PaperLoop("4", "reflection's N'.L (Eq. 30-32)", "reflection_diffuse_span", _ops(adds=4, divs=1)),
-    "reflection-blinn": PaperLoop("4.3", "reflection + N.H by Eq. 29", "reflection_blinn_span",
-                                  _ops(adds=6, muls=2, divs=1)),
-    "reflection-eq17": PaperLoop("4.3", "reflection + the hybrid's fast R.V", "reflection_eq17_span", _ops(adds=8, divs=2)),
-    "reflection-eq34": PaperLoop("4.3", "reflection + R.V by Eq. 34", "reflection_eq34_span",
-                                 _ops(adds=6, subs=1, muls=3, divs=1)),
-    "phong-vector": PaperLoop("1.1", "N advanced as a vector, normalized per pixel (Eq. 2), R.V by Eq. 9",
-                              "phong_vector_span", None),
-    "equal-angle-diffuse": PaperLoop("-", "equal-angle normals: N'.L", "equal_angle_diffuse_span", None),
-    "equal-angle-eq34": PaperLoop("-", "equal-angle normals: N'.L and R.V", "equal_angle_span", None),
-    "equal-angle-blinn": PaperLoop("-", "equal-angle normals: N'.L and N'.H", "equal_angle_blinn_span", None),
-    "taylor-diffuse": PaperLoop("-", "Taylor series: N'.L", "taylor_diffuse_span", None),
-    "taylor-blinn": PaperLoop("-", "Taylor series: N'.L and N'.H", "taylor_span", None),
+    "duff-diffuse": _loop("1.2", "Duff's N.L/|N| (Eq. 3-8)", "duff_setup", "duff_diffuse_span",
+                          _ops(adds=3, divs=1, sqrts=1)),
+    "duff-eq34": _loop("4.2", "Duff + R.V by Eq. 34: the paper's Phong (Fig. 2)", "duff_rv_setup", "duff_eq34_span",
+                       _ops(adds=4, subs=1, muls=3, divs=1, sqrts=1), highlight="phong"),
+    "duff-eq33": _loop("4.2", "Duff + R.V by Eq. 33", "duff_rv_setup", "duff_eq33_span",
+                       _ops(adds=4, subs=1, muls=1, divs=2, sqrts=1), highlight="phong"),
+    "duff-blinn": _loop("4.2", "Duff + Blinn's N.H, 1/sqrt(q) shared", "duff_blinn_setup", "duff_blinn_span",
+                        _ops(adds=4, muls=2, divs=1, sqrts=1), highlight="blinn"),
+    "duff-eq17": _loop("4.2", "Duff + the hybrid's fast R.V (Eq. 17)", "duff_eq17_setup", "duff_eq17_span",
+                       _ops(adds=5, divs=2, sqrts=1), highlight="phong"),
+    "hybrid-diffuse": _loop("3", "hybrid's Gouraud diffuse: an interpolated intensity", "hybrid_diffuse_setup",
+                            "hybrid_diffuse_span", _ops(adds=1)),
+    "hybrid": _loop("3", "hybrid: Gouraud diffuse (1 add) + R.V without a square root (Eq. 23-26)",
+                    "hybrid_setup", "hybrid_span", _ops(adds=5, divs=1),
+                    _ops(adds=1), highlight="phong"),    # the N.L > 0 gate's recurrence
+    "hybrid-blinn": _loop("3, 4.2", "hybrid with (N.H)^2/(N.N), the exponent halved", "hybrid_blinn_setup",
+                          "hybrid_blinn_span", highlight="blinn"),
+    "reflection-diffuse": _loop("4", "reflection's N'.L (Eq. 30-32)", "reflection_setup", "reflection_diffuse_span",
+                                _ops(adds=4, divs=1), h_slot=True),
+    "reflection-eq34": _loop("4.3", "reflection + R.V by Eq. 34", "reflection_rv_setup", "reflection_eq34_span",
+                             _ops(adds=6, subs=1, muls=3, divs=1), highlight="phong", h_slot=True),
+    "reflection-blinn": _loop("4.3", "reflection + N.H by Eq. 29", "reflection_blinn_setup", "reflection_blinn_span",
+                              _ops(adds=6, muls=2, divs=1), highlight="blinn", h_slot=True),
+    "reflection-eq17": _loop("4.3", "reflection + the hybrid's fast R.V", "reflection_eq17_setup",
+                             "reflection_eq17_span", _ops(adds=8, divs=2), highlight="phong", h_slot=True),
+    "phong-vector": _loop("1.1", "N advanced as a vector, normalized per pixel (Eq. 2), R.V by Eq. 9",
+                          "phong_vector_setup", "phong_vector_span", highlight="phong"),
+    "equal-angle-diffuse": _loop("-", "equal-angle normals: N'.L", "equal_angle_setup", "equal_angle_diffuse_span"),
+    "equal-angle-eq34": _loop("-", "equal-angle normals: N'.L and R.V", "equal_angle_setup", "equal_angle_span",
+                              highlight="phong"),
+    "equal-angle-blinn": _loop("-", "equal-angle normals: N'.L and N'.H", "equal_angle_setup",
+                               "equal_angle_blinn_span", highlight="blinn"),
+    "taylor-diffuse": _loop("-", "Taylor series: N'.L", "taylor_setup", "taylor_diffuse_span"),
+    "taylor-blinn": _loop("-", "Taylor series: N'.L and N'.H", "taylor_setup", "taylor_span", highlight="blinn"),
 }
 OPS = ("adds", "subs", "muls", "divs", "sqrts")
 
@@ -115,6 +141,12 @@ class ScanlineLoop:
     half_blinn_exponent: bool = False   # --highlight blinn halves n, as the GL hybrid does
     highlight: str | None = None    # a loop that computes one highlight only, whatever --highlight says
     gouraud: bool = False
+
+    def __post_init__(self):
+        """Each highlight key names a LOOPS entry that computes that highlight (fails at import)."""
+        for key, lid in self.loops.items():
+            if lid not in LOOPS or LOOPS[lid].highlight != (None if key == "diffuse" else key):
+                raise ValueError(f"scan-line loop {lid!r} under {key!r}: no LOOPS entry with that highlight")
 
 
 SCANLINE = "scanline"   # the engine name records key their `extra` by

@@ -3,7 +3,7 @@
 
 The paper's setting: one directional light and an infinite viewer (Sections
 5-6: one point light, the view vector). Timings are controlled pairs
-(looptime.py): two span loops that differ only in what a claim is about, each
+(measure/looptime.py): two span loops that differ only in what a claim is about, each
 over the same long span with its state set up by its own setup, one thread,
 warm, the pair's loops adjacent in each round (A B B A, B A A B), sampled
 until each pair's interval decides. The break-even span times setup + loop over spans of many lengths
@@ -51,7 +51,7 @@ def _span(loop: str) -> str:
 
 def pairs() -> dict:
     """pair name (provider.PAIRS) -> (loop a, loop b) of looptime: time(a) / time(b)."""
-    from ..scanline import looptime as T
+    from ..measure import looptime as T
     s = _span
     return {
         "reflection/duff": (s("reflection-diffuse"), s("duff-diffuse")),
@@ -73,9 +73,9 @@ def scene(size=SIZE):
 
 
 def mix() -> dict:
-    """{loop id: compiled instruction mix per pixel} of the paper's loops (mix.py)."""
-    from ..scanline import mix as X
-    return {k: X.per_pixel(p.span, 1 if k.endswith("diffuse") else 2) for k, p in M.LOOPS.items()
+    """{loop id: compiled instruction mix per pixel} of the paper's loops (measure/mix.py)."""
+    from ..measure import mix as X
+    return {k: X.per_pixel(p.span, p.outputs) for k, p in M.LOOPS.items()
             if p.paper or k == "phong-vector"}
 
 
@@ -112,7 +112,7 @@ def accuracy(sc, options: Options) -> dict:
 
 
 def measure(repeats: int, precision: str = "float32", size=SIZE, span_scenes=None) -> dict:
-    from ..scanline import looptime as T
+    from ..measure import looptime as T
     from ..scanline.engine import describe
 
     options = Options(engine=M.SCANLINE, precision=precision)

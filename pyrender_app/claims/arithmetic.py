@@ -1,5 +1,5 @@
 """Operation counts for the claims: the scan-line engine's own loops and setups counted
-as they run (scanline/counts.py: Counted numbers, no compiler needed), beside the
+as they run (measure/opcount.py: Counted numbers, no compiler needed), beside the
 paper's stated counts (methods.LOOPS, the one table of them); and Section 5's two
 ways of having F - P, counted.
 """
@@ -20,19 +20,19 @@ BREAK_EVEN_LOOPS = ("duff-diffuse", "reflection-diffuse")     # the trade of Sec
 
 def inner_counts() -> dict:
     """{loop id: per-pixel counts} of every loop the paper states a count for."""
-    from ..scanline.counts import span_ops
+    from ..measure.opcount import span_ops
     return {k: {op: int(round(v)) for op, v in span_ops(p.span).items()} for k, p in M.LOOPS.items() if p.paper}
 
 
 def setup_counts() -> dict:
     """{loop id: operations of one span's setup}, counted on the setup the raster and the timer run."""
-    from ..scanline.counts import setup_ops
+    from ..measure.opcount import setup_ops
     return {k: setup_ops(M.LOOPS[k].span) for k in BREAK_EVEN_LOOPS}
 
 
 def f_minus_p_counts(pixels: int = 8) -> dict:
     """Operations per pixel of the two ways to have F - P along a span, counted while they run."""
-    from ..scanline import Counted, Ops
+    from ..measure.counted import Counted, Ops
 
     F, P0, dP = (1.0, 2.0, 3.0), (0.1, 0.2, 0.3), (0.01, 0.02, 0.03)
     FP0 = [f - p for f, p in zip(F, P0)]

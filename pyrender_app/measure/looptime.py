@@ -7,7 +7,10 @@ region: what is timed is the per-pixel recurrence and nothing of
 rasterization, span setup, pow or the material. Sections 5-6's pairs (one
 point light: F - P advanced or formed from P; L normalized or wrapped by Eq.
 36, V by Eq. 38; the spot factor by Eq. 37 or normalized) run kernels.py's
-minimal loops for them (POINT_LOOPS) over the same span length.
+minimal experiment loops for them (point_loops.py, POINT_LOOPS: the lab's,
+never run by a frame) over the same span length. VECTOR_LOOPS time the frame's
+own vector passes (scanline/passes.py, compiled as the raster calls them) over
+the same span: the loop a frame runs with point lights or a local viewer.
 
 `time_pairs` runs each pair's two loops adjacent in a round (A B B A, then B A A B),
 the pairs' order rotated each round (interleave.py, as every timer here), and keeps
@@ -25,15 +28,17 @@ import time
 import numpy as np
 
 from ..interleave import interleave
+from ..scanline import kernels as K
 from . import drift as D
-from . import kernels as K
+from . import op_chains
+from . import point_loops as PL
 
 SPAN_PX = 1 << 17          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%; every pair's span
 MIN_ROUNDS, BATCH, MAX_ROUNDS = 15, 10, 400
 EQUIVALENCE = 0.02         # a ratio whose 95% interval lies within 1 +- 2% shows no difference
 
-# Sections 5-6's loops (kernels.py: point_setup's and spot_setup's loops), minimal, state in
-# registers: loop id -> (span function, what its state holds)
+# Sections 5-6's experiment loops (point_loops.py: point_setup's and spot_setup's loops), minimal,
+# state in registers: loop id -> (span function, what its state holds)
 FP_LOOP, PSUB_LOOP = "point: F - P advanced, L normalized", "point: P advanced, L = F - P, normalized"
 FP_RAW_LOOP, PSUB_RAW_LOOP = "point: F - P advanced, N.L", "point: P advanced, L = F - P, N.L"
 NORMALIZE_LOOP, WRAP_LOOP = "point: L = (F - P)/|F - P| (Eq. 35)", "point: L' by Eq. 36 about S"
@@ -51,8 +56,24 @@ POINT_LOOPS = {
 def _paper_args(span, n, dt):
     m, k, face, L, V, H, LV, i0, di = _inputs(n)
     st = np.zeros(K.STATE, dt)
-    K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
-    return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), 2
+    K.SETUP_OF[span](n, m + face if K.LOOP_OF[span].h_slot else m, k, face, L, V, H, LV, i0, di, st)
+    return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), _outs(n, 2, dt)
+
+
+# the frame's vector passes along the point light's span (F_POINT, P0, DP below), phong's N'
+# (Eq. 2): loop id -> (the light exact or wrapped (Eq. 36), a local viewer)
+VECTOR_EXACT_LOOP, VECTOR_WRAP_LOOP = "vector passes: point light, L by Eq. 35", "vector passes: point light, L' by Eq. 36"
+VECTOR_LOOPS = {VECTOR_EXACT_LOOP: False, VECTOR_WRAP_LOOP: True}
+
+
+def vector_state(loop: str, n: int, dt):
+    """A records.VectorSpan of VECTOR_LOOPS' loop over an n-pixel span (opcount.vector_inputs)."""
+    from .opcount import vector_inputs
+    k = 1.0 / np.linalg.norm(F_POINT - P0)
+    N0 = _unit(D.N1)
+    return vector_inputs(dt, K.PHONG, True, False, VECTOR_LOOPS[loop], False, N=N0, dN=(D.N2 - D.N1) / n,
+                         nf=D.FACE, FP=[k * (F_POINT - P0)], dFP=[-k * DP * (SPAN_PX / n)], spot=[0], S=[D.L],
+                         axis=[_unit(F_POINT - P0)], kpos=[k], sexp=[1.0], att=[(1.0, 0.0, 0.0)])
 
 
 def _inputs(n):
@@ -83,20 +104,30 @@ def point_state(loop: str, n: int, dt) -> tuple:
                  "view": (-P0_VIEW / np.linalg.norm(P0_VIEW), -DP * (SPAN_PX / n) / np.linalg.norm(P0_VIEW),
                           F_POINT)}[kind]
     st = np.zeros(K.STATE)
-    (K.spot_setup if kind == "spot" else K.point_setup)(n, X0, dX, D.FACE, S, F, st)
+    (PL.spot_setup if kind == "spot" else PL.point_setup)(n, X0, dX, D.FACE, S, F, st)
     return span, st.astype(dt)
 
 
 def _args(loop, n, dt):
-    """(compiled loop, head arguments, state, number of (n,) outputs) for one span of n pixels."""
+    """(compiled loop, head arguments, state, outputs) for one span of n pixels."""
     if loop in POINT_LOOPS:
         span, st = point_state(loop, n, dt)
-        return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), 2
+        return K.jit(getattr(PL, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), _outs(n, 2, dt)
+    if loop in VECTOR_LOOPS:
+        from ..scanline.passes import vector_passes
+        from .opcount import vector_outputs
+        v = vector_state(loop, n, dt)
+        return vector_passes, (n,), (v,), list(vector_outputs(v, n, dt))
     return _paper_args(loop, n, dt)
 
 
 def _fresh(state):
-    return tuple(s.copy() if isinstance(s, np.ndarray) else s for s in state)
+    """The state's arrays copied (a loop advances them in place), inside a record too."""
+    def copy(s):
+        if isinstance(s, tuple):
+            return type(s)(*(copy(x) for x in s))
+        return s.copy() if isinstance(s, np.ndarray) else s
+    return tuple(copy(s) for s in state)
 
 
 def _outs(n, k, dt):
@@ -107,7 +138,7 @@ def _timer(loops, n, dt):
     """ns(loop): one timed run of the loop's compiled function over an n-pixel span, its state
     restored outside the timed region; every loop compiled and run once first."""
     setups = {lp: _args(lp, n, dt) for lp in loops}
-    outs = {lp: _outs(n, k, dt) for lp, (_, _, _, k) in setups.items()}
+    outs = {lp: o for lp, (_, _, _, o) in setups.items()}
     for lp, (fn, head, st, _) in setups.items():
         fn(*head, *_fresh(st), *outs[lp])                      # compile / load, touch the pages
 
@@ -187,7 +218,7 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
     time per span of setup + loop over spans of SPAN_LENGTHS, fitted by t(n) = setup + pixel n
     (least squares); the spans' m differ (read from an array, no arithmetic) so no setup is
     hoisted out of the repeat."""
-    from . import raster as R
+    from ..scanline import raster as R
     dt = np.float32 if precision == "float32" else np.float64
     c = np.asarray(K.CONSTANTS, dt)
     rng = np.random.default_rng(0)
@@ -198,7 +229,7 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
         m, k, face, L, V, H, LV, i0, di = _inputs(max(n, 2))
         Ms = m + 1e-3 * rng.standard_normal((count, 3))
         for s in spans:
-            Mx = Ms + face if s.startswith("reflection_") else Ms
+            Mx = Ms + face if K.LOOP_OF[s].h_slot else Ms
             jobs.append((s, n, count, np.ascontiguousarray(Mx), k))
     args = lambda s, n, count, Mx, k: (K.SPAN_ID[s], count, n, Mx, k, D.FACE, D.L.astype(dt), D.V.astype(dt),  # noqa: E731
                                         D.HB.astype(dt), dt(D.L @ D.V), c, np.zeros(K.STATE, dt),
@@ -246,7 +277,7 @@ def time_operations(rounds: int) -> dict:
     """{name: [ns per float32 operation, one per round]}: a dependent chain x = x * a (or / a,
     or sqrt(x): why a square-root trade may not pay on this CPU) gives the latency, 8 independent chains the throughput (LLVM may pack those into one
     vector instruction, for the multiplication and the division alike); interleaved rounds."""
-    fns = {k: (K.jit(getattr(K, f)), per) for k, (f, per) in OP_LOOPS.items()}
+    fns = {k: (K.jit(getattr(op_chains, f)), per) for k, (f, per) in OP_LOOPS.items()}
     x, a = np.float32(1.0), np.float32(1.0000001)
     for fn, _ in fns.values():
         fn(4, x, a)

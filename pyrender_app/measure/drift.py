@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..shading.surfaces import pow01
-from . import kernels as K
+from ..scanline import kernels as K
 
 N1 = np.array([0.0, 0.6, 0.8])
 N2 = np.array([0.7, -0.1, 0.7071067811865476])
@@ -39,7 +39,7 @@ def run_span(span, n, dt, restart=0):
     st = np.zeros(K.STATE, dt)
     step = restart or n
     for x0 in range(0, n, step):
-        m = N1 + kN * x0 + (FACE if span.startswith("reflection_") else 0.0)
+        m = N1 + kN * x0 + (FACE if K.LOOP_OF[span].h_slot else 0.0)
         cnt = min(step, n - x0)
         setup(cnt, m, kN, FACE, L, V, HB, float(L @ V), I0 + di * x0, di, st)
         loop(cnt, st, c, dv[x0:], sb[x0:])
@@ -65,7 +65,7 @@ def table(lengths=(256, 1024, 4096, 16384), kinds=KINDS, restart=0):
 def engine_pieces(lengths=(256, 1024, 4096, 16384), shininess=(40.0, 10000.0)):
     """Equal-angle as the engine runs it: per span length, the drift before and after the
     power with the pieces the engine takes at each shininess (K: pixels per piece)."""
-    from .engine import equal_angle_restart
+    from ..scanline.engine import equal_angle_restart
 
     rows = []
     for n in lengths:

@@ -1,6 +1,6 @@
 """The compiled instruction mix of a span loop: what LLVM makes of its pixel loop.
 
-The span loop (kernels.py) is compiled afresh with the engine's flags for
+The span loop (scanline/kernels.py) is compiled afresh with the engine's flags for
 float32 state, and its optimized LLVM IR read: the blocks that form the pixel
 loop (those on a cycle of the control-flow graph) are counted for fadd, fsub,
 fmul, fdiv and square roots, per pixel: divided by the stores per iteration
@@ -14,7 +14,8 @@ import re
 
 import numpy as np
 
-from . import kernels as K
+from ..scanline import kernels as K
+from . import point_loops as PL
 
 KINDS = ("fadd", "fsub", "fmul", "fdiv", "sqrt", "select")
 _BLOCK = re.compile(r"^([\w.\-]+):")
@@ -63,16 +64,13 @@ def _loop_blocks(body: list) -> dict:
 
 
 def ir_of(span: str, dtype=np.float32, st=None) -> str:
-    """Optimized LLVM IR of kernels.`span`, compiled afresh for state of `dtype`; st: its state
-    (None: the paper loop's own setup on counts.span_inputs)."""
-    f = K.jit(getattr(K, span), cache=False)
-    from .counts import span_inputs
+    """Optimized LLVM IR of `span` (a paper loop of kernels.py or an experiment loop of
+    point_loops.py), compiled afresh for state of `dtype`; st: its state (None: the paper
+    loop's own setup on opcount.span_inputs)."""
+    f = K.jit(getattr(K, span, None) or getattr(PL, span), cache=False)
+    from .opcount import paper_state
     n = 64
-    if st is None:
-        m, k, face, L, V, H, LV, i0, di = span_inputs(n)
-        st = np.zeros(K.STATE, dtype)
-        K.SETUP_OF[span](n, m + face if span.startswith("reflection_") else m, k, face, L, V, H, LV, i0, di, st)
-    st = np.asarray(st, dtype)
+    st = np.asarray(paper_state(span, n) if st is None else st, dtype)
     f(n, st, np.asarray(K.CONSTANTS, dtype), np.zeros(n, dtype), np.zeros(n, dtype))
     return f.inspect_llvm(f.signatures[0])
 
@@ -96,3 +94,23 @@ def per_pixel(span: str, outputs: int, dtype=np.float32, st=None) -> dict:
     count["select"] = len(re.findall(rf"= select i1 [^,]+, {t} ", text))
     count["fcmp"] = len(re.findall(r"= fcmp ", text))
     return {k: v / unroll for k, v in count.items()}
+
+
+def fresh(f, compiled=None):
+    """f (a compiled function of the engine) compiled afresh with the engine's flags, with every
+    compiled function it calls compiled afresh too, so that their LLVM IR can be read (numba
+    keeps none for cached code); compiled collects {name: fresh dispatcher}."""
+    import types
+
+    import numba
+
+    compiled = {} if compiled is None else compiled
+    py = getattr(f, "py_func", f)
+    if py.__name__ not in compiled:
+        g = dict(py.__globals__)
+        for name in py.__code__.co_names:
+            if hasattr(g.get(name), "py_func"):
+                g[name] = fresh(g[name], compiled)
+        compiled[py.__name__] = numba.njit(**dict(K.FLAGS, cache=False))(
+            types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, py.__closure__))
+    return compiled[py.__name__]
