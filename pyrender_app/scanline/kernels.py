@@ -43,7 +43,6 @@ from __future__ import annotations
 import math
 import types
 
-import numpy as np
 
 from ..constants import ATTEN_FLOOR, FLOAT64_TINY, TINY, TINY2
 from ..shading.methods import LOOPS
