@@ -355,3 +355,52 @@ def test_a_posed_object_keeps_its_texture(renderer):
                      camera=pa.Camera(projection="orthographic", ymag=1.0, width=32, height=32))
     out = renderer.render(scene, method="phong")
     assert np.abs(out[:, 8:, :3] - srgb_to_linear(img[:, :24] / 255.0)).max() < 2e-3
+
+
+def _ply(path, uvs: bool, texture_file: str | None = None):
+    """An ASCII PLY of the quad, with per-vertex s, t (and a TextureFile comment) or without."""
+    head = ["ply", "format ascii 1.0"] + ([f"comment TextureFile {texture_file}"] if texture_file else [])
+    head += ["element vertex 4", "property float x", "property float y", "property float z"]
+    head += ["property float s", "property float t"] if uvs else []
+    head += ["element face 2", "property list uchar int vertex_indices", "end_header"]
+    rows = [" ".join(f"{x:g}" for x in (*p, *(uv if uvs else ()))) for p, uv in zip(QUAD_V, QUAD_UV)]
+    path.write_text("\n".join(head + rows + [f"3 {a} {b} {c}" for a, b, c in QUAD_F]) + "\n")
+
+
+@pytest.mark.parametrize("ext", ["ply", "obj"])
+def test_texture_coordinates_without_an_image_are_untextured(renderer, tmp_path, ext):
+    """A PLY's s, t or an OBJ's vt with no image: trimesh fills in a made-up material (a 2 x 2
+    grey image, 0.4 grey colours) that no file gave. The file renders as the same file without
+    texture coordinates (the default material, no texture sampling), not at 0.4 x 0.13."""
+    if ext == "ply":
+        _ply(tmp_path / "uv.ply", True)
+        _ply(tmp_path / "plain.ply", False)
+    else:
+        v = [f"v {x:g} {y:g} 0" for x, y, _ in QUAD_V]
+        # its material library missing, as trimesh's chair_model.obj's: trimesh reads it
+        (tmp_path / "uv.obj").write_text("\n".join(["mtllib missing.mtl", "o quad", "usemtl m"] + v + [
+            f"vt {u:g} {w:g}" for u, w in QUAD_UV] + [
+            f"f {a + 1}/{a + 1} {b + 1}/{b + 1} {c + 1}/{c + 1}" for a, b, c in QUAD_F]) + "\n")
+        (tmp_path / "plain.obj").write_text("\n".join(v + [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in QUAD_F]) + "\n")
+    with_uv, plain = (pa.load_scene(tmp_path / f"{name}.{ext}") for name in ("uv", "plain"))
+    assert not with_uv.has_texture() and with_uv.objects[0].material is None
+    assert "TEXTURE" not in describe(with_uv, Options("phong")).defines
+    for engine in ENGINES:
+        a = renderer.render(with_uv, method="phong", engine=engine)
+        b = renderer.render(plain, method="phong", engine=engine)
+        assert (a[..., 3] > 0).sum() > 100 and np.array_equal(a, b)
+
+
+def test_a_ply_texture_is_not_darkened_by_a_made_up_colour(renderer, tmp_path):
+    """A PLY's TextureFile: the texels times the default material's colour (1, 1, 1), as the
+    same quad made in code with the image; trimesh's made-up 0.4 grey is no colour of the file."""
+    from PIL import Image
+    img = np.random.default_rng(6).integers(0, 256, (32, 32, 3), dtype=np.uint8)
+    Image.fromarray(img).save(tmp_path / "img.png")
+    _ply(tmp_path / "quad.ply", True, "img.png")
+    scene = pa.load_scene(tmp_path / "quad.ply")
+    assert scene.has_texture() and scene.objects[0].material is None
+    emissive = pa.Scene(objects=[pa.Object(scene.objects[0].mesh, EMISSIVE)], lights=[LIGHT],
+                        camera=pa.Camera(projection="orthographic", ymag=1.0, width=32, height=32))
+    out = renderer.render(emissive, method="phong")
+    assert np.abs(out[..., :3] - srgb_to_linear(img / 255.0)).max() < 2e-3

@@ -103,10 +103,21 @@ def texture_of_visual(visual, where: str, wraps: dict | None = None) -> "Texture
     image = getattr(material, "baseColorTexture", None)
     if image is None:
         image = getattr(material, "image", None)
-    if image is None:
+    if image is None or placeholder(material, image):
         return None
     wrap = (wraps or {}).get(getattr(material, "name", None), ("repeat", "repeat"))
     return texture_of_image(image, where, wrap, source=f"{where} ({getattr(material, 'name', None) or 'texture'})")
+
+
+def placeholder(material, image) -> bool:
+    """Whether the image is trimesh's stand-in for none (texture coordinates without an image:
+    its made-up material's one-colour 2 x 2 image), which would darken the file to 0.4 x 0.13."""
+    from trimesh.visual.material import color_image
+
+    from .parts import made_up
+
+    return made_up(material) and hasattr(image, "convert") and image.size == (2, 2) and \
+        np.array_equal(np.asarray(image.convert("RGBA")), np.asarray(color_image()))
 
 
 def gltf_wraps(path: Path) -> dict:
