@@ -20,13 +20,16 @@
 #include "lighting/accumulate.glsl"
 #endif
 
-layout(location = 0) out vec4 f_color;   // linear RGB before clamping; alpha = coverage
-#if EXTRA_OUTPUTS
-// the same draw's depth and object, each cleared to 0 where nothing is drawn: 1 / the view-axis
-// distance and the object's index + 1; the readback turns them into inf / the distance and -1 /
-// the index, each in place in the array it returns (renderer.read_extra)
-layout(location = 1) out float f_inverse_depth;
-layout(location = 2) out float f_object;
+// linear RGB before clamping; alpha = coverage, or (DEPTH_OUTPUT) s / the view-axis distance (s a
+// power of two <= near / 2: program.depth_scale), 0 (the clear) where nothing is drawn: the
+// readback makes it the distance (inf where 0) and the coverage again (renderer.read_frame). No target of its own: on llvmpipe each one more costs
+// ~0.1x of a render (docs/benchmarks.md: depth and ids)
+layout(location = 0) out vec4 f_color;
+#if ID_OUTPUT
+layout(location = 1) out float f_object;   // the object's index + 1, cleared to 0 where nothing is
+#endif
+#if DEPTH_OUTPUT
+uniform float u_depth_scale;
 #endif
 
 void main() {
@@ -49,12 +52,14 @@ void main() {
 #if FRAGMENT_LIGHTING
     color += accumulate_lights(surface_at_fragment(), view_vector());
 #endif
+#if DEPTH_OUTPUT
+    f_color = vec4(color, u_depth_scale * (1.0 / v_depth));
+#else
     f_color = vec4(color, 1.0);
-#if EXTRA_OUTPUTS && OBJECT_IDS
-    f_inverse_depth = 1.0 / v_depth;
+#endif
+#if ID_OUTPUT && OBJECT_IDS
     f_object = v_object + 1.0;
-#elif EXTRA_OUTPUTS
-    f_inverse_depth = 1.0 / v_depth;
+#elif ID_OUTPUT
     f_object = 1.0;
 #endif
 }

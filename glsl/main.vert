@@ -26,11 +26,11 @@ in vec3 a_albedo;                   // C of the vertex
 #if TEXTURE
 in vec2 a_uv;                       // texture coordinates of the vertex
 #endif
-#if EXTRA_OUTPUTS
+#if DEPTH_OUTPUT
 uniform vec3 u_forward;             // the unit view axis, normalize(T - E)
-#if OBJECT_IDS
-in float a_object;                  // the vertex's object's index in the scene
 #endif
+#if ID_OUTPUT && OBJECT_IDS
+in float a_object;                  // the vertex's object's index in the scene
 #endif
 #if (NEEDS_H && FRAGMENT_LIGHTING) || VECTORS_REFLECT
 #include "common/triangle_data.glsl"
@@ -82,11 +82,11 @@ void main() {
     face_centroid = triangle_value(u_centroids);
 #endif
     gl_Position = clip_position(a_position);
-#if EXTRA_OUTPUTS
+#if DEPTH_OUTPUT
     v_depth = dot(a_position, u_forward);     // (P - E) along the view axis
-#if OBJECT_IDS
-    v_object = a_object;
 #endif
+#if ID_OUTPUT && OBJECT_IDS
+    v_object = a_object;
 #endif
 #if NEEDS_N
     v_N = a_normal;                       // interpolated, never normalized here

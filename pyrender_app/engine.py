@@ -132,9 +132,8 @@ class GLEngine(Engine):
 
     def _render(self, unit, options, depth, ids, faces) -> Frame:
         r = self.renderer
-        r.draw_scene(unit, options, extra=depth or ids)
-        rgba = r.read()
-        z, obj = r.read_extra(depth, ids) if depth or ids else (None, None)
+        r.draw_scene(unit, options, depth=depth, ids=ids)
+        rgba, z, obj = r.read_frame(depth, ids)
         return Frame(rgba, z, obj, faces=r.gbuffer(unit)[0] if faces else None)
 
     def _reference(self, unit, options, frame) -> np.ndarray:

@@ -300,8 +300,33 @@ def test_colour_alone_compiles_the_program_it_compiled_before_and_ids_add_their_
     from pyrender_app.shading.options import Options
 
     scene = posed_scene()
-    plain, extra = describe(scene, Options()), describe(scene, Options(), extra=True)
-    assert not {"EXTRA_OUTPUTS", "OBJECT_IDS"} & set(plain.defines)
-    assert extra.defines == {**plain.defines, "EXTRA_OUTPUTS": 1, "OBJECT_IDS": 1} and extra.key != plain.key
-    one = describe(pa.Scene(mesh=sphere(), lights=scene.lights, camera=scene.camera), Options(), extra=True)
+    plain, extra = describe(scene, Options()), describe(scene, Options(), depth=True, ids=True)
+    assert not {"DEPTH_OUTPUT", "ID_OUTPUT", "OBJECT_IDS"} & set(plain.defines)
+    assert extra.defines == {**plain.defines, "DEPTH_OUTPUT": 1, "ID_OUTPUT": 1, "OBJECT_IDS": 1}
+    assert extra.key != plain.key
+    depth = describe(scene, Options(), depth=True)
+    assert depth.defines == {**plain.defines, "DEPTH_OUTPUT": 1}   # no ids attribute, no second output
+    one = describe(pa.Scene(mesh=sphere(), lights=scene.lights, camera=scene.camera), Options(), ids=True)
     assert "OBJECT_IDS" not in one.defines   # one object: id 0 everywhere, no attribute
+
+
+@pytest.mark.parametrize("near", [1e-3, 0.1, 1.0, 3.9])
+def test_depth_in_the_colours_alpha_leaves_the_colour_and_coverage_as_they_were(near):
+    """depth=True carries s / d in the colour target's alpha (s = program.depth_scale(near)):
+    read back, the colour and the coverage are the colour-only render's to the bit, and the
+    depth is 1 / (1 / d) of the same draw's d, whatever near is (the mesh starts ~4 away)."""
+    from pyrender_app.gl.program import depth_scale
+
+    scene = posed_scene()
+    scene = scene.with_camera(near=near)
+    with pa.OffscreenRenderer() as r:
+        plain = r.render(scene, method="phong")
+        rgba, depth, ids = r.render(scene, method="phong", depth=True, ids=True)
+        _, depth_only = r.render(scene, method="phong", depth=True)
+    assert np.array_equal(rgba, plain) and set(np.unique(rgba[..., 3])) == {0.0, 1.0}
+    assert np.array_equal(np.isfinite(depth), rgba[..., 3] == 1.0) and np.array_equal(ids >= 0, rgba[..., 3] == 1.0)
+    assert np.array_equal(depth, depth_only)
+    s = depth_scale(near)
+    assert s <= near / 2 and s > near / 4 and np.log2(s) == int(np.log2(s))
+    d = depth[np.isfinite(depth)]
+    assert np.array_equal(np.float32(s) / (np.float32(s) / d), np.float32(1) / (np.float32(1) / d))

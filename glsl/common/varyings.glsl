@@ -30,9 +30,9 @@ VARYING vec3 v_spot_FP[NUM_SPOT_LIGHTS];
 flat VARYING float v_spot_k[NUM_SPOT_LIGHTS];
 #endif
 #endif
-#if EXTRA_OUTPUTS
+#if DEPTH_OUTPUT
 VARYING float v_depth;       // distance along the view axis: affine in P, so exact per pixel centre
-#if OBJECT_IDS
-flat VARYING float v_object; // the object's index in the scene
 #endif
+#if ID_OUTPUT && OBJECT_IDS
+flat VARYING float v_object; // the object's index in the scene
 #endif

@@ -11,6 +11,8 @@ method needs comes from its registry record (pyrender_app/shading/methods.py).
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,9 +91,9 @@ def _by_class(lights) -> dict:
     return {cls: [l for l in lights if type(l) is cls] for cls in LIGHT_LAYOUTS}
 
 
-def defines(scene, options: Options, extra: bool = False) -> tuple:
-    """(defines, chunks) for this scene and options; extra: the draw also writes each pixel's
-    view-axis distance and object index (glsl/main.frag's second output)."""
+def defines(scene, options: Options, depth: bool = False, ids: bool = False) -> tuple:
+    """(defines, chunks) for this scene and options; depth: the draw also writes each pixel's
+    view-axis distance (in the colour's alpha), ids: its object index (a second output): glsl/main.frag."""
     rec, uber = options.record, options.uber
     by_class = _by_class(scene.lights)
     counts = {cls: (lay.uber_count if uber else len(by_class[cls])) for cls, lay in LIGHT_LAYOUTS.items()}
@@ -134,8 +136,11 @@ def defines(scene, options: Options, extra: bool = False) -> tuple:
         d["VERTEX_ALBEDO"] = 1    # vertex colours: C per vertex
     if scene.has_texture():
         d["TEXTURE"] = 1          # a base-colour texture (glsl/common/texture.glsl); absent: the program as before
-    if extra:
-        d["EXTRA_OUTPUTS"] = 1    # depth and ids from the same draw; absent otherwise (same keys as before)
+    # depth and ids from the same draw; absent otherwise (the same keys as before)
+    if depth:
+        d["DEPTH_OUTPUT"] = 1
+    if ids:
+        d["ID_OUTPUT"] = 1
         if len(scene.objects) > 1:
             d["OBJECT_IDS"] = 1   # an object index per vertex; one object is 0 everywhere
     chunks = {"METHOD_SURFACE": rec.glsl} if frag_lighting else {}
@@ -177,10 +182,19 @@ ROWS_TOP_FIRST = np.diag([1.0, -1.0, 1.0, 1.0])
 def camera_uniforms(scene) -> dict:
     c = scene.camera
     # near/far fitted to the mesh (pyrender_app/scene/depth.py): the depth buffer resolves what is drawn
-    view_proj = ROWS_TOP_FIRST @ cam_math.view_projection(fitted_camera(scene, strict=False))
+    fitted = fitted_camera(scene, strict=False)
+    view_proj = ROWS_TOP_FIRST @ cam_math.view_projection(fitted)
     return {"u_view_proj": view_proj.T.astype("f4"),
             "u_view_dir": cam_math.view_direction(c).astype("f4"),
-            "u_forward": (-cam_math.view_direction(c)).astype("f4")}
+            "u_forward": (-cam_math.view_direction(c)).astype("f4"),
+            "u_depth_scale": depth_scale(fitted.near)}
+
+
+def depth_scale(near: float) -> float:
+    """The power of two s <= near / 2 that DEPTH_OUTPUT's alpha s / d carries (glsl/main.frag):
+    every drawn d >= near makes it <= 1/2, so ceil gives the coverage back, and s / (s / d)
+    is 1 / (1 / d) to the bit (a power of two scales without rounding)."""
+    return math.ldexp(1.0, math.floor(math.log2(near)) - 1)
 
 
 def material_table(scene) -> np.ndarray:
@@ -202,9 +216,9 @@ def scene_uniforms(scene, uber: bool = False) -> dict:
     return u
 
 
-def describe(scene, options: Options = Options(), extra: bool = False) -> Program:
-    """Everything the shading program of (scene, options) needs (extra: with depth and ids)."""
-    d, chunks = defines(scene, options, extra)
+def describe(scene, options: Options = Options(), depth: bool = False, ids: bool = False) -> Program:
+    """Everything the shading program of (scene, options) needs (with depth, ids: writing them too)."""
+    d, chunks = defines(scene, options, depth, ids)
     return Program(d, chunks, scene_uniforms(scene, options.uber))
 
 

@@ -31,7 +31,7 @@ from .program import describe, gbuffer_program, material_table
 from .shaders import ProgramCache
 
 ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo", "a_uv")   # per vertex, or per corner when de-indexed
-ID_ATTRIBUTES = ("a_object",)   # per vertex, only in programs that write ids (program.defines: OBJECT_IDS)
+ID_ATTRIBUTES = ("a_object",)   # per vertex, only in programs that write ids of several objects (OBJECT_IDS)
 WIDTHS = {"a_material": 1, "a_object": 1, "a_uv": 2}    # components of each attribute (3 unless named)
 BASE_COLOR_TEXTURE = "u_base_color"                      # a textured scene's sampler (glsl/common/texture.glsl)
 SRGB8_ALPHA8 = 0x8C43                                    # GL's sRGB texture format: texels decoded before filtering
@@ -273,7 +273,7 @@ class Renderer:
         self._described = {}        # (id(scene), options) -> (scene, description): the last few
         self._prepared = None       # (description, geometry, program, vao) of the last prepare
         self.fbo = self._color = self._depth = None
-        self.fbo_extra = self._extra = None   # the target with depth and ids beside the colour
+        self.fbo_ids = self._ids = None   # the target with the object ids beside the colour
 
     def release(self):
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
@@ -294,19 +294,20 @@ class Renderer:
         self._vaos, self._geometry = {}, None
 
     def _release_target(self):
-        self.objects.free(self.fbo_extra, *(self._extra or ()), self.fbo, self._color, self._depth)
+        self.objects.free(self.fbo_ids, self._ids, self.fbo, self._color, self._depth)
         self.fbo = self._color = self._depth = None
-        self.fbo_extra = self._extra = None
+        self.fbo_ids = self._ids = None
 
-    def _extra_target(self):
-        """The target with two more colour attachments (float32: 1 / the view-axis distance, and
-        the object's index + 1; 0 where nothing is drawn) beside the same colour and depth buffers,
-        made on first use at this size."""
-        if self.fbo_extra is None:
-            self._extra = [self.objects.make("renderbuffer", self.size, components=1, dtype="f4") for _ in range(2)]
-            self.fbo_extra = self.objects.make("framebuffer", color_attachments=[self._color, *self._extra],
-                                               depth_attachment=self._depth)
-        return self.fbo_extra
+    def _ids_target(self):
+        """The target with one more colour attachment (float32: the object's index + 1, 0 where
+        nothing is drawn) beside the same colour and depth buffers, made on first use at this size.
+        float32, not R32I: moderngl clears every attachment with one glClear of a float colour,
+        which the GL leaves undefined for an integer one (docs/benchmarks.md: depth and ids)."""
+        if self.fbo_ids is None:
+            self._ids = self.objects.make("renderbuffer", self.size, components=1, dtype="f4")
+            self.fbo_ids = self.objects.make("framebuffer", color_attachments=[self._color, self._ids],
+                                             depth_attachment=self._depth)
+        return self.fbo_ids
 
     # -- scene state --------------------------------------------------------
     def use(self, scene) -> None:
@@ -364,8 +365,8 @@ class Renderer:
                              f"interpolated varyings than this GL has (GL_MAX_VARYING_VECTORS = "
                              f"{self.ctx.info.get('GL_MAX_VARYING_VECTORS')}); use fewer") from None
 
-    def program(self, scene, options: Options = Options(), extra: bool = False):
-        return self._compile(scene, describe(scene, options, extra))
+    def program(self, scene, options: Options = Options(), depth: bool = False, ids: bool = False):
+        return self._compile(scene, describe(scene, options, depth, ids))
 
     def _vao(self, prog, corner_ids: bool = False):
         """The program's VAO: indexed, unless it takes the corner (corner_ids) or
@@ -416,20 +417,20 @@ class Renderer:
         self._prepared = (description, self._geometry, prog, vao)
         return prog, vao
 
-    def prepare(self, scene, options: Options = Options(), extra: bool = False):
-        """Program + VAO with uniforms set: what `draw` needs (bench reuses it); extra: the
-        program also writes depth and ids (read_extra)."""
-        return self._prepare(scene, self._describe(scene, options, extra))
+    def prepare(self, scene, options: Options = Options(), depth: bool = False, ids: bool = False):
+        """Program + VAO with uniforms set: what `draw` needs (bench reuses it); depth, ids: the
+        program also writes them (read_frame)."""
+        return self._prepare(scene, self._describe(scene, options, depth, ids))
 
-    def _describe(self, scene, options: Options, extra: bool = False):
+    def _describe(self, scene, options: Options, depth: bool = False, ids: bool = False):
         """describe(scene, options), kept for the last few (scene, options): scenes are immutable,
         so the same scene object asked again (a render loop) gets the same description without
         the projection, light rows and defines being formed again."""
-        key = (id(scene), options, extra)
+        key = (id(scene), options, depth, ids)
         hit = self._described.get(key)
         if hit is not None and hit[0] is scene:
             return hit[1]
-        description = describe(scene, options, extra)
+        description = describe(scene, options, depth, ids)
         if len(self._described) >= DESCRIPTIONS_KEPT:
             self._described.pop(next(iter(self._described)))
         self._described[key] = (scene, description)   # the scene kept alive: its id stays its own
@@ -446,10 +447,10 @@ class Renderer:
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
 
-    def draw(self, vao, extra: bool = False):
-        """Clear the target and draw a prepared VAO into it (extra: into the target with depth and
-        ids, for a program prepared with extra)."""
-        self._begin(self._extra_target() if extra else self.fbo)
+    def draw(self, vao, ids: bool = False):
+        """Clear the target and draw a prepared VAO into it (ids: into the target with the ids
+        beside the colour, for a program prepared with ids)."""
+        self._begin(self._ids_target() if ids else self.fbo)
         _, units, images = self._vaos[vao.program.glo]
         for texture, unit in units:
             texture.use(unit)
@@ -491,30 +492,32 @@ class Renderer:
         return cam_math.view_distance(2.0 * d.astype(np.float64) - 1.0, fitted_camera(scene, strict=False),
                                       d < 1.0)
 
-    def read_extra(self, depth: bool = True, ids: bool = True) -> tuple:
-        """(depth, ids) of the last draw with extra, each None unless asked for: depth float32
-        (H, W) the view-axis distance, inf where nothing was drawn; ids int32 (H, W) the object's
-        index in scene.objects, -1 where nothing was drawn; row 0 at the top."""
-        w, h = self.size
+    def read_frame(self, depth: bool = False, ids: bool = False) -> tuple:
+        """(rgba, depth, ids) of the last draw, prepared with the same depth and ids; depth and
+        ids None unless asked for: depth float32 (H, W) the view-axis distance, inf where nothing
+        was drawn; ids int32 (H, W) the object's index in scene.objects, -1 where nothing was
+        drawn; row 0 at the top."""
+        rgba = self.read()
         z = obj = None
-        # each read straight into the array returned and turned in place: no second array, whose
-        # fresh pages cost more than the pass itself (docs/benchmarks.md: depth and ids)
-        if depth:   # 1 / (1 / d): within 2 float32 roundings of d; 1 / 0 = inf where nothing is
-            z = np.empty((h, w), np.float32)
-            self.fbo_extra.read_into(z, components=1, attachment=1, dtype="f4")
+        # every array read or made once and turned in place: no second array, whose fresh pages
+        # cost more than the pass itself (docs/benchmarks.md: depth and ids)
+        if depth:   # alpha = s / d: s / (s / d) is within 2 float32 roundings of d, s / 0 = inf
+            alpha = rgba[..., 3]
+            z = np.empty(alpha.shape, np.float32)
             with np.errstate(divide="ignore"):
-                np.reciprocal(z, out=z)
+                np.divide(np.float32(self._prepared[0].uniforms["u_depth_scale"]), alpha, out=z)
+            np.ceil(alpha, out=alpha)   # the coverage again: 1 where drawn (0 < s / d <= 1/2), else 0
         if ids:     # index + 1 as float32, read into the int32 array's own bytes, then converted there
-            obj = np.empty((h, w), np.int32)
-            self.fbo_extra.read_into(obj, components=1, attachment=2, dtype="f4")
+            obj = np.empty(rgba.shape[:2], np.int32)
+            self.fbo_ids.read_into(obj, components=1, attachment=1, dtype="f4")
             np.subtract(obj.view(np.float32), 1.0, out=obj, casting="unsafe")
-        return z, obj
+        return rgba, z, obj
 
-    def draw_scene(self, scene, options: Options = Options(), extra: bool = False) -> None:
-        """Draw (scene, options) into the target (self.fbo; extra: self.fbo_extra, with depth and
-        ids), not read back."""
-        _, vao = self.prepare(scene, options, extra)
-        self.draw(vao, extra)
+    def draw_scene(self, scene, options: Options = Options(), depth: bool = False, ids: bool = False) -> None:
+        """Draw (scene, options) into the target (ids: self.fbo_ids, with the ids beside the
+        colour; depth: the distance in the colour's alpha), not read back."""
+        _, vao = self.prepare(scene, options, depth, ids)
+        self.draw(vao, ids)
 
     def render(self, scene, options: Options = Options()) -> np.ndarray:
         """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""
