@@ -192,6 +192,8 @@ def _colors(tm) -> tuple:
             return c, None
         return None, tuple(float(x) for x in c[0])   # one colour everywhere: the base colour
     material = getattr(visual, "material", None)
+    from .texture import made_up
+
     if material is not None and not made_up(material):
         factor = getattr(material, "baseColorFactor", None)   # glTF (trimesh's PBRMaterial)
         if factor is None:
@@ -203,18 +205,6 @@ def _colors(tm) -> tuple:
     if kind == "face":
         return None, tuple(float(x) / 255.0 for x in np.asarray(visual.main_color)[:3])
     return None, None
-
-
-def made_up(material) -> bool:
-    """Whether trimesh made the material up rather than read it: a PLY's or 3DXML's texture
-    coordinates (with their image or none), an OBJ's without a material library, get a
-    SimpleMaterial with trimesh's own defaults (name, 0.4 grey colours), which no file gave."""
-    from trimesh.visual.material import SimpleMaterial
-
-    made = SimpleMaterial()
-    return type(material) is SimpleMaterial and material.name == made.name and all(
-        np.array_equal(getattr(material, k), getattr(made, k)) for k in ("diffuse", "ambient", "specular")) \
-        and material.glossiness == made.glossiness
 
 
 def check_binary_stl(path: Path) -> None:

@@ -109,12 +109,22 @@ def texture_of_visual(visual, where: str, wraps: dict | None = None) -> "Texture
     return texture_of_image(image, where, wrap, source=f"{where} ({getattr(material, 'name', None) or 'texture'})")
 
 
+def made_up(material) -> bool:
+    """Whether trimesh made the material up rather than read it: a PLY's or 3DXML's texture
+    coordinates (with their image or none), an OBJ's without a material library, get a
+    SimpleMaterial with trimesh's own defaults (name, 0.4 grey colours), which no file gave."""
+    from trimesh.visual.material import SimpleMaterial
+
+    made = SimpleMaterial()
+    return type(material) is SimpleMaterial and material.name == made.name and all(
+        np.array_equal(getattr(material, k), getattr(made, k)) for k in ("diffuse", "ambient", "specular")) \
+        and material.glossiness == made.glossiness
+
+
 def placeholder(material, image) -> bool:
     """Whether the image is trimesh's stand-in for none (texture coordinates without an image:
     its made-up material's one-colour 2 x 2 image), which would darken the file to 0.4 x 0.13."""
     from trimesh.visual.material import color_image
-
-    from .parts import made_up
 
     return made_up(material) and hasattr(image, "convert") and image.size == (2, 2) and \
         np.array_equal(np.asarray(image.convert("RGBA")), np.asarray(color_image()))
