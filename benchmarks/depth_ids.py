@@ -5,12 +5,18 @@
 One `pa.OffscreenRenderer` renders spot.obj (the test suite's real mesh, framed by `[camera] frame`)
 with phong under one directional light, four ways, interleaved round by round
 (pyrender_app/interleave.py: every variant once a round, the order rotated), warmed up:
-`render()` (colour), `render(depth=True)`, `render(depth=True, ids=True)` (the second
-colour attachment of the same draw, glsl/main.frag), and the depth path before it (the
-colour draw, then the depth buffer read and inverted through near/far in float64:
-Renderer.read_depth). Each call waits for the GL (its readback) and is timed with
-time.perf_counter. Reported: median and min-max ms per call, and each variant's per-round
-ratio to colour alone (the figure to quote on a shared machine).
+`render()` (colour), `render(depth=True)` (the distance in the colour target's alpha),
+`render(depth=True, ids=True)` (and the ids in a second target of the same draw,
+glsl/main.frag), and the depth path before them (the colour draw, then the depth buffer read
+and inverted through near/far in float64: Renderer.read_depth). Each call waits for the GL
+(its readback) and is timed with time.perf_counter. Reported: median and min-max ms per call,
+and each variant's per-round ratio to colour alone (the figure to quote on a shared machine).
+
+Then where the time goes, stage by stage on the same renderer, each stage ended by
+ctx.finish(), interleaved the same way: the draw (clear + draw) of each program into its
+target, the colour readback, the ids readback, the depth's two passes over the alpha and the
+ids' conversion, and, for scale, the draw into a target with one float32 attachment more
+(what ids cost) and two more (the three targets depth and ids had before).
 """
 
 from __future__ import annotations
@@ -24,6 +30,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from api_vs_pyrender import SCENE, SPOT  # noqa: E402  (the same scene as the pyrender comparison)
 from core import fmt, publish, rounds_args, spread  # noqa: E402
+
+import moderngl  # noqa: E402
+import numpy as np  # noqa: E402
 
 import pyrender_app as pa  # noqa: E402
 from pyrender_app.gl.platforms import renderer_string  # noqa: E402
@@ -72,9 +81,55 @@ def measure(rounds: int, frames: int, tmp: Path) -> dict:
               for k, v in samples.items() if k != "colour"}
     info = {"renderer": renderer_string(r.renderer.ctx), "triangles": len(scene.mesh.faces),
             "covered": int((ids >= 0).sum())}
+    with r.gl() as gl:
+        steps = stage_samples(gl, unit, rounds, frames)
     r.release()
     return {"times": {k: spread([x for s in v for x in s]) for k, v in samples.items()}, "ratios": ratios,
-            "info": info}
+            "info": info, "stages": {k: spread([x for s in v for x in s]) for k, v in steps.items()}}
+
+
+def stage_samples(gl, unit, rounds: int, frames: int) -> dict:
+    """ms of each stage of a call, ended by ctx.finish() (module docstring)."""
+    ctx, o = gl.ctx, Options("phong")
+    for depth, ids in ((False, False), (True, False), (True, True)):   # every program compiled, warm
+        gl.draw_scene(unit, o, depth=depth, ids=ids)
+        gl.read_frame(depth, ids)
+    rgba = gl.read()
+    alpha, z, obj = rgba[..., 3], np.empty((H, W), np.float32), np.empty((H, W), np.int32)
+    scale = np.float32(gl.prepare(unit, o, depth=True)[0]["u_depth_scale"].value)
+    _, vao = gl.prepare(unit, o)
+    # for scale: the colour program into targets with 1 and 2 float32 attachments more
+    more = {n: gl.objects.make("framebuffer", color_attachments=[gl._color] + [
+        gl.objects.make("renderbuffer", (W, H), components=1, dtype="f4") for _ in range(n)],
+        depth_attachment=gl._depth) for n in (1, 2)}
+
+    def draw_into(fbo):
+        gl._begin(fbo)
+        vao.render(moderngl.TRIANGLES, vertices=gl.vertex_count)
+
+    stages = {"draw: colour": lambda: gl.draw_scene(unit, o),
+              "draw: depth (alpha)": lambda: gl.draw_scene(unit, o, depth=True),
+              "draw: depth + ids (2 targets)": lambda: gl.draw_scene(unit, o, depth=True, ids=True),
+              "draw: colour program, 1 target more": lambda: draw_into(more[1]),
+              "draw: colour program, 2 targets more": lambda: draw_into(more[2]),
+              "read colour (4.9 MB, fresh array)": gl.read,
+              "read ids (1.2 MB, preallocated)": lambda: gl.fbo_ids.read_into(obj, components=1, attachment=1,
+                                                                              dtype="f4"),
+              "depth: s / alpha (strided)": lambda: np.divide(scale, alpha, out=z),
+              "depth: ceil(alpha) (strided)": lambda: np.ceil(alpha, out=alpha),
+              "ids: float -> int - 1": lambda: np.subtract(obj.view(np.float32), 1.0, out=obj, casting="unsafe")}
+
+    def sample(name):
+        ts = []
+        for _ in range(frames):
+            t = time.perf_counter()
+            stages[name]()
+            ctx.finish()
+            ts.append(1000 * (time.perf_counter() - t))
+        return ts
+
+    with np.errstate(divide="ignore"):
+        return interleave(list(stages), rounds, sample, warmup=1)
 
 
 def report(res: dict) -> str:
@@ -88,6 +143,9 @@ def report(res: dict) -> str:
     for name, t in m["times"].items():
         ratio = "1" if name == "colour" else fmt(m["ratios"][name], "x", 2)
         lines.append(f"| {name} | {fmt(t, 'ms', 2)} | {ratio} | {GOAL.get(name, '')} |")
+    lines += ["", "Stage by stage (each ended by ctx.finish()), the same rounds and calls:", "",
+              "| stage | ms (median, min-max) |", "| --- | --- |"]
+    lines += [f"| {name} | {fmt(t, 'ms', 3)} |" for name, t in m["stages"].items()]
     return "\n".join(lines)
 
 
