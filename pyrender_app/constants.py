@@ -23,6 +23,7 @@ MAX_SHININESS = 1e6       # the Phong exponent n
 MAX_SPOT_EXPONENT = 1e6   # Warn's spot exponent
 MAX_ATTEN = 1e12          # c2 d^2 stays finite in float32 for any in-range distance
 MAX_DEPTH = 1e10          # near and far: the projection's 2 far near / (near - far) stays finite
+DEPTH_SCALE_MIN = 2.0 ** -90    # GL depth in alpha, s / d: s no smaller, so s / MAX_DEPTH stays a normal float32
 MAX_LIGHTS = 8            # of any type: 8 point lights with reflect vectors need ~20 vec4 varyings
 MAX_FOCAL = 1e30          # 1/tan(fov_y/2) beyond this overflows the float32 projection
 # The narrowest perspective view, in degrees. A mesh reaching past a narrow view lands

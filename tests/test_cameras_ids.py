@@ -330,3 +330,6 @@ def test_depth_in_the_colours_alpha_leaves_the_colour_and_coverage_as_they_were(
     assert s <= near / 2 and s > near / 4 and np.log2(s) == int(np.log2(s))
     d = depth[np.isfinite(depth)]
     assert np.array_equal(np.float32(s) / (np.float32(s) / d), np.float32(1) / (np.float32(1) / d))
+    # a near no camera check refuses: s stays where s / MAX_DEPTH is a normal float32, never flushed to 0
+    from pyrender_app.constants import MAX_DEPTH
+    assert np.float32(depth_scale(1e-40)) * (np.float32(1) / np.float32(MAX_DEPTH)) >= np.finfo(np.float32).tiny

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..scene import camera as cam_math
-from ..constants import UBER_DIRECTIONAL_LIGHTS, UBER_POINT_LIGHTS, UBER_SPOT_LIGHTS
+from ..constants import DEPTH_SCALE_MIN, UBER_DIRECTIONAL_LIGHTS, UBER_POINT_LIGHTS, UBER_SPOT_LIGHTS
 from ..scene.depth import fitted_camera
 from ..shading.options import Options
 from ..scene.scene import DirectionalLight, PointLight, SpotLight
@@ -193,8 +193,9 @@ def camera_uniforms(scene) -> dict:
 def depth_scale(near: float) -> float:
     """The power of two s <= near / 2 that DEPTH_OUTPUT's alpha s / d carries (glsl/main.frag):
     every drawn d >= near makes it <= 1/2, so ceil gives the coverage back, and s / (s / d)
-    is 1 / (1 / d) to the bit (a power of two scales without rounding)."""
-    return math.ldexp(1.0, math.floor(math.log2(near)) - 1)
+    is 1 / (1 / d) to the bit (a power of two scales without rounding). At least
+    DEPTH_SCALE_MIN: s / d stays a normal float32 (no flush to 0) for every far <= MAX_DEPTH."""
+    return max(math.ldexp(1.0, math.floor(math.log2(near)) - 1), DEPTH_SCALE_MIN)
 
 
 def material_table(scene) -> np.ndarray:
