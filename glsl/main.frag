@@ -20,10 +20,10 @@
 #include "lighting/accumulate.glsl"
 #endif
 
-// linear RGB before clamping; alpha = coverage, or (DEPTH_OUTPUT) s / the view-axis distance (s a
-// power of two <= near / 2: program.depth_scale), 0 (the clear) where nothing is drawn: the
-// readback makes it the distance (inf where 0) and the coverage again (renderer.read_frame). No target of its own: on llvmpipe each one more costs
-// ~0.1x of a render (docs/benchmarks.md: depth and ids)
+// linear RGB before clamping; alpha = coverage, or (DEPTH_OUTPUT) s / the view-axis distance
+// (s a power of two <= near / 2: program.depth_scale), 0 (the clear) where nothing is drawn:
+// the readback makes it the distance (inf where 0) and the coverage again (renderer.read_frame).
+// No target of its own: on llvmpipe each one more costs ~0.1x of a render (docs/benchmarks.md)
 layout(location = 0) out vec4 f_color;
 #if ID_OUTPUT
 layout(location = 1) out float f_object;   // the object's index + 1, cleared to 0 where nothing is

@@ -12,7 +12,6 @@ method needs comes from its registry record (pyrender_app/shading/methods.py).
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass
 
 import numpy as np
