@@ -192,7 +192,9 @@ def _colors(tm) -> tuple:
             return c, None
         return None, tuple(float(x) for x in c[0])   # one colour everywhere: the base colour
     material = getattr(visual, "material", None)
-    if material is not None:
+    from .texture import made_up
+
+    if material is not None and not made_up(material):
         factor = getattr(material, "baseColorFactor", None)   # glTF (trimesh's PBRMaterial)
         if factor is None:
             factor = getattr(material, "diffuse", None)       # MTL Kd (trimesh's SimpleMaterial)
