@@ -8,6 +8,7 @@ still holds: a frame is the same bits whichever of the two computes its powers."
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import platform
 from pathlib import Path
@@ -84,14 +85,12 @@ def test_frame_is_the_same_bits_with_the_libm_call():
     """The bench scene's phong frame (a highlight under two lights) with the material table's
     M_POWF column on (the inline powf) and off (libm's call): equal bit for bit."""
     frame = _bench_frame()
-    table = frame.args[21]
+    table = frame.inputs.mat
     assert table[:, R.M_POWF].tolist() == [float(P.matches_platform())] * len(table)
     inline, _, _ = E.run(frame)
     off = table.copy()
     off[:, R.M_POWF] = 0.0
-    args = list(frame.args)
-    args[21] = off
-    called, _, _ = E.run(E.Frame(tuple(args), frame.shape, frame.dtype, frame.faces))
+    called, _, _ = E.run(dataclasses.replace(frame, inputs=frame.inputs._replace(mat=off)))
     lit = inline[..., 0] > 0.3                       # the highlight is there to be compared
     assert lit.mean() > 0.01
     np.testing.assert_array_equal(inline.view(np.uint32), called.view(np.uint32))
