@@ -83,8 +83,8 @@ class Engine:
         self.check(scene)
         unit, factor = self.unit(scene)
         frame = self._render(unit, options, depth, ids, faces)
-        if depth and factor != 1.0:   # back to the scene's own units (exact: a power of two)
-            frame = Frame(frame.rgba, frame.depth / np.float32(factor), frame.ids, frame.faces)
+        if depth and factor != 1.0:   # back to the scene's own units (exact: a power of two), in
+            np.divide(frame.depth, np.float32(factor), out=frame.depth)   # place: no fresh pages
         return frame
 
     def reference(self, scene: "Scene", options: Options, frame: Frame | None = None) -> np.ndarray:

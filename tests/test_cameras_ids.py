@@ -362,3 +362,21 @@ def test_ndc_to_pixels_is_written_once():
         if path.as_posix().endswith("scene/camera.py"):
             continue
         assert not re.search(r"ndc\[\.\.\., ?0\] \+ 1|1(\.0)? - ndc\[\.\.\., ?1\]", path.read_text()), path
+
+
+def test_a_released_renderer_draws_ids_again_on_new_targets(ctx):
+    """Renderer.release frees the ids target with the others; the next ids draw makes a new one
+    and gives the same colour, depth and ids."""
+    from pyrender_app.gl.renderer import Renderer
+    from pyrender_app.shading.options import Options
+
+    scene = posed_scene()
+    r = Renderer(ctx)
+    r.draw_scene(scene, Options(), depth=True, ids=True)
+    first = r.read_frame(True, True)
+    r.release()
+    r.draw_scene(scene, Options(), depth=True, ids=True)
+    again = r.read_frame(True, True)
+    r.release()
+    assert all(np.array_equal(a, b) for a, b in zip(first, again)) and (first[2] >= 0).any()
+

@@ -281,7 +281,7 @@ class Renderer:
         self._vaos, self._geometry = {}, None   # size kept: callers read it after release
         self._prepared = None
         self.fbo = self._color = self._depth = None
-        self.fbo_extra = self._extra = None
+        self.fbo_ids = self._ids = None      # freed with the rest: made again at the next ids draw
         self._described = {}
         if self.programs.objects is self.objects:
             self.programs.release()
