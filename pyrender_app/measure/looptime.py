@@ -29,6 +29,7 @@ import numpy as np
 
 from ..interleave import interleave
 from ..scanline import kernels as K
+from ..scanline.records import RepeatSpans
 from . import drift as D
 from . import op_chains
 from . import point_loops as PL
@@ -231,9 +232,9 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
         for s in spans:
             Mx = Ms + face if K.LOOP_OF[s].h_slot else Ms
             jobs.append((s, n, count, np.ascontiguousarray(Mx), k))
-    args = lambda s, n, count, Mx, k: (K.SPAN_ID[s], count, n, Mx, k, D.FACE, D.L.astype(dt), D.V.astype(dt),  # noqa: E731
-                                        D.HB.astype(dt), dt(D.L @ D.V), c, np.zeros(K.STATE, dt),
-                                        np.zeros(n, dt), np.zeros(n, dt))
+    args = lambda s, n, count, Mx, k: (K.SPAN_ID[s], count, n, RepeatSpans(  # noqa: E731
+        Ms=Mx, k=k, face=D.FACE, L=D.L.astype(dt), V=D.V.astype(dt), Hb=D.HB.astype(dt), LV=dt(D.L @ D.V), c=c,
+        st=np.zeros(K.STATE, dt), dv=np.zeros(n, dt), sb=np.zeros(n, dt)))
     for job in jobs:
         R.repeat_spans(*args(*job))                            # compile / load
 

@@ -249,10 +249,11 @@ def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
 
 
 @views_only
-def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx, lit):
+def combine(inp, cfg, scr, t, n, row, x0):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
-    with the triangle's row `mat` of the material table (M_* above). A base b with
+    with triangle t's row `mat` of the material table (M_* above), into row[x0:x0 + n]; inp, cfg,
+    scr: records.RasterInputs, Config, Scratch (shade_span's outputs in scr). A base b with
     b^n < POW_FLOOR = 1e-12 adds nothing (mat[M_CUT] = POW_FLOOR^(1/n)): below float32's resolution of
     any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
     interpolated intensity (already lit and clamped) and its sb comes gated.
@@ -263,6 +264,9 @@ def combine(cfg, n, row, x0, c, mat, rad, dv, sb, fac, rgb, m, k, alb, w, tx, li
     added, so the sums round as a pixel-at-a-time loop's would. The highlight's powers: the lit
     pixels' indices into lit first, then powf.powf (where mat[M_POWF]: libm's bits) or libm's
     call over them alone, then each added to its pixel."""
+    c, rad, mat = inp.c, inp.rad, inp.mat[inp.tmat[t]]
+    dv, sb, fac, rgb, m, k, alb, w, tx, lit = scr.dv, scr.sb, scr.fac, scr.rgb, scr.m, scr.k, scr.alb, scr.w, scr.tx, \
+        scr.lit
     one = c[0]
     zero = c[7]
     tex = cfg.tex != 0
@@ -416,7 +420,7 @@ def raster(inp, cfg, out, ids, counts):
         tx = np.ones((W, 3), c.dtype)
         lit = np.empty(W, np.int64)
         scr = Scratch(depth=depth, m=m, k=k, st=st, vs=vs, FPs=FPs, dFPs=dFPs, axis=axis, kpos=kpos, dv=dv, sb=sb,
-                      fac=fac, rgb=rgb, alb=alb, sc=sc, w=w, tx=tx)
+                      fac=fac, rgb=rgb, alb=alb, sc=sc, w=w, tx=tx, lit=lit)
         tex = cfg.tex != 0
         for b in range(p, nblocks, nchunks):
             spans = 0
@@ -481,7 +485,7 @@ def raster(inp, cfg, out, ids, counts):
                     if mode == 0:
                         if tex:
                             texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
-                        combine(cfg, n, orow, x, c, mat[tmat[t]], rad, dv, sb, fac, rgb, m, k, alb, w, tx, lit)
+                        combine(inp, cfg, scr, t, n, orow, x)
                     spans += 1
                     pixels += n
                     x = x1
@@ -494,11 +498,14 @@ BREAK_EVEN_SPANS = ("duff_diffuse_span", "reflection_diffuse_span")
 
 
 @jit
-def repeat_spans(s, count, n, Ms, k, face, L, V, Hb, LV, c, st, dv, sb):
+def repeat_spans(s, count, n, rep):
     """count spans of n pixels through paper loop s (one of BREAK_EVEN_SPANS), span j
-    starting at N = Ms[j]: setup and loop as the raster runs them, for the loop timer's
-    break-even span. Each loop's repeat names its loop by a constant, so the other
-    loops' branches are pruned: no per-span dispatch is timed, which both would pay alike."""
+    starting at N = rep.Ms[j] (rep: records.RepeatSpans): setup and loop as the raster runs
+    them, for the loop timer's break-even span. Each loop's repeat names its loop by a
+    constant, so the other loops' branches are pruned: no per-span dispatch is timed, which
+    both would pay alike."""
+    Ms, k, face, L, V, Hb, LV = rep.Ms, rep.k, rep.face, rep.L, rep.V, rep.Hb, rep.LV
+    c, st, dv, sb = rep.c, rep.st, rep.dv, rep.sb
     if s == _DUFF_DIFFUSE:
         for j in range(count):
             run_paper_loop(_DUFF_DIFFUSE, n, Ms[j], k, face, L, V, Hb, LV, 0.0, 0.0, st, c, dv, sb, True)

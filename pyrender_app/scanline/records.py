@@ -9,6 +9,8 @@ span dispatch read them by field.
 - RasterInputs: everything raster.raster reads besides its Config and its outputs (numba's
   parallel loop takes no record nested in another, so the Config travels beside it).
 - Scratch: one block of rows' work arrays, allocated inside the raster's parallel loop.
+- RepeatSpans: the break-even timer's spans (raster.repeat_spans): each span's N, the shared
+  step, face, light and view, and the state and outputs every span reuses.
 - VectorSpan: one span's inputs of the vector loop (passes.vector_passes), as the raster
   passes them and as the lab's counter and timer build them (pyrender_app/measure/).
 """
@@ -47,6 +49,13 @@ Scratch = namedtuple("Scratch", (
     "FPs", "dFPs", "axis", "kpos",    # per positional light: F - P, its step, the wrap axis, its scale
     "dv", "sb", "fac",                # per light and pixel: N'.L, the highlight's base, spot x attenuation
     "rgb", "alb", "sc", "w", "tx",    # Gouraud's colours, C per pixel, passes' rows, combine's rows, texels
+    "lit",                            # combine's lit pixels (int64), their powers taken together
+))
+
+RepeatSpans = namedtuple("RepeatSpans", (
+    "Ms", "k", "face",                # span j's N at its first pixel (row j), N's step, the face normal
+    "L", "V", "Hb", "LV",             # one directional light, the view, Blinn's H, L.V
+    "c", "st", "dv", "sb",            # kernels.CONSTANTS, the loop's state, its outputs (reused by every span)
 ))
 
 VectorSpan = namedtuple("VectorSpan", (
