@@ -291,6 +291,33 @@ def test_restarting_spans_changes_only_rounding(tmp_path):
         assert cut[2][:, 1].sum() == whole[2][:, 1].sum() == (whole[1] >= 0).sum()
 
 
+def test_a_loop_runs_in_pieces_where_its_table_entry_says(tmp_path, monkeypatch):
+    # the engine sets a paper loop's spans up afresh every few pixels where its LOOPS entry says
+    # `pieces` (equal-angle's recurrence drifts whatever the span), read from the table, not from
+    # the loop's name: every method's loop restarts exactly where its entry says, and flipping a
+    # duff loop's entry makes duff's frame restart too
+    import dataclasses
+
+    from pyrender_app.scanline import engine as E
+    from pyrender_app.scanline import kernels as K
+    from pyrender_app.shading import methods as M
+    scene = torus(tmp_path, LIGHTS["directional"], "infinite")
+    seen = set()
+    for m in M.ALL:
+        if M.SCANLINE not in m.engines or "phong" not in m.scanline.loops:
+            continue
+        cfg = E.prepare(scene, sl(m.name)).cfg
+        entry = K.LOOP_AT[cfg.span]
+        assert (cfg.restart > 0) == entry.pieces, m.name
+        seen.add(entry.pieces)
+    assert seen == {False, True}
+    assert E.prepare(scene, sl("duff")).cfg.restart == 0
+    duff = K.LOOP_NUMBER[M.DUFF.scanline.loops["phong"]]
+    flipped = tuple(dataclasses.replace(p, pieces=True) if i == duff else p for i, p in enumerate(K.LOOP_AT))
+    monkeypatch.setattr(K, "LOOP_AT", flipped)
+    assert E.prepare(scene, sl("duff")).cfg.restart > 0
+
+
 def test_hard_cases_render_finite_with_gl_coverage(ctx, tmp_path):
     # the stress catalogue (pyrender_app/analysis/hardcases.py): zero normals, zero H, lights on
     # vertices and centroids, a viewer 1e-3 above the surface (triangles cut by the near

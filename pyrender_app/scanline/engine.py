@@ -237,7 +237,6 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
     kind = K.GOURAUD_LOOP if gouraud else K.PAPER_LOOP if use_rec else K.VECTOR_LOOP
     surface = lp.surface if lp.surface is not None else -1
     paper_loop = K.LOOP_AT[span] if kind == K.PAPER_LOOP else None       # its entry of the one table
-    span_name = paper_loop.span if paper_loop else ""
     reflect_slot = (paper_loop is not None and paper_loop.h_slot) or (kind == K.VECTOR_LOOP and surface == K.REFLECTION)
     wrapv = vectors != "exact" and kind == K.VECTOR_LOOP
     literal = vectors == "reflect-literal"
@@ -354,7 +353,7 @@ def prepare(scene, options: Options = Options(engine=M.SCANLINE), restart=0, str
     LV = Ldir @ v if ndir else np.zeros(0)
     rad = lt.radiance
     pad = lambda a, shape: a if len(a) else np.zeros(shape)  # noqa: E731 (numba wants >= 1 row)
-    if restart == 0 and span_name.startswith("equal_angle"):
+    if restart == 0 and paper_loop is not None and paper_loop.pieces:   # its table entry says it drifts
         restart = equal_angle_restart(float(np.max(sa.shininess)))   # the shiniest material's
     cfg = Config(
         kind=kind, span=span if kind == K.PAPER_LOOP else -1,

@@ -60,7 +60,9 @@ class PaperLoop:
     writes it, `paper` is its per-pixel count as the paper states it (None: it states none),
     `unstated` the operations the loop does beyond that count. `highlight`: the base it forms
     beside N'.L (None: the diffuse value alone; "phong" R.V; "blinn" N'.H_b). `h_slot`: the
-    span's N attribute holds H = n + N (Eq. 28), as reflection's loops read it."""
+    span's N attribute holds H = n + N (Eq. 28), as reflection's loops read it. `pieces`: its
+    recurrence drifts in float32 whatever the span's length, so the engine always sets it up
+    afresh every few pixels, by the shiniest material (scanline/engine.equal_angle_restart)."""
     section: str
     what: str
     setup: str
@@ -69,6 +71,7 @@ class PaperLoop:
     unstated: dict = field(default_factory=dict)
     highlight: str | None = None
     h_slot: bool = False
+    pieces: bool = False
 
     @property
     def outputs(self) -> int:
@@ -76,8 +79,8 @@ class PaperLoop:
         return 1 if self.highlight is None else 2
 
 
-def _loop(section, what, setup, span, paper=None, unstated=None, highlight=None, h_slot=False):
-    return PaperLoop(section, what, setup, span, paper, unstated or {}, highlight, h_slot)
+def _loop(section, what, setup, span, paper=None, unstated=None, highlight=None, h_slot=False, pieces=False):
+    return PaperLoop(section, what, setup, span, paper, unstated or {}, highlight, h_slot, pieces)
 
 
 # The one table of the engine's paper loops, keyed by loop id, in the engine's dispatch order:
@@ -113,11 +116,12 @@ LOOPS = {
                              "reflection_eq17_span", _ops(adds=8, divs=2), highlight="phong", h_slot=True),
     "phong-vector": _loop("1.1", "N advanced as a vector, normalized per pixel (Eq. 2), R.V by Eq. 9",
                           "phong_vector_setup", "phong_vector_span", highlight="phong"),
-    "equal-angle-diffuse": _loop("-", "equal-angle normals: N'.L", "equal_angle_setup", "equal_angle_diffuse_span"),
+    "equal-angle-diffuse": _loop("-", "equal-angle normals: N'.L", "equal_angle_setup", "equal_angle_diffuse_span",
+                                 pieces=True),
     "equal-angle-eq34": _loop("-", "equal-angle normals: N'.L and R.V", "equal_angle_setup", "equal_angle_span",
-                              highlight="phong"),
+                              highlight="phong", pieces=True),
     "equal-angle-blinn": _loop("-", "equal-angle normals: N'.L and N'.H", "equal_angle_setup",
-                               "equal_angle_blinn_span", highlight="blinn"),
+                               "equal_angle_blinn_span", highlight="blinn", pieces=True),
     "taylor-diffuse": _loop("-", "Taylor series: N'.L", "taylor_setup", "taylor_diffuse_span"),
     "taylor-blinn": _loop("-", "Taylor series: N'.L and N'.H", "taylor_setup", "taylor_span", highlight="blinn"),
 }
