@@ -1,5 +1,9 @@
 """One operation's cost, for the claims' Section 4.2 trade: float32 latency (a dependent
 chain) and throughput (8 independent chains), compiled by kernels.jit (looptime.time_operations).
+
+The three throughput loops share their chains' start and their sum (outside the timed steps,
+alike for each); each writes its 8 operations out, as a helper called per step would put a call
+in the loop that is timed.
 """
 
 from __future__ import annotations
@@ -27,15 +31,24 @@ def sqrt_chain(n, x, a):
     return x * a
 
 
-def sqrt_streams(n, x, a):
-    x0 = x
+def _streams(x, a):
+    """The 8 chains' start values, x + j a: distinct, so no two chains fold into one."""
     x1 = x + a
     x2 = x1 + a
     x3 = x2 + a
     x4 = x3 + a
     x5 = x4 + a
     x6 = x5 + a
-    x7 = x6 + a
+    return x, x1, x2, x3, x4, x5, x6, x6 + a
+
+
+def _total(x0, x1, x2, x3, x4, x5, x6, x7):
+    """Every chain's end used, so none is dropped as dead code."""
+    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
+
+
+def sqrt_streams(n, x, a):
+    x0, x1, x2, x3, x4, x5, x6, x7 = _streams(x, a)
     for i in range(n):
         x0 = sqrt(x0)
         x1 = sqrt(x1)
@@ -45,18 +58,11 @@ def sqrt_streams(n, x, a):
         x5 = sqrt(x5)
         x6 = sqrt(x6)
         x7 = sqrt(x7)
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
+    return _total(x0, x1, x2, x3, x4, x5, x6, x7)
 
 
 def mul_streams(n, x, a):
-    x0 = x
-    x1 = x + a
-    x2 = x1 + a
-    x3 = x2 + a
-    x4 = x3 + a
-    x5 = x4 + a
-    x6 = x5 + a
-    x7 = x6 + a
+    x0, x1, x2, x3, x4, x5, x6, x7 = _streams(x, a)
     for i in range(n):
         x0 = x0 * a
         x1 = x1 * a
@@ -66,18 +72,11 @@ def mul_streams(n, x, a):
         x5 = x5 * a
         x6 = x6 * a
         x7 = x7 * a
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
+    return _total(x0, x1, x2, x3, x4, x5, x6, x7)
 
 
 def div_streams(n, x, a):
-    x0 = x
-    x1 = x + a
-    x2 = x1 + a
-    x3 = x2 + a
-    x4 = x3 + a
-    x5 = x4 + a
-    x6 = x5 + a
-    x7 = x6 + a
+    x0, x1, x2, x3, x4, x5, x6, x7 = _streams(x, a)
     for i in range(n):
         x0 = x0 / a
         x1 = x1 / a
@@ -87,4 +86,4 @@ def div_streams(n, x, a):
         x5 = x5 / a
         x6 = x6 / a
         x7 = x7 / a
-    return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
+    return _total(x0, x1, x2, x3, x4, x5, x6, x7)

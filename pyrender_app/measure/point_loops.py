@@ -6,6 +6,12 @@ POINT_LOOPS) differs only in what its claim is about: F - P advanced or formed p
 from P (Section 5), L normalized (Eq. 35) or wrapped (Eq. 36), V normalized or wrapped (Eq.
 38), the spot factor by Eq. 37 or normalized. Plain-scalar functions, compiled by
 kernels.jit with the engine's flags and counted on Counted numbers as the paper loops are.
+
+The loops share the reading of their state (`_advanced`, once before the pixel loop, into
+locals both loops of a pair hold in registers alike); each pixel loop is written out whole,
+though normalize_span and normalize_psub_span repeat the normalization: a helper called per
+pixel would put a call in the timed loop wherever LLVM declines to inline it, on one side of a
+pair (wrap_light_span's) and not the other, and the pair would time more than its claim.
 """
 
 from __future__ import annotations
@@ -24,6 +30,12 @@ sqrt = math.sqrt     # a module name, so that the counter rebinds it (opcount.co
 # State: 0-2 the advanced vector (F - P, E - P, or P), 3-5 its step, 6-8 N, 9-11 S (the wrap
 # axis), 12-14 F, 15 the constant -2 (Eq. 38: 2(H.v) = -2 H_z for v = [0, 0, -1]).
 
+def _advanced(st):
+    """The advanced vector, its step and N (state 0-8), read into locals once before the pixel
+    loop: both loops of a pair read theirs alike, and the loop holds them in registers."""
+    return st[0], st[1], st[2], st[3], st[4], st[5], st[6], st[7], st[8]
+
+
 def point_setup(n, X0, dX, N, S, F, st):
     """The point-light loops' state: X0 and dX the advanced vector's start and step."""
     for j in range(3):
@@ -37,15 +49,7 @@ def point_setup(n, X0, dX, N, S, F, st):
 
 def normalize_span(n, st, c, dv, sb):
     """L = (F - P)/|F - P| (Eq. 35) with F - P advanced (or V = (E - P)/|E - P|): 7 add 9 mul 1 div 1 sqrt."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
+    lx, ly, lz, dx, dy, dz, nx, ny, nz = _advanced(st)
     one = c[0]
     for i in range(n):
         s = one / sqrt(lx * lx + ly * ly + lz * lz)
@@ -60,18 +64,8 @@ def normalize_span(n, st, c, dv, sb):
 
 def normalize_psub_span(n, st, c, dv, sb):
     """As normalize_span with P advanced and L = F - P formed per pixel (Section 5): 3 subs more."""
-    px = st[0]
-    py = st[1]
-    pz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    fx = st[12]
-    fy = st[13]
-    fz = st[14]
+    px, py, pz, dx, dy, dz, nx, ny, nz = _advanced(st)
+    fx, fy, fz = st[12], st[13], st[14]
     one = c[0]
     for i in range(n):
         lx = fx - px
@@ -89,15 +83,7 @@ def normalize_psub_span(n, st, c, dv, sb):
 
 def fp_raw_span(n, st, c, dv, sb):
     """N.(F - P) with F - P advanced, no normalization: 5 add 3 mul."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
+    lx, ly, lz, dx, dy, dz, nx, ny, nz = _advanced(st)
     for i in range(n):
         dv[i] = nx * lx + ny * ly + nz * lz
         lx = lx + dx
@@ -107,18 +93,8 @@ def fp_raw_span(n, st, c, dv, sb):
 
 def psub_raw_span(n, st, c, dv, sb):
     """N.(F - P) with P advanced and F - P formed per pixel: 3 subs more than fp_raw_span."""
-    px = st[0]
-    py = st[1]
-    pz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    fx = st[12]
-    fy = st[13]
-    fz = st[14]
+    px, py, pz, dx, dy, dz, nx, ny, nz = _advanced(st)
+    fx, fy, fz = st[12], st[13], st[14]
     for i in range(n):
         dv[i] = nx * (fx - px) + ny * (fy - py) + nz * (fz - pz)
         px = px + dx
@@ -128,18 +104,8 @@ def psub_raw_span(n, st, c, dv, sb):
 
 def wrap_light_span(n, st, c, dv, sb):
     """L' = 2H(H.S)/(H.H) - S, H = S + L (Eq. 36), F - P advanced: 12 add 3 sub 13 mul 1 div."""
-    lx = st[0]
-    ly = st[1]
-    lz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
-    sx = st[9]
-    sy = st[10]
-    sz = st[11]
+    lx, ly, lz, dx, dy, dz, nx, ny, nz = _advanced(st)
+    sx, sy, sz = st[9], st[10], st[11]
     two = c[1]
     for i in range(n):
         hx = sx + lx
@@ -159,15 +125,7 @@ def wrap_view_span(n, st, c, dv, sb):
     """V' = 2H(H.v)/(H.H) - v, H = v + V (Eq. 38) about the paper's v = [0, 0, -1], E - P advanced:
     v's zero components drop H_x's and H_y's additions, H.v's x and y products and -v's x and
     y subtractions, so 8 add 1 sub 10 mul 1 div."""
-    vx = st[0]
-    vy = st[1]
-    vz = st[2]
-    dx = st[3]
-    dy = st[4]
-    dz = st[5]
-    nx = st[6]
-    ny = st[7]
-    nz = st[8]
+    vx, vy, vz, dx, dy, dz, nx, ny, nz = _advanced(st)
     mtwo = st[15]
     one = c[0]
     for i in range(n):
