@@ -1,9 +1,9 @@
 """One operation's cost, for the claims' Section 4.2 trade: float32 latency (a dependent
 chain) and throughput (8 independent chains), compiled by kernels.jit (looptime.time_operations).
 
-The three throughput loops share their chains' start and their sum (outside the timed steps,
-alike for each); each writes its 8 operations out, as a helper called per step would put a call
-in the loop that is timed.
+The three throughput loops share their chains' start and their sum (before and after the timed
+steps, alike for each, inlined by kernels.jit: the machine code is what it was written out); each
+writes its 8 operations a step out, the one thing that differs between them.
 """
 
 from __future__ import annotations
@@ -45,6 +45,9 @@ def _streams(x, a):
 def _total(x0, x1, x2, x3, x4, x5, x6, x7):
     """Every chain's end used, so none is dropped as dead code."""
     return x0 + x1 + x2 + x3 + x4 + x5 + x6 + x7
+
+
+_streams.inline = _total.inline = True   # kernels.jit inlines them in numba's IR
 
 
 def sqrt_streams(n, x, a):

@@ -7,11 +7,12 @@ from P (Section 5), L normalized (Eq. 35) or wrapped (Eq. 36), V normalized or w
 38), the spot factor by Eq. 37 or normalized. Plain-scalar functions, compiled by
 kernels.jit with the engine's flags and counted on Counted numbers as the paper loops are.
 
-The loops share the reading of their state (`_advanced`, once before the pixel loop, into
-locals both loops of a pair hold in registers alike); each pixel loop is written out whole,
-though normalize_span and normalize_psub_span repeat the normalization: a helper called per
-pixel would put a call in the timed loop wherever LLVM declines to inline it, on one side of a
-pair (wrap_light_span's) and not the other, and the pair would time more than its claim.
+The loops share the reading of their state (`_advanced`, `_light`) and Eq. 35's N.L
+(`_unit_dot`): helpers marked for kernels.jit to inline in numba's IR, so each loop compiles
+to the machine code it had with them written out (compared instruction by instruction, both
+precisions, when they were folded) and both loops of a pair keep their state in registers alike. What stays written
+out in each loop is its pixel loop's own step: which vector it advances and what it forms
+from it, the difference its pair times.
 """
 
 from __future__ import annotations
@@ -36,6 +37,27 @@ def _advanced(st):
     return st[0], st[1], st[2], st[3], st[4], st[5], st[6], st[7], st[8]
 
 
+def _light(st):
+    """F (state 12-14), for the loops that form F - P per pixel from P."""
+    return st[12], st[13], st[14]
+
+
+# kernels.jit inlines these in numba's IR: each loop compiles to the machine code it had written out
+_advanced.inline = _light.inline = True
+
+
+def _unit_dot(nx, ny, nz, lx, ly, lz, one):
+    """N.L with L normalized (Eq. 35): 4 add 9 mul 1 div 1 sqrt, alike in either loop of a pair."""
+    s = one / sqrt(lx * lx + ly * ly + lz * lz)
+    ux = lx * s
+    uy = ly * s
+    uz = lz * s
+    return nx * ux + ny * uy + nz * uz
+
+
+_unit_dot.inline = True     # inlined as _advanced is
+
+
 def point_setup(n, X0, dX, N, S, F, st):
     """The point-light loops' state: X0 and dX the advanced vector's start and step."""
     for j in range(3):
@@ -52,11 +74,7 @@ def normalize_span(n, st, c, dv, sb):
     lx, ly, lz, dx, dy, dz, nx, ny, nz = _advanced(st)
     one = c[0]
     for i in range(n):
-        s = one / sqrt(lx * lx + ly * ly + lz * lz)
-        ux = lx * s
-        uy = ly * s
-        uz = lz * s
-        dv[i] = nx * ux + ny * uy + nz * uz
+        dv[i] = _unit_dot(nx, ny, nz, lx, ly, lz, one)
         lx = lx + dx
         ly = ly + dy
         lz = lz + dz
@@ -65,17 +83,13 @@ def normalize_span(n, st, c, dv, sb):
 def normalize_psub_span(n, st, c, dv, sb):
     """As normalize_span with P advanced and L = F - P formed per pixel (Section 5): 3 subs more."""
     px, py, pz, dx, dy, dz, nx, ny, nz = _advanced(st)
-    fx, fy, fz = st[12], st[13], st[14]
+    fx, fy, fz = _light(st)
     one = c[0]
     for i in range(n):
         lx = fx - px
         ly = fy - py
         lz = fz - pz
-        s = one / sqrt(lx * lx + ly * ly + lz * lz)
-        ux = lx * s
-        uy = ly * s
-        uz = lz * s
-        dv[i] = nx * ux + ny * uy + nz * uz
+        dv[i] = _unit_dot(nx, ny, nz, lx, ly, lz, one)
         px = px + dx
         py = py + dy
         pz = pz + dz
@@ -94,7 +108,7 @@ def fp_raw_span(n, st, c, dv, sb):
 def psub_raw_span(n, st, c, dv, sb):
     """N.(F - P) with P advanced and F - P formed per pixel: 3 subs more than fp_raw_span."""
     px, py, pz, dx, dy, dz, nx, ny, nz = _advanced(st)
-    fx, fy, fz = st[12], st[13], st[14]
+    fx, fy, fz = _light(st)
     for i in range(n):
         dv[i] = nx * (fx - px) + ny * (fy - py) + nz * (fz - pz)
         px = px + dx
@@ -105,7 +119,9 @@ def psub_raw_span(n, st, c, dv, sb):
 def wrap_light_span(n, st, c, dv, sb):
     """L' = 2H(H.S)/(H.H) - S, H = S + L (Eq. 36), F - P advanced: 12 add 3 sub 13 mul 1 div."""
     lx, ly, lz, dx, dy, dz, nx, ny, nz = _advanced(st)
-    sx, sy, sz = st[9], st[10], st[11]
+    sx = st[9]
+    sy = st[10]
+    sz = st[11]
     two = c[1]
     for i in range(n):
         hx = sx + lx

@@ -778,7 +778,9 @@ def _kernel_calls(f, bind):
 def jit(f, cache=True, inline=False):
     """f compiled with FLAGS (once per function; the kernels it calls compiled alike).
     cache=False: a fresh compile whose LLVM IR can be inspected (measure/mix.py); inline: inlined
-    where called (the paper loops into the raster's span dispatch)."""
+    where called (the paper loops into the raster's span dispatch), as is a function marked
+    `f.inline = True` (a lab loop's state reader, measure/point_loops.py)."""
+    inline = inline or getattr(f, "inline", False)
     key = (f.__module__, f.__name__, cache, inline)
     if key not in _COMPILED:
         import numba
