@@ -32,7 +32,7 @@ from ..constants import FLOAT64_TINY, TINY2  # noqa: E402
 from . import kernels as K  # noqa: E402
 from .passes import ROWS as SCRATCH_ROWS, vector_passes  # noqa: E402
 from .powf import powf  # noqa: E402
-from .records import Scratch, VectorSpan  # noqa: E402
+from .records import Scratch, Shaded, VectorSpan  # noqa: E402
 
 gouraud_span = K.jit(K.gouraud_span)
 for _setup, _span in K.SPANS:             # each compiled once, as module names run_paper_loop calls
@@ -249,11 +249,11 @@ def texel_span(t, x0, yc, n, org, uvp, ttex, texels, tinfo, tx):
 
 
 @views_only
-def combine(inp, cfg, scr, t, n, row, x0):
+def combine(cfg, sh, n, row, x0, mat):
     """Eq. 1 per pixel as the GL engine's accumulate: ambient + sum over lights of
     radiance * spot * atten * (kd C max(N'.L, 0) + ks C_s (base)^n where N'.L > 0),
-    with triangle t's row `mat` of the material table (M_* above), into row[x0:x0 + n]; inp, cfg,
-    scr: records.RasterInputs, Config, Scratch (shade_span's outputs in scr). A base b with
+    with the triangle's row `mat` of the material table (M_* above), into row[x0:x0 + n]; cfg:
+    records.Config, sh: records.Shaded (shade_span's outputs). A base b with
     b^n < POW_FLOOR = 1e-12 adds nothing (mat[M_CUT] = POW_FLOOR^(1/n)): below float32's resolution of
     any lit pixel, and pow skipped on most of the frame. Hybrid's dv is its
     interpolated intensity (already lit and clamped) and its sb comes gated.
@@ -264,9 +264,8 @@ def combine(inp, cfg, scr, t, n, row, x0):
     added, so the sums round as a pixel-at-a-time loop's would. The highlight's powers: the lit
     pixels' indices into lit first, then powf.powf (where mat[M_POWF]: libm's bits) or libm's
     call over them alone, then each added to its pixel."""
-    c, rad, mat = inp.c, inp.rad, inp.mat[inp.tmat[t]]
-    dv, sb, fac, rgb, m, k, alb, w, tx, lit = scr.dv, scr.sb, scr.fac, scr.rgb, scr.m, scr.k, scr.alb, scr.w, scr.tx, \
-        scr.lit
+    c, rad, m, k, dv, sb, fac, rgb, alb = sh.c, sh.rad, sh.m, sh.k, sh.dv, sh.sb, sh.fac, sh.rgb, sh.alb
+    w, tx, lit = sh.w, sh.tx, sh.lit
     one = c[0]
     zero = c[7]
     tex = cfg.tex != 0
@@ -420,7 +419,8 @@ def raster(inp, cfg, out, ids, counts):
         tx = np.ones((W, 3), c.dtype)
         lit = np.empty(W, np.int64)
         scr = Scratch(depth=depth, m=m, k=k, st=st, vs=vs, FPs=FPs, dFPs=dFPs, axis=axis, kpos=kpos, dv=dv, sb=sb,
-                      fac=fac, rgb=rgb, alb=alb, sc=sc, w=w, tx=tx, lit=lit)
+                      fac=fac, rgb=rgb, alb=alb, sc=sc, w=w, tx=tx)
+        sh = Shaded(c=c, rad=rad, m=m, k=k, dv=dv, sb=sb, fac=fac, rgb=rgb, alb=alb, w=w, tx=tx, lit=lit)
         tex = cfg.tex != 0
         for b in range(p, nblocks, nchunks):
             spans = 0
@@ -485,7 +485,7 @@ def raster(inp, cfg, out, ids, counts):
                     if mode == 0:
                         if tex:
                             texel_span(t, x, yc, n, org, uvp, ttex, texels, tinfo, tx)
-                        combine(inp, cfg, scr, t, n, orow, x)
+                        combine(cfg, sh, n, orow, x, mat[tmat[t]])
                     spans += 1
                     pixels += n
                     x = x1

@@ -9,6 +9,9 @@ span dispatch read them by field.
 - RasterInputs: everything raster.raster reads besides its Config and its outputs (numba's
   parallel loop takes no record nested in another, so the Config travels beside it).
 - Scratch: one block of rows' work arrays, allocated inside the raster's parallel loop.
+- Shaded: what raster.combine reads of them and of the inputs, exactly: a call passes every
+  array of its records field by field, so combine takes this one and not all three (a frame
+  5% slower at 960x540 with RasterInputs and Scratch passed to it per span).
 - RepeatSpans: the break-even timer's spans (raster.repeat_spans): each span's N, the shared
   step, face, light and view, and the state and outputs every span reuses.
 - VectorSpan: one span's inputs of the vector loop (passes.vector_passes), as the raster
@@ -49,7 +52,14 @@ Scratch = namedtuple("Scratch", (
     "FPs", "dFPs", "axis", "kpos",    # per positional light: F - P, its step, the wrap axis, its scale
     "dv", "sb", "fac",                # per light and pixel: N'.L, the highlight's base, spot x attenuation
     "rgb", "alb", "sc", "w", "tx",    # Gouraud's colours, C per pixel, passes' rows, combine's rows, texels
-    "lit",                            # combine's lit pixels (int64), their powers taken together
+))
+
+Shaded = namedtuple("Shaded", (
+    "c", "rad",                       # kernels.CONSTANTS and the lights' radiance (RasterInputs')
+    "m", "k",                         # the span's attributes at its first pixel and their step (Scratch's)
+    "dv", "sb", "fac", "rgb", "alb",  # per light and pixel: N'.L, the highlight's base, spot x attenuation;
+                                      # Gouraud's colours, C per pixel (Scratch's)
+    "w", "tx", "lit",                 # combine's rows, the texels (Scratch's), the lit pixels' indices (int64)
 ))
 
 RepeatSpans = namedtuple("RepeatSpans", (
