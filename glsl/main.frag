@@ -26,7 +26,9 @@
 // No target of its own: on llvmpipe each one more costs ~0.1x of a render (docs/benchmarks.md)
 layout(location = 0) out vec4 f_color;
 #if ID_OUTPUT
-layout(location = 1) out float f_object;   // the object's index + 1, cleared to 0 where nothing is
+// (the object's index + 1) / ID_SCALE: a unorm target (ID_SCALE its largest value) stores the
+// index + 1 exactly, a float one (ID_SCALE 1) the number; cleared to 0 where nothing is drawn
+layout(location = 1) out float f_object;
 #endif
 #if DEPTH_OUTPUT
 uniform float u_depth_scale;
@@ -58,8 +60,8 @@ void main() {
     f_color = vec4(color, 1.0);
 #endif
 #if ID_OUTPUT && OBJECT_IDS
-    f_object = v_object + 1.0;
+    f_object = (v_object + 1.0) / float(ID_SCALE);
 #elif ID_OUTPUT
-    f_object = 1.0;
+    f_object = 1.0 / float(ID_SCALE);
 #endif
 }

@@ -301,8 +301,8 @@ def test_colour_alone_compiles_the_program_it_compiled_before_and_ids_add_their_
 
     scene = posed_scene()
     plain, extra = describe(scene, Options()), describe(scene, Options(), depth=True, ids=True)
-    assert not {"DEPTH_OUTPUT", "ID_OUTPUT", "OBJECT_IDS"} & set(plain.defines)
-    assert extra.defines == {**plain.defines, "DEPTH_OUTPUT": 1, "ID_OUTPUT": 1, "OBJECT_IDS": 1}
+    assert not {"DEPTH_OUTPUT", "ID_OUTPUT", "ID_SCALE", "OBJECT_IDS"} & set(plain.defines)
+    assert extra.defines == {**plain.defines, "DEPTH_OUTPUT": 1, "ID_OUTPUT": 1, "ID_SCALE": 255, "OBJECT_IDS": 1}
     assert extra.key != plain.key
     depth = describe(scene, Options(), depth=True)
     assert depth.defines == {**plain.defines, "DEPTH_OUTPUT": 1}   # no ids attribute, no second output

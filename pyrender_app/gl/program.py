@@ -45,6 +45,30 @@ class Program:
 
 
 @dataclass(frozen=True)
+class IdTarget:
+    """One format of the ids target. The fragment writes (index + 1) / scale (glsl/main.frag): a
+    unorm target stores round(f * scale), index + 1 exactly, a float one index + 1 itself (exact
+    to 2^24); 0, the clear, where nothing is drawn. Read into an array of `array`, turned into the
+    int32 ids in one pass (renderer.read_frame). Smaller is faster on llvmpipe: every attachment
+    is cleared and stored per tile (docs/benchmarks.md: depth and ids)."""
+    dtype: str      # moderngl's dtype of the renderbuffer and of its readback
+    array: str      # numpy's dtype of the array read into
+    scale: int      # ID_SCALE: the unorm's largest value, 1 for float
+    objects: int    # the most objects it holds: every index + 1 exact
+
+
+ID_TARGETS = (IdTarget("f1", "u1", 255, 255),                    # R8
+              IdTarget("nu2", "u2", 65535, 65535),               # R16
+              IdTarget("f4", "f4", 1, 1 << 24))                  # R32F
+
+
+def id_target(scene) -> IdTarget:
+    """The smallest ids target holding every object index of the scene (scene.MAX_OBJECTS
+    keeps them within R32F's)."""
+    return next(t for t in ID_TARGETS if len(scene.objects) <= t.objects)
+
+
+@dataclass(frozen=True)
 class LightLayout:
     """How one light class reaches GLSL: its count define, uniform arrays and uber size."""
     count_define: str
@@ -140,6 +164,7 @@ def defines(scene, options: Options, depth: bool = False, ids: bool = False) -> 
         d["DEPTH_OUTPUT"] = 1
     if ids:
         d["ID_OUTPUT"] = 1
+        d["ID_SCALE"] = id_target(scene).scale   # the target's format (its own program and target)
         if len(scene.objects) > 1:
             d["OBJECT_IDS"] = 1   # an object index per vertex; one object is 0 everywhere
     chunks = {"METHOD_SURFACE": rec.glsl} if frag_lighting else {}

@@ -27,7 +27,7 @@ from ..scene.depth import fitted_camera
 from ..errors import InputError
 from .objects import GLObjects
 from ..shading.options import Options
-from .program import describe, gbuffer_program, material_table
+from .program import IdTarget, describe, gbuffer_program, id_target, material_table
 from .shaders import ProgramCache
 
 ATTRIBUTES = ("a_position", "a_normal", "a_material", "a_albedo", "a_uv")   # per vertex, or per corner when de-indexed
@@ -273,7 +273,8 @@ class Renderer:
         self._described = {}        # (id(scene), options) -> (scene, description): the last few
         self._prepared = None       # (description, geometry, program, vao) of the last prepare
         self.fbo = self._color = self._depth = None
-        self.fbo_ids = self._ids = None   # the target with the object ids beside the colour
+        self.id_fbos = {}       # IdTarget -> (framebuffer, its ids renderbuffer): the ids beside the colour
+        self._drawn_ids = None  # the IdTarget of the last draw with ids (read_frame reads it)
 
     def release(self):
         """Free everything this renderer made: VAOs, buffers, textures, target and its programs."""
@@ -281,7 +282,7 @@ class Renderer:
         self._vaos, self._geometry = {}, None   # size kept: callers read it after release
         self._prepared = None
         self.fbo = self._color = self._depth = None
-        self.fbo_ids = self._ids = None      # freed with the rest: made again at the next ids draw
+        self.id_fbos, self._drawn_ids = {}, None   # freed with the rest: made again at the next ids draw
         self._described = {}
         if self.programs.objects is self.objects:
             self.programs.release()
@@ -294,20 +295,22 @@ class Renderer:
         self._vaos, self._geometry = {}, None
 
     def _release_target(self):
-        self.objects.free(self.fbo_ids, self._ids, self.fbo, self._color, self._depth)
+        self.objects.free(*(x for pair in self.id_fbos.values() for x in pair), self.fbo, self._color, self._depth)
         self.fbo = self._color = self._depth = None
-        self.fbo_ids = self._ids = None
+        self.id_fbos, self._drawn_ids = {}, None
 
-    def _ids_target(self):
-        """The target with one more colour attachment (float32: the object's index + 1, 0 where
-        nothing is drawn) beside the same colour and depth buffers, made on first use at this size.
-        float32, not R32I: moderngl clears every attachment with one glClear of a float colour,
-        which the GL leaves undefined for an integer one (docs/benchmarks.md: depth and ids)."""
-        if self.fbo_ids is None:
-            self._ids = self.objects.make("renderbuffer", self.size, components=1, dtype="f4")
-            self.fbo_ids = self.objects.make("framebuffer", color_attachments=[self._color, self._ids],
-                                             depth_attachment=self._depth)
-        return self.fbo_ids
+    def _ids_target(self, target: IdTarget):
+        """The target with one more colour attachment (program.IdTarget: the object's index + 1,
+        0 where nothing is drawn) beside the same colour and depth buffers, made on first use at
+        this size, one per format. unorm or float, not integer: moderngl clears every attachment
+        with one glClear of a float colour, which the GL leaves undefined for an integer one
+        (docs/benchmarks.md: depth and ids)."""
+        if target not in self.id_fbos:
+            ids = self.objects.make("renderbuffer", self.size, components=1, dtype=target.dtype)
+            fbo = self.objects.make("framebuffer", color_attachments=[self._color, ids],
+                                    depth_attachment=self._depth)
+            self.id_fbos[target] = (fbo, ids)
+        return self.id_fbos[target][0]
 
     # -- scene state --------------------------------------------------------
     def use(self, scene) -> None:
@@ -447,10 +450,11 @@ class Renderer:
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
 
-    def draw(self, vao, ids: bool = False):
-        """Clear the target and draw a prepared VAO into it (ids: into the target with the ids
-        beside the colour, for a program prepared with ids)."""
-        self._begin(self._ids_target() if ids else self.fbo)
+    def draw(self, vao, ids: IdTarget | None = None):
+        """Clear the target and draw a prepared VAO into it (ids: into the target of that format
+        with the ids beside the colour, for a program prepared with ids: program.id_target)."""
+        self._drawn_ids = ids
+        self._begin(self.fbo if ids is None else self._ids_target(ids))
         _, units, images = self._vaos[vao.program.glo]
         for texture, unit in units:
             texture.use(unit)
@@ -499,25 +503,26 @@ class Renderer:
         drawn; row 0 at the top."""
         rgba = self.read()
         z = obj = None
-        # every array read or made once and turned in place: no second array, whose fresh pages
-        # cost more than the pass itself (docs/benchmarks.md: depth and ids)
+        # every large array read or made once and turned in place: no second one, whose fresh
+        # pages cost more than the pass itself (docs/benchmarks.md: depth and ids)
         if depth:   # alpha = s / d: s / (s / d) is within 2 float32 roundings of d, s / 0 = inf
             alpha = rgba[..., 3]
             z = np.empty(alpha.shape, np.float32)
             with np.errstate(divide="ignore"):
                 np.divide(np.float32(self._prepared[0].uniforms["u_depth_scale"]), alpha, out=z)
             np.ceil(alpha, out=alpha)   # the coverage again: 1 where drawn (0 < s / d <= 1/2), else 0
-        if ids:     # index + 1 as float32, read into the int32 array's own bytes, then converted there
-            obj = np.empty(rgba.shape[:2], np.int32)
-            self.fbo_ids.read_into(obj, components=1, attachment=1, dtype="f4")
-            np.subtract(obj.view(np.float32), 1.0, out=obj, casting="unsafe")
+        if ids:     # index + 1, read into the format's small array (1 or 2 bytes a pixel), - 1 in one pass
+            t = self._drawn_ids
+            raw = np.empty(rgba.shape[:2], t.array)
+            self.id_fbos[t][0].read_into(raw, components=1, attachment=1, dtype=t.dtype)
+            obj = np.subtract(raw, 1, dtype=np.int32, casting="unsafe")   # unsafe: R32F's float
         return rgba, z, obj
 
     def draw_scene(self, scene, options: Options = Options(), depth: bool = False, ids: bool = False) -> None:
-        """Draw (scene, options) into the target (ids: self.fbo_ids, with the ids beside the
-        colour; depth: the distance in the colour's alpha), not read back."""
+        """Draw (scene, options) into the target (ids: the one of the scene's ids format, with the
+        ids beside the colour; depth: the distance in the colour's alpha), not read back."""
         _, vao = self.prepare(scene, options, depth, ids)
-        self.draw(vao, ids)
+        self.draw(vao, id_target(scene) if ids else None)
 
     def render(self, scene, options: Options = Options()) -> np.ndarray:
         """float32 (H, W, 4): linear RGB before clamping, coverage in alpha."""
