@@ -4,6 +4,7 @@ package's projection), and against pyrender's IntrinsicsCamera."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import subprocess
@@ -380,3 +381,97 @@ def test_a_released_renderer_draws_ids_again_on_new_targets(ctx):
     r.release()
     assert all(np.array_equal(a, b) for a, b in zip(first, again)) and (first[2] >= 0).any()
 
+
+
+GRID = 64   # a GRID x GRID orthographic view, one object a pixel: MAX_OBJECTS = 4096 of them fit
+
+
+@functools.lru_cache(maxsize=1)
+def pixel_objects() -> tuple:
+    """MAX_OBJECTS quads, object i filling pixel i (row i // GRID, column i % GRID), row 0 at the top."""
+    from pyrender_app.constants import MAX_OBJECTS
+
+    quad = pa.Mesh(np.array([[-0.4, -0.4, 0], [0.4, -0.4, 0], [0.4, 0.4, 0], [-0.4, 0.4, 0]], float),
+                   np.array([[0, 1, 2], [0, 2, 3]]))
+    return tuple(pa.Object(quad, pose=((1, 0, 0, i % GRID + 0.5), (0, 1, 0, -(i // GRID) - 0.5), (0, 0, 1, 0),
+                                       (0, 0, 0, 1))) for i in range(MAX_OBJECTS))
+
+
+def pixel_scene(n: int) -> pa.Scene:
+    """The first n of pixel_objects, seen face on."""
+    return pa.Scene(objects=pixel_objects()[:n], lights=[pa.DirectionalLight(direction=(0, 0, -1))],
+                    camera=pa.Camera(projection="orthographic", ymag=GRID / 2, position=(GRID / 2, -GRID / 2, 5),
+                                     target=(GRID / 2, -GRID / 2, 0), width=GRID, height=GRID, near=1, far=10))
+
+
+def test_the_ids_target_is_the_smallest_format_that_holds_every_index():
+    """R8 unorm while every index + 1 <= 255, R16 unorm to 65535, R32F (exact to 2^24) beyond;
+    each format is its own program (ID_SCALE in the defines) and every scene the validation
+    lets through has a format."""
+    from pyrender_app.constants import MAX_OBJECTS
+    from pyrender_app.gl.program import ID_TARGETS, describe, id_target
+
+    class Counted:   # id_target reads only the number of objects
+        def __init__(self, n):
+            self.objects = range(n)
+
+    assert [id_target(Counted(n)).dtype for n in (1, 255, 256, 65535, 65536, 1 << 24)] == \
+        ["f1", "f1", "nu2", "nu2", "f4", "f4"]
+    assert [(t.scale, t.objects) for t in ID_TARGETS] == [(255, 255), (65535, 65535), (1, 1 << 24)]
+    assert MAX_OBJECTS <= ID_TARGETS[-1].objects
+    with pytest.raises(pa.InputError, match=f"at most {MAX_OBJECTS}"):
+        pa.Scene(objects=pixel_objects() + pixel_objects()[:1], lights=pixel_scene(1).lights)
+    scales = {describe(pixel_scene(n), ids=True).defines["ID_SCALE"] for n in (255, 256)}
+    assert scales == {255, 65535}
+
+
+@pytest.mark.parametrize("n", [1, 255, 256, 4096])
+def test_ids_are_exact_at_every_format_boundary(n):
+    """Object i drawn at pixel i: the ids read back are 0 .. n - 1 there and -1 elsewhere, with the
+    last index of R8 (254), the first of R16 (255) and every index a scene may hold (4096 objects)."""
+    from pyrender_app.constants import MAX_OBJECTS
+
+    assert n <= MAX_OBJECTS == GRID * GRID
+    scene = pixel_scene(n)
+    want = np.where(np.arange(GRID * GRID) < n, np.arange(GRID * GRID), -1).reshape(GRID, GRID)
+    with pa.OffscreenRenderer() as r:
+        rgba, ids = r.render(scene, ids=True)
+    assert ids.dtype == np.int32 and np.array_equal(ids, want)
+    assert np.array_equal(rgba[..., 3] > 0, want >= 0)
+
+
+def test_every_value_of_each_ids_format_decodes_exactly_on_the_gl(ctx):
+    """A full-screen program writes the fragment shader's (index + 1) / ID_SCALE for every index + 1
+    of R8 and R16 (and 0 .. 65535 for R32F) into the renderer's own ids target of each format,
+    read back by read_frame: every index comes back (the unorm's conversion rounds to nearest)."""
+    import moderngl
+
+    from pyrender_app.gl.program import ID_TARGETS
+    from pyrender_app.gl.renderer import Renderer
+
+    side = 256   # 65536 pixels, pixel k = row * side + column holds the value k
+    prog = ctx.program(vertex_shader="#version 330\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0.0, 1.0); }",
+                       fragment_shader="""#version 330
+uniform float scale;
+layout(location = 0) out vec4 c;
+layout(location = 1) out float id1;
+void main() {
+    c = vec4(0.0);
+    id1 = float(int(gl_FragCoord.y) * 256 + int(gl_FragCoord.x)) / scale;   // main.frag's f_object
+}""")
+    vbo = ctx.buffer(np.array([-1, -1, -1, 3, 3, -1], "f4"))   # clockwise: the renderer culls the other side
+    vao = ctx.vertex_array(prog, [(vbo, "2f", "p")])
+    r = Renderer(ctx)
+    r.use(pa.Scene(mesh=sphere(), lights=pixel_scene(1).lights, camera=pa.Camera(width=side, height=side)))
+    try:
+        for t in ID_TARGETS:
+            prog["scale"].value = t.scale
+            r._begin(r._ids_target(t))
+            vao.render(moderngl.TRIANGLES)
+            r._drawn_ids = t
+            ids = r.read_frame(ids=True)[2].ravel()
+            values = min(t.objects + 1, side * side)   # index + 1 from 0 (nothing drawn) to the largest
+            assert np.array_equal(ids[:values], np.arange(values) - 1), t
+    finally:
+        r.release()
+        vao.release(), vbo.release(), prog.release()
