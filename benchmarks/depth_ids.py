@@ -7,22 +7,26 @@ with phong under one directional light, four ways, interleaved round by round
 (pyrender_app/interleave.py: every variant once a round, the order rotated), warmed up:
 `render()` (colour), `render(depth=True)` (the distance in the colour target's alpha),
 `render(depth=True, ids=True)` (and the ids in a second target of the same draw,
-glsl/main.frag), and the depth path before them (the colour draw, then the depth buffer read
-and inverted through near/far in float64: Renderer.read_depth). Each call waits for the GL
+glsl/main.frag: R8 unorm for this one-object scene, program.id_target), and the renderer's own
+depth + ids call with that R8 target and with the R32F one the ids had before (the same program
+but for its ID_SCALE), and the depth path before them (the colour draw, then the depth buffer
+read and inverted through near/far in float64: Renderer.read_depth). Each call waits for the GL
 (its readback) and is timed with time.perf_counter. Reported: median and min-max ms per call,
 and each variant's per-round ratio to colour alone (the figure to quote on a shared machine).
 
 Then where the time goes, stage by stage on the same renderer, each stage ended by
 ctx.finish(), interleaved the same way: the draw (clear + draw) of each program into its
-target, the colour readback, the ids readback, the depth's two passes over the alpha and the
-ids' conversion, and, for scale, the draw into a target with one float32 attachment more
-(what ids cost) and two more (the three targets depth and ids had before).
+target (the ids into R8, and into R32F as before), the colour readback, the ids readbacks, the
+depth's two passes over the alpha and the ids' conversions, and, for scale, the draw into a
+target with one float32 attachment more and two more (the three targets depth and ids had
+before).
 """
 
 from __future__ import annotations
 
 import statistics
 import sys
+from dataclasses import replace
 import tempfile
 import time
 from pathlib import Path
@@ -36,6 +40,7 @@ import numpy as np  # noqa: E402
 
 import pyrender_app as pa  # noqa: E402
 from pyrender_app.gl.platforms import renderer_string  # noqa: E402
+from pyrender_app.gl.program import ID_TARGETS, describe, id_target  # noqa: E402
 from pyrender_app.interleave import interleave  # noqa: E402
 from pyrender_app.shading.options import Options  # noqa: E402
 
@@ -58,15 +63,29 @@ def measure(rounds: int, frames: int, tmp: Path) -> dict:
             gl.draw_scene(unit, Options("phong"))
             return gl.read(), gl.read_depth(unit)
 
+    layouts = {t: formatted(unit, t) for t in (id_target(unit), ID_TARGETS[-1])}
+
+    def renderer_ids(target):   # the renderer's own draw + readback, no API layer
+        def call():
+            with r.gl() as gl:
+                _, vao = gl._prepare(unit, layouts[target])
+                gl.draw(vao, target)
+                return gl.read_frame(True, True)
+        return call
+
     calls = {"colour": lambda: r.render(scene),
              "depth": lambda: r.render(scene, depth=True),
              "depth + ids": lambda: r.render(scene, depth=True, ids=True),
+             "renderer: depth + ids, R8 ids": renderer_ids(id_target(unit)),
+             "renderer: depth + ids, R32F ids (before)": renderer_ids(ID_TARGETS[-1]),
              "depth buffer (before)": depth_buffer}
     _, z, ids = calls["depth + ids"]()
     _, z_before = depth_buffer()
     both = (ids >= 0) & (z_before < float("inf"))
-    assert (ids >= 0).sum() > 0.1 * W * H and abs(z - z_before)[both].max() < 1e-3 * z[both].max(), \
+    assert (ids >= 0).sum() > 0.1 * W * H and abs(z[both] - z_before[both]).max() < 1e-3 * z[both].max(), \
         "the two depth paths disagree"
+    assert id_target(unit).dtype == "f1" and all(np.array_equal(calls[k]()[2], ids) for k in calls if "ids," in k), \
+        "the ids layouts disagree"
 
     def sample(name):
         ts = []
@@ -88,6 +107,12 @@ def measure(rounds: int, frames: int, tmp: Path) -> dict:
             "info": info, "stages": {k: spread([x for s in v for x in s]) for k, v in steps.items()}}
 
 
+def formatted(unit, target):
+    """The depth + ids program of `unit` writing its ids for `target` (program.IdTarget)."""
+    p = describe(unit, Options("phong"), depth=True, ids=True)
+    return replace(p, defines={**p.defines, "ID_SCALE": target.scale})
+
+
 def stage_samples(gl, unit, rounds: int, frames: int) -> dict:
     """ms of each stage of a call, ended by ctx.finish() (module docstring)."""
     ctx, o = gl.ctx, Options("phong")
@@ -96,6 +121,10 @@ def stage_samples(gl, unit, rounds: int, frames: int) -> dict:
         gl.read_frame(depth, ids)
     rgba = gl.read()
     alpha, z, obj = rgba[..., 3], np.empty((H, W), np.float32), np.empty((H, W), np.int32)
+    r8, r32f = id_target(unit), ID_TARGETS[-1]
+    raw8, before = np.empty((H, W), np.uint8), formatted(unit, r32f)
+    gl.draw(gl._prepare(unit, before)[1], r32f)   # the R32F target made and its program compiled
+    fbo8, fbo32 = gl.id_fbos[r8][0], gl.id_fbos[r32f][0]
     scale = np.float32(gl.prepare(unit, o, depth=True)[0]["u_depth_scale"].value)
     _, vao = gl.prepare(unit, o)
     # for scale: the colour program into targets with 1 and 2 float32 attachments more
@@ -109,15 +138,20 @@ def stage_samples(gl, unit, rounds: int, frames: int) -> dict:
 
     stages = {"draw: colour": lambda: gl.draw_scene(unit, o),
               "draw: depth (alpha)": lambda: gl.draw_scene(unit, o, depth=True),
-              "draw: depth + ids (2 targets)": lambda: gl.draw_scene(unit, o, depth=True, ids=True),
+              "draw: depth + ids (R8 ids target)": lambda: gl.draw_scene(unit, o, depth=True, ids=True),
+              "draw: depth + ids (R32F ids target, before)": lambda: gl.draw(gl._prepare(unit, before)[1], r32f),
               "draw: colour program, 1 target more": lambda: draw_into(more[1]),
               "draw: colour program, 2 targets more": lambda: draw_into(more[2]),
               "read colour (4.9 MB, fresh array)": gl.read,
-              "read ids (1.2 MB, preallocated)": lambda: gl.fbo_ids.read_into(obj, components=1, attachment=1,
-                                                                              dtype="f4"),
+              "read ids R8 (0.3 MB, preallocated)": lambda: fbo8.read_into(raw8, components=1, attachment=1,
+                                                                           dtype=r8.dtype),
+              "read ids R32F (1.2 MB, preallocated, before)": lambda: fbo32.read_into(obj, components=1,
+                                                                                      attachment=1, dtype="f4"),
               "depth: s / alpha (strided)": lambda: np.divide(scale, alpha, out=z),
               "depth: ceil(alpha) (strided)": lambda: np.ceil(alpha, out=alpha),
-              "ids: float -> int - 1": lambda: np.subtract(obj.view(np.float32), 1.0, out=obj, casting="unsafe")}
+              "ids: uint8 -> int32 - 1 (fresh array)": lambda: np.subtract(raw8, 1, dtype=np.int32, casting="unsafe"),
+              "ids: float -> int - 1 (in place, before)": lambda: np.subtract(obj.view(np.float32), 1.0, out=obj,
+                                                                              casting="unsafe")}
 
     def sample(name):
         ts = []
@@ -128,7 +162,7 @@ def stage_samples(gl, unit, rounds: int, frames: int) -> dict:
             ts.append(1000 * (time.perf_counter() - t))
         return ts
 
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):   # the in-place stages repeat on their own output
         return interleave(list(stages), rounds, sample, warmup=1)
 
 
