@@ -63,7 +63,7 @@ ID_TARGETS = (IdTarget("f1", "u1", 255, 255),                    # R8
 
 
 def id_target(scene) -> IdTarget:
-    """The smallest ids target holding every object index of the scene (scene.MAX_OBJECTS
+    """The smallest ids target holding every object index of the scene (constants.MAX_OBJECTS
     keeps them within R32F's)."""
     return next(t for t in ID_TARGETS if len(scene.objects) <= t.objects)
 
