@@ -406,18 +406,15 @@ class Renderer:
             # the call before drew the same description on the same buffers (a render loop):
             # its program and VAO, without the program key's sort and the lookups again
             prog, vao = last[2], last[3]
-            if self.programs.uniforms_from.get(prog.glo) is not description:
-                set_uniforms(prog, description.uniforms)
-                self.programs.uniforms_from[prog.glo] = description
-            return prog, vao
-        prog = self._compile(scene, description)
+        else:
+            prog = self._compile(scene, description)
+            vao = self._vao(prog, description.vertex in CORNER_ID_SHADERS)
+            self._prepared = (description, self._geometry, prog, vao)
         # a program's uniforms stay set until another description writes them (the cache is
         # shared, so the last writer is kept beside the programs): a repeated call sets none
         if self.programs.uniforms_from.get(prog.glo) is not description:
             set_uniforms(prog, description.uniforms)
             self.programs.uniforms_from[prog.glo] = description
-        vao = self._vao(prog, description.vertex in CORNER_ID_SHADERS)
-        self._prepared = (description, self._geometry, prog, vao)
         return prog, vao
 
     def prepare(self, scene, options: Options = Options(), depth: bool = False, ids: bool = False):
