@@ -153,13 +153,9 @@ class ScanlineEngine(Engine):
     def _render(self, unit, options, depth, ids, faces) -> Frame:
         from . import scanline
 
-        z = obj = tri = None
-        if faces:
-            rgba, tri = scanline.render_ids(unit, options, strict=self.strict)
-        if depth or ids:
-            rgba, z, obj = scanline.render_outputs(unit, options, depth, ids, strict=self.strict)
-        elif not faces:
-            rgba = scanline.render(unit, options, strict=self.strict)
+        if not (depth or ids or faces):
+            return Frame(scanline.render(unit, options, strict=self.strict))
+        rgba, z, obj, tri = scanline.outputs(unit, options, depth, ids, faces, strict=self.strict)
         return Frame(np.ascontiguousarray(rgba, dtype=np.float32), z, obj, tri)
 
     def _reference(self, unit, options, frame) -> np.ndarray:

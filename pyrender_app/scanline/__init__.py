@@ -1,6 +1,6 @@
 """The paper's scan-line engine (CPU): its recurrences, compiled by numba.
 
-Importing this package does not import numba: `render`, `render_outputs`, `render_ids`,
+Importing this package does not import numba: `render`, `outputs`, `render_outputs`, `render_ids`,
 `timings` load the compiled engine (engine.py) on first use, so the GL path
 never pays for it. The lab that counts, times and studies these loops is
 pyrender_app/measure/, which this package never imports.
@@ -37,6 +37,14 @@ def render_outputs(scene, options=None, depth=True, ids=True, restart=0, strict=
     from .engine import render_outputs as _render_outputs
     with _ONE_AT_A_TIME:
         return _render_outputs(scene, _options(options), depth, ids, restart, strict)
+
+
+def outputs(scene, options=None, depth=False, ids=False, faces=False, restart=0, strict=True):
+    """(rgba in the precision's dtype, depth, ids, mesh face per pixel), each None unless asked
+    for, from one raster; the scene drawn as given (pyrender_app.engine.ScanlineEngine rescales)."""
+    from .engine import outputs as _outputs
+    with _ONE_AT_A_TIME:
+        return _outputs(scene, _options(options), depth, ids, faces, restart, strict)
 
 
 def render_ids(scene, options=None, strict=True):

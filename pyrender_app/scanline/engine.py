@@ -510,18 +510,19 @@ def render_depth(scene, options: Options = Options(engine=M.SCANLINE), restart=0
     return img, z
 
 
-def render_outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: bool = True, ids: bool = True,
-                   restart=0, strict=True):
-    """(float32 rgba as render, depth or None, ids or None) from one raster: depth float32
-    (H, W) the visible triangle's NDC z plane at each pixel centre, in float64, inverted
-    through the projection (camera.view_distance), inf where uncovered; ids int32 (H, W)
-    the visible triangle's object (its index in scene.objects), -1 where uncovered."""
+def outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: bool = False, ids: bool = False,
+            faces: bool = False, restart=0, strict=True):
+    """(rgba in the precision's dtype, depth, ids, faces), each None unless asked for, from one
+    raster: depth float32 (H, W) the visible triangle's NDC z plane at each pixel centre, in
+    float64, inverted through the projection (camera.view_distance), inf where uncovered; ids
+    int32 (H, W) the visible triangle's object (its index in scene.objects), faces its mesh face
+    index, both -1 where uncovered."""
     frame = prepare(scene, options, restart, strict)
     out, tri, _ = run(frame)
     covered = tri >= 0
     rows, cols = np.nonzero(covered)
     t = tri[rows, cols]
-    z = obj = None
+    z = obj = face = None
     if depth:
         org, zp = frame.inputs.org, frame.inputs.zp
         z = np.ones(frame.shape)
@@ -530,16 +531,23 @@ def render_outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: 
     if ids:
         obj = np.full(frame.shape, -1, np.int32)
         obj[rows, cols] = scene.face_object()[frame.faces[t]]
+    if faces:
+        drawn = frame.faces if len(frame.faces) else np.full(1, -1)   # nothing drawn: every face is -1
+        face = np.where(covered, drawn[np.maximum(tri, 0)], -1)
+    return out, z, obj, face
+
+
+def render_outputs(scene, options: Options = Options(engine=M.SCANLINE), depth: bool = True, ids: bool = True,
+                   restart=0, strict=True):
+    """(float32 rgba as render, depth or None, ids or None) from one raster (outputs)."""
+    out, z, obj, _ = outputs(scene, options, depth, ids, False, restart, strict)
     return out.astype(np.float32, copy=False), z, obj
 
 
 def render_ids(scene, options: Options = Options(engine=M.SCANLINE), strict=True):
     """(rgba in the precision's dtype, visible triangle per pixel: mesh face index, -1 for none)."""
-    frame = prepare(scene, options, strict=strict)
-    out, ids, _ = run(frame)
-    faces = frame.faces if len(frame.faces) else np.full(1, -1)   # nothing drawn: every id is -1
-    ids = np.where(ids >= 0, faces[np.maximum(ids, 0)], -1)
-    return out, ids
+    out, _, _, face = outputs(scene, options, faces=True, strict=strict)
+    return out, face
 
 
 def timings(scene, methods, options: Options = Options(engine=M.SCANLINE), repeats=5, restart=0,
