@@ -26,11 +26,20 @@ CACHE_SUFFIXES = (".nbi", ".nbc")   # numba's index and data files
 SOURCES_STAMP = "pyrender_app-scanline.sources"   # the digest of the sources the cache was built from
 
 
+_CONFIGURED = False
+
+
 def configure() -> None:
+    """Once a process (raster.py, passes.py and powf.py each call it before their numba import):
+    a stale cache removed whole first, then what is left checked for damage."""
+    global _CONFIGURED
+    if _CONFIGURED:
+        return
     cache_dir()
     threading_layer()
-    repair()
     invalidate_stale()
+    repair()
+    _CONFIGURED = True
 
 
 def threading_layer() -> None:
