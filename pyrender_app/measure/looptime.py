@@ -33,6 +33,7 @@ from ..scanline.records import RepeatSpans
 from . import drift as D
 from . import op_chains
 from . import point_loops as PL
+from .opcount import paper_state, span_inputs
 
 SPAN_PX = 1 << 17          # ~0.3 ms a run at ~2 ns per pixel: timer and call overhead < 1%; every pair's span
 MIN_ROUNDS, BATCH, MAX_ROUNDS = 15, 10, 400
@@ -55,9 +56,7 @@ POINT_LOOPS = {
 
 
 def _paper_args(span, n, dt):
-    m, k, face, L, V, H, LV, i0, di = _inputs(n)
-    st = np.zeros(K.STATE, dt)
-    K.SETUP_OF[span](n, m + face if K.LOOP_OF[span].h_slot else m, k, face, L, V, H, LV, i0, di, st)
+    st = paper_state(span, n, dt)
     return K.jit(getattr(K, span)), (n,), (st, np.asarray(K.CONSTANTS, dt)), _outs(n, 2, dt)
 
 
@@ -75,11 +74,6 @@ def vector_state(loop: str, n: int, dt):
     return vector_inputs(dt, K.PHONG, True, False, VECTOR_LOOPS[loop], False, N=N0, dN=(D.N2 - D.N1) / n,
                          nf=D.FACE, FP=[k * (F_POINT - P0)], dFP=[-k * DP * (SPAN_PX / n)], spot=[0], S=[D.L],
                          axis=[_unit(F_POINT - P0)], kpos=[k], sexp=[1.0], att=[(1.0, 0.0, 0.0)])
-
-
-def _inputs(n):
-    kN = (D.N2 - D.N1) / (n - 1)
-    return D.N1, kN, D.FACE, D.L, D.V, D.HB, float(D.L @ D.V), D.I0, D.DI / (n - 1)
 
 
 # Section 5's point light along one span: F camera-relative, P from P0 by DP per pixel, L = F - P
@@ -227,7 +221,7 @@ def span_costs(spans, rounds: int, precision: str = "float32") -> dict:
     jobs = []
     for n in SPAN_LENGTHS:
         count = PIXELS_PER_LENGTH // n
-        m, k, face, L, V, H, LV, i0, di = _inputs(max(n, 2))
+        m, k, face, L, V, H, LV, i0, di = span_inputs(max(n, 2))
         Ms = m + 1e-3 * rng.standard_normal((count, 3))
         for s in spans:
             Mx = Ms + face if K.LOOP_OF[s].h_slot else Ms

@@ -88,20 +88,25 @@ def span_inputs(n: int = 16):
     return D.N1, kN, face, D.L, D.V, H, float(D.L @ D.V), D.I0, D.DI / (n - 1)
 
 
+def _slot(span: str, m, face):
+    """What the N slot holds at the span's first pixel: H = n + N for a loop whose table entry
+    says so (Eq. 28), else N."""
+    return m + face if K.LOOP_OF[span].h_slot else m
+
+
 def paper_state(span: str, n: int, dt=float):
     """The state kernels.`span`'s own setup stores for drift.py's n-pixel span (the slot holds
     H = n + N for a loop whose table entry says so, Eq. 28), in dtype dt."""
     m, k, face, L, V, H, LV, i0, di = span_inputs(n)
     st = np.zeros(K.STATE, dt)
-    K.SETUP_OF[span](n, m + face if K.LOOP_OF[span].h_slot else m, k, face, L, V, H, LV, i0, di, st)
+    K.SETUP_OF[span](n, _slot(span, m, face), k, face, L, V, H, LV, i0, di, st)
     return st
 
 
 def setup_ops(span: str, n: int = 16) -> dict:
     """Operations the setup of kernels.`span` takes for one span (m and k given)."""
     m, k, face, L, V, H, LV, i0, di = span_inputs(n)
-    ops, _ = count_setup(K.SETUP_OF[span], n, m + face if K.LOOP_OF[span].h_slot else m, k, face, L, V, H, LV,
-                         i0, di)
+    ops, _ = count_setup(K.SETUP_OF[span], n, _slot(span, m, face), k, face, L, V, H, LV, i0, di)
     return ops
 
 
