@@ -40,23 +40,16 @@ class Frame:
     faces: np.ndarray | None = None
 
 
-class Engine:
-    """An engine behind the one interface. strict=False (the viewer, whose camera moves): a pose
-    whose near/far cannot be fitted to the mesh draws with the camera's own (an empty view where
-    the mesh lies outside them) instead of raising InputError."""
+class Units:
+    """The one rescale (scene/scale.py), kept for the last scene: the same object for the same
+    scene, shared by the engines of one Engines, so a scene drawn on both is rescaled (and its
+    meshes copied and uploaded) once."""
 
-    name = ""
-    sampling = ""        # where the float64 reference samples the surface for this engine's images
-    sampled = ""         # the same in two words (the viewer's status line)
-    own_raster = False   # the reference is evaluated on this engine's own raster (Frame.faces)
-
-    def __init__(self, strict: bool = True) -> None:
-        self.strict = strict
+    def __init__(self) -> None:
         self._last = (None, None, 1.0)   # (scene given, the scene drawn, the power of two between)
 
     def unit(self, scene: "Scene") -> tuple:
-        """(the scene as this engine draws it, the power of two its lengths were multiplied by):
-        the one rescale (scene/scale.py), the same object for the same scene."""
+        """(the scene as the engines draw it, the power of two its lengths were multiplied by)."""
         given, unit, factor = self._last
         if given is not scene:
             from .scene.scale import Scaled, unit_factor, unit_scaled
@@ -69,6 +62,25 @@ class Engine:
                 unit, factor = unit_scaled(scene), unit_factor(scene)
             self._last = (scene, unit, factor)
         return self._last[1], self._last[2]
+
+
+class Engine:
+    """An engine behind the one interface. strict=False (the viewer, whose camera moves): a pose
+    whose near/far cannot be fitted to the mesh draws with the camera's own (an empty view where
+    the mesh lies outside them) instead of raising InputError."""
+
+    name = ""
+    sampling = ""        # where the float64 reference samples the surface for this engine's images
+    sampled = ""         # the same in two words (the viewer's status line)
+    own_raster = False   # the reference is evaluated on this engine's own raster (Frame.faces)
+
+    def __init__(self, strict: bool = True, units: "Units | None" = None) -> None:
+        self.strict = strict
+        self.units = units if units is not None else Units()   # Engines gives both engines one
+
+    def unit(self, scene: "Scene") -> tuple:
+        """(the scene as this engine draws it, the power of two its lengths were multiplied by)."""
+        return self.units.unit(scene)
 
     def check(self, scene: "Scene") -> None:
         """near/far against the mesh as the user wrote them (InputError naming their numbers)."""
@@ -111,8 +123,8 @@ class GLEngine(Engine):
     sampling = "perspective-correct (the GL G-buffer's barycentrics)"
     sampled = "perspective-correct"
 
-    def __init__(self, renderer: "Renderer", strict: bool = True) -> None:
-        super().__init__(strict)
+    def __init__(self, renderer: "Renderer", strict: bool = True, units: "Units | None" = None) -> None:
+        super().__init__(strict, units)
         self.renderer = renderer
 
     def draw(self, scene: "Scene", options: Options) -> "Renderer":
@@ -171,8 +183,13 @@ class Engines:
     compare's perspective-correct check does): engines[options.engine]."""
 
     def __init__(self, renderer: "Renderer | None", strict: bool = True) -> None:
-        self.gl = GLEngine(renderer, strict) if renderer is not None else None
-        self.scanline = ScanlineEngine(strict)
+        self.units = Units()
+        self.gl = GLEngine(renderer, strict, self.units) if renderer is not None else None
+        self.scanline = ScanlineEngine(strict, self.units)
+
+    def use_renderer(self, renderer: "Renderer") -> None:
+        """The GL engine on this renderer (made once it exists), sharing the scan-line engine's rescale."""
+        self.gl = GLEngine(renderer, self.scanline.strict, self.units)
 
     def __getitem__(self, name: str) -> Engine:
         if name == M.SCANLINE:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 
 from .shading import methods as M
-from .engine import Engines, GLEngine
+from .engine import Engines
 from .scene.arguments import api
 from .scene.budget import check_render
 from .errors import InputError
@@ -109,7 +109,7 @@ class OffscreenRenderer:
         """Both engines (pyrender_app.engine: the one interface), the GL one on this renderer's
         Renderer: use them with this renderer's context current (`with r.gl():`)."""
         if self._gl is not None and (self._engines.gl is None or self._engines.gl.renderer is not self._gl):
-            self._engines.gl = GLEngine(self._gl)
+            self._engines.use_renderer(self._gl)
         return self._engines
 
     def unit_scene(self, scene: "Scene") -> "Scene":
