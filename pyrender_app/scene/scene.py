@@ -451,10 +451,13 @@ class Scene:
                              [(self.material if o.material is None else o.material).color for o in objects])
         return held
 
+    def _per_face(self, per_object) -> np.ndarray:
+        """(F,) int32: each object's value repeated over its triangles (the merged mesh's order)."""
+        return np.repeat(np.asarray(per_object, np.int32), [len(o.mesh.faces) for o in self.objects])
+
     def face_material(self) -> np.ndarray:
         """(F,) int32: each triangle's index into `materials` (all 0 for one material)."""
-        counts = [len(o.mesh.faces) for o in self.objects]
-        return np.repeat(np.asarray(self.object_material, np.int32), counts)
+        return self._per_face(self.object_material)
 
     def has_texture(self) -> bool:
         """Whether any object has a base-colour texture (what the shading program samples)."""
@@ -462,13 +465,11 @@ class Scene:
 
     def textures(self) -> tuple:
         """(distinct textures in order of first use, each object's index into them or -1)."""
-        textures, index = [], []
-        for o in self.objects:
-            t = o.mesh.texture
-            if t is not None and not any(t is u for u in textures):
-                textures.append(t)
-            index.append(-1 if t is None else next(i for i, u in enumerate(textures) if u is t))
-        return tuple(textures), tuple(index)
+        first = {}   # id(texture) -> its index: the same object, not an equal one
+        index = [-1 if o.mesh.texture is None else first.setdefault(id(o.mesh.texture), len(first))
+                 for o in self.objects]
+        textures = {id(o.mesh.texture): o.mesh.texture for o in self.objects if o.mesh.texture is not None}
+        return tuple(textures.values()), tuple(index)
 
     def texture_ranges(self) -> list:
         """[(texture or None, first triangle, triangle count)]: the merged mesh's runs of objects
@@ -485,12 +486,11 @@ class Scene:
 
     def face_texture(self) -> np.ndarray:
         """(F,) int32: each triangle's index into textures()[0], -1 for an untextured object's."""
-        counts = [len(o.mesh.faces) for o in self.objects]
-        return np.repeat(np.asarray(self.textures()[1], np.int32), counts)
+        return self._per_face(self.textures()[1])
+
     def face_object(self) -> np.ndarray:
         """(F,) int32: each triangle's object, its index in `objects` (ids, docs/api.md)."""
-        counts = [len(o.mesh.faces) for o in self.objects]
-        return np.repeat(np.arange(len(self.objects), dtype=np.int32), counts)
+        return self._per_face(range(len(self.objects)))
 
     def vertex_albedo(self) -> "np.ndarray | None":
         """(V, 3) float64: each vertex's C, its vertex colour or else its object's material colour;
