@@ -10,6 +10,7 @@ for every timer that runs several frames a sample.
 from __future__ import annotations
 
 import math
+import statistics
 from typing import Callable, Hashable, Sequence
 
 
@@ -43,6 +44,11 @@ def round_ratios(a: list, b: list) -> list:
     """a[r] / b[r] per round, rounds whose b is not positive left out (an inner loop
     timed as a difference of two frame times can come out <= 0 on a tiny frame)."""
     return [x / y for x, y in zip(a, b) if y > 0]
+
+
+def median_ratio(a: list, b: list) -> float:
+    """The median of round_ratios(a, b): the figure a paired timing reports."""
+    return statistics.median(round_ratios(a, b))
 
 
 def per_sample(seconds: Callable[[], float], target_s: float, most: int, floor_s: float = 1e-6) -> int:

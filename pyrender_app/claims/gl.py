@@ -3,14 +3,13 @@ against the float64 evaluation of Phong (compare's)."""
 
 from __future__ import annotations
 
-import statistics
 
 from ..shading import methods as M
 
 import numpy as np
 
 from ..analysis.bench import frames_for, summary, time_variants
-from ..interleave import round_ratios
+from ..interleave import median_ratio, round_ratios
 from ..shading.options import Options
 from .record import faster, ratio_summary
 
@@ -41,7 +40,7 @@ def timing(ctx, scene, repeats: int, advance=None) -> dict:
     return {"scene": scene.path, "size": [w, h], "triangles": len(scene.mesh.faces),
             "covered_fraction": float((tri >= 0).mean()), "frames_per_sample": frames,
             "methods": {n: summary(samples[n]) for n in TIMED},
-            "relative_to_phong": {n: statistics.median(round_ratios(samples[n], samples[M.PHONG.name])) for n in TIMED},
+            "relative_to_phong": {n: median_ratio(samples[n], samples[M.PHONG.name]) for n in TIMED},
             "ratios": {p: _pair(samples, a, b) for p, (a, b) in PAIRS.items()}}
 
 

@@ -16,7 +16,7 @@ from ..shading import methods as M
 from ..atomic import staged_folder, write_bytes, write_text
 from ..analysis.bench import WARMUP_ROUNDS, _progress, diffuse_directional, gl_samples, scanline_samples, summary, table, time_variants
 from ..analysis.comparison import accuracy, setup
-from ..interleave import round_ratios
+from ..interleave import median_ratio, round_ratios
 from ..shading.options import Options
 from ..gl.platforms import create_context, gl_version_string, renderer_string
 from ..output.plots import error_vs_time
@@ -63,7 +63,7 @@ def run(args) -> int:
         entry = summary(samples[n])
         # the median of same-round ratios: each pair ran back to back, so load that
         # drifts over the run (a busy machine) cancels; phong's own ratio is exactly 1
-        entry["relative_to_phong"] = statistics.median(round_ratios(samples[n], samples[base]))
+        entry["relative_to_phong"] = median_ratio(samples[n], samples[base])
         entry["max_abs_error"] = acc[n][1]["max_abs_error"]
         entry["flip_mean"] = acc[n][1]["flip_mean"]
         methods[n] = entry
@@ -88,7 +88,7 @@ def run(args) -> int:
             "scene": "the bench scene's mesh and camera, one directional light, ks = 0, infinite viewer",
             "method": base, "specialized_ms": sp["median_ms"], "uber_ms": ub["median_ms"],
             "specialized_min_max_ms": [sp["min_ms"], sp["max_ms"]], "uber_min_max_ms": [ub["min_ms"], ub["max_ms"]],
-            "speedup": statistics.median(round_ratios(spec_samples["uber"], spec_samples["specialized"])),
+            "speedup": median_ratio(spec_samples["uber"], spec_samples["specialized"]),
             "max_abs_image_difference": same,
         }
 
@@ -130,7 +130,7 @@ def run_scanline(args, s) -> int:
     methods = {}
     for n in s.names:
         entry = summary(t[n]["frame_rounds_ms"])
-        entry["relative_to_phong"] = statistics.median(round_ratios(t[n]["frame_rounds_ms"], t[base]["frame_rounds_ms"]))
+        entry["relative_to_phong"] = median_ratio(t[n]["frame_rounds_ms"], t[base]["frame_rounds_ms"])
         entry["max_abs_error"] = acc[n][1]["max_abs_error"]
         entry["flip_mean"] = acc[n][1]["flip_mean"]
         entry["ns_per_pixel"] = t[n]["ns_per_pixel"]
