@@ -40,6 +40,7 @@ from pyrender_app.gl.platforms import renderer_string  # noqa: E402
 from pyrender_app.gl.program import describe  # noqa: E402
 from pyrender_app.gl.renderer import set_uniforms  # noqa: E402
 from pyrender_app.gl.shaders import sources  # noqa: E402
+from pyrender_app.interleave import rotated  # noqa: E402
 
 SIZES = ((320, 240), (1920, 1080))
 SECTION = "## Per-call cost against a bare moderngl program"
@@ -106,7 +107,7 @@ def measure(w: int, h: int, rounds: int, frames: int, tmp: Path) -> dict:
     order = list(runs)
     for i in range(rounds):
         this = {}
-        for name in order[i % len(order):] + order[:i % len(order)]:   # rotated: each goes first in turn
+        for name in rotated(order, i):   # each goes first in turn
             ts = []
             c = time.thread_time()
             for _ in range(frames):
